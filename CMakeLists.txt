@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.22)
+project(swimfit VERSION 0.1.0 DESCRIPTION "Calibrate optimal-pacing models of sprint swimming (Wang & Wang 2006)" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SWIMFIT_BUILD_TESTS "Build the test suite" ON)
+option(SWIMFIT_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
+option(SWIMFIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(SWIMFIT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+
+find_package(Ceres 2.1 REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(CLI11 2 REQUIRED)
+find_package(tomlplusplus 3 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt 9 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_library(CSV_LIBRARY NAMES csv REQUIRED)
+find_path(CSV_INCLUDE_DIR NAMES csv.h REQUIRED)
+
+set(SWIMFIT_WARNINGS -Wall -Wextra)
+
+add_subdirectory(src)
+
+if(SWIMFIT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SWIMFIT_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# find_package(swimfit) for C++ users.
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/swimfit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS swimfit swimfit_cli EXPORT swimfitTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT swimfitTargets NAMESPACE swimfit:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swimfit)
+configure_package_config_file(cmake/swimfitConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/swimfitConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swimfit)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/swimfitConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/swimfitConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/swimfitConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swimfit)

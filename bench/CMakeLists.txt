@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+file(GLOB SWIMFIT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+if(SWIMFIT_BENCH_SOURCES)
+  add_executable(swimfit_bench ${SWIMFIT_BENCH_SOURCES})
+  target_compile_definitions(swimfit_bench PRIVATE SWIMFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(swimfit_bench PRIVATE swimfit benchmark::benchmark benchmark::benchmark_main)
+endif()

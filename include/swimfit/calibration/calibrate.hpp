@@ -1,0 +1,144 @@
+// The two-stage calibration of Wang & Wang (2006), section 3:
+//
+//  Stage 1. b from the sprint record(s), assumed swum at full thrust (eq. 30):
+//           least squares over SprintResidual; Ve = sqrt(b/a), r = 2*sqrt(a*b).
+//  Stage 2. The feasible E0 interval: full thrust must last the whole sprint
+//           record (E0 >= b*D_full(T_sprint), eq. 29) and must not last the
+//           whole shortest stage-2 record (E0 < b*D_full(T_next)). Then, for
+//           each candidate structure, E0 by bounded least squares over the
+//           stage-2 records (OptimalRecordResidual); the structure with the
+//           lowest final cost wins. Optionally the paper's own method too: a
+//           grid over E0 with a given step.
+#ifndef SWIMFIT_CALIBRATION_CALIBRATE_HPP_
+#define SWIMFIT_CALIBRATION_CALIBRATE_HPP_
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "swimfit/calibration/residual_kind.hpp"
+#include "swimfit/control/optimal.hpp"
+#include "swimfit/io/records.hpp"
+#include "swimfit/io/spec.hpp"
+
+namespace swimfit {
+
+// How a Ceres solve ended.
+struct SolverStatus {
+  std::string termination;  // Ceres' termination type, e.g. "CONVERGENCE"
+  std::string message;      // Ceres' message
+  bool usable = false;      // Ceres' IsSolutionUsable()
+  int iterations = 0;
+  double initial_cost = 0.0;
+  double final_cost = 0.0;  // 0.5 * sum of squared residuals
+};
+
+// A fitted parameter with what is known of its uncertainty.
+struct FittedValue {
+  double value = 0.0;
+  // Standard error from ceres::Covariance, the residuals scaled by
+  // sigma^2 = 2*cost/(n - p). Absent when the stage is exactly determined or
+  // the value sits on a bound; `uncertainty_note` then says which.
+  std::optional<double> standard_error;
+  std::string uncertainty_note;
+  bool on_lower_bound = false;
+  bool on_upper_bound = false;
+};
+
+struct Stage1Result {
+  std::vector<double> distances;  // the records used (m)
+  FittedValue b;                  // N/kg
+  double Ve = 0.0;                // m/s
+  double r = 0.0;                 // 1/s
+  SolverStatus status;
+};
+
+struct CandidateFit {
+  Structure structure;
+  FittedValue E0;  // J/kg
+  double cost = 0.0;
+  SolverStatus status;
+  // What the structure is at each stage-2 record at the fitted E0 ("1,0" when
+  // {1,uc,0}'s cruise has zero length there).
+  std::vector<Structure> effective;
+};
+
+struct GridFit {
+  double step = 1.0;
+  std::size_t points = 0;
+  Structure structure;  // the winner on the grid
+  double E0 = 0.0;
+  double cost = 0.0;
+  std::vector<std::pair<Structure, double>> best_per_candidate;  // E0 per structure
+};
+
+// The plan of a record at the fitted parameters.
+struct RecordResult {
+  Record record;
+  int stage = 0;  // 1, 2, or 0 (not used by the fit, predicted only)
+  double predicted_distance = 0.0;  // D*(t) (m)
+  double relative_error = 0.0;      // (D* - d)/d
+  double predicted_time = 0.0;      // T*(d) (s)
+  std::optional<CandidateSolution> plan;  // at tf = the record's time
+};
+
+struct FitResult {
+  FitSpec spec;
+  RecordSet records;
+  ModelParameters model;  // a, fitted b and E0
+  Stage1Result stage1;
+  std::vector<double> stage2_distances;
+  std::pair<double, double> E0_interval;  // feasible (lo, hi) (J/kg)
+  std::vector<CandidateFit> candidates;
+  std::size_t best = 0;
+  std::optional<GridFit> grid;
+  double critical_time = 0.0;      // Tc at the fitted E0 (s)
+  double critical_distance = 0.0;  // Dmax = E0/b (m)
+  std::vector<RecordResult> record_results;
+  // The records evaluated at spec.reference_E0 (the paper's 176) with the
+  // winning structure.
+  std::optional<std::vector<RecordResult>> reference_results;
+  std::vector<OptimalSolution> plans;  // at spec.plan_times
+  const CandidateFit& winner() const { return candidates[best]; }
+};
+
+// Runs both stages. Throws InputError: kRecords when the records do not fit
+// the spec's stages (missing distance, too few records), kInfeasible for an
+// empty E0 interval, kSolver when Ceres fails.
+FitResult Calibrate(const FitSpec& spec, const RecordSet& records,
+                    const SolverOptions& options = {});
+
+// Stage 1 alone: b from sprint records under full thrust.
+Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind kind);
+
+// Stage 2 for one structure: E0 on [lo, hi].
+CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
+                       const std::vector<Record>& records, ResidualKind kind,
+                       std::pair<double, double> interval, const SolverOptions& options = {});
+
+// The paper's grid method: every E0 = k*step in [lo, hi], every candidate.
+GridFit FitEnergyOnGrid(const std::vector<Structure>& candidates, const ModelParameters& model,
+                        const std::vector<Record>& records, ResidualKind kind,
+                        std::pair<double, double> interval, double step,
+                        const SolverOptions& options = {});
+
+// Every number a fit produces, by name: the vocabulary of [expected] and
+// [published] in spec files: "b", "Ve", "r", "E0", "cost", "E0_grid", then
+// DerivedQuantities().
+std::vector<std::pair<std::string, double>> FitQuantities(const FitResult& result,
+                                                          const SolverOptions& options = {});
+
+// The numbers that follow from a, b and E0, recomputed at the given b (the
+// fitted one, or another, to replay a published computation that used a
+// rounded b): "E0_lo", "E0_hi", "critical_time", "critical_distance",
+// "D@48.30" (D* at the record time 48.30 s), "rel@48.30" (relative error in
+// %), "T@100" (minimum time for 100 m), "plan@48.30.t1", ".t2",
+// ".cruise_speed", ".cruise_force", ".distance" for each spec plan time; and
+// the same with a "ref." prefix at spec.reference_E0.
+std::vector<std::pair<std::string, double>> DerivedQuantities(const FitResult& result, double b,
+                                                              const SolverOptions& options = {});
+
+}  // namespace swimfit
+
+#endif  // SWIMFIT_CALIBRATION_CALIBRATE_HPP_

@@ -1,0 +1,91 @@
+// Ceres residual blocks of the two calibration stages.
+//
+// Stage 1 (b from the sprint record, which the paper assumes is swum at full
+// thrust, eq. 30): SprintResidual is a plain templated functor around the
+// full-thrust evaluator, differentiated by ceres::AutoDiffCostFunction.
+//
+// Stage 2 (E0 from the longer records): the predicted distance D*(t; E0) is
+// the optimum of an inner problem over switch times. OptimalRecordResidual
+// solves that problem in doubles and then re-evaluates the same closed-form
+// trajectory with Jets at the optimal switch fractions; by the envelope
+// theorem this gives the exact derivative dD*/dE0 (for {1,uc,0} it equals
+// 1/(3*a*Vc^2), see control/optimal.hpp). For the time residual
+// T*(d; E0) - t, the implicit function theorem gives
+// dT*/dE0 = -(dD*/dE0)/(dD*/dtf), both from the same Jet evaluation.
+#ifndef SWIMFIT_CALIBRATION_RESIDUALS_HPP_
+#define SWIMFIT_CALIBRATION_RESIDUALS_HPP_
+
+#include <ceres/ceres.h>
+
+#include "swimfit/calibration/residual_kind.hpp"
+#include "swimfit/control/optimal.hpp"
+#include "swimfit/model/arcs.hpp"
+
+namespace swimfit {
+
+// Residual of a sprint record under full thrust from rest; parameter: b.
+struct SprintResidual {
+  double a;
+  double distance;  // m
+  double time;      // s
+  ResidualKind kind;
+
+  template <typename T>
+  bool operator()(const T* const b, T* residual) const {
+    if (kind == ResidualKind::kTime) {
+      residual[0] = full_thrust_duration_to_distance(a, b[0], T(0.0), T(distance)) - time;
+      return true;
+    }
+    const T D = full_thrust(a, b[0], T(0.0), T(time)).D;
+    residual[0] = kind == ResidualKind::kRelative ? (D - distance) / distance : D - distance;
+    return true;
+  }
+
+  static ceres::CostFunction* Create(double a, double distance, double time, ResidualKind kind) {
+    return new ceres::AutoDiffCostFunction<SprintResidual, 1, 1>(
+        new SprintResidual{a, distance, time, kind});
+  }
+};
+
+// Residual of a record swum optimally within `structure`; parameter: E0.
+class OptimalRecordResidual final : public ceres::SizedCostFunction<1, 1> {
+ public:
+  OptimalRecordResidual(Structure structure, double a, double b, double distance, double time,
+                        ResidualKind kind, SolverOptions options = {})
+      : structure_(std::move(structure)),
+        a_(a),
+        b_(b),
+        distance_(distance),
+        time_(time),
+        kind_(kind),
+        options_(options) {}
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+  // The residual at E0 (and its derivative if `derivative` is not null).
+  double Residual(double E0, double* derivative = nullptr) const;
+
+  // Continuation: solve the inner problem locally from the previous call's
+  // optimum instead of globally. A fit moves E0 in small steps, so this is
+  // what makes all ten candidates affordable; ConfirmedGlobal() then checks
+  // the end point against a global solve.
+  void set_continuation(bool on) { continuation_ = on; }
+  // True when the global solve at E0 swims no farther than the local one
+  // (within 1e-9 relative): the continuation did not lose the optimum.
+  bool ConfirmedGlobal(double E0) const;
+
+ private:
+  CandidateSolution Solve(const ModelParameters& p) const;
+
+  Structure structure_;
+  double a_, b_, distance_, time_;
+  ResidualKind kind_;
+  SolverOptions options_;
+  bool continuation_ = false;
+  mutable std::vector<double> last_fractions_;  // continuation state (single-threaded use)
+};
+
+}  // namespace swimfit
+
+#endif  // SWIMFIT_CALIBRATION_RESIDUALS_HPP_

@@ -1,0 +1,127 @@
+// Optimal control of the Wang & Wang (2006) model: the farthest distance in a
+// given time tf (eq. 12) for each candidate structure, and which one wins.
+//
+// What Pontryagin's principle (eqs. 17-27) says about {1,uc,0}, derived here
+// because the code relies on it (tests/test_optimal.cpp checks each claim):
+//  * Cruise speed. On the singular arc V = Vc = 1/sqrt(3*a*beta) (eq. 26), so
+//    beta = 1/(3*a*Vc^2) and uc = a*Vc^2/b (eqs. 27, 34).
+//  * Glide. On the closing glide u = 0, V = Vc/(1 + a*Vc*s) and the costate
+//    obeys d(lambda1)/dt = 1 + 2*a*V*lambda1 (eq. 22) with lambda1(tf) = 0
+//    (eq. 18). Its solution gives lambda1(t2) = -g/(1 + a*Vc*g), g = tf - t2
+//    the glide's duration. Continuity of the switching function
+//    lambda1 + beta*V = 0 at t2 (eq. 24) then forces
+//        g = tf - t2 = 1/(2*a*Vc),
+//    so the glide ends at speed 2*Vc/3 after ln(3/2)/a metres (1.267 m for
+//    a = 0.32), whatever tf and E0.
+//  * Full thrust lasts until V reaches Vc (V is continuous), and the energy
+//    constraint E(t2) = 0 fixes Vc: b*D1(Vc) + a*Vc^3*(t2 - t1) = E0.
+//  * Sensitivities. dD*/dE0 = -lambda2 = beta = 1/(3*a*Vc^2) (metres per J/kg)
+//    and dD*/dtf = -H = 2*Vc/3 (eq. 20: H = -V(tf) at tf).
+//  * Existence. The singular solution needs t2 >= t1. For Tc < tf <
+//    Tc + 1/(2*a*V(Tc)) it does not exist and the best {1,uc,0} is the
+//    degenerate {1,0}: full thrust until E = 0 at Tc, then glide.
+#ifndef SWIMFIT_CONTROL_OPTIMAL_HPP_
+#define SWIMFIT_CONTROL_OPTIMAL_HPP_
+
+#include <string>
+#include <vector>
+
+#include "swimfit/control/structure.hpp"
+#include "swimfit/control/trajectory.hpp"
+
+namespace swimfit {
+
+// The model's parameters, per kilogram of swimmer.
+struct ModelParameters {
+  double a = 0.32;  // drag coefficient (1/m), eq. 3
+  double b = 0.0;   // maximal propulsive force per kg (N/kg = m/s^2), eq. 4
+  double E0 = 0.0;  // usable anaerobic energy store (J/kg), eq. 10
+  double Ve() const { return terminal_speed(a, b); }
+  double r() const { return rate_constant(a, b); }
+};
+
+// Critical time Tc: when full thrust from rest has spent E0 (eq. 29 with
+// equality). For tf <= Tc the optimum is {1}.
+double CriticalTime(const ModelParameters& p);
+// Distance swum by full thrust in Tc, Dmax = E0/b (full thrust spends b J/kg
+// per metre).
+double CriticalDistance(const ModelParameters& p);
+
+struct SolverOptions {
+  // Grid points per free arc for the global search (0: 65, 17, 8, 6 for one
+  // to four free arcs, more beyond).
+  int grid_points = 0;
+  // Best grid points polished by BFGS.
+  int polish_starts = 4;
+  // Arcs shorter than this (s) count as collapsed.
+  double collapse_tolerance = 1e-5;
+};
+
+// The best control of one structure for (p, tf).
+struct CandidateSolution {
+  Structure structure;            // the candidate
+  Structure effective;            // what it is once zero-length arcs are dropped
+  std::vector<double> fractions;  // the free fractions (trajectory.hpp)
+  std::vector<TrajectoryArc<double>> arcs;
+  double tf = 0.0;
+  double distance = 0.0;          // D*(tf) within this structure (m)
+  double energy_left = 0.0;       // E(tf) (J/kg)
+  std::string method;             // "closed form", "pontryagin", "grid + BFGS"
+  double collapse_tolerance = 1e-5;  // arcs shorter than this (s) do not count
+  bool collapsed() const { return effective != structure; }
+  // End times of the arcs of `effective` but the last: the switch times.
+  std::vector<double> SwitchTimes() const;
+  // Speed on the first cruise arc that has a length, or 0 if there is none.
+  double CruiseSpeed() const;
+  double CruiseForce() const;
+};
+
+// The best control within `structure`: for {1,uc,0} the Pontryagin solution
+// above, for structures with no free arc the closed form, otherwise a global
+// grid search over the free fractions followed by BFGS (Ceres) from the
+// best grid points.
+CandidateSolution SolveCandidate(const Structure& structure, const ModelParameters& p, double tf,
+                                 const SolverOptions& options = {});
+
+// A local solve: BFGS from `start` (the fractions of a nearby solution),
+// for continuation along E0 or tf. Not a global search: callers confirm the
+// end point with SolveCandidate(). Structures solved in closed form or by
+// Pontryagin are solved exactly as by SolveCandidate().
+CandidateSolution RefineCandidate(const Structure& structure, const ModelParameters& p, double tf,
+                                  const std::vector<double>& start,
+                                  const SolverOptions& options = {});
+
+// The Pontryagin solution of {1,uc,0} (exact up to a 1-D root).
+CandidateSolution SolveCruiseGlide(const ModelParameters& p, double tf);
+
+struct OptimalSolution {
+  std::vector<CandidateSolution> candidates;  // in the order given
+  std::size_t best = 0;                       // index of the farthest
+  const CandidateSolution& winner() const { return candidates[best]; }
+};
+
+// Every candidate solved; the winner is the farthest, the earliest in the list
+// on a tie within 1e-9 m (so a structure that collapses into an earlier one
+// does not displace it).
+OptimalSolution SolveOptimal(const std::vector<Structure>& candidates, const ModelParameters& p,
+                             double tf, const SolverOptions& options = {});
+
+// D*(tf) of a solved candidate, re-evaluated with Jets at its optimal
+// fractions. By the envelope theorem the derivatives with respect to b, E0 and
+// tf at fixed fractions are those of the optimal value, so this gives exact
+// derivatives for the Ceres residuals.
+template <typename T>
+T OptimalDistance(const CandidateSolution& solution, double a, const T& b, const T& E0,
+                  const T& tf) {
+  std::vector<T> s(solution.fractions.begin(), solution.fractions.end());
+  return EvaluateStructure(solution.structure, s.data(), a, b, E0, tf);
+}
+
+// Minimum time to swim `distance` within `structure`: the tf with
+// D*(tf) = distance (D* increases with tf). `at` receives the solution there.
+double MinimumTime(const Structure& structure, const ModelParameters& p, double distance,
+                   const SolverOptions& options = {}, CandidateSolution* at = nullptr);
+
+}  // namespace swimfit
+
+#endif  // SWIMFIT_CONTROL_OPTIMAL_HPP_

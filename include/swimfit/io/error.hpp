@@ -1,0 +1,73 @@
+// Errors the user can cause, and the exit codes the CLI maps them to.
+//
+// Bad user input is an InputError carrying the file, the line (0 when the
+// problem is not tied to one line) and the reason. The CLI turns it into one
+// message and one exit code in one place (src/cli/main.cpp); library code
+// never prints or exits.
+#ifndef SWIMFIT_IO_ERROR_HPP_
+#define SWIMFIT_IO_ERROR_HPP_
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace swimfit {
+
+// Exit codes of the swimfit CLI (documented in README.md). CLI11 uses
+// 100-127 for its own parse errors; ours stay below.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitInternal = 1,      // a bug: please report it
+  kExitUsage = 2,         // bad command line (other than CLI11's own codes)
+  kExitBadRecords = 3,    // malformed or inconsistent record file
+  kExitBadSpec = 4,       // malformed fit spec
+  kExitInfeasible = 5,    // records the model cannot explain (e.g. empty E0 interval)
+  kExitSolverFailure = 6, // Ceres or CVODES did not converge
+  kExitOutput = 7,        // result files could not be written
+  kExitRegression = 8,    // `swimfit check`: a fitted value left its tolerance
+};
+
+// What kind of input an InputError is about; selects the exit code.
+enum class InputKind { kRecords, kSpec, kInfeasible, kSolver, kOutput, kUsage };
+
+class InputError : public std::runtime_error {
+ public:
+  InputError(InputKind kind, std::string file, int line, std::string reason)
+      : std::runtime_error(Format(file, line, reason)),
+        kind_(kind),
+        file_(std::move(file)),
+        line_(line),
+        reason_(std::move(reason)) {}
+
+  InputKind kind() const { return kind_; }
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  const std::string& reason() const { return reason_; }
+  int exit_code() const {
+    switch (kind_) {
+      case InputKind::kRecords: return kExitBadRecords;
+      case InputKind::kSpec: return kExitBadSpec;
+      case InputKind::kInfeasible: return kExitInfeasible;
+      case InputKind::kSolver: return kExitSolverFailure;
+      case InputKind::kOutput: return kExitOutput;
+      case InputKind::kUsage: return kExitUsage;
+    }
+    return kExitInternal;
+  }
+
+ private:
+  static std::string Format(const std::string& file, int line, const std::string& reason) {
+    std::string where = file.empty() ? std::string("<input>") : file;
+    if (line > 0) where += ":" + std::to_string(line);
+    return where + ": " + reason;
+  }
+
+  InputKind kind_;
+  std::string file_;
+  int line_;
+  std::string reason_;
+};
+
+}  // namespace swimfit
+
+#endif  // SWIMFIT_IO_ERROR_HPP_

@@ -1,0 +1,60 @@
+// What a fit prints: the readable report, the JSON document, and the
+// comparisons with expected (regression) and published (paper) values.
+#ifndef SWIMFIT_IO_REPORT_HPP_
+#define SWIMFIT_IO_REPORT_HPP_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swimfit/calibration/calibrate.hpp"
+
+namespace swimfit {
+
+// One [expected] value against the fit: CI regression.
+struct RegressionRow {
+  std::string name;
+  double expected = 0.0;
+  double tolerance = 0.0;
+  double actual = 0.0;
+  // Log relative error, as in Ceres' examples/nist.cc: the number of correct
+  // significant digits, capped at 15 (exact).
+  double correct_digits = 0.0;
+  bool pass = false;
+  std::string reason;  // for a failure: what moved, or that the name is unknown
+};
+
+// One [published] value against the fit, at the printed precision.
+struct PublishedRow {
+  std::string name;
+  double printed = 0.0;
+  int decimals = 2;
+  double computed = 0.0;
+  bool matches = false;  // |computed - printed| <= 0.5*10^-decimals
+  bool known = true;     // the name is one FitQuantities() produces
+  std::string note;      // from the spec
+  // Where the computed value misses: the replays under which it matches
+  // ("with b = 1.7974 = a*Ve^2, Ve rounded to 2.37 as printed").
+  std::string replay;
+};
+
+struct Comparisons {
+  std::vector<RegressionRow> regression;
+  std::optional<std::string> expected_structure_failure;  // set when it differs
+  std::vector<PublishedRow> published;
+  bool regression_passed() const;
+};
+
+Comparisons Compare(const FitResult& result);
+
+// The readable report (stdout by default).
+std::string FormatReport(const FitResult& result, const Comparisons& comparisons);
+
+// One JSON document: model, E0_interval, structure, critical_time,
+// standard_errors, solver, records (with plans), candidates, grid,
+// comparisons. SI units.
+std::string FormatJson(const FitResult& result, const Comparisons& comparisons);
+
+}  // namespace swimfit
+
+#endif  // SWIMFIT_IO_REPORT_HPP_

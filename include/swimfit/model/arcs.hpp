@@ -1,0 +1,187 @@
+// Closed-form arcs of the Wang & Wang (2006) swimming model.
+//
+// The model, per kilogram of swimmer (eqs. 5, 7):
+//     dV/dt = b*u - a*V^2,     dE/dt = -b*u*V,     dD/dt = V,
+// with 0 <= u <= 1. An optimal control is a sequence of three kinds of arc
+// (eq. 24): full thrust (u = 1), the singular cruise (u = uc = a*Vc^2/b, so
+// that V stays at Vc, eqs. 25-27 and 34) and the glide (u = 0).
+//
+// This header is the single source of truth for those arcs: the Ceres
+// residual blocks, the optimal-control solver, the reports and the tests all
+// call these functions. Every function is templated on the scalar so that the
+// same code runs on double and on ceres::Jet; math functions are called
+// unqualified so that Jets find their overloads by argument-dependent lookup.
+//
+// Numerical notes (why the formulas look the way they do):
+//  * Full thrust from V0 = z*Ve: V(t) = Ve*tanh(phi0 + k*t), k = sqrt(a*b) =
+//    r/2, tanh(phi0) = z (eq. 28 is the case z = 0). The distance is
+//    (1/a)*ln(cosh(phi0 + k*t)/cosh(phi0)). Written naively this overflows
+//    cosh for k*t > 710 (a 1500 m race) and loses all digits for very short
+//    arcs. We use ln(cosh(phi0+x)/cosh(phi0)) = log1p(2*sinh(x/2)^2 +
+//    z*sinh(x)) for x < 20 and x + log1p(q*exp(-2x)) - log1p(q) with
+//    q = (1-z)/(1+z) = exp(-2*phi0) beyond, both exact to rounding and free
+//    of atanh (which ceres::Jet lacks).
+//  * The energy spent under full thrust is b times the distance swum
+//    (dE/dt = -b*V), so every energy question about a full-thrust arc is a
+//    distance question.
+#ifndef SWIMFIT_MODEL_ARCS_HPP_
+#define SWIMFIT_MODEL_ARCS_HPP_
+
+#include <cmath>
+
+namespace swimfit {
+
+// Where the full-thrust formulas switch from the small-argument to the
+// large-argument form. Both are exact to rounding on either side; 20 keeps
+// sinh(x) far from overflow and exp(-2x) (~4e-18) negligible against 1.
+inline constexpr double kFullThrustLargeArgument = 20.0;
+
+// State at the end of an arc.
+template <typename T>
+struct ArcEnd {
+  T V;  // speed at the end of the arc (m/s)
+  T D;  // distance swum on the arc (m)
+  T E;  // energy spent on the arc (J/kg)
+};
+
+// Terminal speed Ve = sqrt(b/a): the speed full thrust approaches (eq. 28).
+template <typename T, typename U>
+T terminal_speed(const U& a, const T& b) {
+  using std::sqrt;
+  return sqrt(b / a);
+}
+
+// Rate constant r = 2*sqrt(a*b) of eq. (28); full thrust from rest gives
+// V(t) = Ve*tanh(r*t/2).
+template <typename T, typename U>
+T rate_constant(const U& a, const T& b) {
+  using std::sqrt;
+  return 2.0 * sqrt(a * b);
+}
+
+// ---------------------------------------------------------------------------
+// Full thrust, u = 1 (eqs. 5, 7, 28), from start speed V0 in [0, Ve).
+// ---------------------------------------------------------------------------
+
+// Full thrust for a duration tau starting at speed V0.
+template <typename T, typename U>
+ArcEnd<T> full_thrust(const U& a, const T& b, const T& V0, const T& tau) {
+  using std::exp;
+  using std::log1p;
+  using std::sinh;
+  using std::sqrt;
+  using std::tanh;
+  const T Ve = terminal_speed(a, b);
+  const T k = sqrt(a * b);  // r/2
+  const T z = V0 / Ve;
+  const T x = k * tau;
+  const T th = tanh(x);
+  ArcEnd<T> end;
+  // tanh addition formula: tanh(phi0 + x) with tanh(phi0) = z.
+  end.V = Ve * (z + th) / (1.0 + z * th);
+  T log_cosh_ratio;
+  if (x < kFullThrustLargeArgument) {
+    const T s = sinh(0.5 * x);
+    log_cosh_ratio = log1p(2.0 * s * s + z * sinh(x));
+  } else {
+    const T q = (1.0 - z) / (1.0 + z);
+    log_cosh_ratio = x + log1p(q * exp(-2.0 * x)) - log1p(q);
+  }
+  end.D = log_cosh_ratio / a;
+  end.E = b * end.D;
+  return end;
+}
+
+// Duration of full thrust from V0 needed to swim the distance d >= 0.
+// Inverts full_thrust(): cosh(phi0 + x)/cosh(phi0) = exp(a*d), solved for
+// x = k*tau as x = a*d + log1p((1-z)*(-expm1(-2ad)) / (sqrt(1-(1-z^2)e^-2ad) + z)),
+// a form with no cancellation for short arcs or for z close to 1.
+template <typename T, typename U>
+T full_thrust_duration_to_distance(const U& a, const T& b, const T& V0,
+                                   const T& d) {
+  using std::exp;
+  using std::expm1;
+  using std::log1p;
+  using std::sqrt;
+  const T Ve = terminal_speed(a, b);
+  const T k = sqrt(a * b);
+  const T z = V0 / Ve;
+  const T ad = a * d;
+  const T m = (1.0 - z * z) * exp(-2.0 * ad);
+  const T x = ad + log1p((1.0 - z) * (-expm1(-2.0 * ad)) / (sqrt(1.0 - m) + z));
+  return x / k;
+}
+
+// Duration of full thrust from V0 that spends the energy dE >= 0.
+template <typename T, typename U>
+T full_thrust_duration_to_energy(const U& a, const T& b, const T& V0,
+                                 const T& dE) {
+  return full_thrust_duration_to_distance(a, b, V0, T(dE / b));
+}
+
+// Duration of full thrust from V0 to reach the speed V1 in [V0, Ve):
+// tau = (atanh(V1/Ve) - atanh(V0/Ve))/k, with atanh written through log1p.
+template <typename T, typename U>
+T full_thrust_duration_to_speed(const U& a, const T& b, const T& V0,
+                                const T& V1) {
+  using std::log1p;
+  using std::sqrt;
+  const T Ve = terminal_speed(a, b);
+  const T k = sqrt(a * b);
+  // atanh(z1) - atanh(z0) = atanh((z1 - z0)/(1 - z0*z1)).
+  const T z0 = V0 / Ve;
+  const T z1 = V1 / Ve;
+  const T w = (z1 - z0) / (1.0 - z0 * z1);
+  return 0.5 * log1p(2.0 * w / (1.0 - w)) / k;
+}
+
+// ---------------------------------------------------------------------------
+// Singular cruise, u = uc = a*Vc^2/b (eqs. 26, 27, 34): V stays at Vc.
+// ---------------------------------------------------------------------------
+
+// Normalised force that holds the speed Vc: uc = a*Vc^2/b (eq. 34 with the
+// paper's a/b = 0.18).
+template <typename T, typename U>
+T cruise_force(const U& a, const T& b, const T& Vc) {
+  return a * Vc * Vc / b;
+}
+
+// Power spent while cruising at Vc: b*uc*Vc = a*Vc^3 (J/kg/s).
+template <typename T, typename U>
+T cruise_power(const U& a, const T& Vc) {
+  return a * Vc * Vc * Vc;
+}
+
+template <typename T, typename U>
+ArcEnd<T> cruise(const U& a, const T& Vc, const T& tau) {
+  return ArcEnd<T>{Vc, Vc * tau, cruise_power(a, Vc) * tau};
+}
+
+// Duration of a cruise at Vc that spends the energy dE.
+template <typename T, typename U>
+T cruise_duration_to_energy(const U& a, const T& Vc, const T& dE) {
+  return dE / cruise_power(a, Vc);
+}
+
+// ---------------------------------------------------------------------------
+// Glide, u = 0 (last line of eq. 32): V(t) = V0/(1 + a*V0*t).
+// ---------------------------------------------------------------------------
+
+template <typename T, typename U>
+ArcEnd<T> glide(const U& a, const T& V0, const T& tau) {
+  using std::log1p;
+  const T g = a * V0 * tau;
+  return ArcEnd<T>{V0 / (1.0 + g), log1p(g) / a, T(0.0)};
+}
+
+// Duration of a glide from V0 needed to cover the distance d:
+// tau = expm1(a*d)/(a*V0).
+template <typename T, typename U>
+T glide_duration_to_distance(const U& a, const T& V0, const T& d) {
+  using std::expm1;
+  return expm1(a * d) / (a * V0);
+}
+
+}  // namespace swimfit
+
+#endif  // SWIMFIT_MODEL_ARCS_HPP_

@@ -1,0 +1,400 @@
+#include "swimfit/calibration/calibrate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+
+#include "swimfit/calibration/residuals.hpp"
+#include "swimfit/io/error.hpp"
+
+namespace swimfit {
+namespace {
+
+ceres::Solver::Options LeastSquaresOptions() {
+  ceres::Solver::Options options;
+  options.minimizer_type = ceres::TRUST_REGION;
+  options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = 100;
+  options.function_tolerance = 1e-15;
+  options.gradient_tolerance = 1e-15;
+  options.parameter_tolerance = 1e-13;
+  options.logging_type = ceres::SILENT;
+  options.minimizer_progress_to_stdout = false;
+  options.num_threads = 1;
+  return options;
+}
+
+SolverStatus StatusOf(const ceres::Solver::Summary& summary) {
+  SolverStatus s;
+  s.termination = ceres::TerminationTypeToString(summary.termination_type);
+  s.message = summary.message;
+  s.usable = summary.IsSolutionUsable();
+  s.iterations = static_cast<int>(summary.iterations.size());
+  s.initial_cost = summary.initial_cost;
+  s.final_cost = summary.final_cost;
+  return s;
+}
+
+// Standard error of the single parameter `x` of `problem`, its residuals
+// scaled by the estimated variance sigma^2 = 2*cost/(n - p): the residuals
+// carry no given weights, so their scale comes from the fit itself.
+void AddUncertainty(ceres::Problem& problem, double* x, int residual_count, double cost,
+                    FittedValue& fitted) {
+  const int dof = residual_count - 1;
+  if (fitted.on_lower_bound || fitted.on_upper_bound) {
+    fitted.uncertainty_note = "on a bound: no standard error (the optimum is not interior)";
+    return;
+  }
+  if (dof <= 0) {
+    fitted.uncertainty_note = fmt::format(
+        "exactly determined ({} record{}, 1 parameter): no residual-based standard error",
+        residual_count, residual_count == 1 ? "" : "s");
+    return;
+  }
+  ceres::Covariance::Options options;
+  options.algorithm_type = ceres::DENSE_SVD;
+  ceres::Covariance covariance(options);
+  std::vector<std::pair<const double*, const double*>> blocks{{x, x}};
+  if (!covariance.Compute(blocks, &problem)) {
+    fitted.uncertainty_note = "covariance rank-deficient: the value is not determined locally";
+    return;
+  }
+  double c = 0.0;
+  covariance.GetCovarianceBlock(x, x, &c);
+  const double sigma2 = 2.0 * cost / dof;
+  fitted.standard_error = std::sqrt(c * sigma2);
+  fitted.uncertainty_note = fmt::format("from the residual scatter, {} degree{} of freedom", dof,
+                                        dof == 1 ? "" : "s");
+}
+
+void MarkBounds(double lo, double hi, FittedValue& fitted) {
+  const double tol = 1e-7 * std::max(1.0, hi - lo);
+  fitted.on_lower_bound = fitted.value - lo <= tol;
+  fitted.on_upper_bound = hi - fitted.value <= tol;
+}
+
+double FullThrustDistance(double a, double b, double t) {
+  return full_thrust(a, b, 0.0, t).D;
+}
+
+std::vector<Record> Select(const RecordSet& records, const std::vector<double>& distances,
+                           const std::string& stage, const std::string& spec_path) {
+  std::vector<Record> out;
+  for (double d : distances) {
+    const Record* r = records.Find(d);
+    if (!r) {
+      throw InputError(InputKind::kSpec, spec_path, 0,
+                       fmt::format("{} asks for a {:g} m record, but {} has none", stage, d,
+                                   records.path));
+    }
+    out.push_back(*r);
+  }
+  return out;
+}
+
+RecordResult Evaluate(const Record& record, int stage, const Structure& structure,
+                      const ModelParameters& model, const SolverOptions& options) {
+  RecordResult out;
+  out.record = record;
+  out.stage = stage;
+  CandidateSolution plan = SolveCandidate(structure, model, record.time_s, options);
+  out.predicted_distance = plan.distance;
+  out.relative_error = (plan.distance - record.distance_m) / record.distance_m;
+  out.predicted_time = MinimumTime(structure, model, record.distance_m, options);
+  out.plan = std::move(plan);
+  return out;
+}
+
+std::string Key(double x) { return fmt::format("{:.2f}", x); }
+std::string DistanceKey(double d) { return fmt::format("{:g}", d); }
+
+}  // namespace
+
+Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind kind) {
+  Stage1Result out;
+  // Start from the b whose terminal speed is 10 % above the mean speed.
+  double b = 0.0;
+  for (const auto& r : sprint) {
+    const double Ve0 = 1.1 * r.distance_m / r.time_s;
+    b += a * Ve0 * Ve0 / sprint.size();
+  }
+  ceres::Problem problem;
+  for (const auto& r : sprint) {
+    out.distances.push_back(r.distance_m);
+    problem.AddResidualBlock(SprintResidual::Create(a, r.distance_m, r.time_s, kind), nullptr,
+                             &b);
+  }
+  problem.SetParameterLowerBound(&b, 0, 1e-9);
+  ceres::Solver::Summary summary;
+  ceres::Solve(LeastSquaresOptions(), &problem, &summary);
+  out.status = StatusOf(summary);
+  out.b.value = b;
+  out.Ve = terminal_speed(a, b);
+  out.r = rate_constant(a, b);
+  AddUncertainty(problem, &b, static_cast<int>(sprint.size()), summary.final_cost, out.b);
+  return out;
+}
+
+CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
+                       const std::vector<Record>& records, ResidualKind kind,
+                       std::pair<double, double> interval, const SolverOptions& options) {
+  CandidateFit out;
+  out.structure = structure;
+  double E0 = 0.0;
+  ceres::Solver::Summary summary;
+  // First with continuation in the inner solves; if a global solve at the end
+  // point finds a farther control, the continuation lost the optimum on the
+  // way and the fit is redone with global inner solves throughout.
+  for (bool continuation : {true, false}) {
+    E0 = 0.5 * (interval.first + interval.second);
+    ceres::Problem problem;
+    std::vector<const OptimalRecordResidual*> residuals;
+    for (const auto& r : records) {
+      auto* residual = new OptimalRecordResidual(structure, model.a, model.b, r.distance_m,
+                                                 r.time_s, kind, options);
+      residual->set_continuation(continuation);
+      residuals.push_back(residual);
+      problem.AddResidualBlock(residual, nullptr, &E0);
+    }
+    problem.SetParameterLowerBound(&E0, 0, interval.first);
+    problem.SetParameterUpperBound(&E0, 0, interval.second);
+    ceres::Solve(LeastSquaresOptions(), &problem, &summary);
+    const bool confirmed =
+        std::all_of(residuals.begin(), residuals.end(),
+                    [&](const OptimalRecordResidual* r) { return r->ConfirmedGlobal(E0); });
+    if (!confirmed && continuation) continue;
+    out.status = StatusOf(summary);
+    out.cost = summary.final_cost;
+    out.E0.value = E0;
+    MarkBounds(interval.first, interval.second, out.E0);
+    AddUncertainty(problem, &E0, static_cast<int>(records.size()), summary.final_cost, out.E0);
+    break;
+  }
+  const ModelParameters fitted{model.a, model.b, E0};
+  for (const auto& r : records) {
+    out.effective.push_back(SolveCandidate(structure, fitted, r.time_s, options).effective);
+  }
+  return out;
+}
+
+GridFit FitEnergyOnGrid(const std::vector<Structure>& candidates, const ModelParameters& model,
+                        const std::vector<Record>& records, ResidualKind kind,
+                        std::pair<double, double> interval, double step,
+                        const SolverOptions& options) {
+  GridFit out;
+  out.step = step;
+  out.cost = std::numeric_limits<double>::infinity();
+  const long first = static_cast<long>(std::ceil(interval.first / step - 1e-12));
+  const long last = static_cast<long>(std::floor(interval.second / step + 1e-12));
+  out.points = last >= first ? static_cast<std::size_t>(last - first + 1) : 0;
+  for (const auto& structure : candidates) {
+    std::vector<std::unique_ptr<OptimalRecordResidual>> residuals;
+    for (const auto& r : records) {
+      residuals.push_back(std::make_unique<OptimalRecordResidual>(
+          structure, model.a, model.b, r.distance_m, r.time_s, kind, options));
+    }
+    double best_E0 = 0.0, best_cost = std::numeric_limits<double>::infinity();
+    // Continuation along the grid, confirmed globally at every grid point the
+    // scan would pick; without confirmation the scan is redone globally.
+    for (bool continuation : {true, false}) {
+      best_cost = std::numeric_limits<double>::infinity();
+      for (auto& res : residuals) res->set_continuation(continuation);
+      for (long k = first; k <= last; ++k) {
+        const double E0 = k * step;
+        double cost = 0.0;
+        for (const auto& res : residuals) {
+          const double r = res->Residual(E0);
+          cost += 0.5 * r * r;
+        }
+        if (cost < best_cost * (1.0 - 1e-12)) {
+          best_cost = cost;
+          best_E0 = E0;
+        }
+      }
+      const bool confirmed = std::all_of(residuals.begin(), residuals.end(), [&](const auto& r) {
+        return r->ConfirmedGlobal(best_E0);
+      });
+      if (confirmed || !continuation) break;
+    }
+    out.best_per_candidate.emplace_back(structure, best_E0);
+    // Lowest cost wins; the earliest candidate on a tie (within rounding).
+    if (best_cost < out.cost * (1.0 - 1e-9)) {
+      out.cost = best_cost;
+      out.E0 = best_E0;
+      out.structure = structure;
+    }
+  }
+  return out;
+}
+
+FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverOptions& options) {
+  FitResult out;
+  out.spec = spec;
+  out.records = records;
+  if (records.records.size() < 2) {
+    throw InputError(InputKind::kRecords, records.path, 0,
+                     fmt::format("{} record{} found; the calibration needs a sprint record for "
+                                 "stage 1 and at least one longer record for stage 2",
+                                 records.records.size(), records.records.size() == 1 ? "" : "s"));
+  }
+  // Stage membership.
+  std::vector<double> stage1 = spec.stage1_distances;
+  if (stage1.empty()) stage1.push_back(records.records.front().distance_m);
+  std::vector<double> stage2 = spec.stage2_distances;
+  if (stage2.empty()) {
+    for (const auto& r : records.records) {
+      if (std::find(stage1.begin(), stage1.end(), r.distance_m) == stage1.end()) {
+        stage2.push_back(r.distance_m);
+      }
+    }
+  }
+  std::sort(stage2.begin(), stage2.end());
+  const std::vector<Record> sprint = Select(records, stage1, "[stage1]", spec.path);
+  const std::vector<Record> longer = Select(records, stage2, "[stage2]", spec.path);
+  if (longer.empty()) {
+    throw InputError(InputKind::kRecords, records.path, 0,
+                     "no record left for stage 2: it needs a record longer than the sprint");
+  }
+  double longest_sprint = 0.0;
+  for (const auto& r : sprint) longest_sprint = std::max(longest_sprint, r.distance_m);
+  for (const auto& r : longer) {
+    if (r.distance_m <= longest_sprint) {
+      throw InputError(
+          InputKind::kSpec, spec.path, 0,
+          fmt::format("the {:g} m record is in stage 2 but not longer than the {:g} m sprint "
+                      "record of stage 1",
+                      r.distance_m, longest_sprint));
+    }
+  }
+  out.stage2_distances = stage2;
+
+  // Stage 1: b from the sprint under full thrust (eq. 30).
+  out.stage1 = FitSprint(spec.a, sprint, spec.residual);
+  if (!out.stage1.status.usable) {
+    throw InputError(InputKind::kSolver, records.path, 0,
+                     "stage 1 (b from the sprint record) failed: " + out.stage1.status.message);
+  }
+  out.model.a = spec.a;
+  out.model.b = out.stage1.b.value;
+
+  // The feasible E0 interval (section 3, after eq. 30).
+  double lo = 0.0;
+  for (const auto& r : sprint) {
+    lo = std::max(lo, out.model.b * FullThrustDistance(spec.a, out.model.b, r.time_s));
+  }
+  const Record& next = longer.front();
+  const double hi = out.model.b * FullThrustDistance(spec.a, out.model.b, next.time_s);
+  if (!(lo < hi)) {
+    throw InputError(
+        InputKind::kInfeasible, records.path, next.line,
+        fmt::format("the feasible E0 interval is empty: full thrust for the {:g} m record's "
+                    "{:.2f} s spends {:.2f} J/kg, no more than the {:.2f} J/kg the sprint needs",
+                    next.distance_m, next.time_s, hi, lo));
+  }
+  out.E0_interval = {lo, hi};
+
+  // Stage 2: E0 for every candidate; the lowest cost wins (the earliest on a
+  // tie, so a structure that collapses into an earlier one does not win).
+  const std::vector<Structure>& candidates =
+      spec.candidates.empty() ? PaperCandidates() : spec.candidates;
+  for (const auto& structure : candidates) {
+    out.candidates.push_back(
+        FitEnergy(structure, out.model, longer, spec.residual, out.E0_interval, options));
+    const CandidateFit& fit = out.candidates.back();
+    if (!fit.status.usable) {
+      throw InputError(InputKind::kSolver, records.path, 0,
+                       fmt::format("stage 2 for {} failed: {}", structure.ToPaperString(),
+                                   fit.status.message));
+    }
+    if (fit.cost < out.candidates[out.best].cost * (1.0 - 1e-9)) {
+      out.best = out.candidates.size() - 1;
+    }
+  }
+  if (spec.grid_step) {
+    out.grid = FitEnergyOnGrid(candidates, out.model, longer, spec.residual, out.E0_interval,
+                               *spec.grid_step, options);
+  }
+  out.model.E0 = out.winner().E0.value;
+  out.critical_time = CriticalTime(out.model);
+  out.critical_distance = CriticalDistance(out.model);
+
+  auto stage_of = [&](double d) {
+    if (std::find(stage1.begin(), stage1.end(), d) != stage1.end()) return 1;
+    if (std::find(stage2.begin(), stage2.end(), d) != stage2.end()) return 2;
+    return 0;
+  };
+  const Structure& winner = out.winner().structure;
+  for (const auto& r : records.records) {
+    out.record_results.push_back(Evaluate(r, stage_of(r.distance_m), winner, out.model, options));
+  }
+  if (spec.reference_E0) {
+    const ModelParameters ref{out.model.a, out.model.b, *spec.reference_E0};
+    std::vector<RecordResult> results;
+    for (const auto& r : records.records) {
+      results.push_back(Evaluate(r, stage_of(r.distance_m), winner, ref, options));
+    }
+    out.reference_results = std::move(results);
+  }
+  for (double tf : spec.plan_times) out.plans.push_back(SolveOptimal(candidates, out.model, tf, options));
+  return out;
+}
+
+std::vector<std::pair<std::string, double>> DerivedQuantities(const FitResult& r, double b,
+                                                              const SolverOptions& options) {
+  std::vector<std::pair<std::string, double>> q;
+  const double a = r.model.a;
+  // The E0 interval at this b (section 3, after eq. 30).
+  double lo = 0.0;
+  for (double d : r.stage1.distances) {
+    lo = std::max(lo, b * FullThrustDistance(a, b, r.records.Find(d)->time_s));
+  }
+  const double hi = b * FullThrustDistance(a, b, r.records.Find(r.stage2_distances.front())->time_s);
+  q.emplace_back("E0_lo", lo);
+  q.emplace_back("E0_hi", hi);
+  const std::vector<Structure>& candidates =
+      r.spec.candidates.empty() ? PaperCandidates() : r.spec.candidates;
+  const Structure& winner = r.winner().structure;
+  auto add = [&](const std::string& prefix, const ModelParameters& model) {
+    q.emplace_back(prefix + "critical_time", CriticalTime(model));
+    q.emplace_back(prefix + "critical_distance", CriticalDistance(model));
+    for (const auto& record : r.records.records) {
+      const RecordResult rr = Evaluate(record, 0, winner, model, options);
+      const std::string t = Key(record.time_s);
+      q.emplace_back(prefix + "D@" + t, rr.predicted_distance);
+      q.emplace_back(prefix + "rel@" + t, 100.0 * rr.relative_error);
+      q.emplace_back(prefix + "T@" + DistanceKey(record.distance_m), rr.predicted_time);
+    }
+    for (double tf : r.spec.plan_times) {
+      const CandidateSolution w = SolveOptimal(candidates, model, tf, options).winner();
+      const std::string p = prefix + "plan@" + Key(tf) + ".";
+      const std::vector<double> switches = w.SwitchTimes();
+      if (switches.size() > 0) q.emplace_back(p + "t1", switches[0]);
+      if (switches.size() > 1) q.emplace_back(p + "t2", switches[1]);
+      q.emplace_back(p + "cruise_speed", w.CruiseSpeed());
+      q.emplace_back(p + "cruise_force", w.CruiseForce());
+      q.emplace_back(p + "distance", w.distance);
+    }
+  };
+  add("", ModelParameters{a, b, r.model.E0});
+  if (r.spec.reference_E0) add("ref.", ModelParameters{a, b, *r.spec.reference_E0});
+  return q;
+}
+
+std::vector<std::pair<std::string, double>> FitQuantities(const FitResult& r,
+                                                          const SolverOptions& options) {
+  std::vector<std::pair<std::string, double>> q;
+  q.emplace_back("b", r.stage1.b.value);
+  q.emplace_back("Ve", r.stage1.Ve);
+  q.emplace_back("r", r.stage1.r);
+  q.emplace_back("E0", r.model.E0);
+  q.emplace_back("cost", r.winner().cost);
+  if (r.grid) q.emplace_back("E0_grid", r.grid->E0);
+  for (auto& x : DerivedQuantities(r, r.model.b, options)) q.push_back(std::move(x));
+  return q;
+}
+
+}  // namespace swimfit

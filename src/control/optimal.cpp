@@ -1,0 +1,351 @@
+#include "swimfit/control/optimal.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+#include <boost/math/tools/roots.hpp>
+#include <ceres/ceres.h>
+
+namespace swimfit {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Fills in arcs, distance, energy and the collapsed structure.
+CandidateSolution Finish(const Structure& structure, std::vector<double> fractions,
+                         const ModelParameters& p, double tf, std::string method,
+                         const SolverOptions& options) {
+  CandidateSolution sol;
+  sol.structure = structure;
+  sol.fractions = std::move(fractions);
+  sol.tf = tf;
+  sol.method = std::move(method);
+  sol.collapse_tolerance = options.collapse_tolerance;
+  sol.distance =
+      EvaluateStructure<double>(structure, sol.fractions.data(), p.a, p.b, p.E0, tf, &sol.arcs);
+  sol.energy_left = sol.arcs.empty() ? p.E0 : sol.arcs.back().E_end;
+  // What the control is once arcs shorter than the tolerance are dropped and
+  // equal neighbours merged ({1,0,1,0} without its first glide is {1,0}).
+  // This also names the implicit glide of {1} after its energy runs out.
+  std::vector<ArcKind> kept;
+  for (const auto& arc : sol.arcs) {
+    if (arc.t_end - arc.t_start < options.collapse_tolerance) continue;
+    if (kept.empty() && arc.kind != ArcKind::kFull) continue;  // nothing happens at rest
+    if (!kept.empty() && kept.back() == arc.kind) continue;
+    kept.push_back(arc.kind);
+  }
+  if (kept.empty()) kept.push_back(ArcKind::kFull);
+  sol.effective = Structure(std::move(kept));
+  return sol;
+}
+
+// Minimises -D over x with s = sin(x)^2: a smooth, unconstrained problem whose
+// minimisers map onto the optimum of the box [0, 1]^K, boundary included.
+template <int K>
+struct NegativeDistance {
+  const Structure* structure;
+  double a, b, E0, tf;
+  template <typename T>
+  bool operator()(const T* x, T* cost) const {
+    using std::sin;
+    T s[K];
+    for (int i = 0; i < K; ++i) {
+      const T si = sin(x[i]);
+      s[i] = si * si;
+    }
+    *cost = -EvaluateStructure<T>(*structure, s, a, T(b), T(E0), T(tf));
+    return true;
+  }
+};
+
+template <int K>
+std::vector<double> Polish(const Structure& structure, const ModelParameters& p, double tf,
+                           const std::vector<double>& s0) {
+  std::vector<double> x(K);
+  for (int i = 0; i < K; ++i) x[i] = std::asin(std::sqrt(std::clamp(s0[i], 0.0, 1.0)));
+  ceres::GradientProblem problem(
+      new ceres::AutoDiffFirstOrderFunction<NegativeDistance<K>, K>(
+          new NegativeDistance<K>{&structure, p.a, p.b, p.E0, tf}));
+  // Dense BFGS: with at most six variables it is cheaper than L-BFGS's
+  // rank-20 update and converges superlinearly.
+  ceres::GradientProblemSolver::Options options;
+  options.line_search_direction_type = ceres::BFGS;
+  options.max_num_iterations = 100;
+  options.function_tolerance = 1e-14;
+  options.gradient_tolerance = 1e-11;
+  options.parameter_tolerance = 1e-12;
+  options.logging_type = ceres::SILENT;
+  ceres::GradientProblemSolver::Summary summary;
+  ceres::Solve(options, problem, x.data(), &summary);
+  std::vector<double> s(K);
+  for (int i = 0; i < K; ++i) {
+    const double si = std::sin(x[i]);
+    s[i] = si * si;
+  }
+  return s;
+}
+
+std::vector<double> PolishAny(const Structure& structure, const ModelParameters& p, double tf,
+                              const std::vector<double>& s0) {
+  switch (s0.size()) {
+    case 1: return Polish<1>(structure, p, tf, s0);
+    case 2: return Polish<2>(structure, p, tf, s0);
+    case 3: return Polish<3>(structure, p, tf, s0);
+    case 4: return Polish<4>(structure, p, tf, s0);
+    case 5: return Polish<5>(structure, p, tf, s0);
+    case 6: return Polish<6>(structure, p, tf, s0);
+    default: return s0;  // more than six free arcs: grid only
+  }
+}
+
+int DefaultGridPoints(std::size_t free_arcs) {
+  switch (free_arcs) {
+    case 1: return 65;
+    case 2: return 17;
+    case 3: return 8;
+    case 4: return 6;
+    default: return 4;
+  }
+}
+
+// The best `options.polish_starts` points of a grid over [0, 1]^k.
+std::vector<std::vector<double>> GridStarts(const Structure& structure, const ModelParameters& p,
+                                            double tf, const SolverOptions& options) {
+  const std::size_t k = structure.free_arcs();
+  const int g = options.grid_points > 1 ? options.grid_points : DefaultGridPoints(k);
+  std::size_t total = 1;
+  for (std::size_t i = 0; i < k; ++i) total *= static_cast<std::size_t>(g);
+  const std::size_t keep = static_cast<std::size_t>(std::max(1, options.polish_starts));
+  std::vector<std::pair<double, std::vector<double>>> best;
+  std::vector<double> s(k);
+  for (std::size_t index = 0; index < total; ++index) {
+    std::size_t rest = index;
+    for (std::size_t i = 0; i < k; ++i) {
+      s[i] = static_cast<double>(rest % g) / (g - 1);
+      rest /= g;
+    }
+    const double d = EvaluateStructure<double>(structure, s.data(), p.a, p.b, p.E0, tf);
+    if (best.size() < keep || d > best.back().first) {
+      best.emplace_back(d, s);
+      std::sort(best.begin(), best.end(),
+                [](const auto& x, const auto& y) { return x.first > y.first; });
+      if (best.size() > keep) best.pop_back();
+    }
+  }
+  std::vector<std::vector<double>> starts;
+  for (auto& [d, start] : best) starts.push_back(std::move(start));
+  return starts;
+}
+
+// BFGS from each start, then the short-arc snapping below; the farthest wins.
+CandidateSolution PolishAndSnap(const Structure& structure, const ModelParameters& p, double tf,
+                                const std::vector<std::vector<double>>& starts,
+                                const SolverOptions& options) {
+  std::vector<double> winner = starts.front();
+  double winner_distance =
+      EvaluateStructure<double>(structure, winner.data(), p.a, p.b, p.E0, tf);
+  for (const auto& s0 : starts) {
+    std::vector<double> polished = PolishAny(structure, p, tf, s0);
+    const double d =
+        EvaluateStructure<double>(structure, polished.data(), p.a, p.b, p.E0, tf);
+    if (d > winner_distance) {
+      winner_distance = d;
+      winner = std::move(polished);
+    }
+  }
+  // Near-degenerate arcs (a glide of a few ms followed by a burst of full
+  // thrust) cost the distance only to second order in their length, so
+  // BFGS stops before it has shrunk them to zero. Try closing each short
+  // free arc, and all of them at once, and polish again.
+  const double short_arc = 1e-2 * tf;
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<TrajectoryArc<double>> arcs;
+    EvaluateStructure<double>(structure, winner.data(), p.a, p.b, p.E0, tf, &arcs);
+    std::vector<std::size_t> free_index;  // arc index of each free fraction
+    for (std::size_t i = 0; i + 1 < structure.size(); ++i) {
+      if (i != structure.energy_arc()) free_index.push_back(i);
+    }
+    std::vector<std::vector<double>> trials;
+    std::vector<double> all = winner;
+    for (std::size_t j = 0; j < free_index.size() && j < winner.size(); ++j) {
+      const auto& arc = arcs[free_index[j]];
+      if (arc.t_end - arc.t_start < short_arc && winner[j] > 0.0) {
+        std::vector<double> trial = winner;
+        trial[j] = 0.0;
+        trials.push_back(trial);
+        all[j] = 0.0;
+      }
+      // A short energy arc right after a free arc closes when that arc takes
+      // all it can.
+      const std::size_t next = free_index[j] + 1;
+      if (next == structure.energy_arc() && arcs[next].t_end - arcs[next].t_start < short_arc &&
+          winner[j] < 1.0) {
+        std::vector<double> trial = winner;
+        trial[j] = 1.0;
+        trials.push_back(trial);
+      }
+    }
+    if (trials.size() > 1) trials.push_back(all);
+    bool improved = false;
+    for (auto& trial : trials) {
+      std::vector<double> polished = PolishAny(structure, p, tf, trial);
+      const double d = EvaluateStructure<double>(structure, polished.data(), p.a, p.b, p.E0, tf);
+      if (d >= winner_distance) {
+        improved = improved || d > winner_distance;
+        winner_distance = d;
+        winner = std::move(polished);
+      }
+    }
+    if (!improved) break;
+  }
+  return Finish(structure, std::move(winner), p, tf, "grid + BFGS", options);
+}
+
+}  // namespace
+
+double CriticalTime(const ModelParameters& p) {
+  return full_thrust_duration_to_energy(p.a, p.b, 0.0, p.E0);
+}
+
+double CriticalDistance(const ModelParameters& p) { return p.E0 / p.b; }
+
+std::vector<double> CandidateSolution::SwitchTimes() const {
+  std::vector<double> times;
+  double t_end = 0.0;
+  ArcKind current = ArcKind::kFull;
+  bool started = false;
+  for (const auto& arc : arcs) {
+    if (arc.t_end - arc.t_start < collapse_tolerance) continue;
+    if (started && arc.kind != current) times.push_back(t_end);
+    current = arc.kind;
+    started = true;
+    t_end = arc.t_end;
+  }
+  return times;
+}
+
+double CandidateSolution::CruiseSpeed() const {
+  for (const auto& arc : arcs) {
+    if (arc.kind == ArcKind::kCruise && arc.t_end - arc.t_start >= collapse_tolerance) {
+      return arc.V_start;
+    }
+  }
+  return 0.0;
+}
+
+double CandidateSolution::CruiseForce() const {
+  for (const auto& arc : arcs) {
+    if (arc.kind == ArcKind::kCruise && arc.t_end - arc.t_start >= collapse_tolerance) {
+      return arc.u;
+    }
+  }
+  return 0.0;
+}
+
+CandidateSolution SolveCruiseGlide(const ModelParameters& p, double tf) {
+  static const Structure kCruiseGlide = Structure::Parse("1,uc,0");
+  const SolverOptions options;
+  const double Tc = CriticalTime(p);
+  if (tf <= Tc) {
+    // Energy never binds: full thrust throughout, {1} (section 3, case 1).
+    return Finish(kCruiseGlide, {1.0}, p, tf, "pontryagin", options);
+  }
+  // phi(t1) = glide duration implied by the energy constraint minus the
+  // glide duration 1/(2*a*Vc) that Pontryagin's conditions demand. phi is
+  // strictly increasing in t1 (the cruise gets shorter faster than t1 grows,
+  // since Vc < Ve), so it has at most one root.
+  auto phi = [&](double t1) {
+    const ArcEnd<double> accel = full_thrust(p.a, p.b, 0.0, t1);
+    const double Vc = accel.V;
+    const double cruise_time = (p.E0 - accel.E) / cruise_power(p.a, Vc);
+    return tf - t1 - cruise_time - 1.0 / (2.0 * p.a * Vc);
+  };
+  const double phi_at_Tc = phi(Tc);
+  if (!(phi_at_Tc > 0.0)) {
+    // No singular solution: the family's best is t1 = Tc, i.e. {1,0}.
+    return Finish(kCruiseGlide, {1.0}, p, tf, "pontryagin", options);
+  }
+  double lo = 0.5 * Tc;
+  double phi_lo = phi(lo);
+  while (phi_lo >= 0.0 && lo > 1e-300) {
+    lo *= 0.5;
+    phi_lo = phi(lo);
+  }
+  if (phi_lo >= 0.0) throw std::runtime_error("SolveCruiseGlide: cannot bracket t1");
+  std::uintmax_t max_iter = 200;
+  const auto [t1_lo, t1_hi] = boost::math::tools::toms748_solve(
+      phi, lo, Tc, phi_lo, phi_at_Tc, boost::math::tools::eps_tolerance<double>(52), max_iter);
+  const double t1 = 0.5 * (t1_lo + t1_hi);
+  // The free fraction of the full-thrust arc is t1 over its longest, Tc.
+  return Finish(kCruiseGlide, {t1 / Tc}, p, tf, "pontryagin", options);
+}
+
+CandidateSolution SolveCandidate(const Structure& structure, const ModelParameters& p, double tf,
+                                 const SolverOptions& options) {
+  if (!(tf > 0.0) || !std::isfinite(tf)) {
+    throw std::invalid_argument("SolveCandidate: tf must be positive and finite");
+  }
+  if (structure == Structure::Parse("1,uc,0")) return SolveCruiseGlide(p, tf);
+  if (structure.free_arcs() == 0) return Finish(structure, {}, p, tf, "closed form", options);
+  return PolishAndSnap(structure, p, tf, GridStarts(structure, p, tf, options), options);
+}
+
+CandidateSolution RefineCandidate(const Structure& structure, const ModelParameters& p, double tf,
+                                  const std::vector<double>& start, const SolverOptions& options) {
+  if (start.size() != structure.free_arcs() || structure == Structure::Parse("1,uc,0") ||
+      structure.free_arcs() == 0) {
+    return SolveCandidate(structure, p, tf, options);
+  }
+  return PolishAndSnap(structure, p, tf, {start}, options);
+}
+
+OptimalSolution SolveOptimal(const std::vector<Structure>& candidates, const ModelParameters& p,
+                             double tf, const SolverOptions& options) {
+  if (candidates.empty()) throw std::invalid_argument("SolveOptimal: no candidate structure");
+  OptimalSolution out;
+  for (const auto& c : candidates) {
+    out.candidates.push_back(SolveCandidate(c, p, tf, options));
+    const double d = out.candidates.back().distance;
+    if (d > out.candidates[out.best].distance + 1e-9) out.best = out.candidates.size() - 1;
+  }
+  return out;
+}
+
+double MinimumTime(const Structure& structure, const ModelParameters& p, double distance,
+                   const SolverOptions& options, CandidateSolution* at) {
+  if (!(distance > 0.0) || !std::isfinite(distance)) {
+    throw std::invalid_argument("MinimumTime: distance must be positive and finite");
+  }
+  const double Dmax = CriticalDistance(p);
+  double t;
+  if (distance <= Dmax) {
+    // Full thrust reaches `distance` before the energy runs out.
+    t = full_thrust_duration_to_distance(p.a, p.b, 0.0, distance);
+  } else {
+    const double Tc = CriticalTime(p);
+    auto excess = [&](double tf) {
+      return SolveCandidate(structure, p, tf, options).distance - distance;
+    };
+    double lo = Tc;
+    double hi = Tc + (distance - Dmax) / (0.5 * p.Ve()) + 1.0;
+    double f_hi = excess(hi);
+    for (int i = 0; i < 60 && f_hi < 0.0; ++i) {
+      lo = hi;
+      hi *= 2.0;
+      f_hi = excess(hi);
+    }
+    if (f_hi < 0.0) throw std::runtime_error("MinimumTime: distance not reachable");
+    const double f_lo = std::min(excess(lo), 0.0);
+    std::uintmax_t max_iter = 200;
+    const auto [t_lo, t_hi] = boost::math::tools::toms748_solve(
+        excess, lo, hi, f_lo, f_hi, boost::math::tools::eps_tolerance<double>(50), max_iter);
+    t = 0.5 * (t_lo + t_hi);
+  }
+  if (at) *at = SolveCandidate(structure, p, t, options);
+  return t;
+}
+
+}  // namespace swimfit

@@ -1,0 +1,518 @@
+#include "swimfit/io/records.hpp"
+
+#include <csv.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include "swimfit/io/error.hpp"
+
+namespace swimfit {
+namespace {
+
+constexpr double kMetresPerYard = 0.9144;
+constexpr double kMaxDistanceM = 10000.0;
+constexpr double kMaxSpeed = 3.0;  // m/s: faster than any human swimmer
+constexpr double kMinSpeed = 0.2;  // m/s: slower than any race
+
+constexpr const char* kTimeHint = "(expected seconds such as 48.30 or m:ss.hh such as 1:45.35)";
+
+std::string_view Trim(std::string_view s) {
+  const char* ws = " \t\r\n\f\v";
+  const auto b = s.find_first_not_of(ws);
+  if (b == std::string_view::npos) return {};
+  const auto e = s.find_last_not_of(ws);
+  return s.substr(b, e - b + 1);
+}
+
+std::string Lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) {
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  }
+  return out;
+}
+
+std::string Upper(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) {
+    if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
+  }
+  return out;
+}
+
+// Formats a number the way a person would write it: 50, 91.44, 105.35.
+std::string Num(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
+std::string Fixed2(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f", x);
+  return buf;
+}
+
+bool AllDigits(std::string_view s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// An unsigned decimal: digits, optionally '.' and more digits. No sign, no
+// exponent, no hex: a time or a distance is written like this in a record.
+bool IsPlainDecimal(std::string_view s) {
+  const auto dot = s.find('.');
+  if (dot == std::string_view::npos) return AllDigits(s);
+  return AllDigits(s.substr(0, dot)) && AllDigits(s.substr(dot + 1));
+}
+
+double ToDouble(std::string_view s) {
+  double v = 0.0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size()) {
+    throw std::invalid_argument("not a number");
+  }
+  return v;
+}
+
+// ---------------------------------------------------------------------------
+// CSV rows with the physical line each one starts on, via libcsv.
+
+struct Row {
+  int line = 0;
+  std::vector<std::string> fields;
+};
+
+struct CsvState {
+  std::vector<Row> rows;
+  Row current;
+  bool row_ended = false;
+};
+
+void OnField(void* s, std::size_t len, void* data) {
+  auto* st = static_cast<CsvState*>(data);
+  st->current.fields.emplace_back(s ? static_cast<const char*>(s) : "", s ? len : 0);
+}
+
+void OnRowEnd(int /*terminator*/, void* data) {
+  auto* st = static_cast<CsvState*>(data);
+  st->rows.push_back(std::move(st->current));
+  st->current = Row{};
+  st->row_ended = true;
+}
+
+class CsvParser {
+ public:
+  CsvParser() {
+    if (csv_init(&p_, CSV_STRICT | CSV_STRICT_FINI | CSV_APPEND_NULL) != 0) {
+      throw std::bad_alloc();
+    }
+  }
+  ~CsvParser() { csv_free(&p_); }
+  CsvParser(const CsvParser&) = delete;
+  CsvParser& operator=(const CsvParser&) = delete;
+  csv_parser* get() { return &p_; }
+
+ private:
+  csv_parser p_;
+};
+
+// Splits `text` into CSV rows. Comment lines ('#' as the first non-blank
+// character) and blank lines are skipped, but only between rows: inside a
+// quoted field that spans lines they are data.
+std::vector<Row> ReadCsvRows(std::string_view text, const std::string& path) {
+  CsvParser parser;
+  CsvState st;
+  bool row_open = false;  // a row has started but not ended
+  int line = 0;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    // A line ends at "\n", "\r\n" or a lone "\r".
+    const auto nl = text.find_first_of("\r\n", pos);
+    std::size_t end = text.size();
+    if (nl != std::string_view::npos) {
+      end = nl + 1;
+      if (text[nl] == '\r' && end < text.size() && text[end] == '\n') ++end;
+    }
+    const std::string_view phys = text.substr(pos, end - pos);
+    pos = end;
+    ++line;
+    if (!row_open) {
+      const std::string_view t = Trim(phys);
+      if (t.empty() || t.front() == '#') continue;
+      st.current.line = line;
+    }
+    st.row_ended = false;
+    const std::size_t n = csv_parse(parser.get(), phys.data(), phys.size(), OnField, OnRowEnd, &st);
+    if (n != phys.size()) {
+      throw InputError(InputKind::kRecords, path, line,
+                       std::string("malformed CSV: ") + csv_strerror(csv_error(parser.get())) +
+                           " (a quote inside a field must be doubled, and a quoted field must "
+                           "start and end with a quote)");
+    }
+    // An unquoted row ends at its newline; only an open quoted field keeps
+    // the row going onto the next physical line. A last line without a
+    // newline is finished by csv_fini below.
+    row_open = !st.row_ended;
+  }
+  const int open_line = st.current.line;
+  st.row_ended = false;
+  if (csv_fini(parser.get(), OnField, OnRowEnd, &st) != 0) {
+    throw InputError(
+        InputKind::kRecords, path, open_line,
+        "malformed CSV: a quoted field in the row starting on this line is never closed");
+  }
+  return std::move(st.rows);
+}
+
+// ---------------------------------------------------------------------------
+// Columns.
+
+enum class Column {
+  kDistanceM,
+  kDistanceYd,
+  kTime,
+  kAthlete,
+  kStroke,
+  kSex,
+  kPool,
+  kCompetition,
+  kDate,
+  kSource,
+  kSet,
+  kSplits,
+};
+
+const std::map<std::string, Column>& ColumnNames() {
+  static const std::map<std::string, Column> names = {
+      {"distance_m", Column::kDistanceM},
+      {"distance_yd", Column::kDistanceYd},
+      {"time", Column::kTime},
+      {"athlete", Column::kAthlete},
+      {"stroke", Column::kStroke},
+      {"sex", Column::kSex},
+      {"pool", Column::kPool},
+      {"competition", Column::kCompetition},
+      {"date", Column::kDate},
+      {"source", Column::kSource},
+      {"set", Column::kSet},
+      {"splits", Column::kSplits},
+  };
+  return names;
+}
+
+std::string KnownColumnList() {
+  std::string out;
+  for (const auto& [name, col] : ColumnNames()) {
+    (void)col;
+    if (!out.empty()) out += ", ";
+    out += name;
+  }
+  return out;
+}
+
+std::vector<double> ParseSplits(std::string_view text, double final_time) {
+  std::vector<double> out;
+  std::size_t pos = 0;
+  int index = 0;
+  while (pos < text.size()) {
+    const auto sep = text.find_first_of("; \t", pos);
+    const std::string_view tok =
+        text.substr(pos, sep == std::string_view::npos ? std::string_view::npos : sep - pos);
+    pos = sep == std::string_view::npos ? text.size() : sep + 1;
+    if (tok.empty()) continue;
+    ++index;
+    double t = 0.0;
+    try {
+      t = ParseTime(tok);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("split " + std::to_string(index) + ": " + e.what());
+    }
+    if (!out.empty() && t <= out.back()) {
+      throw std::invalid_argument("split " + std::to_string(index) + " (" + std::string(tok) +
+                                  ") is not after split " + std::to_string(index - 1) + " (" +
+                                  Fixed2(out.back()) +
+                                  " s): splits are cumulative and must increase");
+    }
+    if (t > final_time) {
+      throw std::invalid_argument("split " + std::to_string(index) + " (" + std::string(tok) +
+                                  ") is after the final time " + Fixed2(final_time) + " s");
+    }
+    out.push_back(t);
+  }
+  return out;
+}
+
+bool SameDistance(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(1.0, b); }
+
+}  // namespace
+
+const Record* RecordSet::Find(double distance_m) const {
+  for (const Record& r : records) {
+    if (SameDistance(r.distance_m, distance_m)) return &r;
+  }
+  return nullptr;
+}
+
+double ParseTime(std::string_view text) {
+  const std::string_view s = Trim(text);
+  const std::string quoted = "'" + std::string(text) + "'";
+  if (s.empty()) throw std::invalid_argument("time is empty " + std::string(kTimeHint));
+  if (s.front() == '-') {
+    throw std::invalid_argument("time " + quoted + " is negative: a time must be positive");
+  }
+  std::vector<std::string_view> parts;
+  std::size_t pos = 0;
+  while (true) {
+    const auto colon = s.find(':', pos);
+    parts.push_back(
+        s.substr(pos, colon == std::string_view::npos ? std::string_view::npos : colon - pos));
+    if (colon == std::string_view::npos) break;
+    pos = colon + 1;
+  }
+  const auto not_a_time = [&] {
+    return std::invalid_argument("time " + quoted + " is not a time " + kTimeHint);
+  };
+  if (parts.size() > 3) throw not_a_time();
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    if (!AllDigits(parts[i])) throw not_a_time();
+  }
+  if (!IsPlainDecimal(parts.back())) throw not_a_time();
+
+  double seconds = 0.0, minutes = 0.0, hours = 0.0;
+  try {
+    seconds = ToDouble(parts.back());
+    if (parts.size() >= 2) minutes = ToDouble(parts[parts.size() - 2]);
+    if (parts.size() == 3) hours = ToDouble(parts[0]);
+  } catch (const std::invalid_argument&) {
+    throw not_a_time();  // out of range
+  }
+  double total = seconds;
+  if (parts.size() >= 2) {
+    if (seconds >= 60.0) {
+      throw std::invalid_argument("time " + quoted + " has " + std::string(parts.back()) +
+                                  " seconds: with minutes given, the seconds must be below 60");
+    }
+    if (parts.size() == 3 && minutes >= 60.0) {
+      throw std::invalid_argument("time " + quoted + " has " +
+                                  std::string(parts[parts.size() - 2]) +
+                                  " minutes: with hours given, the minutes must be below 60");
+    }
+    total += 60.0 * minutes;
+    if (parts.size() == 3) total += 3600.0 * hours;
+  }
+  if (!std::isfinite(total)) throw not_a_time();
+  if (total <= 0.0)
+    throw std::invalid_argument("time " + quoted + " is zero: a time must be positive");
+  return total;
+}
+
+RecordSet ParseRecords(std::string_view text, const std::string& path) {
+  const auto fail = [&path](int line, const std::string& reason) {
+    return InputError(InputKind::kRecords, path, line, reason);
+  };
+  // A UTF-8 byte order mark, as spreadsheet programs write.
+  if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  if (Trim(text).empty()) throw fail(0, "the record file is empty");
+
+  std::vector<Row> rows = ReadCsvRows(text, path);
+  if (rows.empty()) {
+    throw fail(0, "no header row: the file holds only comments and blank lines");
+  }
+
+  // Header.
+  const Row& header = rows.front();
+  std::vector<Column> columns;
+  std::map<Column, std::size_t> index;
+  for (std::size_t i = 0; i < header.fields.size(); ++i) {
+    const std::string name = Lower(Trim(header.fields[i]));
+    if (name.empty()) {
+      throw fail(header.line, "column " + std::to_string(i + 1) + " of the header has no name");
+    }
+    const auto it = ColumnNames().find(name);
+    if (it == ColumnNames().end()) {
+      throw fail(header.line, "unknown column '" + std::string(Trim(header.fields[i])) +
+                                  "' (known columns: " + KnownColumnList() + ")");
+    }
+    if (index.count(it->second)) {
+      throw fail(header.line, "duplicate column '" + name + "'");
+    }
+    index[it->second] = i;
+    columns.push_back(it->second);
+  }
+  const bool has_m = index.count(Column::kDistanceM) > 0;
+  const bool has_yd = index.count(Column::kDistanceYd) > 0;
+  if (has_m && has_yd) {
+    throw fail(header.line, "both 'distance_m' and 'distance_yd' columns are given: use one");
+  }
+  if (!has_m && !has_yd) {
+    throw fail(header.line,
+               "missing required column 'distance_m' (or 'distance_yd'); is the header row "
+               "missing?");
+  }
+  if (!index.count(Column::kTime)) {
+    throw fail(header.line, "missing required column 'time'; is the header row missing?");
+  }
+  const Column dist_col = has_m ? Column::kDistanceM : Column::kDistanceYd;
+  const double unit = has_m ? 1.0 : kMetresPerYard;
+  const char* unit_name = has_m ? "m" : "yd";
+
+  // Data rows.
+  std::vector<Record> records;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const Row& row = rows[r];
+    if (row.fields.size() != columns.size()) {
+      throw fail(row.line, "row has " + std::to_string(row.fields.size()) +
+                               " fields but the header (line " + std::to_string(header.line) +
+                               ") has " + std::to_string(columns.size()) +
+                               " columns (quote a field that contains a comma)");
+    }
+    const auto field = [&](Column c) -> std::string {
+      const auto it = index.find(c);
+      return it == index.end() ? std::string() : std::string(Trim(row.fields[it->second]));
+    };
+    Record rec;
+    rec.line = row.line;
+
+    const std::string dist_text = field(dist_col);
+    if (dist_text.empty()) throw fail(row.line, "distance is empty");
+    if (dist_text.front() == '-') {
+      throw fail(row.line, "distance '" + dist_text + "' is negative: it must be positive");
+    }
+    double dist = 0.0;
+    try {
+      if (!IsPlainDecimal(dist_text)) throw std::invalid_argument("not a number");
+      dist = ToDouble(dist_text);
+    } catch (const std::invalid_argument&) {
+      throw fail(row.line, "distance '" + dist_text + "' is not a number (expected e.g. 100)");
+    }
+    if (!std::isfinite(dist)) throw fail(row.line, "distance '" + dist_text + "' is not finite");
+    if (dist <= 0.0) {
+      throw fail(row.line, "distance '" + dist_text + "' is zero: it must be positive");
+    }
+    rec.distance_m = dist * unit;
+    if (rec.distance_m > kMaxDistanceM) {
+      throw fail(row.line, "distance " + dist_text + " " + unit_name + " is above " +
+                               Num(kMaxDistanceM) + " m: not a pool race");
+    }
+
+    rec.time_text = field(Column::kTime);
+    try {
+      rec.time_s = ParseTime(rec.time_text);
+    } catch (const std::invalid_argument& e) {
+      throw fail(row.line, e.what());
+    }
+    const double speed = rec.distance_m / rec.time_s;
+    const std::string what = "mean speed " + Fixed2(speed) + " m/s (" + dist_text + " " +
+                             unit_name + " in " + rec.time_text + ")";
+    if (speed > kMaxSpeed) {
+      throw fail(row.line, what + " is faster than " + Num(kMaxSpeed) +
+                               " m/s, beyond any swimmer: check the time and the distance unit");
+    }
+    if (speed < kMinSpeed) {
+      throw fail(row.line, what + " is slower than " + Num(kMinSpeed) +
+                               " m/s: check the time and the distance unit");
+    }
+
+    rec.athlete = field(Column::kAthlete);
+    rec.stroke = field(Column::kStroke);
+    rec.sex = field(Column::kSex);
+    rec.competition = field(Column::kCompetition);
+    rec.date = field(Column::kDate);
+    rec.source = field(Column::kSource);
+    rec.set = field(Column::kSet);
+    const std::string pool = field(Column::kPool);
+    if (!pool.empty()) {
+      rec.pool = Upper(pool);
+      if (rec.pool != "LCM" && rec.pool != "SCM" && rec.pool != "SCY") {
+        throw fail(row.line, "unknown pool '" + pool +
+                                 "' (expected LCM for 50 m, SCM for 25 m or SCY for 25 yd)");
+      }
+    }
+    const std::string splits = field(Column::kSplits);
+    try {
+      rec.splits_s = ParseSplits(splits, rec.time_s);
+    } catch (const std::invalid_argument& e) {
+      throw fail(row.line, e.what());
+    }
+    records.push_back(std::move(rec));
+  }
+  if (records.empty())
+    throw fail(header.line, "no records: the file has a header but no data rows");
+
+  // Group by set (in order of first appearance), sort each by distance.
+  std::vector<std::string> set_order;
+  for (const Record& r : records) {
+    if (std::find(set_order.begin(), set_order.end(), r.set) == set_order.end()) {
+      set_order.push_back(r.set);
+    }
+  }
+  RecordSet out;
+  out.path = path;
+  for (const std::string& set : set_order) {
+    std::vector<Record> group;
+    for (const Record& r : records) {
+      if (r.set == set) group.push_back(r);
+    }
+    std::stable_sort(group.begin(), group.end(),
+                     [](const Record& a, const Record& b) { return a.distance_m < b.distance_m; });
+    const std::string in_set = set.empty() ? std::string() : " in set '" + set + "'";
+    for (std::size_t i = 1; i < group.size(); ++i) {
+      const Record& prev = group[i - 1];
+      const Record& cur = group[i];
+      const int later = std::max(prev.line, cur.line);
+      if (SameDistance(prev.distance_m, cur.distance_m)) {
+        throw fail(later, "duplicate distance " + Num(cur.distance_m) + " m" + in_set + " (lines " +
+                              std::to_string(std::min(prev.line, cur.line)) + " and " +
+                              std::to_string(later) +
+                              "); use a 'set' column to hold several record sets in one file");
+      }
+      if (cur.time_s <= prev.time_s) {
+        throw fail(cur.line, "time " + cur.time_text + " for " + Num(cur.distance_m) + " m" +
+                                 in_set + " is not longer than " + prev.time_text + " for " +
+                                 Num(prev.distance_m) + " m (line " + std::to_string(prev.line) +
+                                 "): times must grow with distance");
+      }
+    }
+    for (Record& r : group) out.records.push_back(std::move(r));
+  }
+  return out;
+}
+
+RecordSet ReadRecords(const std::string& path) {
+  const auto fail = [&path](const std::string& reason) {
+    return InputError(InputKind::kRecords, path, 0, reason);
+  };
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw fail("cannot read the record file: it is a directory");
+  }
+  errno = 0;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int err = errno;
+    throw fail(std::string("cannot open the record file: ") +
+               (err ? std::strerror(err) : "unknown error"));
+  }
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  if (in.bad()) throw fail("cannot read the record file: read error");
+  const std::string text = buf.str();
+  if (text.empty()) throw fail("the record file is empty");
+  return ParseRecords(text, path);
+}
+
+}  // namespace swimfit

@@ -1,0 +1,396 @@
+#include "swimfit/io/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "swimfit_version.hpp"
+
+namespace swimfit {
+namespace {
+
+using Quantities = std::map<std::string, double>;
+
+Quantities ToMap(const std::vector<std::pair<std::string, double>>& q) {
+  return Quantities(q.begin(), q.end());
+}
+
+double CorrectDigits(double actual, double expected) {
+  const double err = std::abs(actual - expected);
+  if (err == 0.0) return 15.0;
+  const double scale = expected != 0.0 ? std::abs(expected) : 1.0;
+  return std::clamp(-std::log10(err / scale), 0.0, 15.0);
+}
+
+bool MatchesPrinted(double computed, double printed, int decimals) {
+  // Printed to `decimals` places: the true value lies within half a unit of
+  // the last place (a little slack for the binary representation).
+  return std::abs(computed - printed) <= 0.5 * std::pow(10.0, -decimals) * (1.0 + 1e-9);
+}
+
+double Round(double x, int decimals) {
+  const double f = std::pow(10.0, decimals);
+  return std::round(x * f) / f;
+}
+
+std::string FormatE0(const FittedValue& v) {
+  std::string s = fmt::format("{:.4f}", v.value);
+  if (v.standard_error) s += fmt::format(" ± {:.4f}", *v.standard_error);
+  if (v.on_lower_bound) s += " (on the lower bound)";
+  if (v.on_upper_bound) s += " (on the upper bound)";
+  return s;
+}
+
+std::string Join(const std::vector<double>& xs, const char* unit) {
+  std::string s;
+  for (std::size_t i = 0; i < xs.size(); ++i) s += fmt::format("{}{:g}{}", i ? ", " : "", xs[i], unit);
+  return s;
+}
+
+void AppendPlan(std::string& out, const CandidateSolution& plan, const ModelParameters& model) {
+  out += fmt::format("    structure {} (candidate {}), D* = {:.4f} m in {:.2f} s\n",
+                     plan.effective.ToPaperString(), plan.structure.ToPaperString(),
+                     plan.distance, plan.tf);
+  for (const auto& arc : plan.arcs) {
+    if (arc.t_end - arc.t_start < plan.collapse_tolerance) continue;
+    const char* what = arc.kind == ArcKind::kFull     ? "full thrust"
+                       : arc.kind == ArcKind::kCruise ? "cruise"
+                                                      : "glide";
+    out += fmt::format(
+        "    {:<12} u = {:.4f}  t {:8.4f} -> {:8.4f} s  V {:.4f} -> {:.4f} m/s  "
+        "D {:8.3f} -> {:8.3f} m  E {:8.3f} -> {:8.3f} J/kg\n",
+        what, arc.u, arc.t_start, arc.t_end, arc.V_start, arc.V_end, arc.D_start, arc.D_end,
+        arc.E_start, arc.E_end);
+  }
+  const double Vc = plan.CruiseSpeed();
+  if (Vc > 0.0) {
+    out += fmt::format(
+        "    Pontryagin check: glide lasts {:.4f} s (1/(2 a Vc) = {:.4f} s); "
+        "dD*/dE0 = 1/(3 a Vc^2) = {:.4f} m per J/kg\n",
+        plan.arcs.back().t_end - plan.arcs.back().t_start, 1.0 / (2.0 * model.a * Vc),
+        1.0 / (3.0 * model.a * Vc * Vc));
+  }
+}
+
+void AppendRecords(std::string& out, const std::vector<RecordResult>& results) {
+  out += fmt::format("    {:>8} {:>9} {:>5} {:>11} {:>9} {:>10} {:>10}\n", "d (m)", "t (s)", "stage",
+                     "D*(t) (m)", "err (%)", "T*(d) (s)", "structure");
+  for (const auto& rr : results) {
+    out += fmt::format("    {:>8g} {:>9.2f} {:>5} {:>11.4f} {:>9.3f} {:>10.3f} {:>10}\n",
+                       rr.record.distance_m, rr.record.time_s,
+                       rr.stage == 0 ? "-" : std::to_string(rr.stage), rr.predicted_distance,
+                       100.0 * rr.relative_error, rr.predicted_time,
+                       rr.plan ? rr.plan->effective.ToPaperString() : "");
+  }
+}
+
+nlohmann::json PlanJson(const CandidateSolution& plan) {
+  const std::vector<double> sw = plan.SwitchTimes();
+  nlohmann::json arcs = nlohmann::json::array();
+  for (const auto& arc : plan.arcs) {
+    arcs.push_back({{"kind", arc.kind == ArcKind::kFull     ? "1"
+                             : arc.kind == ArcKind::kCruise ? "uc"
+                                                            : "0"},
+                    {"t_start", arc.t_start},
+                    {"t_end", arc.t_end},
+                    {"u", arc.u},
+                    {"V_start", arc.V_start},
+                    {"V_end", arc.V_end},
+                    {"D_start", arc.D_start},
+                    {"D_end", arc.D_end},
+                    {"E_start", arc.E_start},
+                    {"E_end", arc.E_end}});
+  }
+  nlohmann::json j = {{"structure", plan.structure.ToString()},
+                      {"effective_structure", plan.effective.ToString()},
+                      {"switch_times", sw},
+                      {"t1", sw.size() > 0 ? nlohmann::json(sw[0]) : nlohmann::json(nullptr)},
+                      {"t2", sw.size() > 1 ? nlohmann::json(sw[1]) : nlohmann::json(nullptr)},
+                      {"cruise_speed", plan.CruiseSpeed()},
+                      {"cruise_force", plan.CruiseForce()},
+                      {"distance", plan.distance},
+                      {"energy_left", plan.energy_left},
+                      {"method", plan.method},
+                      {"arcs", arcs}};
+  return j;
+}
+
+nlohmann::json StatusJson(const SolverStatus& s) {
+  return {{"termination", s.termination}, {"message", s.message}, {"usable", s.usable},
+          {"iterations", s.iterations},   {"initial_cost", s.initial_cost},
+          {"final_cost", s.final_cost}};
+}
+
+nlohmann::json FittedJson(const FittedValue& v) {
+  return {{"value", v.value},
+          {"standard_error", v.standard_error ? nlohmann::json(*v.standard_error) : nullptr},
+          {"uncertainty_note", v.uncertainty_note},
+          {"on_lower_bound", v.on_lower_bound},
+          {"on_upper_bound", v.on_upper_bound}};
+}
+
+nlohmann::json RecordsJson(const std::vector<RecordResult>& results) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& rr : results) {
+    nlohmann::json j = {{"distance_m", rr.record.distance_m},
+                        {"time", rr.record.time_s},
+                        {"time_text", rr.record.time_text},
+                        {"line", rr.record.line},
+                        {"athlete", rr.record.athlete},
+                        {"stage", rr.stage},
+                        {"predicted_distance", rr.predicted_distance},
+                        {"relative_error", rr.relative_error},
+                        {"predicted_time", rr.predicted_time}};
+    if (rr.plan && rr.stage != 1) j["plan"] = PlanJson(*rr.plan);
+    out.push_back(j);
+  }
+  return out;
+}
+
+}  // namespace
+
+bool Comparisons::regression_passed() const {
+  if (expected_structure_failure) return false;
+  return std::all_of(regression.begin(), regression.end(),
+                     [](const RegressionRow& r) { return r.pass; });
+}
+
+Comparisons Compare(const FitResult& result) {
+  Comparisons c;
+  const Quantities q = ToMap(FitQuantities(result));
+  const FitSpec& spec = result.spec;
+  for (const auto& e : spec.expected) {
+    RegressionRow row;
+    row.name = e.name;
+    row.expected = e.value;
+    row.tolerance = e.tolerance;
+    const auto it = q.find(e.name);
+    if (it == q.end()) {
+      row.reason = fmt::format("{}:{}: '{}' is not a quantity this fit produces", spec.path,
+                               e.line, e.name);
+    } else {
+      row.actual = it->second;
+      row.correct_digits = CorrectDigits(row.actual, row.expected);
+      row.pass = std::abs(row.actual - row.expected) <= row.tolerance;
+      if (!row.pass) {
+        row.reason = fmt::format("{} moved: expected {:.10g} ± {:.3g}, got {:.10g} (off by {:.3g})",
+                                 e.name, e.value, e.tolerance, row.actual,
+                                 row.actual - row.expected);
+      }
+    }
+    c.regression.push_back(row);
+  }
+  const std::string structure = result.winner().structure.ToString();
+  if (spec.expected_structure && *spec.expected_structure != structure) {
+    c.expected_structure_failure = fmt::format("structure moved: expected {}, got {}",
+                                               *spec.expected_structure, structure);
+  }
+
+  // Replays for the published values that miss: the paper may have computed
+  // with a rounded intermediate.
+  std::vector<std::pair<std::string, Quantities>> replays;
+  auto published = [&](const std::string& name) -> const PublishedValue* {
+    for (const auto& p : spec.published)
+      if (p.name == name) return &p;
+    return nullptr;
+  };
+  if (const PublishedValue* Ve = published("Ve")) {
+    const double b = result.model.a * std::pow(Round(result.stage1.Ve, Ve->decimals), 2);
+    replays.emplace_back(
+        fmt::format("with b = a*Ve^2 = {:.4f} N/kg, Ve rounded to {:.{}f} m/s as printed", b,
+                    Round(result.stage1.Ve, Ve->decimals), Ve->decimals),
+        ToMap(DerivedQuantities(result, b)));
+  }
+  if (const PublishedValue* b = published("b")) {
+    replays.emplace_back(fmt::format("with the printed b = {:.{}f} N/kg", b->value, b->decimals),
+                         ToMap(DerivedQuantities(result, b->value)));
+  }
+  for (const auto& p : spec.published) {
+    PublishedRow row;
+    row.name = p.name;
+    row.printed = p.value;
+    row.decimals = p.decimals;
+    row.note = p.note;
+    const auto it = q.find(p.name);
+    if (it == q.end()) {
+      row.known = false;
+    } else {
+      row.computed = it->second;
+      row.matches = MatchesPrinted(row.computed, p.value, p.decimals);
+      if (!row.matches) {
+        for (const auto& [label, values] : replays) {
+          const auto r = values.find(p.name);
+          if (r != values.end() && MatchesPrinted(r->second, p.value, p.decimals)) {
+            row.replay += (row.replay.empty() ? "" : "; ") +
+                          fmt::format("{:.{}f} {}", r->second, p.decimals + 2, label);
+          }
+        }
+      }
+    }
+    c.published.push_back(row);
+  }
+  return c;
+}
+
+std::string FormatReport(const FitResult& r, const Comparisons& c) {
+  std::string out;
+  const FitSpec& spec = r.spec;
+  out += fmt::format("swimfit {} — calibration of the Wang & Wang (2006) sprint-swimming model\n",
+                     SWIMFIT_VERSION);
+  if (!spec.name.empty()) out += fmt::format("fit: {}", spec.name);
+  if (!spec.description.empty()) out += fmt::format(" — {}", spec.description);
+  if (!spec.name.empty() || !spec.description.empty()) out += "\n";
+  out += fmt::format("records: {} ({} records)\n", r.records.path, r.records.records.size());
+  out += fmt::format("drag a = {:g} /m{}\n\n", r.model.a,
+                     spec.a_source.empty() ? "" : " (" + spec.a_source + ")");
+
+  out += fmt::format("Stage 1: b from the {} record(s) under full thrust (eq. 30)\n",
+                     Join(r.stage1.distances, " m"));
+  out += fmt::format("  b  = {:.6f} N/kg  [{}]\n", r.stage1.b.value,
+                     r.stage1.b.standard_error
+                         ? fmt::format("± {:.6f}", *r.stage1.b.standard_error)
+                         : r.stage1.b.uncertainty_note);
+  out += fmt::format("  Ve = sqrt(b/a)   = {:.6f} m/s\n", r.stage1.Ve);
+  out += fmt::format("  r  = 2 sqrt(a b) = {:.6f} /s\n", r.stage1.r);
+  out += fmt::format("  solver: {} after {} iterations, cost {:.3e}\n\n", r.stage1.status.termination,
+                     r.stage1.status.iterations, r.stage1.status.final_cost);
+
+  out += fmt::format("Stage 2: E0 from the {} records, {} residuals\n", Join(r.stage2_distances, " m"),
+                     ToString(spec.residual));
+  out += fmt::format("  feasible E0 interval: ({:.4f}, {:.4f}) J/kg\n", r.E0_interval.first,
+                     r.E0_interval.second);
+  out += fmt::format("  {:<18} {:>28} {:>12}  {}\n", "candidate", "E0* (J/kg)", "cost",
+                     "is, at each record");
+  for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+    const CandidateFit& f = r.candidates[i];
+    std::string eff;
+    for (const auto& e : f.effective) eff += (eff.empty() ? "" : " ") + e.ToPaperString();
+    out += fmt::format("  {:<18} {:>28} {:>12.5e}  {}{}\n", f.structure.ToPaperString(),
+                       FormatE0(f.E0), f.cost, eff, i == r.best ? "   <- best" : "");
+  }
+  const CandidateFit& w = r.winner();
+  out += fmt::format("  winner: {}, E0* = {} J/kg [{}]\n", w.structure.ToPaperString(),
+                     FormatE0(w.E0), w.E0.uncertainty_note);
+  out += fmt::format("  solver: {} after {} iterations\n", w.status.termination,
+                     w.status.iterations);
+  if (r.grid) {
+    out += fmt::format("  the paper's grid method (step {:g} J/kg, {} points): {}, E0* = {:g} J/kg\n",
+                       r.grid->step, r.grid->points, r.grid->structure.ToPaperString(), r.grid->E0);
+  }
+  out += fmt::format("\nCritical time Tc = {:.4f} s (full thrust spends E0*), Dmax = E0*/b = {:.4f} m\n",
+                     r.critical_time, r.critical_distance);
+  out += fmt::format("\nRecords at the fitted E0* = {:.4f} J/kg ({})\n", r.model.E0,
+                     w.structure.ToPaperString());
+  AppendRecords(out, r.record_results);
+  if (r.reference_results) {
+    const ModelParameters ref{r.model.a, r.model.b, *spec.reference_E0};
+    out += fmt::format("\nRecords at the reference E0 = {:g} J/kg (Tc = {:.4f} s, Dmax = {:.4f} m)\n",
+                       *spec.reference_E0, CriticalTime(ref), CriticalDistance(ref));
+    AppendRecords(out, *r.reference_results);
+  }
+  for (const auto& plan : r.plans) {
+    out += fmt::format("\nOptimal plan at tf = {:.2f} s (E0* = {:.4f} J/kg)\n", plan.winner().tf,
+                       r.model.E0);
+    AppendPlan(out, plan.winner(), r.model);
+  }
+  if (!c.published.empty() || spec.published_structure) {
+    out += "\nComparison with the published values\n";
+    out += fmt::format("  {:<28} {:>10} {:>14}  {}\n", "quantity", "printed", "computed", "verdict");
+    if (spec.published_structure) {
+      const std::string got = w.structure.ToString();
+      out += fmt::format("  {:<28} {:>10} {:>14}  {}\n", "structure", *spec.published_structure,
+                         got, got == *spec.published_structure ? "matches" : "DIFFERS");
+    }
+    for (const auto& p : c.published) {
+      if (!p.known) {
+        out += fmt::format("  {:<28} {:>10.{}f} {:>14}  unknown quantity name\n", p.name,
+                           p.printed, p.decimals, "-");
+        continue;
+      }
+      out += fmt::format("  {:<28} {:>10.{}f} {:>14.{}f}  {}\n", p.name, p.printed, p.decimals,
+                         p.computed, p.decimals + 2,
+                         p.matches ? "matches at the printed precision" : "DIFFERS");
+      if (!p.matches && !p.replay.empty()) out += fmt::format("      reproduced: {}\n", p.replay);
+      if (!p.note.empty() && (!p.matches || p.name == "E0"))
+        out += fmt::format("      why: {}\n", p.note);
+    }
+  }
+  if (!c.regression.empty() || spec.expected_structure) {
+    out += "\nRegression against the spec's expected values\n";
+    for (const auto& row : c.regression) {
+      out += fmt::format("  {:<28} {:>16.10g} {:>16.10g}  tol {:<8.1e} {:>5.1f} digits  {}\n",
+                         row.name, row.expected, row.actual, row.tolerance, row.correct_digits,
+                         row.pass ? "ok" : "FAIL: " + row.reason);
+    }
+    if (c.expected_structure_failure) out += "  " + *c.expected_structure_failure + "\n";
+    out += c.regression_passed() ? "  all expected values within tolerance\n"
+                                 : "  REGRESSION: some values moved\n";
+  }
+  return out;
+}
+
+std::string FormatJson(const FitResult& r, const Comparisons& c) {
+  nlohmann::json j;
+  j["swimfit_version"] = SWIMFIT_VERSION;
+  j["spec"] = {{"path", r.spec.path}, {"name", r.spec.name}, {"residual", ToString(r.spec.residual)}};
+  j["records_file"] = r.records.path;
+  j["model"] = {{"a", r.model.a}, {"b", r.model.b}, {"Ve", r.stage1.Ve}, {"r", r.stage1.r},
+                {"E0", r.model.E0}};
+  j["E0_interval"] = {r.E0_interval.first, r.E0_interval.second};
+  j["structure"] = r.winner().structure.ToString();
+  j["critical_time"] = r.critical_time;
+  j["critical_distance"] = r.critical_distance;
+  j["standard_errors"] = {
+      {"b", r.stage1.b.standard_error ? nlohmann::json(*r.stage1.b.standard_error) : nullptr},
+      {"E0", r.winner().E0.standard_error ? nlohmann::json(*r.winner().E0.standard_error)
+                                          : nullptr}};
+  j["fitted"] = {{"b", FittedJson(r.stage1.b)}, {"E0", FittedJson(r.winner().E0)}};
+  j["solver"] = {{"stage1", StatusJson(r.stage1.status)},
+                 {"stage2", StatusJson(r.winner().status)}};
+  nlohmann::json candidates = nlohmann::json::array();
+  for (const auto& f : r.candidates) {
+    nlohmann::json eff = nlohmann::json::array();
+    for (const auto& e : f.effective) eff.push_back(e.ToString());
+    candidates.push_back({{"structure", f.structure.ToString()},
+                          {"E0", FittedJson(f.E0)},
+                          {"cost", f.cost},
+                          {"effective_at_records", eff},
+                          {"solver", StatusJson(f.status)}});
+  }
+  j["candidates"] = candidates;
+  if (r.grid) {
+    j["grid"] = {{"step", r.grid->step}, {"points", r.grid->points},
+                 {"structure", r.grid->structure.ToString()}, {"E0", r.grid->E0},
+                 {"cost", r.grid->cost}};
+  }
+  j["records"] = RecordsJson(r.record_results);
+  if (r.reference_results) {
+    j["reference"] = {{"E0", *r.spec.reference_E0}, {"records", RecordsJson(*r.reference_results)}};
+  }
+  nlohmann::json plans = nlohmann::json::array();
+  for (const auto& p : r.plans) plans.push_back(PlanJson(p.winner()));
+  j["plans"] = plans;
+  nlohmann::json quantities = nlohmann::json::object();
+  for (const auto& [name, value] : FitQuantities(r)) quantities[name] = value;
+  j["quantities"] = quantities;
+  nlohmann::json regression = nlohmann::json::array();
+  for (const auto& row : c.regression) {
+    regression.push_back({{"name", row.name}, {"expected", row.expected},
+                          {"tolerance", row.tolerance}, {"actual", row.actual},
+                          {"correct_digits", row.correct_digits}, {"pass", row.pass}});
+  }
+  j["regression"] = {{"passed", c.regression_passed()}, {"values", regression}};
+  nlohmann::json published = nlohmann::json::array();
+  for (const auto& p : c.published) {
+    published.push_back({{"name", p.name}, {"printed", p.printed}, {"decimals", p.decimals},
+                         {"computed", p.known ? nlohmann::json(p.computed) : nullptr},
+                         {"matches", p.matches}, {"reproduced_by", p.replay}, {"note", p.note}});
+  }
+  j["published"] = published;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace swimfit

@@ -1,0 +1,356 @@
+#include "swimfit/io/spec.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "swimfit/io/error.hpp"
+
+namespace swimfit {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kDefaultASource =
+    "Kolmogorov & Duplishcheva (1992), as used by Wang & Wang (2006)";
+
+int LineOf(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
+int LineOf(const toml::key& k) { return static_cast<int>(k.source().begin.line); }
+
+std::string TypeName(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    case toml::node_type::none:
+      break;
+  }
+  return "nothing";
+}
+
+std::string Num(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
+// toml++ tables iterate in key order; users expect the order of the file.
+template <typename T>
+void SortByLine(std::vector<T>& v) {
+  std::stable_sort(v.begin(), v.end(), [](const T& a, const T& b) { return a.line < b.line; });
+}
+
+// Reads one spec, turning every problem into an InputError at its line.
+class SpecReader {
+ public:
+  explicit SpecReader(std::string path) : path_(std::move(path)) {}
+
+  [[noreturn]] void Fail(int line, const std::string& reason) const {
+    throw InputError(InputKind::kSpec, path_, line, reason);
+  }
+
+  // Rejects keys of `table` not in `allowed`; `where` names the table.
+  void CheckKeys(const toml::table& table, std::initializer_list<std::string_view> allowed,
+                 const std::string& where) const {
+    for (const auto& [key, node] : table) {
+      (void)node;
+      bool ok = false;
+      std::string list;
+      for (std::string_view a : allowed) {
+        ok = ok || key.str() == a;
+        if (!list.empty()) list += ", ";
+        list += a;
+      }
+      if (!ok) {
+        Fail(LineOf(key), "unknown key '" + std::string(key.str()) + "' in " + where +
+                              " (allowed: " + list + ")");
+      }
+    }
+  }
+
+  const toml::table& Table(const toml::node& n, const std::string& what) const {
+    const toml::table* t = n.as_table();
+    if (!t) Fail(LineOf(n), what + " must be a table, not " + TypeName(n));
+    return *t;
+  }
+
+  std::string String(const toml::node& n, const std::string& what) const {
+    const auto* s = n.as_string();
+    if (!s) Fail(LineOf(n), what + " must be a string, not " + TypeName(n));
+    return s->get();
+  }
+
+  double Number(const toml::node& n, const std::string& what) const {
+    double v = 0.0;
+    if (const auto* f = n.as_floating_point()) {
+      v = f->get();
+    } else if (const auto* i = n.as_integer()) {
+      v = static_cast<double>(i->get());
+    } else {
+      Fail(LineOf(n), what + " must be a number, not " + TypeName(n));
+    }
+    if (!std::isfinite(v)) Fail(LineOf(n), what + " must be finite, not " + Num(v));
+    return v;
+  }
+
+  double Positive(const toml::node& n, const std::string& what) const {
+    const double v = Number(n, what);
+    if (v <= 0.0) Fail(LineOf(n), what + " must be positive, not " + Num(v));
+    return v;
+  }
+
+  std::vector<double> PositiveArray(const toml::node& n, const std::string& what) const {
+    const toml::array* a = n.as_array();
+    if (!a) Fail(LineOf(n), what + " must be an array of numbers, not " + TypeName(n));
+    std::vector<double> out;
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const toml::node& e = *a->get(i);
+      out.push_back(Positive(e, what + " element " + std::to_string(i + 1)));
+    }
+    return out;
+  }
+
+  // A structure string, checked and put in canonical form ("1,uc,0").
+  std::string StructureText(const toml::node& n, const std::string& what) const {
+    const std::string s = String(n, what);
+    try {
+      return Structure::Parse(s).ToString();
+    } catch (const std::invalid_argument& e) {
+      Fail(LineOf(n), what + ": " + e.what());
+    }
+  }
+
+  FitSpec Read() {
+    std::error_code ec;
+    if (fs::is_directory(path_, ec)) Fail(0, "cannot read the spec: it is a directory");
+    std::ifstream in(path_, std::ios::binary);
+    if (!in) Fail(0, "cannot open the spec file");
+    std::ostringstream buf;
+    buf << in.rdbuf();
+    if (in.bad()) Fail(0, "cannot read the spec file");
+    const std::string text = buf.str();
+
+    toml::table root;
+    try {
+      root = toml::parse(text, path_);
+    } catch (const toml::parse_error& e) {
+      Fail(static_cast<int>(e.source().begin.line),
+           "TOML syntax error: " + std::string(e.description()));
+    }
+
+    FitSpec spec;
+    spec.path = path_;
+    spec.name = fs::path(path_).stem().string();
+    spec.a_source = kDefaultASource;
+    CheckKeys(root,
+              {"name", "description", "records", "model", "stage1", "stage2", "report", "expected",
+               "published"},
+              "the spec");
+
+    if (const toml::node* n = root.get("name")) spec.name = String(*n, "'name'");
+    if (const toml::node* n = root.get("description")) {
+      spec.description = String(*n, "'description'");
+    }
+    const toml::node* records = root.get("records");
+    if (!records) Fail(0, "missing key 'records' (the record file, relative to the spec)");
+    ReadRecordsPath(*records, spec);
+
+    if (const toml::node* n = root.get("model")) ReadModel(Table(*n, "[model]"), spec);
+    if (const toml::node* n = root.get("stage1")) {
+      const toml::table& t = Table(*n, "[stage1]");
+      CheckKeys(t, {"distances"}, "[stage1]");
+      if (const toml::node* d = t.get("distances")) {
+        spec.stage1_distances = PositiveArray(*d, "stage1.distances");
+      }
+    }
+    if (const toml::node* n = root.get("stage2")) ReadStage2(Table(*n, "[stage2]"), spec);
+    if (const toml::node* n = root.get("report")) ReadReport(Table(*n, "[report]"), spec);
+    if (const toml::node* n = root.get("expected")) ReadExpected(Table(*n, "[expected]"), spec);
+    if (const toml::node* n = root.get("published")) {
+      ReadPublished(Table(*n, "[published]"), spec);
+    }
+    return spec;
+  }
+
+ private:
+  void ReadRecordsPath(const toml::node& n, FitSpec& spec) const {
+    const std::string rel = String(n, "'records'");
+    if (rel.empty()) Fail(LineOf(n), "'records' is empty: name the record file");
+    fs::path p(rel);
+    if (p.is_relative()) p = fs::path(path_).parent_path() / p;
+    p = p.lexically_normal();
+    spec.records_path = p.string();
+    std::error_code ec;
+    if (!fs::exists(p, ec)) {
+      Fail(LineOf(n), "records file '" + spec.records_path + "' does not exist ('" + rel +
+                          "' is taken relative to the spec's directory)");
+    }
+    if (fs::is_directory(p, ec)) {
+      Fail(LineOf(n), "records file '" + spec.records_path + "' is a directory");
+    }
+    std::ifstream probe(p, std::ios::binary);
+    if (!probe) Fail(LineOf(n), "records file '" + spec.records_path + "' cannot be read");
+  }
+
+  void ReadModel(const toml::table& t, FitSpec& spec) const {
+    CheckKeys(t, {"a", "a_source"}, "[model]");
+    if (const toml::node* n = t.get("a")) {
+      spec.a = Positive(*n, "model.a (the drag coefficient, 1/m)");
+      // Another value than the paper's needs its own source.
+      if (spec.a != 0.32) spec.a_source.clear();
+    }
+    if (const toml::node* n = t.get("a_source")) spec.a_source = String(*n, "model.a_source");
+  }
+
+  void ReadStage2(const toml::table& t, FitSpec& spec) const {
+    CheckKeys(t, {"distances", "residual", "candidates", "grid_step"}, "[stage2]");
+    if (const toml::node* n = t.get("distances")) {
+      spec.stage2_distances = PositiveArray(*n, "stage2.distances");
+    }
+    if (const toml::node* n = t.get("residual")) {
+      const std::string s = String(*n, "stage2.residual");
+      const auto kind = ParseResidualKind(s);
+      if (!kind) {
+        Fail(LineOf(*n), "unknown residual '" + s + "' (expected relative, absolute or time)");
+      }
+      spec.residual = *kind;
+    }
+    if (const toml::node* n = t.get("candidates")) {
+      const toml::array* a = n->as_array();
+      if (!a) {
+        Fail(LineOf(*n),
+             "stage2.candidates must be an array of structure strings such as "
+             "\"1,uc,0\", not " +
+                 TypeName(*n));
+      }
+      if (a->empty()) {
+        Fail(LineOf(*n), "stage2.candidates is empty: leave it out to use the paper's ten");
+      }
+      for (std::size_t i = 0; i < a->size(); ++i) {
+        const toml::node& e = *a->get(i);
+        const std::string what = "stage2.candidates element " + std::to_string(i + 1);
+        const std::string s = String(e, what);
+        try {
+          spec.candidates.push_back(Structure::Parse(s));
+        } catch (const std::invalid_argument& ex) {
+          Fail(LineOf(e), "bad control structure in " + what + ": " + ex.what());
+        }
+      }
+    }
+    if (const toml::node* n = t.get("grid_step")) {
+      spec.grid_step = Positive(*n, "stage2.grid_step (J/kg)");
+    }
+  }
+
+  void ReadReport(const toml::table& t, FitSpec& spec) const {
+    CheckKeys(t, {"reference_E0", "plan_times"}, "[report]");
+    if (const toml::node* n = t.get("reference_E0")) {
+      spec.reference_E0 = Positive(*n, "report.reference_E0 (J/kg)");
+    }
+    if (const toml::node* n = t.get("plan_times")) {
+      spec.plan_times = PositiveArray(*n, "report.plan_times");
+    }
+  }
+
+  void ReadExpected(const toml::table& t, FitSpec& spec) const {
+    for (const auto& [key, node] : t) {
+      const std::string name(key.str());
+      const std::string where = "expected." + name;
+      if (name == "structure") {
+        spec.expected_structure = StructureText(node, where);
+        continue;
+      }
+      const toml::table& v = Table(node, where + " (write { value = ..., tolerance = ... })");
+      CheckKeys(v, {"value", "tolerance"}, where);
+      ExpectedValue e;
+      e.name = name;
+      e.line = LineOf(key);
+      const toml::node* value = v.get("value");
+      if (!value) Fail(LineOf(key), where + " has no 'value'");
+      e.value = Number(*value, where + ".value");
+      const toml::node* tol = v.get("tolerance");
+      if (!tol) Fail(LineOf(key), where + " has no 'tolerance'");
+      e.tolerance = Number(*tol, where + ".tolerance");
+      if (e.tolerance < 0.0) {
+        Fail(LineOf(*tol), where + ".tolerance must not be negative, not " + Num(e.tolerance));
+      }
+      spec.expected.push_back(std::move(e));
+    }
+    SortByLine(spec.expected);
+  }
+
+  void ReadPublished(const toml::table& t, FitSpec& spec) const {
+    for (const auto& [key, node] : t) {
+      const std::string name(key.str());
+      const std::string where = "published." + name;
+      if (name == "structure") {
+        spec.published_structure = StructureText(node, where);
+        continue;
+      }
+      const toml::table& v =
+          Table(node, where + " (write { value = ..., decimals = ..., note = \"...\" })");
+      CheckKeys(v, {"value", "decimals", "note"}, where);
+      PublishedValue p;
+      p.name = name;
+      p.line = LineOf(key);
+      const toml::node* value = v.get("value");
+      if (!value) Fail(LineOf(key), where + " has no 'value'");
+      p.value = Number(*value, where + ".value");
+      if (const toml::node* d = v.get("decimals")) {
+        const auto* i = d->as_integer();
+        if (!i) Fail(LineOf(*d), where + ".decimals must be an integer, not " + TypeName(*d));
+        if (i->get() < 0 || i->get() > 10) {
+          Fail(LineOf(*d),
+               where + ".decimals must be between 0 and 10, not " + std::to_string(i->get()));
+        }
+        p.decimals = static_cast<int>(i->get());
+      }
+      if (const toml::node* note = v.get("note")) p.note = String(*note, where + ".note");
+      spec.published.push_back(std::move(p));
+    }
+    SortByLine(spec.published);
+  }
+
+  std::string path_;
+};
+
+}  // namespace
+
+FitSpec ReadSpec(const std::string& path) { return SpecReader(path).Read(); }
+
+FitSpec DefaultSpec(const std::string& records_path) {
+  FitSpec spec;
+  spec.records_path = records_path;
+  spec.a = 0.32;
+  spec.a_source = kDefaultASource;
+  spec.residual = ResidualKind::kRelative;
+  return spec;
+}
+
+}  // namespace swimfit

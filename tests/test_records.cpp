@@ -1,0 +1,438 @@
+// Record files: parsing, provenance, and every error a user can make.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include "swimfit/io/error.hpp"
+#include "swimfit/io/records.hpp"
+
+namespace swimfit {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSource = SWIMFIT_SOURCE_DIR;
+
+// Parses `text` expecting an InputError of kind kRecords on `line` whose
+// reason contains `phrase`.
+void ExpectRecordsError(const std::string& text, int line, const std::string& phrase) {
+  try {
+    ParseRecords(text, "mem.csv");
+    ADD_FAILURE() << "no error for:\n" << text;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.kind(), InputKind::kRecords) << e.what();
+    EXPECT_EQ(e.exit_code(), kExitBadRecords);
+    EXPECT_EQ(e.file(), "mem.csv");
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_NE(e.reason().find(phrase), std::string::npos)
+        << "reason '" << e.reason() << "' lacks '" << phrase << "'";
+  }
+}
+
+void ExpectTimeError(const std::string& text, const std::string& phrase) {
+  try {
+    const double t = ParseTime(text);
+    ADD_FAILURE() << "'" << text << "' parsed as " << t;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(phrase), std::string::npos)
+        << "reason '" << e.what() << "' lacks '" << phrase << "'";
+  }
+}
+
+class TempDir {
+ public:
+  TempDir() {
+    path_ = fs::temp_directory_path() /
+            ("swimfit_records_" + std::to_string(::getpid()) + "_" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  std::string Write(const std::string& name, const std::string& text) const {
+    const fs::path p = path_ / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+// ---------------------------------------------------------------------------
+// ParseTime
+
+TEST(ParseTime, Seconds) {
+  EXPECT_DOUBLE_EQ(ParseTime("21.98"), 21.98);
+  EXPECT_DOUBLE_EQ(ParseTime("48.30"), 48.30);
+  EXPECT_DOUBLE_EQ(ParseTime("48"), 48.0);
+  EXPECT_DOUBLE_EQ(ParseTime("  48.3 "), 48.3);
+  EXPECT_DOUBLE_EQ(ParseTime("105.35"), 105.35);
+}
+
+TEST(ParseTime, MinutesAndHours) {
+  EXPECT_DOUBLE_EQ(ParseTime("1:45.35"), 105.35);
+  EXPECT_DOUBLE_EQ(ParseTime("0:48.30"), 48.30);
+  EXPECT_DOUBLE_EQ(ParseTime("15:31.02"), 931.02);
+  EXPECT_DOUBLE_EQ(ParseTime("1:02:03.50"), 3723.5);
+  EXPECT_DOUBLE_EQ(ParseTime("1:02:03.5"), 3723.5);
+}
+
+TEST(ParseTime, Rejects) {
+  ExpectTimeError("1:75.00", "seconds must be below 60");
+  ExpectTimeError("1:60", "seconds must be below 60");
+  ExpectTimeError("1:75:00.00", "minutes must be below 60");
+  ExpectTimeError("-21.98", "negative");
+  ExpectTimeError("", "empty");
+  ExpectTimeError("   ", "empty");
+  ExpectTimeError("abc", "'abc' is not a time");
+  ExpectTimeError("1:7x.35",
+                  "time '1:7x.35' is not a time (expected seconds such as 48.30 or "
+                  "m:ss.hh such as 1:45.35)");
+  ExpectTimeError("21.98s", "not a time");
+  ExpectTimeError("21.98 x", "not a time");
+  ExpectTimeError("2e1", "not a time");
+  ExpectTimeError("inf", "not a time");
+  ExpectTimeError("nan", "not a time");
+  ExpectTimeError("21.", "not a time");
+  ExpectTimeError(".5", "not a time");
+  ExpectTimeError("1::05", "not a time");
+  ExpectTimeError("1:2:3:4", "not a time");
+  ExpectTimeError("+21.98", "not a time");
+  ExpectTimeError("0", "zero");
+  ExpectTimeError("0:00.00", "zero");
+}
+
+// ---------------------------------------------------------------------------
+// Good paths
+
+TEST(Records, QuotedFieldsCommentsAndMinutes) {
+  const std::string text =
+      "# a comment line\n"
+      "\n"
+      "distance_m,time,athlete,competition\n"
+      "# comment between rows\n"
+      "200,1:45.35,Pieter van den Hoogenband,\"2000 Olympic Games, Sydney\"\n"
+      "\n"
+      "50,21.98,\"Gary Hall Jr., Anthony Ervin\",\"He said \"\"tie\"\"\"\n"
+      "100,48.30,Pieter van den Hoogenband,\n";
+  const RecordSet rs = ParseRecords(text, "mem.csv");
+  EXPECT_EQ(rs.path, "mem.csv");
+  ASSERT_EQ(rs.records.size(), 3u);
+  // Sorted by distance, each with the line it came from.
+  EXPECT_DOUBLE_EQ(rs.records[0].distance_m, 50.0);
+  EXPECT_DOUBLE_EQ(rs.records[0].time_s, 21.98);
+  EXPECT_EQ(rs.records[0].athlete, "Gary Hall Jr., Anthony Ervin");
+  EXPECT_EQ(rs.records[0].competition, "He said \"tie\"");
+  EXPECT_EQ(rs.records[0].line, 7);
+  EXPECT_DOUBLE_EQ(rs.records[1].distance_m, 100.0);
+  EXPECT_EQ(rs.records[1].line, 8);
+  EXPECT_EQ(rs.records[1].competition, "");
+  EXPECT_DOUBLE_EQ(rs.records[2].distance_m, 200.0);
+  EXPECT_DOUBLE_EQ(rs.records[2].time_s, 105.35);
+  EXPECT_EQ(rs.records[2].time_text, "1:45.35");
+  EXPECT_EQ(rs.records[2].competition, "2000 Olympic Games, Sydney");
+  EXPECT_EQ(rs.records[2].line, 5);
+  ASSERT_NE(rs.Find(100.0), nullptr);
+  EXPECT_EQ(rs.Find(100.0)->line, 8);
+  EXPECT_EQ(rs.Find(400.0), nullptr);
+}
+
+TEST(Records, QuotedNewlineKeepsPhysicalLineNumbers) {
+  const std::string text =
+      "distance_m,time,source\n"
+      "50,21.98,\"first line\n"
+      "# not a comment inside quotes\n"
+      "third\"\n"
+      "100,48.30,x\n"
+      "200,1:45.35,x\n";
+  const RecordSet rs = ParseRecords(text, "mem.csv");
+  ASSERT_EQ(rs.records.size(), 3u);
+  EXPECT_EQ(rs.records[0].line, 2);
+  EXPECT_EQ(rs.records[0].source, "first line\n# not a comment inside quotes\nthird");
+  EXPECT_EQ(rs.records[1].line, 5);
+  EXPECT_EQ(rs.records[2].line, 6);
+}
+
+TEST(Records, CrlfBomAndNoFinalNewline) {
+  const std::string text =
+      "\xEF\xBB\xBF"
+      "distance_m,time\r\n50,21.98\r\n100,48.30";
+  const RecordSet rs = ParseRecords(text, "mem.csv");
+  ASSERT_EQ(rs.records.size(), 2u);
+  EXPECT_EQ(rs.records[1].line, 3);
+  EXPECT_DOUBLE_EQ(rs.records[1].time_s, 48.30);
+}
+
+TEST(Records, OldMacLineEndings) {
+  const RecordSet rs = ParseRecords("# c\rdistance_m,time\r50,21.98\r100,48.30\r", "mem.csv");
+  ASSERT_EQ(rs.records.size(), 2u);
+  EXPECT_EQ(rs.records[0].line, 3);
+  EXPECT_EQ(rs.records[1].line, 4);
+}
+
+TEST(Records, YardsAreConvertedToMetres) {
+  const RecordSet rs =
+      ParseRecords("distance_yd,time,pool\n50,18.47,scy\n100,39.90,SCY\n", "mem.csv");
+  ASSERT_EQ(rs.records.size(), 2u);
+  EXPECT_DOUBLE_EQ(rs.records[0].distance_m, 45.72);
+  EXPECT_DOUBLE_EQ(rs.records[1].distance_m, 91.44);
+  EXPECT_EQ(rs.records[0].pool, "SCY");  // normalised to upper case
+  EXPECT_NE(rs.Find(91.44), nullptr);
+}
+
+TEST(Records, ColumnNamesIgnoreCaseAndSpaces) {
+  const RecordSet rs = ParseRecords(" Distance_M , TIME \n50 , 21.98 \n", "mem.csv");
+  ASSERT_EQ(rs.records.size(), 1u);
+  EXPECT_DOUBLE_EQ(rs.records[0].time_s, 21.98);
+  EXPECT_EQ(rs.records[0].time_text, "21.98");
+}
+
+TEST(Records, Splits) {
+  const RecordSet rs = ParseRecords(
+      "distance_m,time,athlete,splits\n"
+      "200,1:42.00,Paul Biedermann,24.23;50.12;1:16.30;1:42.00\n"
+      "100,46.91,Cesar Cielo,22.17 46.91\n",
+      "mem.csv");
+  ASSERT_EQ(rs.records.size(), 2u);
+  ASSERT_EQ(rs.records[0].splits_s.size(), 2u);
+  EXPECT_DOUBLE_EQ(rs.records[0].splits_s[0], 22.17);
+  ASSERT_EQ(rs.records[1].splits_s.size(), 4u);
+  EXPECT_DOUBLE_EQ(rs.records[1].splits_s[2], 76.30);
+  EXPECT_DOUBLE_EQ(rs.records[1].splits_s[3], 102.00);
+}
+
+TEST(Records, SetsInBatchFile) {
+  const RecordSet rs = ParseRecords(
+      "set,distance_m,time\n"
+      "2012,100,47.52\n"
+      "2016,50,21.40\n"
+      "2012,50,21.34\n"
+      "2016,100,47.58\n",
+      "mem.csv");
+  ASSERT_EQ(rs.records.size(), 4u);
+  // Sets in order of first appearance, each sorted by distance.
+  EXPECT_EQ(rs.records[0].set, "2012");
+  EXPECT_DOUBLE_EQ(rs.records[0].time_s, 21.34);
+  EXPECT_EQ(rs.records[1].set, "2012");
+  EXPECT_DOUBLE_EQ(rs.records[1].time_s, 47.52);
+  EXPECT_EQ(rs.records[2].set, "2016");
+  EXPECT_DOUBLE_EQ(rs.records[2].time_s, 21.40);
+  EXPECT_EQ(rs.records[3].line, 5);
+}
+
+TEST(Records, ShippedSydneyFile) {
+  const RecordSet rs = ReadRecords(kSource + "/records/sydney2000_men_freestyle_lcm.csv");
+  ASSERT_EQ(rs.records.size(), 3u);
+  EXPECT_DOUBLE_EQ(rs.records[0].distance_m, 50.0);
+  EXPECT_DOUBLE_EQ(rs.records[0].time_s, 21.98);
+  EXPECT_EQ(rs.records[0].athlete, "Gary Hall Jr., Anthony Ervin");
+  EXPECT_EQ(rs.records[0].date, "2000-09-22");
+  EXPECT_EQ(rs.records[0].source, "olympedia.org/results/8336");
+  EXPECT_EQ(rs.records[0].pool, "LCM");
+  EXPECT_EQ(rs.records[0].competition, "2000 Olympic Games, Sydney");
+  EXPECT_DOUBLE_EQ(rs.records[1].time_s, 48.30);
+  EXPECT_EQ(rs.records[1].athlete, "Pieter van den Hoogenband");
+  EXPECT_EQ(rs.records[1].source, "olympedia.org/results/8352");
+  EXPECT_DOUBLE_EQ(rs.records[2].distance_m, 200.0);
+  EXPECT_DOUBLE_EQ(rs.records[2].time_s, 105.35);
+  EXPECT_EQ(rs.records[2].date, "2000-09-18");
+  EXPECT_EQ(rs.records[2].source, "olympedia.org/results/8368");
+}
+
+TEST(Records, AllShippedFilesRead) {
+  struct Expected {
+    const char* file;
+    double t50, t100, t200;
+    const char* sex;
+  };
+  const Expected files[] = {
+      {"sydney2000_men_freestyle_lcm.csv", 21.98, 48.30, 105.35, "M"},
+      {"london2012_men_freestyle_lcm.csv", 21.34, 47.52, 103.14, "M"},
+      {"rio2016_men_freestyle_lcm.csv", 21.40, 47.58, 104.65, "M"},
+      {"tokyo2020_men_freestyle_lcm.csv", 21.07, 47.02, 104.22, "M"},
+      {"london2012_women_freestyle_lcm.csv", 24.05, 53.00, 113.61, "F"},
+      {"rio2016_women_freestyle_lcm.csv", 24.07, 52.70, 113.73, "F"},
+      {"tokyo2020_women_freestyle_lcm.csv", 23.81, 51.96, 113.50, "F"},
+  };
+  for (const Expected& f : files) {
+    SCOPED_TRACE(f.file);
+    const RecordSet rs = ReadRecords(kSource + "/records/" + f.file);
+    ASSERT_EQ(rs.records.size(), 3u);
+    EXPECT_DOUBLE_EQ(rs.records[0].time_s, f.t50);
+    EXPECT_DOUBLE_EQ(rs.records[1].time_s, f.t100);
+    EXPECT_DOUBLE_EQ(rs.records[2].time_s, f.t200);
+    for (const Record& r : rs.records) {
+      EXPECT_EQ(r.sex, f.sex);
+      EXPECT_EQ(r.pool, "LCM");
+      EXPECT_EQ(r.stroke, "freestyle");
+      EXPECT_FALSE(r.source.empty());
+      EXPECT_FALSE(r.competition.empty());
+    }
+  }
+  // Every shipped file, including any added later, reads without error.
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(kSource + "/records")) {
+    if (entry.path().extension() != ".csv") continue;
+    SCOPED_TRACE(entry.path().string());
+    EXPECT_NO_THROW(ReadRecords(entry.path().string()));
+    ++count;
+  }
+  EXPECT_GE(count, 7);
+}
+
+// ---------------------------------------------------------------------------
+// Errors
+
+TEST(RecordsErrors, UnreadableFile) {
+  TempDir dir;
+  const std::string missing = (dir.path() / "nope.csv").string();
+  try {
+    ReadRecords(missing);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.kind(), InputKind::kRecords);
+    EXPECT_EQ(e.file(), missing);
+    EXPECT_EQ(e.line(), 0);
+    EXPECT_NE(e.reason().find("cannot open the record file"), std::string::npos) << e.reason();
+  }
+  try {
+    ReadRecords(dir.path().string());
+    ADD_FAILURE() << "no error for a directory";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.kind(), InputKind::kRecords);
+    EXPECT_EQ(e.line(), 0);
+    EXPECT_NE(e.reason().find("directory"), std::string::npos) << e.reason();
+  }
+}
+
+TEST(RecordsErrors, EmptyFile) {
+  TempDir dir;
+  const std::string path = dir.Write("empty.csv", "");
+  try {
+    ReadRecords(path);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.kind(), InputKind::kRecords);
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.line(), 0);
+    EXPECT_NE(e.reason().find("empty"), std::string::npos) << e.reason();
+  }
+  ExpectRecordsError("", 0, "empty");
+  ExpectRecordsError("\n  \n", 0, "empty");
+  ExpectRecordsError("# only a comment\n\n", 0, "no header row");
+}
+
+TEST(RecordsErrors, ReadRecordsReportsLinesOfTheFile) {
+  TempDir dir;
+  const std::string path = dir.Write("bad.csv", "# c\ndistance_m,time\n50,21.98\n100,4x.30\n");
+  try {
+    ReadRecords(path);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.line(), 4);
+    EXPECT_NE(e.reason().find("'4x.30' is not a time"), std::string::npos) << e.reason();
+    EXPECT_NE(std::string(e.what()).find(path + ":4: "), std::string::npos) << e.what();
+  }
+}
+
+TEST(RecordsErrors, HeaderProblems) {
+  ExpectRecordsError("# c\ntime,athlete\n21.98,x\n", 2, "missing required column 'distance_m'");
+  ExpectRecordsError("distance_m,athlete\n50,x\n", 1, "missing required column 'time'");
+  // A file without its header: the first data row is read as one.
+  ExpectRecordsError("50,21.98\n100,48.30\n", 1, "unknown column '50'");
+  ExpectRecordsError("distance_m,time,speed\n50,21.98,2.3\n", 1, "unknown column 'speed'");
+  ExpectRecordsError("distance_m,time,Time\n50,21.98,21.98\n", 1, "duplicate column 'time'");
+  ExpectRecordsError("distance_m,distance_yd,time\n50,50,21.98\n", 1,
+                     "both 'distance_m' and 'distance_yd'");
+  ExpectRecordsError("distance_m,,time\n50,,21.98\n", 1, "column 2 of the header has no name");
+}
+
+TEST(RecordsErrors, NoRecords) {
+  ExpectRecordsError("# c\ndistance_m,time\n# nothing else\n", 2, "no records");
+}
+
+TEST(RecordsErrors, FieldCount) {
+  ExpectRecordsError("distance_m,time,athlete\n50,21.98,x\n100,48.30,van den Hoogenband, P.\n", 3,
+                     "row has 4 fields but the header (line 1) has 3 columns");
+  ExpectRecordsError("distance_m,time,athlete\n50,21.98\n", 2, "row has 2 fields");
+}
+
+TEST(RecordsErrors, MalformedCsv) {
+  ExpectRecordsError("distance_m,time,athlete\n50,21.98,\"x\"y\n", 2, "malformed CSV");
+  ExpectRecordsError("distance_m,time,athlete\n50,21.98,x\n100,48.30,\"open\n", 3, "never closed");
+}
+
+TEST(RecordsErrors, BadDistance) {
+  ExpectRecordsError("distance_m,time\n50,21.98\n1OO,48.30\n", 3, "distance '1OO' is not a number");
+  ExpectRecordsError("distance_m,time\n-50,21.98\n", 2, "distance '-50' is negative");
+  ExpectRecordsError("distance_m,time\n0,21.98\n", 2, "distance '0' is zero");
+  ExpectRecordsError("distance_m,time\ninf,21.98\n", 2, "is not a number");
+  ExpectRecordsError("distance_m,time\nnan,21.98\n", 2, "is not a number");
+  ExpectRecordsError("distance_m,time\n,21.98\n", 2, "distance is empty");
+  ExpectRecordsError("distance_m,time\n20000,5:00:00\n", 2, "above 10000 m");
+  ExpectRecordsError("distance_yd,time\n11000,3:00:00\n", 2, "11000 yd is above 10000 m");
+}
+
+TEST(RecordsErrors, BadTime) {
+  ExpectRecordsError("distance_m,time\n50,21.98\n200,1:7x.35\n", 3,
+                     "time '1:7x.35' is not a time (expected seconds such as 48.30 or m:ss.hh "
+                     "such as 1:45.35)");
+  ExpectRecordsError("distance_m,time\n200,1:75.00\n", 2, "seconds must be below 60");
+  ExpectRecordsError("distance_m,time\n50,-21.98\n", 2, "negative");
+  ExpectRecordsError("distance_m,time\n50,0.00\n", 2, "zero");
+  ExpectRecordsError("distance_m,time\n50,\n", 2, "time is empty");
+  ExpectRecordsError("distance_m,time\n50,inf\n", 2, "not a time");
+  ExpectRecordsError("distance_m,time\n50,21.98 s\n", 2, "not a time");
+}
+
+TEST(RecordsErrors, AbsurdSpeeds) {
+  ExpectRecordsError("distance_m,time\n50,21.98\n100,18.00\n", 3, "faster than 3 m/s");
+  // 200 yd written as metres, or a time in minutes: too slow.
+  ExpectRecordsError("distance_m,time\n50,21.98\n100,600\n", 3, "slower than 0.2 m/s");
+  ExpectRecordsError("distance_yd,time\n50,10.00\n", 2, "mean speed 4.57 m/s");
+}
+
+TEST(RecordsErrors, UnknownPool) {
+  ExpectRecordsError("distance_m,time,pool\n50,21.98,LCM\n100,48.30,OWS\n", 3,
+                     "unknown pool 'OWS'");
+}
+
+TEST(RecordsErrors, DuplicateDistance) {
+  ExpectRecordsError("distance_m,time\n50,21.98\n100,48.30\n50,22.10\n", 4,
+                     "duplicate distance 50 m (lines 2 and 4)");
+  ExpectRecordsError("set,distance_m,time\na,50,21.98\nb,50,22.10\na,50,22.00\n", 4,
+                     "duplicate distance 50 m in set 'a' (lines 2 and 4)");
+}
+
+TEST(RecordsErrors, TimesMustGrowWithDistance) {
+  ExpectRecordsError("distance_m,time\n50,21.98\n100,1:10.00\n200,1:09.00\n", 4,
+                     "time 1:09.00 for 200 m is not longer than 1:10.00 for 100 m (line 3)");
+  ExpectRecordsError("distance_m,time\n200,1:10.00\n100,1:10.00\n", 2, "is not longer than");
+  // Within a set only: another set may hold faster times.
+  EXPECT_NO_THROW(
+      ParseRecords("set,distance_m,time\nm,100,48.30\nw,50,24.05\nm,50,21.98\n", "mem.csv"));
+  ExpectRecordsError("set,distance_m,time\nm,100,1:10.00\nw,50,24.05\nm,200,1:09.50\n", 4,
+                     "in set 'm' is not longer than");
+}
+
+TEST(RecordsErrors, BadSplits) {
+  ExpectRecordsError("distance_m,time,splits\n200,1:42.00,24.23;50.12;50.00;1:42.00\n", 2,
+                     "split 3 (50.00) is not after split 2");
+  ExpectRecordsError("distance_m,time,splits\n100,46.91,22.17;47.50\n", 2,
+                     "split 2 (47.50) is after the final time 46.91 s");
+  ExpectRecordsError("distance_m,time,splits\n100,46.91,22.1x\n", 2,
+                     "split 1: time '22.1x' is not a time");
+}
+
+}  // namespace
+}  // namespace swimfit
