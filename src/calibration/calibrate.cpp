@@ -13,6 +13,11 @@
 namespace swimfit {
 namespace {
 
+// A continuation (local) inner solve counts as confirmed when the global
+// solve at the same E0 gives the same residual to this absolute tolerance
+// (1e-9 relative distance error is 0.1 um on 100 m).
+constexpr double kConfirmTolerance = 1e-9;
+
 ceres::Solver::Options LeastSquaresOptions() {
   ceres::Solver::Options options;
   options.minimizer_type = ceres::TRUST_REGION;
@@ -152,7 +157,7 @@ CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
   for (bool continuation : {true, false}) {
     E0 = 0.5 * (interval.first + interval.second);
     ceres::Problem problem;
-    std::vector<const OptimalRecordResidual*> residuals;
+    std::vector<const OptimalRecordResidual*> residuals;  // owned by `problem`
     for (const auto& r : records) {
       auto* residual = new OptimalRecordResidual(structure, model.a, model.b, r.distance_m,
                                                  r.time_s, kind, options);
@@ -164,8 +169,9 @@ CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
     problem.SetParameterUpperBound(&E0, 0, interval.second);
     ceres::Solve(LeastSquaresOptions(), &problem, &summary);
     const bool confirmed =
-        std::all_of(residuals.begin(), residuals.end(),
-                    [&](const OptimalRecordResidual* r) { return r->ConfirmedGlobal(E0); });
+        std::all_of(residuals.begin(), residuals.end(), [&](const OptimalRecordResidual* r) {
+          return std::abs(r->Residual(E0) - r->GlobalResidual(E0)) <= kConfirmTolerance;
+        });
     if (!confirmed && continuation) continue;
     out.status = StatusOf(summary);
     out.cost = summary.final_cost;
@@ -198,26 +204,31 @@ GridFit FitEnergyOnGrid(const std::vector<Structure>& candidates, const ModelPar
           structure, model.a, model.b, r.distance_m, r.time_s, kind, options));
     }
     double best_E0 = 0.0, best_cost = std::numeric_limits<double>::infinity();
-    // Continuation along the grid, confirmed globally at every grid point the
-    // scan would pick; without confirmation the scan is redone globally.
+    // Continuation along the grid, the picked point confirmed by global inner
+    // solves; without confirmation the scan is redone globally.
     for (bool continuation : {true, false}) {
       best_cost = std::numeric_limits<double>::infinity();
+      std::vector<double> best_residuals;
       for (auto& res : residuals) res->set_continuation(continuation);
       for (long k = first; k <= last; ++k) {
         const double E0 = k * step;
         double cost = 0.0;
+        std::vector<double> rs;
         for (const auto& res : residuals) {
-          const double r = res->Residual(E0);
-          cost += 0.5 * r * r;
+          rs.push_back(res->Residual(E0));
+          cost += 0.5 * rs.back() * rs.back();
         }
         if (cost < best_cost * (1.0 - 1e-12)) {
           best_cost = cost;
           best_E0 = E0;
+          best_residuals = rs;
         }
       }
-      const bool confirmed = std::all_of(residuals.begin(), residuals.end(), [&](const auto& r) {
-        return r->ConfirmedGlobal(best_E0);
-      });
+      bool confirmed = true;
+      for (std::size_t i = 0; i < residuals.size(); ++i) {
+        confirmed = confirmed && std::abs(best_residuals[i] - residuals[i]->GlobalResidual(
+                                                                 best_E0)) <= kConfirmTolerance;
+      }
       if (confirmed || !continuation) break;
     }
     out.best_per_candidate.emplace_back(structure, best_E0);

@@ -5,27 +5,17 @@
 
 namespace swimfit {
 
-CandidateSolution OptimalRecordResidual::Solve(const ModelParameters& p) const {
-  CandidateSolution at = continuation_ && !last_fractions_.empty()
-                             ? RefineCandidate(structure_, p, time_, last_fractions_, options_)
-                             : SolveCandidate(structure_, p, time_, options_);
-  last_fractions_ = at.fractions;
-  return at;
-}
-
-bool OptimalRecordResidual::ConfirmedGlobal(double E0) const {
-  if (kind_ == ResidualKind::kTime) return true;  // MinimumTime always solves globally
-  const ModelParameters p{a_, b_, E0};
-  const double local = Solve(p).distance;
-  const double global = SolveCandidate(structure_, p, time_, options_).distance;
-  return global <= local + 1e-9 * std::abs(local);
-}
-
 double OptimalRecordResidual::Residual(double E0, double* derivative) const {
+  return Compute(E0, derivative, !continuation_ || last_fractions_.empty(), continuation_);
+}
+
+double OptimalRecordResidual::Compute(double E0, double* derivative, bool global,
+                                      bool remember) const {
   const ModelParameters p{a_, b_, E0};
   if (kind_ == ResidualKind::kTime) {
     // T*(d) - t. The optimal value D*(tf; E0) at the solution found for
     // tf = T* gives both partial derivatives at once (envelope theorem).
+    // MinimumTime solves globally at every step of its root search.
     CandidateSolution at;
     const double T = MinimumTime(structure_, p, distance_, options_, &at);
     if (derivative) {
@@ -35,7 +25,10 @@ double OptimalRecordResidual::Residual(double E0, double* derivative) const {
     }
     return T - time_;
   }
-  const CandidateSolution at = Solve(p);
+  const CandidateSolution at =
+      global ? SolveCandidate(structure_, p, time_, options_)
+             : RefineCandidate(structure_, p, time_, last_fractions_, options_);
+  if (remember) last_fractions_ = at.fractions;
   using Jet1 = ceres::Jet<double, 1>;
   const Jet1 D = OptimalDistance(at, a_, Jet1(b_), Jet1(E0, 0), Jet1(time_));
   const double scale = kind_ == ResidualKind::kRelative ? 1.0 / distance_ : 1.0;

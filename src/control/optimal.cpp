@@ -288,14 +288,16 @@ CandidateSolution SolveCandidate(const Structure& structure, const ModelParamete
   if (!(tf > 0.0) || !std::isfinite(tf)) {
     throw std::invalid_argument("SolveCandidate: tf must be positive and finite");
   }
-  if (structure == Structure::Parse("1,uc,0")) return SolveCruiseGlide(p, tf);
+  static const Structure kCruiseGlide = Structure::Parse("1,uc,0");
+  if (structure == kCruiseGlide) return SolveCruiseGlide(p, tf);
   if (structure.free_arcs() == 0) return Finish(structure, {}, p, tf, "closed form", options);
   return PolishAndSnap(structure, p, tf, GridStarts(structure, p, tf, options), options);
 }
 
 CandidateSolution RefineCandidate(const Structure& structure, const ModelParameters& p, double tf,
                                   const std::vector<double>& start, const SolverOptions& options) {
-  if (start.size() != structure.free_arcs() || structure == Structure::Parse("1,uc,0") ||
+  static const Structure kCruiseGlide = Structure::Parse("1,uc,0");
+  if (start.size() != structure.free_arcs() || structure == kCruiseGlide ||
       structure.free_arcs() == 0) {
     return SolveCandidate(structure, p, tf, options);
   }

@@ -68,15 +68,17 @@ class OptimalRecordResidual final : public ceres::SizedCostFunction<1, 1> {
 
   // Continuation: solve the inner problem locally from the previous call's
   // optimum instead of globally. A fit moves E0 in small steps, so this is
-  // what makes all ten candidates affordable; ConfirmedGlobal() then checks
-  // the end point against a global solve.
+  // what makes all ten candidates affordable; callers check the end point
+  // against GlobalResidual().
   void set_continuation(bool on) { continuation_ = on; }
-  // True when the global solve at E0 swims no farther than the local one
-  // (within 1e-9 relative): the continuation did not lose the optimum.
-  bool ConfirmedGlobal(double E0) const;
+  // The residual at E0 from a global inner solve, whatever the continuation
+  // setting; leaves the continuation state alone.
+  double GlobalResidual(double E0) const { return Compute(E0, nullptr, true, false); }
 
  private:
-  CandidateSolution Solve(const ModelParameters& p) const;
+  // `global`: solve the inner problem globally; `remember`: keep its optimum
+  // as the next continuation start.
+  double Compute(double E0, double* derivative, bool global, bool remember) const;
 
   Structure structure_;
   double a_, b_, distance_, time_;
