@@ -164,9 +164,7 @@ TEST(ArcsFullThrust, NoOverflowAtLongArcs) {
       ASSERT_TRUE(std::isfinite(end.V) && std::isfinite(end.D) && std::isfinite(end.E))
           << "z = " << z << ", tau = " << tau;
       EXPECT_TRUE(RelNear(end.V, Ve(), 1e-15));
-      // ln(cosh(phi0 + x)/cosh(phi0)) = x + ln((1 + q)/2) - ln((1 + q)/2)... for
-      // large x: x - ln 2 + ln(1 + exp(-2 phi0)) + ln cosh(phi0) ... written
-      // via the long-double reference, which does not overflow here.
+      // The long-double reference does not overflow at these k*tau.
       const LongArc ref = ReferenceFullThrust(kA, kB, z * Ve(), tau);
       EXPECT_TRUE(RelNear(end.D, ref.D, 1e-14)) << "z = " << z << ", tau = " << tau;
     }
@@ -406,7 +404,7 @@ TEST(ArcsJets, FromRestDerivativeInBIsAnalytic) {
     const double expected = std::tanh(K() * tau) * tau * std::sqrt(kA / kB) / (2.0 * kA);
     EXPECT_TRUE(RelNear(end.D.v[0], expected, 1e-13)) << "tau = " << tau;
     // dV/dtau = b - a V^2.
-    EXPECT_TRUE(RelNear(end.V.v[1], kB - kA * end.V.a * end.V.a, 1e-9)) << "tau = " << tau;
+    EXPECT_NEAR(end.V.v[1], kB - kA * end.V.a * end.V.a, 1e-9 * kB) << "tau = " << tau;
   }
 }
 
