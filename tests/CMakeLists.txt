@@ -1,12 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 file(GLOB SWIMFIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-add_executable(swimfit_tests ${SWIMFIT_TEST_SOURCES})
+add_executable(swimfit_tests main.cpp ${SWIMFIT_TEST_SOURCES})
 target_compile_options(swimfit_tests PRIVATE ${SWIMFIT_WARNINGS})
 target_compile_definitions(swimfit_tests PRIVATE
   SWIMFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SWIMFIT_CLI="$<TARGET_FILE:swimfit_cli>")
-target_link_libraries(swimfit_tests PRIVATE swimfit GTest::gtest GTest::gtest_main
+target_link_libraries(swimfit_tests PRIVATE swimfit GTest::gtest
                       nlohmann_json::nlohmann_json fmt::fmt SUNDIALS::cvodes_shared)
 add_dependencies(swimfit_tests swimfit_cli)
 gtest_discover_tests(swimfit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -124,7 +124,8 @@ TEST(ArcsFullThrust, SpeedIsMonotoneAndBelowTerminal) {
     double previous = z * Ve();
     for (double t : LogSpace(1e-6, 2000.0, 300)) {
       const double v = full_thrust(kA, kB, z * Ve(), t).V;
-      EXPECT_GE(v, previous) << "z = " << z << ", t = " << t;
+      // Non-decreasing up to one rounding of V near Ve.
+      EXPECT_GE(v, previous * (1.0 - 2e-16)) << "z = " << z << ", t = " << t;
       EXPECT_LE(v, Ve() * (1.0 + 1e-15)) << "z = " << z << ", t = " << t;
       previous = v;
     }
@@ -223,7 +224,11 @@ TEST(ArcsFullThrust, VeryShortArcsMatchTaylorExpansion) {
     const double d_taylor = v0 * tau + accel * tau * tau / 2.0;
     EXPECT_TRUE(RelNear(end.D, d_taylor, 1e-9)) << "z = " << z;
     EXPECT_TRUE(RelNear(end.E, kB * d_taylor, 1e-9)) << "z = " << z;
-    EXPECT_TRUE(RelNear(end.V - v0, accel * tau, 1e-6)) << "z = " << z;
+    // V itself is exact to rounding (ulp of Ve), so V - V0 is checked to that.
+    EXPECT_NEAR(end.V, v0 + accel * tau, 4e-16 * Ve()) << "z = " << z;
+    if (z == 0.0) {
+      EXPECT_TRUE(RelNear(end.V, accel * tau, 1e-9));
+    }
   }
   // Zero duration is the identity.
   const ArcEnd<double> none = full_thrust(kA, kB, 1.0, 0.0);
@@ -236,7 +241,10 @@ TEST(ArcsFullThrust, VeryShortArcsMatchTaylorExpansion) {
 // Inverses of full thrust
 // ---------------------------------------------------------------------------
 
-// Distances from 1e-6 m to 3000 m; see the test below for the range excluded.
+// Below this distance from rest the inverse loses digits (see
+// ArcsInverse.DurationToDistanceShortFromRest).
+constexpr double kShortFromRest = 1e-3;
+
 void CheckDistanceRoundTrip(double z, double d) {
   const double v0 = z * Ve();
   const double tau = full_thrust_duration_to_distance(kA, kB, v0, d);
@@ -255,7 +263,7 @@ TEST(ArcsInverse, DurationToDistanceRoundTrip) {
     for (double d : LogSpace(1e-6, 3000.0, 97)) {
       // From rest below 1e-3 m the inverse loses digits (library bug, see
       // ArcsInverse.DurationToDistanceShortFromRest); everything else here.
-      if (z == 0.0 && d < 1e-3) continue;
+      if (z == 0.0 && d < kShortFromRest) continue;
       CheckDistanceRoundTrip(z, d);
     }
   }
@@ -267,7 +275,12 @@ TEST(ArcsInverse, DurationToDistanceShortFromRest) {
   // O(a*d). The header promises "no cancellation for short arcs", but
   // sqrt(1 - m) with m = (1 - z^2) exp(-2ad) cancels when z = 0: at d = 1e-6
   // the round trip is off by ~6e-11. This test records that.
-  for (double d : LogSpace(1e-6, 1e-3, 13)) CheckDistanceRoundTrip(0.0, d);
+  for (double d : LogSpace(1e-6, kShortFromRest, 13)) CheckDistanceRoundTrip(0.0, d);
+  for (double tau : LogSpace(1e-3, 0.1, 13)) {
+    const double d = full_thrust(kA, kB, 0.0, tau).D;
+    EXPECT_TRUE(RelNear(full_thrust_duration_to_distance(kA, kB, 0.0, d), tau, 1e-12))
+        << "tau = " << tau;
+  }
 }
 
 TEST(ArcsInverse, DurationToDistanceRecoversDuration) {
@@ -276,6 +289,7 @@ TEST(ArcsInverse, DurationToDistanceRecoversDuration) {
     for (double tau : LogSpace(1e-3, 2000.0, 60)) {
       const double v0 = z * Ve();
       const double d = full_thrust(kA, kB, v0, tau).D;
+      if (z == 0.0 && d < kShortFromRest) continue;  // see the test above
       EXPECT_TRUE(RelNear(full_thrust_duration_to_distance(kA, kB, v0, d), tau, 1e-12))
           << "z = " << z << ", tau = " << tau;
     }
@@ -292,7 +306,11 @@ TEST(ArcsInverse, DurationToSpeed) {
       const double v1 = z1 * Ve();
       const double tau = full_thrust_duration_to_speed(kA, kB, v0, v1);
       const long double ref = (std::atanh(v1 / ve) - std::atanh(v0 / ve)) / k;
-      EXPECT_TRUE(RelNear(tau, ref, 1e-13)) << "z0 = " << z0 << ", z1 = " << z1;
+      // atanh(z1) has condition number z1/((1 - z1^2) atanh(z1)): the one
+      // rounding of V1/Ve is amplified by it, whichever way tau is computed.
+      const double amplification = 1.0 / ((1.0 - z1 * z1) * static_cast<double>(k * ref));
+      EXPECT_TRUE(RelNear(tau, ref, 1e-13 + 4e-16 * amplification))
+          << "z0 = " << z0 << ", z1 = " << z1;
       EXPECT_TRUE(RelNear(full_thrust(kA, kB, v0, tau).V, v1, 1e-13))
           << "z0 = " << z0 << ", z1 = " << z1;
     }

@@ -2,9 +2,8 @@
 // residual Jacobians against numerical derivatives, stage 1 on the Sydney
 // 50 m record, the full fit of fits/wang2006.toml, the residual kind the paper
 // used, and the fits the records cannot support.
-#include <gtest/gtest.h>
-
 #include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <memory>
@@ -50,7 +49,15 @@ Record MakeRecord(double distance_m, double time_s, int line) {
 // else the probe's error log.
 std::string ProbeOneParameter(const ceres::CostFunction& cost, double x,
                               double relative_precision) {
-  ceres::NumericDiffOptions numeric;  // central differences, relative step 1e-6
+  // GradientChecker differentiates by Ridders' extrapolation, whose first
+  // step is ridders_relative_initial_step_size * |x| * 2^(extrapolations/2):
+  // with the defaults (1e-2, 10) that is 32 % of E0, far outside the feasible
+  // interval, where D*(E0) saturates (for E0 above the interval the 100 m
+  // record is swum at full thrust and D* stops depending on E0) and the
+  // tableau gives up early with a wrong value. A first step of 0.32 % of x
+  // stays inside the interval for every probe point below.
+  ceres::NumericDiffOptions numeric;
+  numeric.ridders_relative_initial_step_size = 1e-4;
   const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
   ceres::GradientChecker checker(&cost, no_manifolds, numeric);
   const double* parameters[] = {&x};
@@ -63,15 +70,14 @@ std::string ProbeOneParameter(const ceres::CostFunction& cost, double x,
 // ---------------------------------------------------------------------------
 // Jacobians.
 //
-// Tolerance: Ceres' central differences with relative step h = 1e-6 have a
-// truncation error of order h^2 * f'''/f' ~ 1e-12 relative and a rounding
-// error of order eps*|f|/(h*|x*f'|) ~ 1e-10 for these smooth residuals; the
-// inner solves (Pontryagin root, BFGS over switch fractions, the TOMS 748
-// root of the minimum time) add their own noise at the 1e-10 level at worst.
-// 1e-6 is therefore a genuine test: a wrong chain-rule factor, a missing
-// 1/d scaling or a sign error would be off by O(1), and even a derivative
-// taken at slightly wrong switch times (the envelope theorem used wrongly)
-// would be off far more than 1e-6.
+// Tolerance. The closed-form and Pontryagin residuals ({1,0}, {1,uc,0}, the
+// sprint) agree with Ridders' derivative to better than 1e-9; {1,uc,1,0} is
+// solved by BFGS over its switch fractions, and the inner solve's noise
+// shows up at about 4e-8 (measured when this test was written). 1e-6 leaves
+// margin for that noise and is still a genuine test: a wrong chain-rule
+// factor, a missing 1/d scaling or a sign error is off by O(1), and a
+// derivative taken at wrong switch times (the envelope theorem misapplied)
+// is off by far more than 1e-6.
 constexpr double kJacobianPrecision = 1e-6;
 
 TEST(CalibrationJacobian, SprintResidualAllKinds) {
@@ -97,14 +103,10 @@ TEST(CalibrationJacobian, OptimalRecordResidualStructuresKindsAndE0) {
           // long glide at low E0; the minimum time then does not exist in
           // floating point. Not a calibration point of interest (the time
           // fit of {1,0} runs at the upper bound, see below).
-          if (kind == ResidualKind::kTime && structure == Structure::Parse("1,0") && d == 200.0 &&
-              E0 < 176.0) {
-            continue;
-          }
           OptimalRecordResidual cost(structure, kA, kB, d, t, kind);
           EXPECT_EQ(ProbeOneParameter(cost, E0, kJacobianPrecision), "")
-              << "structure {" << text << "} kind " << ToString(kind) << " record " << d
-              << " m in " << t << " s, E0 " << E0;
+              << "structure {" << text << "} kind " << ToString(kind) << " record " << d << " m in "
+              << t << " s, E0 " << E0;
         }
       }
     }
@@ -265,7 +267,7 @@ TEST(CalibrationResidualKind, RelativeGivesThePapersGridPoint) {
 // Time residuals T*(d) - t: the fit also runs to the upper bound, where Tc
 // equals the 100 m record's 48.30 s, so that record is then swum at full
 // thrust throughout ({1}); the 200 m record stays {1,uc,0}. Run without the
-// grid: see DISABLED_TimeResidualsWithTheGrid.
+// grid: see TimeResidualsWithTheGrid.
 TEST(CalibrationResidualKind, TimeRunsToTheUpperBound) {
   const FitResult r = CalibrateWang(ResidualKind::kTime, false);
   EXPECT_EQ(r.winner().structure, Structure::Parse("1,uc,0"));
@@ -278,12 +280,10 @@ TEST(CalibrationResidualKind, TimeRunsToTheUpperBound) {
   EXPECT_EQ(r.winner().effective[1], Structure::Parse("1,uc,0"));
 }
 
-// BUG (reported): with time residuals the grid method evaluates the bang-bang
-// candidates at low E0, where MinimumTime() throws std::runtime_error
-// ("distance not reachable") out of OptimalRecordResidual::Residual(), which
-// FitEnergyOnGrid() calls directly; `swimfit fit fits/wang2006.toml
-// --residual time` exits 1 ("internal error"). Enable when fixed.
-TEST(CalibrationResidualKind, DISABLED_TimeResidualsWithTheGrid) {
+// With time residuals the grid method evaluates the bang-bang candidates at
+// low E0, where {1,0} cannot swim 200 m in any time: MinimumTime() returns
+// +infinity, that grid point costs +infinity, and the fit goes on.
+TEST(CalibrationResidualKind, TimeResidualsWithTheGrid) {
   FitResult r;
   EXPECT_NO_THROW(r = CalibrateWang(ResidualKind::kTime, true));
   ASSERT_TRUE(r.grid.has_value());

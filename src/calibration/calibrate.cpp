@@ -252,6 +252,16 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
                                  "stage 1 and at least one longer record for stage 2",
                                  records.records.size(), records.records.size() == 1 ? "" : "s"));
   }
+  // One record set per fit: a file with several (a `set` column naming more
+  // than one) is a batch file, and mixing sets would fit nonsense.
+  for (const auto& r : records.records) {
+    if (r.set != records.records.front().set) {
+      throw InputError(InputKind::kRecords, records.path, r.line,
+                       fmt::format("the file holds more than one record set ('{}' and '{}' in "
+                                   "the set column); a fit takes one set",
+                                   records.records.front().set, r.set));
+    }
+  }
   // Stage membership.
   std::vector<double> stage1 = spec.stage1_distances;
   if (stage1.empty()) stage1.push_back(records.records.front().distance_m);
@@ -264,8 +274,11 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
     }
   }
   std::sort(stage2.begin(), stage2.end());
-  const std::vector<Record> sprint = Select(records, stage1, "[stage1]", spec.path);
-  const std::vector<Record> longer = Select(records, stage2, "[stage2]", spec.path);
+  // Errors about the stages name the spec, or the records file when the fit
+  // was asked for without one (`swimfit fit --records`).
+  const std::string& stage_file = spec.path.empty() ? records.path : spec.path;
+  const std::vector<Record> sprint = Select(records, stage1, "[stage1]", stage_file);
+  const std::vector<Record> longer = Select(records, stage2, "[stage2]", stage_file);
   if (longer.empty()) {
     throw InputError(InputKind::kRecords, records.path, 0,
                      "no record left for stage 2: it needs a record longer than the sprint");
@@ -275,7 +288,7 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
   for (const auto& r : longer) {
     if (r.distance_m <= longest_sprint) {
       throw InputError(
-          InputKind::kSpec, spec.path, 0,
+          InputKind::kSpec, stage_file, 0,
           fmt::format("the {:g} m record is in stage 2 but not longer than the {:g} m sprint "
                       "record of stage 1",
                       r.distance_m, longest_sprint));

@@ -30,12 +30,15 @@ CandidateSolution Finish(const Structure& structure, std::vector<double> fractio
   // What the control is once arcs shorter than the tolerance are dropped and
   // equal neighbours merged ({1,0,1,0} without its first glide is {1,0}).
   // This also names the implicit glide of {1} after its energy runs out.
+  // A cruise at V = Ve to rounding (uc = 1) is full thrust.
   std::vector<ArcKind> kept;
   for (const auto& arc : sol.arcs) {
     if (arc.t_end - arc.t_start < options.collapse_tolerance) continue;
-    if (kept.empty() && arc.kind != ArcKind::kFull) continue;  // nothing happens at rest
-    if (!kept.empty() && kept.back() == arc.kind) continue;
-    kept.push_back(arc.kind);
+    const ArcKind kind =
+        arc.kind == ArcKind::kCruise && arc.u >= 1.0 - 1e-9 ? ArcKind::kFull : arc.kind;
+    if (kept.empty() && kind != ArcKind::kFull) continue;  // nothing happens at rest
+    if (!kept.empty() && kept.back() == kind) continue;
+    kept.push_back(kind);
   }
   if (kept.empty()) kept.push_back(ArcKind::kFull);
   sol.effective = Structure(std::move(kept));
@@ -339,7 +342,12 @@ double MinimumTime(const Structure& structure, const ModelParameters& p, double 
       hi *= 2.0;
       f_hi = excess(hi);
     }
-    if (f_hi < 0.0) throw std::runtime_error("MinimumTime: distance not reachable");
+    if (f_hi < 0.0) {
+      // Structures that end every powered arc early (e.g. {1,0}) glide ever
+      // more slowly: some distances are out of their reach in any time.
+      if (at) *at = SolveCandidate(structure, p, hi, options);
+      return std::numeric_limits<double>::infinity();
+    }
     const double f_lo = std::min(excess(lo), 0.0);
     std::uintmax_t max_iter = 200;
     const auto [t_lo, t_hi] = boost::math::tools::toms748_solve(

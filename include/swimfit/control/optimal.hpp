@@ -119,6 +119,8 @@ T OptimalDistance(const CandidateSolution& solution, double a, const T& b, const
 
 // Minimum time to swim `distance` within `structure`: the tf with
 // D*(tf) = distance (D* increases with tf). `at` receives the solution there.
+// Returns +infinity when the structure cannot swim `distance` in any time
+// (a {1,0} swimmer glides ever more slowly once the energy is gone).
 double MinimumTime(const Structure& structure, const ModelParameters& p, double distance,
                    const SolverOptions& options = {}, CandidateSolution* at = nullptr);
 

@@ -77,8 +77,10 @@ ArcEnd<T> full_thrust(const U& a, const T& b, const T& V0, const T& tau) {
   const T x = k * tau;
   const T th = tanh(x);
   ArcEnd<T> end;
-  // tanh addition formula: tanh(phi0 + x) with tanh(phi0) = z.
-  end.V = Ve * (z + th) / (1.0 + z * th);
+  // tanh addition formula, tanh(phi0 + x) with tanh(phi0) = z, written as
+  // the gain over V0 so that short arcs near Ve keep their digits:
+  // (z + th)/(1 + z*th) - z = th*(1 - z)*(1 + z)/(1 + z*th).
+  end.V = V0 + Ve * th * (1.0 - z) * (1.0 + z) / (1.0 + z * th);
   T log_cosh_ratio;
   if (x < kFullThrustLargeArgument) {
     const T s = sinh(0.5 * x);
@@ -95,7 +97,8 @@ ArcEnd<T> full_thrust(const U& a, const T& b, const T& V0, const T& tau) {
 // Duration of full thrust from V0 needed to swim the distance d >= 0.
 // Inverts full_thrust(): cosh(phi0 + x)/cosh(phi0) = exp(a*d), solved for
 // x = k*tau as x = a*d + log1p((1-z)*(-expm1(-2ad)) / (sqrt(1-(1-z^2)e^-2ad) + z)),
-// a form with no cancellation for short arcs or for z close to 1.
+// with 1-(1-z^2)e^-2ad = -expm1(-2ad) + z^2 e^-2ad: no cancellation for short
+// arcs (from rest or not) or for z close to 1.
 template <typename T, typename U>
 T full_thrust_duration_to_distance(const U& a, const T& b, const T& V0,
                                    const T& d) {
@@ -107,8 +110,11 @@ T full_thrust_duration_to_distance(const U& a, const T& b, const T& V0,
   const T k = sqrt(a * b);
   const T z = V0 / Ve;
   const T ad = a * d;
-  const T m = (1.0 - z * z) * exp(-2.0 * ad);
-  const T x = ad + log1p((1.0 - z) * (-expm1(-2.0 * ad)) / (sqrt(1.0 - m) + z));
+  // 1 - (1 - z^2)*exp(-2ad), written so that it keeps its digits for short
+  // distances from rest (where both terms are close to 1).
+  const T e = exp(-2.0 * ad);
+  const T one_minus_m = -expm1(-2.0 * ad) + z * z * e;
+  const T x = ad + log1p((1.0 - z) * (-expm1(-2.0 * ad)) / (sqrt(one_minus_m) + z));
   return x / k;
 }
 
@@ -128,11 +134,12 @@ T full_thrust_duration_to_speed(const U& a, const T& b, const T& V0,
   using std::sqrt;
   const T Ve = terminal_speed(a, b);
   const T k = sqrt(a * b);
-  // atanh(z1) - atanh(z0) = atanh((z1 - z0)/(1 - z0*z1)).
+  // atanh(z1) - atanh(z0) = atanh(w), w = (z1 - z0)/(1 - z0*z1), and
+  // atanh(w) = log1p(2w/(1 - w))/2 with 2w/(1 - w) = 2(z1 - z0)/((1 - z1)(1 + z0)),
+  // free of the cancellation in 1 - w for speeds close to Ve.
   const T z0 = V0 / Ve;
   const T z1 = V1 / Ve;
-  const T w = (z1 - z0) / (1.0 - z0 * z1);
-  return 0.5 * log1p(2.0 * w / (1.0 - w)) / k;
+  return 0.5 * log1p(2.0 * (z1 - z0) / ((1.0 - z1) * (1.0 + z0))) / k;
 }
 
 // ---------------------------------------------------------------------------

@@ -1,0 +1,480 @@
+// The swimfit command line, end to end: the real binary (SWIMFIT_CLI) run
+// through the shell with stdout and stderr captured to files. Every user
+// error must give its documented exit code (io/error.hpp), name the file and
+// line and the reason on stderr, and print nothing on stdout.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "swimfit/io/error.hpp"
+
+namespace swimfit {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kSource = SWIMFIT_SOURCE_DIR;
+const std::string kCli = SWIMFIT_CLI;
+const std::string kSydney = kSource + "/records/sydney2000_men_freestyle_lcm.csv";
+const std::string kTokyo = kSource + "/records/tokyo2020_men_freestyle_lcm.csv";
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void WriteFile(const fs::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+// Single-quotes `s` for the shell.
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      out += "'\\''";
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+// A fresh directory for one test, removed afterwards.
+class TempDir {
+ public:
+  TempDir() {
+    path_ = fs::temp_directory_path() /
+            ("swimfit_cli_" + std::to_string(::getpid()) + "_" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+  std::string Write(const std::string& name, const std::string& text) const {
+    WriteFile(path_ / name, text);
+    return (path_ / name).string();
+  }
+
+ private:
+  fs::path path_;
+};
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs `swimfit ARGS...` in the repository root (so that relative paths such
+// as fits/wang2006.toml work as in the README).
+RunResult RunCli(const std::vector<std::string>& args) {
+  static int counter = 0;
+  const fs::path base =
+      fs::temp_directory_path() /
+      ("swimfit_cli_run_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+  const fs::path out = base.string() + ".out";
+  const fs::path err = base.string() + ".err";
+  std::string command = "cd " + Quote(kSource) + " && " + Quote(kCli);
+  for (const auto& a : args) command += " " + Quote(a);
+  command += " >" + Quote(out.string()) + " 2>" + Quote(err.string());
+  const int status = std::system(command.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = ReadFile(out);
+  r.err = ReadFile(err);
+  std::error_code ec;
+  fs::remove(out, ec);
+  fs::remove(err, ec);
+  return r;
+}
+
+std::string Describe(const RunResult& r) {
+  return "exit " + std::to_string(r.exit_code) + "\n--- stdout:\n" + r.out.substr(0, 2000) +
+         "\n--- stderr:\n" + r.err;
+}
+
+bool Contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// A user error: the exit code, nothing on stdout, and one message on stderr
+// naming `where` ("file:line" or "file") and containing `reason`.
+void ExpectUserError(const RunResult& r, int exit_code, const std::string& where,
+                     const std::string& reason) {
+  EXPECT_EQ(r.exit_code, exit_code) << Describe(r);
+  EXPECT_EQ(r.out, "") << "partial output on stdout\n" << Describe(r);
+  EXPECT_TRUE(Contains(r.err, "swimfit: error: " + where + ": ")) << "want '" << where << "'\n"
+                                                                  << Describe(r);
+  EXPECT_TRUE(Contains(r.err, reason)) << "want '" << reason << "'\n" << Describe(r);
+}
+
+json ParseJson(const RunResult& r) {
+  try {
+    return json::parse(r.out);
+  } catch (const json::exception& e) {
+    ADD_FAILURE() << "stdout is not JSON: " << e.what() << "\n" << Describe(r);
+    return json();
+  }
+}
+
+// ---------------------------------------------------------------------------
+
+TEST(CliBasics, Version) {
+  const RunResult r = RunCli({"--version"});
+  EXPECT_EQ(r.exit_code, kExitOk) << Describe(r);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex(R"(^swimfit (\d+\.\d+\.\d+)\s*$)")))
+      << Describe(r);
+  // The same version as the JSON document carries.
+  const RunResult fit = RunCli({"fit", "fits/wang2006.toml", "--json"});
+  ASSERT_EQ(fit.exit_code, kExitOk) << Describe(fit);
+  EXPECT_EQ(ParseJson(fit).value("swimfit_version", ""), m[1].str());
+}
+
+TEST(CliBasics, Help) {
+  const RunResult r = RunCli({"--help"});
+  EXPECT_EQ(r.exit_code, kExitOk) << Describe(r);
+  EXPECT_TRUE(Contains(r.out, "fit")) << Describe(r);
+  EXPECT_TRUE(Contains(r.out, "check")) << Describe(r);
+}
+
+TEST(CliBasics, NoSubcommandFails) {
+  const RunResult r = RunCli({});
+  EXPECT_NE(r.exit_code, kExitOk) << Describe(r);
+  EXPECT_TRUE(Contains(r.err, "subcommand")) << Describe(r);
+}
+
+// ---------------------------------------------------------------------------
+// Fits that work.
+
+TEST(CliFit, PaperReport) {
+  const RunResult r = RunCli({"fit", "fits/wang2006.toml"});
+  ASSERT_EQ(r.exit_code, kExitOk) << Describe(r);
+  EXPECT_TRUE(Contains(r.out, "{1,uc,0}")) << Describe(r);
+  EXPECT_TRUE(Contains(r.out, "176")) << Describe(r);
+  EXPECT_TRUE(Contains(r.out, "winner: {1,uc,0}")) << Describe(r);
+  EXPECT_EQ(r.err, "") << Describe(r);
+}
+
+void ExpectNumber(const json& j, const std::string& key) {
+  ASSERT_TRUE(j.contains(key)) << key << " missing in " << j.dump().substr(0, 500);
+  EXPECT_TRUE(j[key].is_number()) << key << " = " << j[key].dump();
+}
+
+TEST(CliFit, PaperJson) {
+  const RunResult r = RunCli({"fit", "fits/wang2006.toml", "--json"});
+  ASSERT_EQ(r.exit_code, kExitOk) << Describe(r);
+  const json j = ParseJson(r);
+  ASSERT_TRUE(j.is_object());
+
+  ASSERT_TRUE(j.contains("model"));
+  for (const char* key : {"a", "b", "Ve", "r", "E0"}) ExpectNumber(j["model"], key);
+  EXPECT_DOUBLE_EQ(j["model"]["a"].get<double>(), 0.32);
+  EXPECT_NEAR(j["model"]["b"].get<double>(), 1.802483, 5e-7);
+  const double E0 = j["model"]["E0"].get<double>();
+  EXPECT_GT(E0, 176.0);
+  EXPECT_LT(E0, 177.0);
+
+  ASSERT_TRUE(j.contains("E0_interval"));
+  ASSERT_TRUE(j["E0_interval"].is_array());
+  ASSERT_EQ(j["E0_interval"].size(), 2u);
+  EXPECT_TRUE(j["E0_interval"][0].is_number());
+  EXPECT_TRUE(j["E0_interval"][1].is_number());
+  EXPECT_LT(j["E0_interval"][0].get<double>(), E0);
+  EXPECT_GT(j["E0_interval"][1].get<double>(), E0);
+
+  EXPECT_EQ(j.value("structure", ""), "1,uc,0");
+  ExpectNumber(j, "critical_time");
+  EXPECT_GT(j["critical_time"].get<double>(), 0.0);
+  EXPECT_LT(j["critical_time"].get<double>(), 48.30);
+
+  ASSERT_TRUE(j.contains("standard_errors"));
+  EXPECT_TRUE(j["standard_errors"].is_object());
+  EXPECT_TRUE(j["standard_errors"].contains("E0"));
+
+  ASSERT_TRUE(j.contains("solver"));
+  for (const char* stage : {"stage1", "stage2"}) {
+    ASSERT_TRUE(j["solver"].contains(stage)) << stage;
+    EXPECT_TRUE(j["solver"][stage].is_object()) << stage;
+  }
+
+  ASSERT_TRUE(j.contains("records"));
+  ASSERT_EQ(j["records"].size(), 3u);
+  int stage2 = 0;
+  for (const json& rec : j["records"]) {
+    for (const char* key : {"distance_m", "time", "stage", "predicted_distance", "relative_error",
+                            "predicted_time"}) {
+      ExpectNumber(rec, key);
+    }
+    const double d = rec["distance_m"].get<double>();
+    EXPECT_EQ(rec["stage"].get<int>(), d == 50.0 ? 1 : 2) << d;
+    if (rec["stage"].get<int>() != 2) continue;
+    ++stage2;
+    ASSERT_TRUE(rec.contains("plan")) << d;
+    for (const char* key : {"t1", "t2", "cruise_speed", "cruise_force"}) {
+      ExpectNumber(rec["plan"], key);
+    }
+    EXPECT_LT(rec["plan"]["t1"].get<double>(), rec["plan"]["t2"].get<double>());
+    EXPECT_LT(rec["plan"]["t2"].get<double>(), rec["time"].get<double>());
+  }
+  EXPECT_EQ(stage2, 2);
+}
+
+double FittedB(const RunResult& r) {
+  const json j = ParseJson(r);
+  if (!j.contains("model")) return 0.0;
+  return j["model"].value("b", 0.0);
+}
+
+TEST(CliFit, RecalibrateFromARecordFile) {
+  const RunResult r =
+      RunCli({"fit", "--records", "records/tokyo2020_men_freestyle_lcm.csv", "--json"});
+  ASSERT_EQ(r.exit_code, kExitOk) << Describe(r);
+  const json j = ParseJson(r);
+  EXPECT_EQ(j["records"].size(), 3u);
+  // Faster records, a stronger swimmer than Sydney's b = 1.8025.
+  const double b = FittedB(r);
+  EXPECT_GT(b, 1.81);
+  const RunResult report = RunCli({"fit", "--records", "records/tokyo2020_men_freestyle_lcm.csv"});
+  EXPECT_EQ(report.exit_code, kExitOk) << Describe(report);
+  EXPECT_TRUE(Contains(report.out, "winner:")) << Describe(report);
+
+  const RunResult drag = RunCli(
+      {"fit", "--records", "records/tokyo2020_men_freestyle_lcm.csv", "--drag", "0.47", "--json"});
+  ASSERT_EQ(drag.exit_code, kExitOk) << Describe(drag);
+  const json jd = ParseJson(drag);
+  EXPECT_DOUBLE_EQ(jd["model"]["a"].get<double>(), 0.47);
+  // More drag needs more force for the same 50 m.
+  EXPECT_GT(FittedB(drag), b + 0.1);
+}
+
+// ---------------------------------------------------------------------------
+// Bad record files.
+
+class CliBadRecords : public ::testing::Test {
+ protected:
+  // Writes `text` as bad.csv and fits it.
+  RunResult FitRecords(const std::string& text) {
+    path_ = dir_.Write("bad.csv", text);
+    return RunCli({"fit", "--records", path_});
+  }
+  TempDir dir_;
+  std::string path_;
+};
+
+TEST_F(CliBadRecords, MissingTimeColumn) {
+  const RunResult r = FitRecords("distance_m,athlete\n50,A\n100,B\n200,C\n");
+  ExpectUserError(r, kExitBadRecords, path_ + ":1", "missing required column 'time'");
+}
+
+TEST_F(CliBadRecords, UnparsableTime) {
+  const RunResult r =
+      FitRecords("# a comment\ndistance_m,time\n50,21.98\n100,4x8.30\n200,1:45.35\n");
+  ExpectUserError(r, kExitBadRecords, path_ + ":4", "'4x8.30' is not a time");
+}
+
+TEST_F(CliBadRecords, NegativeTime) {
+  const RunResult r = FitRecords("distance_m,time\n50,21.98\n\n100,-48.30\n200,1:45.35\n");
+  ExpectUserError(r, kExitBadRecords, path_ + ":4", "negative");
+}
+
+TEST_F(CliBadRecords, TimesNotGrowing) {
+  // Plausible speeds (1.25 and 2.56 m/s), but 100 m faster than 50 m.
+  const RunResult r = FitRecords("distance_m,time\n50,40.00\n100,39.00\n200,1:45.35\n");
+  ExpectUserError(r, kExitBadRecords, path_ + ":3", "times must grow with distance");
+}
+
+TEST_F(CliBadRecords, DuplicateDistance) {
+  const RunResult r = FitRecords("distance_m,time\n50,21.98\n100,48.30\n100,49.00\n");
+  ExpectUserError(r, kExitBadRecords, path_ + ":4", "duplicate distance 100 m");
+}
+
+TEST_F(CliBadRecords, OnlyOneRecord) {
+  const RunResult r = FitRecords("distance_m,time\n50,21.98\n");
+  // A problem of the whole file: no line number.
+  ExpectUserError(r, kExitBadRecords, path_, "1 record found");
+}
+
+// ---------------------------------------------------------------------------
+// Bad specs.
+
+class CliBadSpec : public ::testing::Test {
+ protected:
+  RunResult FitSpecText(const std::string& text) {
+    path_ = dir_.Write("bad.toml", text);
+    return RunCli({"fit", path_});
+  }
+  std::string Header() const { return "name = \"x\"\nrecords = \"" + kSydney + "\"\n"; }
+  TempDir dir_;
+  std::string path_;
+};
+
+TEST_F(CliBadSpec, TomlSyntaxError) {
+  const RunResult r = FitSpecText(Header() + "[model\na = 0.32\n");
+  ExpectUserError(r, kExitBadSpec, path_ + ":3", "TOML syntax error");
+}
+
+TEST_F(CliBadSpec, UnknownKey) {
+  const RunResult r = FitSpecText(Header() + "[model]\na = 0.32\ndrag = 0.3\n");
+  ExpectUserError(r, kExitBadSpec, path_ + ":5", "unknown key 'drag'");
+}
+
+TEST_F(CliBadSpec, BadResidual) {
+  const RunResult r = FitSpecText(Header() + "[stage2]\nresidual = \"squared\"\n");
+  ExpectUserError(r, kExitBadSpec, path_ + ":4", "unknown residual 'squared'");
+}
+
+TEST_F(CliBadSpec, MissingRecordsFile) {
+  const RunResult r = FitSpecText("name = \"x\"\nrecords = \"no_such_records.csv\"\n");
+  ExpectUserError(r, kExitBadSpec, path_ + ":2", "does not exist");
+}
+
+// ---------------------------------------------------------------------------
+// Records the model cannot explain, and bad options.
+
+// A fit takes one record set. A batch file with a `set` column checks the
+// order of times only within each set, so mixing sets could otherwise pair
+// set A's 50 m (40 s) with set B's faster 100 m (35 s), an empty E0 interval.
+// The fit refuses the mixed file instead (the interval check itself, exit 5,
+// is reachable only through the library: test_calibration.cpp).
+const char kMixedSets[] =
+    "distance_m,time,set\n"
+    "50,40.00,A\n"
+    "200,150.00,A\n"
+    "100,35.00,B\n";
+
+TEST(CliMixedSets, MoreThanOneSetExits3) {
+  TempDir dir;
+  const std::string path = dir.Write("batch.csv", kMixedSets);
+  const RunResult r = RunCli({"fit", "--records", path});
+  ExpectUserError(r, kExitBadRecords, path + ":4", "more than one record set");
+}
+
+TEST(CliOptions, BadResidual) {
+  const RunResult r = RunCli({"fit", "--records", kSydney, "--residual", "squared"});
+  EXPECT_EQ(r.exit_code, kExitUsage) << Describe(r);
+  EXPECT_EQ(r.out, "") << Describe(r);
+  EXPECT_TRUE(Contains(r.err, "--residual")) << Describe(r);
+  EXPECT_TRUE(Contains(r.err, "'squared'")) << Describe(r);
+}
+
+TEST(CliOptions, BadDrag) {
+  for (const char* drag : {"-0.32", "0"}) {
+    const RunResult r = RunCli({"fit", "--records", kSydney, "--drag", drag});
+    EXPECT_EQ(r.exit_code, kExitUsage) << drag << "\n" << Describe(r);
+    EXPECT_EQ(r.out, "") << Describe(r);
+    EXPECT_TRUE(Contains(r.err, "--drag")) << Describe(r);
+  }
+  // Not a number at all: CLI11's own conversion error, with CLI11's own exit
+  // code (io/error.hpp: CLI11 uses 100-127; ours stay below).
+  const RunResult r = RunCli({"fit", "--records", kSydney, "--drag", "abc"});
+  EXPECT_GE(r.exit_code, 100) << Describe(r);
+  EXPECT_LE(r.exit_code, 127) << Describe(r);
+  EXPECT_EQ(r.out, "") << Describe(r);
+  EXPECT_TRUE(Contains(r.err, "--drag")) << Describe(r);
+}
+
+// ---------------------------------------------------------------------------
+// --out DIR.
+
+std::vector<std::string> Entries(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+TEST(CliOut, WritesReportAndJson) {
+  TempDir dir;
+  const fs::path out = dir.path() / "results" / "sydney";  // parents are created
+  const RunResult r = RunCli({"fit", "fits/wang2006.toml", "--out", out.string()});
+  ASSERT_EQ(r.exit_code, kExitOk) << Describe(r);
+  EXPECT_EQ(Entries(out), (std::vector<std::string>{"fit.json", "report.txt"}))
+      << "no temporary files may be left behind";
+  EXPECT_EQ(ReadFile(out / "report.txt"), r.out);
+  const json j = json::parse(ReadFile(out / "fit.json"));
+  EXPECT_EQ(j.value("structure", ""), "1,uc,0");
+}
+
+TEST(CliOut, RefusesToOverwriteAnInput) {
+  TempDir dir;
+  // The records file is called fit.json and lives in the output directory:
+  // writing fit.json would destroy the input.
+  const fs::path input = dir.path() / "fit.json";
+  fs::copy_file(kSydney, input);
+  const std::string before = ReadFile(input);
+  const RunResult r = RunCli({"fit", "--records", input.string(), "--out", dir.path().string()});
+  ExpectUserError(r, kExitOutput, input.string(), "refusing to overwrite an input file");
+  EXPECT_EQ(ReadFile(input), before);
+  EXPECT_EQ(Entries(dir.path()), std::vector<std::string>{"fit.json"});
+}
+
+TEST(CliOut, FailedFitCreatesNothing) {
+  TempDir dir;
+  const std::string bad = dir.Write("bad.csv", "distance_m,time\n50,21.98\n100,-48.30\n");
+  const fs::path out = dir.path() / "out";
+  const RunResult r = RunCli({"fit", "--records", bad, "--out", out.string()});
+  EXPECT_EQ(r.exit_code, kExitBadRecords) << Describe(r);
+  EXPECT_FALSE(fs::exists(out)) << "a failed fit must not create its output directory";
+
+  // A file that reads but cannot be fitted, into an existing directory.
+  const std::string batch = dir.Write("batch.csv", kMixedSets);
+  fs::create_directories(out);
+  const RunResult mixed = RunCli({"fit", "--records", batch, "--out", out.string()});
+  EXPECT_EQ(mixed.exit_code, kExitBadRecords) << Describe(mixed);
+  EXPECT_TRUE(Entries(out).empty());
+}
+
+// ---------------------------------------------------------------------------
+// swimfit check.
+
+TEST(CliCheck, PaperSpecPasses) {
+  const RunResult r = RunCli({"check", "fits/wang2006.toml"});
+  EXPECT_EQ(r.exit_code, kExitOk) << Describe(r);
+  EXPECT_TRUE(Contains(r.out, "all fitted values within tolerance")) << Describe(r);
+}
+
+TEST(CliCheck, MovedValueFails) {
+  TempDir dir;
+  std::string spec = ReadFile(kSource + "/fits/wang2006.toml");
+  // Make the records path absolute: the copy lives elsewhere.
+  const std::regex records_line(R"(\nrecords = "[^"]*"\n)");
+  ASSERT_TRUE(std::regex_search(spec, records_line));
+  spec = std::regex_replace(spec, records_line, "\nrecords = \"" + kSydney + "\"\n",
+                            std::regex_constants::format_first_only);
+  // Move one expected value: r (1.5189...) to 1.6.
+  const std::regex r_line(R"(\nr = \{ value = [0-9.eE+-]+,)");
+  ASSERT_TRUE(std::regex_search(spec, r_line)) << "no expected r in the spec";
+  spec = std::regex_replace(spec, r_line, "\nr = { value = 1.6,",
+                            std::regex_constants::format_first_only);
+  const std::string path = dir.Write("moved.toml", spec);
+
+  const RunResult r = RunCli({"check", path});
+  EXPECT_EQ(r.exit_code, kExitRegression) << Describe(r);
+  EXPECT_TRUE(Contains(r.out, "REGRESSION")) << Describe(r);
+  // The row of the moved value fails and names it; b, for one, still passes.
+  std::smatch m;
+  EXPECT_TRUE(std::regex_search(r.out, m, std::regex(R"(\n  r +[^\n]*FAIL)"))) << Describe(r);
+  EXPECT_TRUE(std::regex_search(r.out, m, std::regex(R"(\n  b +[^\n]* ok\n)"))) << Describe(r);
+}
+
+}  // namespace
+}  // namespace swimfit

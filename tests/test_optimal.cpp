@@ -1,0 +1,641 @@
+// The optimal-control layer (include/swimfit/control/optimal.hpp) against
+// checks that do not share its search:
+//  * a dense brute-force search over the switch fractions of every candidate
+//    (the independent proof that each candidate's optimum is its true
+//    constrained optimum);
+//  * the Pontryagin facts for {1,uc,0}, solved again here from scratch in
+//    long double (one scalar equation in Vc, bisection);
+//  * critical time, collapses of the richer candidates into {1,uc,0}, the
+//    inverse problem (minimum time) and long-race numerics.
+#include <gtest/gtest.h>
+
+#include <ceres/jet.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "swimfit/control/optimal.hpp"
+#include "swimfit/control/structure.hpp"
+#include "swimfit/control/trajectory.hpp"
+#include "swimfit/model/arcs.hpp"
+
+namespace swimfit {
+namespace {
+
+// b fitted to the 50 m record (full thrust covers 50 m in 21.98 s at a = 0.32).
+constexpr double kPaperB = 1.8024826393679267;
+const ModelParameters kPaper{0.32, kPaperB, 176.0};
+const ModelParameters kSecond{0.32, 1.5, 120.0};
+const ModelParameters kThird{0.4, 2.2, 250.0};
+
+Structure S(const char* text) { return Structure::Parse(text); }
+
+double Evaluate(const Structure& structure, const std::vector<double>& s,
+                const ModelParameters& p, double tf) {
+  return EvaluateStructure<double>(structure, s.data(), p.a, p.b, p.E0, tf);
+}
+
+// ---------------------------------------------------------------------------
+// Brute force
+// ---------------------------------------------------------------------------
+
+// Zoom search around x: the best point of an n^k grid of half-width r
+// centred on x (clamped to the box, so faces are reached exactly) becomes the
+// new centre; the grid shrinks when the centre is already the best. Tracks
+// narrow ridges and kinks (the optima of these problems are both) without
+// derivatives.
+double ZoomSearch(const Structure& structure, const ModelParameters& p, double tf,
+                  std::vector<double> x, double fx, double r) {
+  const std::size_t k = x.size();
+  const int n = k == 1 ? 21 : k == 2 ? 9 : 5;
+  std::size_t total = 1;
+  for (std::size_t i = 0; i < k; ++i) total *= static_cast<std::size_t>(n);
+  std::vector<double> y(k);
+  for (int level = 0; level < 400 && r > 1e-12; ++level) {
+    std::vector<double> best = x;
+    double f_best = fx;
+    for (std::size_t index = 0; index < total; ++index) {
+      std::size_t rest = index;
+      for (std::size_t i = 0; i < k; ++i) {
+        const double offset = 2.0 * static_cast<double>(rest % n) / (n - 1) - 1.0;
+        y[i] = std::clamp(x[i] + r * offset, 0.0, 1.0);
+        rest /= n;
+      }
+      const double fy = Evaluate(structure, y, p, tf);
+      if (fy > f_best) {
+        f_best = fy;
+        best = y;
+      }
+    }
+    if (f_best > fx) {
+      x = best;
+      fx = f_best;
+    } else {
+      r *= 0.5;
+    }
+  }
+  return fx;
+}
+
+// (1+1) random search with step-size adaptation; coordinates are clamped to
+// the box and sometimes snapped onto its faces, where collapsed optima live.
+double RandomSearch(const Structure& structure, const ModelParameters& p, double tf,
+                    std::vector<double> x, double fx, double max_radius, std::mt19937_64& rng) {
+  const std::size_t k = x.size();
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::uniform_int_distribution<std::size_t> pick(0, k - 1);
+  auto perturb = [&](double xi, double radius, double snap) {
+    const double u = unit(rng);
+    if (u < 0.5 * snap) return 0.0;
+    if (u < snap) return 1.0;
+    return std::clamp(xi + radius * (2.0 * unit(rng) - 1.0), 0.0, 1.0);
+  };
+  double radius = max_radius;
+  const int iterations = k == 1 ? 2000 : 6000;
+  for (int it = 0; it < iterations; ++it) {
+    std::vector<double> y = x;
+    if (k == 1 || unit(rng) < 0.5) {
+      const std::size_t i = pick(rng);  // one coordinate: moves along faces
+      y[i] = perturb(x[i], radius, 0.1);
+    } else {
+      for (std::size_t i = 0; i < k; ++i) y[i] = perturb(x[i], radius, 0.05);
+    }
+    const double fy = Evaluate(structure, y, p, tf);
+    if (fy > fx) {
+      x = y;
+      fx = fy;
+      radius = std::min(max_radius, radius * 2.0);
+    } else {
+      radius = std::max(1e-13, radius * 0.99);
+    }
+  }
+  return fx;
+}
+
+// Nelder-Mead on the fractions clamped to the box: the simplex stretches
+// along the narrow curved ridges these problems have (a glide of a few ms at
+// the start traded against a slightly later end of full thrust).
+double NelderMead(const Structure& structure, const ModelParameters& p, double tf,
+                  std::vector<double>* x0, double step, int max_evals) {
+  const std::size_t k = x0->size();
+  auto f = [&](const std::vector<double>& x) {
+    std::vector<double> y(k);
+    for (std::size_t i = 0; i < k; ++i) y[i] = std::clamp(x[i], 0.0, 1.0);
+    return Evaluate(structure, y, p, tf);
+  };
+  std::vector<std::vector<double>> x(k + 1, *x0);
+  for (std::size_t i = 0; i < k; ++i) x[i + 1][i] += (*x0)[i] + step > 1.0 ? -step : step;
+  std::vector<double> fx(k + 1);
+  for (std::size_t i = 0; i <= k; ++i) fx[i] = f(x[i]);
+  int evals = static_cast<int>(k + 1);
+  std::vector<std::size_t> order(k + 1);
+  auto along = [&](const std::vector<double>& c, const std::vector<double>& w, double t) {
+    std::vector<double> y(k);
+    for (std::size_t i = 0; i < k; ++i) y[i] = c[i] + t * (w[i] - c[i]);
+    return y;
+  };
+  while (evals < max_evals) {
+    for (std::size_t i = 0; i <= k; ++i) order[i] = i;
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t i, std::size_t j) { return fx[i] > fx[j]; });
+    const std::size_t b = order.front(), w = order.back(), sw = order[k - 1];
+    double size = 0.0;
+    for (std::size_t i = 0; i <= k; ++i) {
+      for (std::size_t j = 0; j < k; ++j) size = std::max(size, std::fabs(x[i][j] - x[b][j]));
+    }
+    if (size < 1e-14) break;
+    std::vector<double> c(k, 0.0);
+    for (std::size_t i = 0; i <= k; ++i) {
+      if (i == w) continue;
+      for (std::size_t j = 0; j < k; ++j) c[j] += x[i][j] / k;
+    }
+    const std::vector<double> xr = along(c, x[w], -1.0);
+    const double fr = f(xr);
+    ++evals;
+    if (fr > fx[b]) {
+      const std::vector<double> xe = along(c, x[w], -2.0);
+      const double fe = f(xe);
+      ++evals;
+      if (fe > fr) {
+        x[w] = xe;
+        fx[w] = fe;
+      } else {
+        x[w] = xr;
+        fx[w] = fr;
+      }
+    } else if (fr > fx[sw]) {
+      x[w] = xr;
+      fx[w] = fr;
+    } else {
+      const std::vector<double> xc = fr > fx[w] ? along(c, xr, 0.5) : along(c, x[w], 0.5);
+      const double fc = f(xc);
+      ++evals;
+      if (fc > std::max(fr, fx[w])) {
+        x[w] = xc;
+        fx[w] = fc;
+      } else {
+        for (std::size_t i = 0; i <= k; ++i) {
+          if (i == b) continue;
+          x[i] = along(x[b], x[i], 0.5);
+          fx[i] = f(x[i]);
+          ++evals;
+        }
+      }
+    }
+  }
+  const auto b = static_cast<std::size_t>(std::max_element(fx.begin(), fx.end()) - fx.begin());
+  for (std::size_t i = 0; i < k; ++i) (*x0)[i] = std::clamp(x[b][i], 0.0, 1.0);
+  return fx[b];
+}
+
+// Brute force over the free fractions of `structure`: a uniform grid over
+// [0, 1]^k (endpoints included), then a zoom search, a random search (fixed
+// seed: deterministic) and Nelder-Mead from each of the best grid points.
+// Shares nothing with SolveCandidate but EvaluateStructure.
+double BruteForce(const Structure& structure, const ModelParameters& p, double tf) {
+  const std::size_t k = structure.free_arcs();
+  if (k == 0) return Evaluate(structure, {}, p, tf);
+  const int g = k == 1 ? 401 : k == 2 ? 61 : k == 3 ? 26 : 13;
+  std::size_t total = 1;
+  for (std::size_t i = 0; i < k; ++i) total *= static_cast<std::size_t>(g);
+  constexpr std::size_t kKeep = 12;
+  std::vector<std::pair<double, std::vector<double>>> best;
+  std::vector<double> s(k);
+  for (std::size_t index = 0; index < total; ++index) {
+    std::size_t rest = index;
+    for (std::size_t i = 0; i < k; ++i) {
+      s[i] = static_cast<double>(rest % g) / (g - 1);
+      rest /= g;
+    }
+    const double d = Evaluate(structure, s, p, tf);
+    if (best.size() < kKeep || d > best.back().first) {
+      best.emplace_back(d, s);
+      std::sort(best.begin(), best.end(),
+                [](const auto& x, const auto& y) { return x.first > y.first; });
+      if (best.size() > kKeep) best.pop_back();
+    }
+  }
+  std::mt19937_64 rng(20060101);
+  double overall = best.front().first;
+  const double spacing = 1.0 / (g - 1);
+  for (const auto& [d0, s0] : best) {
+    overall = std::max(overall, ZoomSearch(structure, p, tf, s0, d0, 2.0 * spacing));
+    overall = std::max(overall, RandomSearch(structure, p, tf, s0, d0, 2.0 * spacing, rng));
+    // Nelder-Mead restarts with shrinking simplices.
+    std::vector<double> x = s0;
+    for (double step : {2.0 * spacing, 1e-3, 1e-4, 1e-5, 1e-6, 1e-4, 1e-6}) {
+      const int evals = 600 * static_cast<int>(k);
+      overall = std::max(overall, NelderMead(structure, p, tf, &x, step, evals));
+    }
+  }
+  return overall;
+}
+
+void CheckAgainstBruteForce(const ModelParameters& p, double tf) {
+  for (const Structure& structure : PaperCandidates()) {
+    SCOPED_TRACE(structure.ToPaperString() + " at b = " + std::to_string(p.b) +
+                 ", E0 = " + std::to_string(p.E0) + ", tf = " + std::to_string(tf));
+    const CandidateSolution sol = SolveCandidate(structure, p, tf);
+    const double brute = BruteForce(structure, p, tf);
+    ASSERT_TRUE(std::isfinite(sol.distance));
+    // The solver's optimum is no worse than anything the brute force found...
+    EXPECT_GE(sol.distance, brute - 1e-7);
+    // ...and the brute force is dense enough to get close to it.
+    EXPECT_LE(sol.distance, brute + 1e-3);
+    // The solver's fractions do give its distance, inside the box.
+    ASSERT_EQ(sol.fractions.size(), structure.free_arcs());
+    for (double f : sol.fractions) {
+      EXPECT_GE(f, 0.0);
+      EXPECT_LE(f, 1.0);
+    }
+    EXPECT_DOUBLE_EQ(Evaluate(structure, sol.fractions, p, tf), sol.distance);
+    EXPECT_GE(sol.energy_left, -1e-9);
+  }
+}
+
+TEST(OptimalBruteForce, PaperAt100mRecord) { CheckAgainstBruteForce(kPaper, 48.30); }
+TEST(OptimalBruteForce, PaperAt200mRecord) { CheckAgainstBruteForce(kPaper, 105.35); }
+TEST(OptimalBruteForce, PaperJustAboveCriticalTime) {
+  CheckAgainstBruteForce(kPaper, CriticalTime(kPaper) + 0.4);
+}
+TEST(OptimalBruteForce, PaperBelowCriticalTime) { CheckAgainstBruteForce(kPaper, 30.0); }
+TEST(OptimalBruteForce, SecondParametersShort) { CheckAgainstBruteForce(kSecond, 60.0); }
+TEST(OptimalBruteForce, SecondParametersLong) { CheckAgainstBruteForce(kSecond, 150.0); }
+
+// ---------------------------------------------------------------------------
+// Pontryagin for {1,uc,0}
+// ---------------------------------------------------------------------------
+
+// The {1,uc,0} plan from Pontryagin's conditions, solved independently in
+// long double: full thrust from rest to Vc (t1 = atanh(Vc/Ve)/k, distance
+// -ln(1 - (Vc/Ve)^2)/(2a)), cruise to t2 = tf - 1/(2 a Vc), and the energy
+// balance b*D1 + a Vc^3 (t2 - t1) = E0, which fixes Vc (bisection).
+struct ReferencePlan {
+  long double vc, t1, t2, distance;
+};
+ReferencePlan PontryaginPlan(const ModelParameters& p, double tf) {
+  const long double a = p.a, b = p.b, ve = std::sqrt(b / a), k = std::sqrt(a * b);
+  auto plan = [&](long double vc) {
+    const long double z = vc / ve;
+    ReferencePlan out;
+    out.vc = vc;
+    out.t1 = std::atanh(z) / k;
+    out.t2 = tf - 1.0L / (2.0L * a * vc);
+    const long double d1 = -std::log1p(-z * z) / (2.0L * a);
+    out.distance = d1 + vc * (out.t2 - out.t1) + std::log(1.5L) / a;
+    return std::pair(out, b * d1 + a * vc * vc * vc * (out.t2 - out.t1) - p.E0);
+  };
+  long double lo = 1e-3L * ve, hi = ve * (1.0L - 1e-15L);
+  EXPECT_LT(plan(lo).second, 0.0L);
+  EXPECT_GT(plan(hi).second, 0.0L);
+  for (int i = 0; i < 200; ++i) {
+    const long double mid = 0.5L * (lo + hi);
+    (plan(mid).second < 0.0L ? lo : hi) = mid;
+  }
+  return plan(0.5L * (lo + hi)).first;
+}
+
+void CheckPontryagin(const ModelParameters& p, double tf) {
+  SCOPED_TRACE("b = " + std::to_string(p.b) + ", E0 = " + std::to_string(p.E0) +
+               ", tf = " + std::to_string(tf));
+  const Structure cg = S("1,uc,0");
+  const CandidateSolution sol = SolveCandidate(cg, p, tf);
+  ASSERT_EQ(sol.effective, cg);
+  ASSERT_EQ(sol.arcs.size(), 3u);
+  const auto& full = sol.arcs[0];
+  const auto& cruise_arc = sol.arcs[1];
+  const auto& glide_arc = sol.arcs[2];
+  const double vc = sol.CruiseSpeed();
+  ASSERT_GT(vc, 0.0);
+  // Full thrust ends when V reaches Vc, and the cruise holds Vc.
+  EXPECT_NEAR(full.V_end, vc, 1e-14 * vc);
+  EXPECT_NEAR(cruise_arc.V_end, vc, 1e-14 * vc);
+  EXPECT_NEAR(full.t_end, full_thrust_duration_to_speed(p.a, p.b, 0.0, vc), 1e-10);
+  EXPECT_NEAR(sol.CruiseForce(), p.a * vc * vc / p.b, 1e-14);
+  // The glide lasts 1/(2 a Vc) and ends at 2 Vc / 3.
+  EXPECT_NEAR(glide_arc.t_end - glide_arc.t_start, 1.0 / (2.0 * p.a * vc), 1e-9);
+  EXPECT_NEAR(glide_arc.t_end, tf, 1e-12 * tf);
+  EXPECT_NEAR(glide_arc.V_end, 2.0 * vc / 3.0, 1e-9);
+  EXPECT_NEAR(glide_arc.D_end - glide_arc.D_start, std::log(1.5) / p.a, 1e-8);
+  // The energy is gone when the glide starts: E(t2) = 0.
+  EXPECT_NEAR(cruise_arc.E_end, 0.0, 1e-10 * p.E0);
+  EXPECT_NEAR(sol.energy_left, 0.0, 1e-10 * p.E0);
+  // The plan matches the independent long-double solve.
+  const ReferencePlan ref = PontryaginPlan(p, tf);
+  EXPECT_NEAR(vc, static_cast<double>(ref.vc), 1e-11);
+  EXPECT_NEAR(full.t_end, static_cast<double>(ref.t1), 1e-9);
+  EXPECT_NEAR(cruise_arc.t_end, static_cast<double>(ref.t2), 1e-9);
+  EXPECT_NEAR(sol.distance, static_cast<double>(ref.distance), 1e-9);
+  const std::vector<double> switches = sol.SwitchTimes();
+  ASSERT_EQ(switches.size(), 2u);
+  EXPECT_NEAR(switches[0], static_cast<double>(ref.t1), 1e-9);
+  EXPECT_NEAR(switches[1], static_cast<double>(ref.t2), 1e-9);
+
+  // Sensitivities: finite differences of the solved optimum...
+  ModelParameters up = p, down = p;
+  const double h_e = 1e-3 * p.E0;
+  up.E0 += h_e;
+  down.E0 -= h_e;
+  const double dd_de0 =
+      (SolveCandidate(cg, up, tf).distance - SolveCandidate(cg, down, tf).distance) / (2 * h_e);
+  const double beta = 1.0 / (3.0 * p.a * vc * vc);
+  EXPECT_NEAR(dd_de0, beta, 1e-5 * beta);
+  const double h_t = 1e-3 * tf;
+  const double dd_dtf =
+      (SolveCandidate(cg, p, tf + h_t).distance - SolveCandidate(cg, p, tf - h_t).distance) /
+      (2 * h_t);
+  EXPECT_NEAR(dd_dtf, 2.0 * vc / 3.0, 1e-5 * vc);
+  ModelParameters bu = p, bd = p;
+  const double h_b = 1e-4 * p.b;
+  bu.b += h_b;
+  bd.b -= h_b;
+  const double dd_db =
+      (SolveCandidate(cg, bu, tf).distance - SolveCandidate(cg, bd, tf).distance) / (2 * h_b);
+  // ...and the envelope-theorem Jets at the optimal fractions.
+  using Jet3 = ceres::Jet<double, 3>;
+  const Jet3 d = OptimalDistance(sol, p.a, Jet3(p.b, 0), Jet3(p.E0, 1), Jet3(tf, 2));
+  EXPECT_NEAR(d.a, sol.distance, 1e-12 * sol.distance);
+  EXPECT_NEAR(d.v[1], beta, 1e-8 * beta);
+  EXPECT_NEAR(d.v[1], dd_de0, 1e-5 * beta);
+  EXPECT_NEAR(d.v[2], 2.0 * vc / 3.0, 1e-9 * vc);
+  EXPECT_NEAR(d.v[0], dd_db, 1e-5 * std::fabs(dd_db));
+  // The optimum is stationary in the free fraction (t1 / Tc).
+  using Jet1 = ceres::Jet<double, 1>;
+  const Jet1 s1(sol.fractions[0], 0);
+  const Jet1 d_s = EvaluateStructure<Jet1>(cg, &s1, p.a, Jet1(p.b), Jet1(p.E0), Jet1(tf));
+  EXPECT_NEAR(d_s.v[0], 0.0, 1e-7);
+  for (double delta : {-1e-3, 1e-3}) {
+    EXPECT_LT(Evaluate(cg, {sol.fractions[0] + delta}, p, tf), sol.distance);
+  }
+}
+
+TEST(OptimalPontryagin, PaperAt100mRecord) { CheckPontryagin(kPaper, 48.30); }
+TEST(OptimalPontryagin, PaperAt200mRecord) { CheckPontryagin(kPaper, 105.35); }
+TEST(OptimalPontryagin, SecondParameters) { CheckPontryagin(kSecond, 60.0); }
+TEST(OptimalPontryagin, ThirdParametersLongRace) { CheckPontryagin(kThird, 400.0); }
+
+TEST(OptimalPontryagin, PaperPlanAtPrintedPrecision) {
+  // Printed at tf = 48.30 s: switches at 2.54 s and 47.61 s, Vc = 2.27 m/s,
+  // uc = 0.92. With b fitted exactly (1.80248) t1 is 2.51 s; the printed
+  // 2.54 s comes from the rounded Ve = 2.37 m/s, i.e. b = 0.32 * 2.37^2 =
+  // 1.7974 (which also gives the printed Tc = 42.23 s).
+  const double half_digit = 0.005 + 1e-12;
+  const CandidateSolution sol = SolveCandidate(S("1,uc,0"), kPaper, 48.30);
+  const std::vector<double> t = sol.SwitchTimes();
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_NEAR(sol.CruiseSpeed(), 2.27, half_digit);
+  EXPECT_NEAR(sol.CruiseForce(), 0.92, half_digit);
+  EXPECT_NEAR(t[0], 2.51, half_digit);
+  EXPECT_NEAR(t[1], 47.61, half_digit);
+  EXPECT_NEAR(sol.distance, 107.55, half_digit);  // Table 1
+
+  const ModelParameters rounded{0.32, 0.32 * 2.37 * 2.37, 176.0};
+  const CandidateSolution sol_r = SolveCandidate(S("1,uc,0"), rounded, 48.30);
+  const std::vector<double> t_r = sol_r.SwitchTimes();
+  ASSERT_EQ(t_r.size(), 2u);
+  EXPECT_NEAR(t_r[0], 2.54, half_digit);
+  EXPECT_NEAR(t_r[1], 47.61, half_digit);
+  EXPECT_NEAR(sol_r.CruiseSpeed(), 2.27, half_digit);
+  EXPECT_NEAR(sol_r.CruiseForce(), 0.92, half_digit);
+  EXPECT_NEAR(CriticalTime(rounded), 42.23, half_digit);
+}
+
+// ---------------------------------------------------------------------------
+// Critical time
+// ---------------------------------------------------------------------------
+
+TEST(OptimalCriticalTime, ClosedForms) {
+  for (const ModelParameters& p : {kPaper, kSecond, kThird}) {
+    const double tc = CriticalTime(p);
+    const ArcEnd<double> end = full_thrust(p.a, p.b, 0.0, tc);
+    EXPECT_NEAR(end.E, p.E0, 1e-12 * p.E0);
+    EXPECT_NEAR(CriticalDistance(p), end.D, 1e-12 * end.D);
+    EXPECT_NEAR(CriticalDistance(p), p.E0 / p.b, 1e-12 * end.D);
+  }
+  // Paper: Tc = 42.23 s, Dmax = 98.32 m with the rounded b = 0.32 * 2.37^2.
+  const ModelParameters rounded{0.32, 0.32 * 2.37 * 2.37, 176.0};
+  EXPECT_NEAR(CriticalTime(rounded), 42.23, 0.005);
+  EXPECT_NEAR(CriticalDistance(rounded), 97.92, 0.005);  // 176 / 1.7974
+  // The printed Dmax = 98.32 m is E0/b with the printed b = 1.79.
+  EXPECT_NEAR(CriticalDistance({0.32, 1.79, 176.0}), 98.32, 0.005);
+  EXPECT_NEAR(CriticalTime(kPaper), 42.05, 0.005);
+}
+
+TEST(OptimalCriticalTime, FullThrustBelowCriticalTime) {
+  const Structure one = S("1");
+  for (const ModelParameters& p : {kPaper, kSecond}) {
+    const double tc = CriticalTime(p);
+    for (double tf : {0.5, 10.0, 0.5 * tc, 0.99 * tc, tc}) {
+      SCOPED_TRACE("b = " + std::to_string(p.b) + ", tf = " + std::to_string(tf));
+      const double full = full_thrust(p.a, p.b, 0.0, tf).D;
+      const OptimalSolution opt = SolveOptimal(PaperCandidates(), p, tf);
+      for (const CandidateSolution& c : opt.candidates) {
+        EXPECT_NEAR(c.distance, full, 1e-9) << c.structure.ToPaperString();
+        // Close to Tc the speed is Ve to rounding, so a "cruise" there has
+        // uc = 1 and is full thrust under another name (effective() may then
+        // read {1,uc}); anything with a real length is full thrust.
+        for (const auto& arc : c.arcs) {
+          if (arc.t_end - arc.t_start < c.collapse_tolerance) continue;
+          if (arc.t_start < tf) {
+            EXPECT_GE(arc.u, 1.0 - 1e-9) << c.structure.ToPaperString() << " is "
+                                         << c.effective.ToPaperString();
+          }
+        }
+        if (tf <= 0.5 * tc) {
+          EXPECT_EQ(c.effective, one) << c.structure.ToPaperString() << " is "
+                                      << c.effective.ToPaperString();
+        }
+      }
+      EXPECT_EQ(opt.best, 0u);
+      EXPECT_EQ(opt.winner().effective, one);
+      EXPECT_NEAR(opt.winner().distance, full, 1e-9);
+    }
+  }
+}
+
+TEST(OptimalCriticalTime, CruiseGlideCollapsesJustAboveCriticalTime) {
+  const Structure cg = S("1,uc,0");
+  for (const ModelParameters& p : {kPaper, kSecond}) {
+    const double tc = CriticalTime(p);
+    const ArcEnd<double> at_tc = full_thrust(p.a, p.b, 0.0, tc);
+    const double t_singular = tc + 1.0 / (2.0 * p.a * at_tc.V);
+    auto collapsed = [&](double tf) { return at_tc.D + glide(p.a, at_tc.V, tf - tc).D; };
+    for (double w : {0.01, 0.5, 0.99}) {
+      const double tf = tc + w * (t_singular - tc);
+      const CandidateSolution sol = SolveCandidate(cg, p, tf);
+      EXPECT_EQ(sol.effective, S("1,0")) << "tf = " << tf;
+      EXPECT_NEAR(sol.distance, collapsed(tf), 1e-10) << "tf = " << tf;
+      EXPECT_NEAR(sol.energy_left, 0.0, 1e-9);
+      EXPECT_EQ(sol.CruiseSpeed(), 0.0);
+      // No candidate does better than {1,0} here.
+      const OptimalSolution opt = SolveOptimal(PaperCandidates(), p, tf);
+      EXPECT_EQ(opt.winner().effective, S("1,0")) << "tf = " << tf;
+      EXPECT_NEAR(opt.winner().distance, collapsed(tf), 1e-9) << "tf = " << tf;
+    }
+    for (double extra : {0.1, 1.0, 30.0}) {
+      const double tf = t_singular + extra;
+      const CandidateSolution sol = SolveCandidate(cg, p, tf);
+      EXPECT_EQ(sol.effective, cg) << "tf = " << tf;
+      ASSERT_EQ(sol.arcs.size(), 3u);
+      EXPECT_GT(sol.arcs[1].t_end - sol.arcs[1].t_start, 1e-3);
+      // The real singular solution beats the collapsed {1,0}.
+      EXPECT_GT(sol.distance, collapsed(tf) + 1e-9) << "tf = " << tf;
+    }
+    // D* is continuous across Tc and across Tc + 1/(2 a V(Tc)): a jump would
+    // show as more than (top speed) * (the step).
+    for (double boundary : {tc, t_singular}) {
+      for (double eps : {1e-4, 1e-7}) {
+        const double lo = SolveCandidate(cg, p, boundary - eps).distance;
+        const double hi = SolveCandidate(cg, p, boundary + eps).distance;
+        EXPECT_GE(hi, lo) << "boundary = " << boundary;
+        EXPECT_LE(hi - lo, 2.0 * eps * p.Ve() + 1e-10) << "boundary = " << boundary;
+        const double best_lo = SolveOptimal(PaperCandidates(), p, boundary - eps).winner().distance;
+        const double best_hi = SolveOptimal(PaperCandidates(), p, boundary + eps).winner().distance;
+        EXPECT_GE(best_hi, best_lo - 1e-9) << "boundary = " << boundary;
+        EXPECT_LE(best_hi - best_lo, 2.0 * eps * p.Ve() + 1e-8) << "boundary = " << boundary;
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Collapses into {1,uc,0}
+// ---------------------------------------------------------------------------
+
+TEST(OptimalCollapses, RicherCandidatesCollapseIntoCruiseGlide) {
+  const Structure cg = S("1,uc,0");
+  for (double tf : {48.30, 105.35}) {
+    const CandidateSolution reference = SolveCandidate(cg, kPaper, tf);
+    for (const char* text :
+         {"1,uc,1,0", "1,0,uc,0", "1,0,uc,1,0", "1,0,1,uc,0", "1,uc,0,1,uc,0"}) {
+      SCOPED_TRACE(std::string(text) + " at tf = " + std::to_string(tf));
+      const CandidateSolution sol = SolveCandidate(S(text), kPaper, tf);
+      EXPECT_TRUE(sol.collapsed());
+      EXPECT_EQ(sol.effective, cg) << sol.effective.ToPaperString();
+      EXPECT_NEAR(sol.distance, reference.distance, 1e-7);
+      EXPECT_NEAR(sol.CruiseSpeed(), reference.CruiseSpeed(), 1e-4);
+    }
+    const OptimalSolution opt = SolveOptimal(PaperCandidates(), kPaper, tf);
+    EXPECT_EQ(opt.winner().structure, cg) << opt.winner().structure.ToPaperString();
+    EXPECT_EQ(opt.winner().effective, cg);
+    EXPECT_EQ(opt.best, 4u);
+    EXPECT_NEAR(opt.winner().distance, reference.distance, 1e-12);
+    // The bang-bang candidates fall short of the singular arc.
+    for (std::size_t i = 0; i < 4; ++i) {
+      EXPECT_LT(opt.candidates[i].distance, reference.distance - 1e-6)
+          << opt.candidates[i].structure.ToPaperString();
+    }
+  }
+  // Table 1: 107.55 m at 48.30 s and 182.01 m at 105.35 s.
+  EXPECT_NEAR(SolveOptimal(PaperCandidates(), kPaper, 48.30).winner().distance, 107.55, 0.005);
+  EXPECT_NEAR(SolveOptimal(PaperCandidates(), kPaper, 105.35).winner().distance, 182.01, 0.005);
+}
+
+// ---------------------------------------------------------------------------
+// Inverse problem
+// ---------------------------------------------------------------------------
+
+TEST(OptimalMinimumTime, InvertsDistance) {
+  const Structure cg = S("1,uc,0");
+  for (const ModelParameters& p : {kPaper, kSecond, kThird}) {
+    SCOPED_TRACE("a = " + std::to_string(p.a) + ", b = " + std::to_string(p.b) +
+                 ", E0 = " + std::to_string(p.E0));
+    for (double tf : {10.0, 21.98, 48.30, 105.35, 300.0, 800.0, 2000.0}) {
+      const double d = SolveCandidate(cg, p, tf).distance;
+      EXPECT_NEAR(MinimumTime(cg, p, d), tf, 1e-9 * tf) << "tf = " << tf;
+    }
+    for (double d : {25.0, 50.0, 100.0, 200.0, 400.0, 800.0, 1500.0}) {
+      CandidateSolution at;
+      const double t = MinimumTime(cg, p, d, {}, &at);
+      ASSERT_TRUE(std::isfinite(t) && t > 0.0) << "d = " << d;
+      EXPECT_NEAR(at.distance, d, 1e-9 * d) << "d = " << d;
+      EXPECT_NEAR(at.tf, t, 0.0);
+      EXPECT_NEAR(SolveCandidate(cg, p, t).distance, d, 1e-9 * d) << "d = " << d;
+      // Monotone: a little less time swims less far.
+      EXPECT_LT(SolveCandidate(cg, p, t * (1.0 - 1e-6)).distance, d) << "d = " << d;
+    }
+  }
+  // The 50 m record inverts to 21.98 s by construction of b.
+  EXPECT_NEAR(MinimumTime(cg, kPaper, 50.0), 21.98, 1e-9);
+}
+
+// ---------------------------------------------------------------------------
+// Numerics
+// ---------------------------------------------------------------------------
+
+TEST(OptimalNumerics, LongRaceAllCandidatesFinite) {
+  const double tf = 2000.0;
+  const auto start = std::chrono::steady_clock::now();
+  const OptimalSolution opt = SolveOptimal(PaperCandidates(), kPaper, tf);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(seconds, 20.0);
+  const CandidateSolution& cg = opt.candidates[4];
+  ASSERT_EQ(cg.structure, S("1,uc,0"));
+  const double one_zero = opt.candidates[1].distance;
+  for (const CandidateSolution& c : opt.candidates) {
+    SCOPED_TRACE(c.structure.ToPaperString());
+    ASSERT_TRUE(std::isfinite(c.distance));
+    EXPECT_GT(c.distance, 0.0);
+    EXPECT_GE(c.energy_left, -1e-9);
+    for (double f : c.fractions) EXPECT_TRUE(f >= 0.0 && f <= 1.0);
+    for (const auto& arc : c.arcs) {
+      EXPECT_TRUE(std::isfinite(arc.V_end) && std::isfinite(arc.D_end) && std::isfinite(arc.E_end));
+    }
+    // Nothing beats the Pontryagin optimum; every candidate but {1} contains
+    // {1,0} as a special case.
+    EXPECT_LE(c.distance, cg.distance + 1e-7);
+    if (c.structure != S("1")) {
+      EXPECT_GE(c.distance, one_zero - 1e-7);
+    }
+  }
+  // A 2000 s race at E0 = 176: cruising at ~(E0 / (a tf))^(1/3).
+  const double vc = cg.CruiseSpeed();
+  EXPECT_NEAR(vc, std::cbrt(kPaper.E0 / (kPaper.a * tf)), 0.02);
+  EXPECT_GT(cg.distance, 1000.0);
+  EXPECT_LT(cg.distance, 1500.0);
+  EXPECT_EQ(opt.winner().effective, S("1,uc,0"));
+  // And the long race agrees with the independent Pontryagin solve.
+  EXPECT_NEAR(cg.distance, static_cast<double>(PontryaginPlan(kPaper, tf).distance), 1e-8);
+}
+
+TEST(OptimalNumerics, EvaluateStructureWithJetFractions) {
+  using Jet4 = ceres::Jet<double, 4>;
+  const Structure structure = S("1,uc,0,1,uc,0");
+  ASSERT_EQ(structure.free_arcs(), 4u);
+  const std::vector<double> s = {0.3, 0.4, 0.5, 0.6};
+  const double tf = 105.35;
+  std::vector<Jet4> js;
+  for (int i = 0; i < 4; ++i) js.emplace_back(s[i], i);
+  std::vector<TrajectoryArc<Jet4>> arcs;
+  const Jet4 d = EvaluateStructure<Jet4>(structure, js.data(), kPaper.a, Jet4(kPaper.b),
+                                         Jet4(kPaper.E0), Jet4(tf), &arcs);
+  EXPECT_DOUBLE_EQ(d.a, Evaluate(structure, s, kPaper, tf));
+  EXPECT_EQ(arcs.size(), structure.size());
+  EXPECT_NEAR(arcs.back().t_end.a, tf, 1e-12 * tf);
+  for (int i = 0; i < 4; ++i) {
+    const double h = 1e-6;
+    std::vector<double> up = s, down = s;
+    up[i] += h;
+    down[i] -= h;
+    const double fd =
+        (Evaluate(structure, up, kPaper, tf) - Evaluate(structure, down, kPaper, tf)) / (2 * h);
+    ASSERT_TRUE(std::isfinite(d.v[i]));
+    EXPECT_NEAR(d.v[i], fd, 1e-6 * std::max(1.0, std::fabs(fd))) << "fraction " << i;
+  }
+  // At least one fraction matters at this interior point.
+  EXPECT_GT(std::fabs(d.v[0]) + std::fabs(d.v[1]) + std::fabs(d.v[2]) + std::fabs(d.v[3]), 1e-3);
+}
+
+TEST(OptimalNumerics, RejectsBadTime) {
+  EXPECT_THROW(SolveCandidate(S("1,uc,0"), kPaper, 0.0), std::invalid_argument);
+  EXPECT_THROW(SolveCandidate(S("1,0,1,0"), kPaper, -1.0), std::invalid_argument);
+  EXPECT_THROW(MinimumTime(S("1,uc,0"), kPaper, 0.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace swimfit
