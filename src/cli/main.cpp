@@ -1,126 +1,16 @@
 // swimfit: the command-line tool. Every user error becomes one message on
 // stderr and one exit code here (see README.md, "Exit codes").
 #include <cstdio>
-#include <filesystem>
-#include <iostream>
-#include <optional>
+#include <exception>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
-#include <fmt/format.h>
 #include <glog/logging.h>
 
-#include "swimfit/calibration/calibrate.hpp"
-#include "swimfit/calibration/residual_kind.hpp"
-#include "swimfit/io/atomic_write.hpp"
+#include "commands.hpp"
 #include "swimfit/io/error.hpp"
-#include "swimfit/io/records.hpp"
-#include "swimfit/io/report.hpp"
-#include "swimfit/io/spec.hpp"
 #include "swimfit_version.hpp"
-
-namespace fs = std::filesystem;
-
-namespace swimfit {
-namespace {
-
-struct FitOptions {
-  std::string spec_path;
-  std::string records_path;
-  std::optional<double> drag;
-  std::string residual;
-  bool json = false;
-  std::string out_dir;
-};
-
-FitSpec LoadSpec(const FitOptions& o) {
-  if (!o.spec_path.empty() && !o.records_path.empty()) {
-    throw InputError(InputKind::kUsage, "", 0, "give either SPEC.toml or --records, not both");
-  }
-  if (o.spec_path.empty() && o.records_path.empty()) {
-    throw InputError(InputKind::kUsage, "", 0, "give a SPEC.toml or --records FILE.csv");
-  }
-  FitSpec spec = o.spec_path.empty() ? DefaultSpec(o.records_path) : ReadSpec(o.spec_path);
-  if (o.drag) {
-    if (!(*o.drag > 0.0) || !std::isfinite(*o.drag)) {
-      throw InputError(InputKind::kUsage, "", 0,
-                       fmt::format("--drag {} is not a positive drag coefficient (1/m)", *o.drag));
-    }
-    spec.a = *o.drag;
-    spec.a_source = "given on the command line";
-    spec.expected.clear();  // expected values belong to the spec's own a
-    spec.expected_structure.reset();
-  }
-  if (!o.residual.empty()) {
-    const auto kind = ParseResidualKind(o.residual);
-    if (!kind) {
-      throw InputError(InputKind::kUsage, "", 0,
-                       "--residual must be relative, absolute or time, not '" + o.residual + "'");
-    }
-    if (*kind != spec.residual) {
-      spec.expected.clear();
-      spec.expected_structure.reset();
-    }
-    spec.residual = *kind;
-  }
-  return spec;
-}
-
-// Refuses to write over any file the user gave as input.
-void CheckNotAnInput(const fs::path& target, const std::vector<std::string>& inputs) {
-  std::error_code ec;
-  for (const auto& in : inputs) {
-    if (in.empty()) continue;
-    if (fs::exists(target, ec) && fs::equivalent(target, in, ec)) {
-      throw InputError(InputKind::kOutput, target.string(), 0,
-                       "refusing to overwrite an input file");
-    }
-  }
-}
-
-int RunFit(const FitOptions& o) {
-  const FitSpec spec = LoadSpec(o);
-  const RecordSet records = ReadRecords(spec.records_path);
-  const FitResult result = Calibrate(spec, records);
-  const Comparisons comparisons = Compare(result);
-  // Everything is computed before anything is written: no partial output.
-  const std::string report = FormatReport(result, comparisons);
-  const std::string json = FormatJson(result, comparisons);
-  if (!o.out_dir.empty()) {
-    EnsureDirectory(o.out_dir);
-    const std::vector<std::string> inputs{spec.path, spec.records_path};
-    const fs::path report_path = fs::path(o.out_dir) / "report.txt";
-    const fs::path json_path = fs::path(o.out_dir) / "fit.json";
-    CheckNotAnInput(report_path, inputs);
-    CheckNotAnInput(json_path, inputs);
-    WriteFileAtomically(report_path.string(), report);
-    WriteFileAtomically(json_path.string(), json);
-  }
-  std::fputs(o.json ? json.c_str() : report.c_str(), stdout);
-  return kExitOk;
-}
-
-int RunCheck(const std::vector<std::string>& specs) {
-  bool all = true;
-  for (const auto& path : specs) {
-    const FitSpec spec = ReadSpec(path);
-    const FitResult result = Calibrate(spec, ReadRecords(spec.records_path));
-    const Comparisons c = Compare(result);
-    std::printf("%s: %zu expected values\n", path.c_str(), c.regression.size());
-    for (const auto& row : c.regression) {
-      std::printf("  %-28s %5.1f digits  %s\n", row.name.c_str(), row.correct_digits,
-                  row.pass ? "ok" : ("FAIL: " + row.reason).c_str());
-    }
-    if (c.expected_structure_failure) std::printf("  FAIL: %s\n", c.expected_structure_failure->c_str());
-    all = all && c.regression_passed();
-  }
-  std::printf("%s\n", all ? "all fitted values within tolerance" : "REGRESSION: fitted values moved");
-  return all ? kExitOk : kExitRegression;
-}
-
-}  // namespace
-}  // namespace swimfit
 
 int main(int argc, char** argv) {
   using namespace swimfit;
@@ -134,20 +24,7 @@ int main(int argc, char** argv) {
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "let Ceres log to stderr");
 
-  FitOptions fit;
-  CLI::App* fit_cmd = app.add_subcommand("fit", "fit b and E0 to a record set and print the report");
-  fit_cmd->add_option("spec", fit.spec_path, "fit spec (fits/*.toml)");
-  fit_cmd->add_option("--records", fit.records_path, "record file (CSV) to fit with default settings");
-  fit_cmd->add_option("--drag", fit.drag, "drag coefficient a (1/m), default 0.32");
-  fit_cmd->add_option("--residual", fit.residual, "stage-2 residual: relative, absolute or time");
-  fit_cmd->add_flag("--json", fit.json, "print one JSON document instead of the report");
-  fit_cmd->add_option("--out", fit.out_dir, "also write report.txt and fit.json into this directory");
-
-  std::vector<std::string> check_specs;
-  CLI::App* check_cmd =
-      app.add_subcommand("check", "fit specs and compare with their expected values (CI regression)");
-  check_cmd->add_option("specs", check_specs, "fit specs")->required();
-
+  const std::vector<cli::Command> commands{cli::AddFitCommand(app), cli::AddCheckCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -155,8 +32,9 @@ int main(int argc, char** argv) {
   }
   if (verbose) FLAGS_minloglevel = 0;
   try {
-    if (*fit_cmd) return RunFit(fit);
-    if (*check_cmd) return RunCheck(check_specs);
+    for (const auto& command : commands) {
+      if (command.app->parsed()) return command.run();
+    }
   } catch (const InputError& e) {
     std::fprintf(stderr, "swimfit: error: %s\n", e.what());
     return e.exit_code();

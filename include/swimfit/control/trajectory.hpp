@@ -118,6 +118,26 @@ T EvaluateStructure(const Structure& structure, const T* s, double a, const T& b
   return D;
 }
 
+// Time at which a trajectory (the arcs EvaluateStructure() wrote) reaches the
+// distance d, from the arcs' closed-form inverses: the split time at d.
+// Returns +infinity if d lies beyond the trajectory's end.
+template <typename T>
+T TimeAtDistance(const std::vector<TrajectoryArc<T>>& arcs, double a, const T& b, const T& d) {
+  for (const auto& arc : arcs) {
+    if (d > arc.D_end) continue;
+    const T along = d - arc.D_start;
+    switch (arc.kind) {
+      case ArcKind::kFull:
+        return arc.t_start + full_thrust_duration_to_distance(a, b, arc.V_start, along);
+      case ArcKind::kCruise:
+        return arc.t_start + along / arc.V_start;
+      case ArcKind::kGlide:
+        return arc.t_start + glide_duration_to_distance(a, arc.V_start, along);
+    }
+  }
+  return T(std::numeric_limits<double>::infinity());
+}
+
 }  // namespace swimfit
 
 #endif  // SWIMFIT_CONTROL_TRAJECTORY_HPP_
