@@ -271,17 +271,30 @@ CandidateSolution SolveCruiseGlide(const ModelParameters& p, double tf) {
     // No singular solution: the family's best is t1 = Tc, i.e. {1,0}.
     return Finish(kCruiseGlide, {1.0}, p, tf, "pontryagin", options);
   }
-  double lo = 0.5 * Tc;
-  double phi_lo = phi(lo);
-  while (phi_lo >= 0.0 && lo > 1e-300) {
-    lo *= 0.5;
-    phi_lo = phi(lo);
+  // Safeguarded Newton on phi, with phi' from V' = b - a*V^2 (eq. 5, u = 1)
+  // and D1' = V: tau_c' = -b/(a*V^2) - 3*tau_c*V'/V, so
+  // phi' = -1 - tau_c' + V'/(2*a*V^2) > 0. Start from the cruise speed that
+  // would spend E0 in tf, Vc ~ (E0/(a*tf))^(1/3) (eq. 27 power a*Vc^3).
+  auto phi_and_slope = [&](double t1) {
+    const ArcEnd<double> accel = full_thrust(p.a, p.b, 0.0, t1);
+    const double V = accel.V;
+    const double dV = p.b - p.a * V * V;
+    const double cruise_time = (p.E0 - accel.E) / cruise_power(p.a, V);
+    const double dcruise = -p.b / (p.a * V * V) - 3.0 * cruise_time * dV / V;
+    return std::make_pair(tf - t1 - cruise_time - 1.0 / (2.0 * p.a * V),
+                          -1.0 - dcruise + dV / (2.0 * p.a * V * V));
+  };
+  const double Ve = p.Ve();
+  const double Vc_guess = std::min(std::cbrt(p.E0 / (p.a * tf)), 0.99 * Ve);
+  const double lo = 1e-12 * Tc;
+  const double guess =
+      std::clamp(full_thrust_duration_to_speed(p.a, p.b, 0.0, Vc_guess), 2.0 * lo, Tc);
+  std::uintmax_t max_iter = 100;
+  const double t1 = boost::math::tools::newton_raphson_iterate(phi_and_slope, guess, lo, Tc, 50,
+                                                               max_iter);
+  if (max_iter >= 100 || !(std::abs(phi(t1)) <= 1e-9 * tf)) {
+    throw std::runtime_error("SolveCruiseGlide: Newton did not converge");
   }
-  if (phi_lo >= 0.0) throw std::runtime_error("SolveCruiseGlide: cannot bracket t1");
-  std::uintmax_t max_iter = 200;
-  const auto [t1_lo, t1_hi] = boost::math::tools::toms748_solve(
-      phi, lo, Tc, phi_lo, phi_at_Tc, boost::math::tools::eps_tolerance<double>(52), max_iter);
-  const double t1 = 0.5 * (t1_lo + t1_hi);
   // The free fraction of the full-thrust arc is t1 over its longest, Tc.
   return Finish(kCruiseGlide, {t1 / Tc}, p, tf, "pontryagin", options);
 }
@@ -348,11 +361,18 @@ double MinimumTime(const Structure& structure, const ModelParameters& p, double 
       if (at) *at = SolveCandidate(structure, p, hi, options);
       return std::numeric_limits<double>::infinity();
     }
-    const double f_lo = std::min(excess(lo), 0.0);
-    std::uintmax_t max_iter = 200;
-    const auto [t_lo, t_hi] = boost::math::tools::toms748_solve(
-        excess, lo, hi, f_lo, f_hi, boost::math::tools::eps_tolerance<double>(50), max_iter);
-    t = 0.5 * (t_lo + t_hi);
+    // Newton on tf with the exact slope dD*/dtf of the optimal value
+    // (envelope theorem: the Jet of OptimalDistance at the optimal fractions;
+    // 2*Vc/3 for {1,uc,0}, eq. 20), kept inside [lo, hi].
+    auto excess_and_slope = [&](double tf) {
+      const CandidateSolution sol = SolveCandidate(structure, p, tf, options);
+      using Jet1 = ceres::Jet<double, 1>;
+      const Jet1 D = OptimalDistance(sol, p.a, Jet1(p.b), Jet1(p.E0), Jet1(tf, 0));
+      return std::make_pair(D.a - distance, D.v[0]);
+    };
+    std::uintmax_t max_iter = 100;
+    const double guess = lo + (hi - lo) * 0.5;
+    t = boost::math::tools::newton_raphson_iterate(excess_and_slope, guess, lo, hi, 48, max_iter);
   }
   if (at) *at = SolveCandidate(structure, p, t, options);
   return t;

@@ -25,10 +25,12 @@ enum ExitCode : int {
   kExitSolverFailure = 6, // Ceres or CVODES did not converge
   kExitOutput = 7,        // result files could not be written
   kExitRegression = 8,    // `swimfit check`: a fitted value left its tolerance
+  kExitBadProfile = 9,    // `swimfit simulate`: malformed pacing profile or strategy
+  kExitBatchFailures = 10,  // `swimfit batch`: at least one record set failed
 };
 
 // What kind of input an InputError is about; selects the exit code.
-enum class InputKind { kRecords, kSpec, kInfeasible, kSolver, kOutput, kUsage };
+enum class InputKind { kRecords, kSpec, kInfeasible, kSolver, kOutput, kUsage, kProfile };
 
 class InputError : public std::runtime_error {
  public:
@@ -51,6 +53,7 @@ class InputError : public std::runtime_error {
       case InputKind::kSolver: return kExitSolverFailure;
       case InputKind::kOutput: return kExitOutput;
       case InputKind::kUsage: return kExitUsage;
+      case InputKind::kProfile: return kExitBadProfile;
     }
     return kExitInternal;
   }

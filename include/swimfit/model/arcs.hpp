@@ -18,7 +18,8 @@
 //    (1/a)*ln(cosh(phi0 + k*t)/cosh(phi0)). Written naively this overflows
 //    cosh for k*t > 710 (a 1500 m race) and loses all digits for very short
 //    arcs. We use ln(cosh(phi0+x)/cosh(phi0)) = log1p(2*sinh(x/2)^2 +
-//    z*sinh(x)) for x < 20 and x + log1p(q*exp(-2x)) - log1p(q) with
+//    z*sinh(x)) for x < 20 (the hyperbolic functions from one expm1) and
+//    x + log1p(q*exp(-2x)) - log1p(q) with
 //    q = (1-z)/(1+z) = exp(-2*phi0) beyond, both exact to rounding and free
 //    of atanh (which ceres::Jet lacks).
 //  * The energy spent under full thrust is b times the distance swum
@@ -67,28 +68,36 @@ T rate_constant(const U& a, const T& b) {
 template <typename T, typename U>
 ArcEnd<T> full_thrust(const U& a, const T& b, const T& V0, const T& tau) {
   using std::exp;
+  using std::expm1;
   using std::log1p;
-  using std::sinh;
   using std::sqrt;
   using std::tanh;
   const T Ve = terminal_speed(a, b);
   const T k = sqrt(a * b);  // r/2
   const T z = V0 / Ve;
   const T x = k * tau;
-  const T th = tanh(x);
   ArcEnd<T> end;
+  T th, log_cosh_ratio;
+  if (x < kFullThrustLargeArgument) {
+    // One expm1 gives the half-angle functions exactly (no cancellation for
+    // small x): with m = expm1(x/2), sinh(x/2) = m*(m + 2)/(2*(m + 1)) and
+    // cosh(x/2) = ((m + 1) + 1/(m + 1))/2; then sinh(x) = 2*sh*ch and
+    // tanh(x) = 2*t/(1 + t^2), t = tanh(x/2).
+    const T m = expm1(0.5 * x);
+    const T sh = m * (m + 2.0) / (2.0 * (m + 1.0));
+    const T ch = 0.5 * ((m + 1.0) + 1.0 / (m + 1.0));
+    const T t = sh / ch;
+    th = 2.0 * t / (1.0 + t * t);
+    log_cosh_ratio = log1p(2.0 * sh * sh + z * 2.0 * sh * ch);
+  } else {
+    const T q = (1.0 - z) / (1.0 + z);
+    th = tanh(x);
+    log_cosh_ratio = x + log1p(q * exp(-2.0 * x)) - log1p(q);
+  }
   // tanh addition formula, tanh(phi0 + x) with tanh(phi0) = z, written as
   // the gain over V0 so that short arcs near Ve keep their digits:
   // (z + th)/(1 + z*th) - z = th*(1 - z)*(1 + z)/(1 + z*th).
   end.V = V0 + Ve * th * (1.0 - z) * (1.0 + z) / (1.0 + z * th);
-  T log_cosh_ratio;
-  if (x < kFullThrustLargeArgument) {
-    const T s = sinh(0.5 * x);
-    log_cosh_ratio = log1p(2.0 * s * s + z * sinh(x));
-  } else {
-    const T q = (1.0 - z) / (1.0 + z);
-    log_cosh_ratio = x + log1p(q * exp(-2.0 * x)) - log1p(q);
-  }
   end.D = log_cosh_ratio / a;
   end.E = b * end.D;
   return end;
@@ -187,6 +196,14 @@ template <typename T, typename U>
 T glide_duration_to_distance(const U& a, const T& V0, const T& d) {
   using std::expm1;
   return expm1(a * d) / (a * V0);
+}
+
+// Duration of a glide from V0 down to the speed V1 in (0, V0]: inverts
+// V1 = V0/(1 + a*V0*tau), tau = (V0 - V1)/(a*V0*V1) (the difference written
+// first so that a short glide keeps its digits).
+template <typename T, typename U>
+T glide_duration_to_speed(const U& a, const T& V0, const T& V1) {
+  return (V0 - V1) / (a * V0 * V1);
 }
 
 }  // namespace swimfit
