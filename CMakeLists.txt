@@ -13,6 +13,10 @@ option(SWIMFIT_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(SWIMFIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 if(SWIMFIT_SANITIZE)
+  # Eigen switches to its hand-made aligned allocator under ASan
+  # (Memory.h checks __SANITIZE_ADDRESS__), but Debian's Ceres was built
+  # without ASan and frees with plain free(): keep both on malloc's alignment.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()

@@ -284,8 +284,14 @@ TEST(CalibrationResidualKind, TimeRunsToTheUpperBound) {
 // low E0, where {1,0} cannot swim 200 m in any time: MinimumTime() returns
 // +infinity, that grid point costs +infinity, and the fit goes on.
 TEST(CalibrationResidualKind, TimeResidualsWithTheGrid) {
+  // {1,0} (which cannot reach 200 m at low E0) and {1,uc,0} are enough to
+  // show it; the time residual's inner root search makes the eight
+  // grid-searched candidates slow on a grid of 112 points.
+  FitSpec spec = ReadSpec(kWangSpec);
+  spec.residual = ResidualKind::kTime;
+  spec.candidates = {Structure::Parse("1,0"), Structure::Parse("1,uc,0")};
   FitResult r;
-  EXPECT_NO_THROW(r = CalibrateWang(ResidualKind::kTime, true));
+  EXPECT_NO_THROW(r = Calibrate(spec, ReadRecords(spec.records_path)));
   ASSERT_TRUE(r.grid.has_value());
   EXPECT_EQ(r.grid->structure, Structure::Parse("1,uc,0"));
 }
