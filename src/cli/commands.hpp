@@ -7,9 +7,16 @@
 
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+
+namespace swimfit {
+struct FitResult;
+struct ModelParameters;
+struct Pool;
+}  // namespace swimfit
 
 namespace swimfit::cli {
 
@@ -22,6 +29,18 @@ struct Command {
 // returned Command's `run` owns.
 Command AddFitCommand(CLI::App& app);
 Command AddCheckCommand(CLI::App& app);
+Command AddPlotCommand(CLI::App& app);  // plot_command.cpp
+Command AddPlanCommand(CLI::App& app);      // plan_command.cpp
+Command AddSimulateCommand(CLI::App& app);  // simulate_command.cpp
+Command AddBatchCommand(CLI::App& app);       // batch_command.cpp
+Command AddSynthesizeCommand(CLI::App& app);  // batch_command.cpp
+
+// Renders every figure of a fit into `dir` (plot_command.cpp), for `fit --plots`.
+void WriteFitPlots(const FitResult& result, const std::string& dir);
+// Renders the plan and pacing-comparison figures of one race into `dir`, for
+// `plan --plots`. `label` names the model's source in the titles.
+void WritePlanPlots(const ModelParameters& model, const std::string& label, double distance_m,
+                    const Pool& pool, const std::string& dir);
 
 }  // namespace swimfit::cli
 

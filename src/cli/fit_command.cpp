@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "uncertainty_options.hpp"  // issue 4: --monte-carlo, --sweep-drag
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/calibration/residual_kind.hpp"
 #include "swimfit/io/atomic_write.hpp"
@@ -30,6 +31,10 @@ struct FitOptions {
   std::string residual;
   bool json = false;
   std::string out_dir;
+  std::string plots_dir;  // --plots: render the fit's figures here
+  // --- issue 4, uncertainty (uncertainty_options.hpp) ---
+  UncertaintyCliOptions uncertainty;
+  // --- end issue 4 ---
 };
 
 FitSpec LoadSpec(const FitOptions& o) {
@@ -83,8 +88,11 @@ int RunFit(const FitOptions& o) {
   const FitResult result = Calibrate(spec, records);
   const Comparisons comparisons = Compare(result);
   // Everything is computed before anything is written: no partial output.
-  const std::string report = FormatReport(result, comparisons);
-  const std::string json = FormatJson(result, comparisons);
+  std::string report = FormatReport(result, comparisons);
+  std::string json = FormatJson(result, comparisons);
+  // --- issue 4: Monte Carlo and the drag sweep, appended to report and JSON ---
+  AppendUncertainty(o.uncertainty, spec, records, &report, &json);
+  // --- end issue 4 ---
   if (!o.out_dir.empty()) {
     EnsureDirectory(o.out_dir);
     const std::vector<std::string> inputs{spec.path, spec.records_path};
@@ -95,6 +103,7 @@ int RunFit(const FitOptions& o) {
     WriteFileAtomically(report_path.string(), report);
     WriteFileAtomically(json_path.string(), json);
   }
+  if (!o.plots_dir.empty()) WriteFitPlots(result, o.plots_dir);
   std::fputs(o.json ? json.c_str() : report.c_str(), stdout);
   return kExitOk;
 }
@@ -128,6 +137,8 @@ Command AddFitCommand(CLI::App& app) {
   cmd->add_option("--residual", o->residual, "stage-2 residual: relative, absolute or time");
   cmd->add_flag("--json", o->json, "print one JSON document instead of the report");
   cmd->add_option("--out", o->out_dir, "also write report.txt and fit.json into this directory");
+  cmd->add_option("--plots", o->plots_dir, "also render the fit's figures into this directory");
+  AddUncertaintyOptions(cmd, &o->uncertainty, /*sweep=*/true);  // issue 4
   return {cmd, [o] { return RunFit(*o); }};
 }
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "swimfit/io/error.hpp"
+#include "swimfit/io/record_rows.hpp"
 
 namespace swimfit {
 namespace {
@@ -91,14 +92,9 @@ double ToDouble(std::string_view s) {
 // ---------------------------------------------------------------------------
 // CSV rows with the physical line each one starts on, via libcsv.
 
-struct Row {
-  int line = 0;
-  std::vector<std::string> fields;
-};
-
 struct CsvState {
-  std::vector<Row> rows;
-  Row current;
+  std::vector<CsvRow>* out = nullptr;
+  CsvRow current;
   bool row_ended = false;
 };
 
@@ -109,73 +105,9 @@ void OnField(void* s, std::size_t len, void* data) {
 
 void OnRowEnd(int /*terminator*/, void* data) {
   auto* st = static_cast<CsvState*>(data);
-  st->rows.push_back(std::move(st->current));
-  st->current = Row{};
+  st->out->push_back(std::move(st->current));
+  st->current = CsvRow{};
   st->row_ended = true;
-}
-
-class CsvParser {
- public:
-  CsvParser() {
-    if (csv_init(&p_, CSV_STRICT | CSV_STRICT_FINI | CSV_APPEND_NULL) != 0) {
-      throw std::bad_alloc();
-    }
-  }
-  ~CsvParser() { csv_free(&p_); }
-  CsvParser(const CsvParser&) = delete;
-  CsvParser& operator=(const CsvParser&) = delete;
-  csv_parser* get() { return &p_; }
-
- private:
-  csv_parser p_;
-};
-
-// Splits `text` into CSV rows. Comment lines ('#' as the first non-blank
-// character) and blank lines are skipped, but only between rows: inside a
-// quoted field that spans lines they are data.
-std::vector<Row> ReadCsvRows(std::string_view text, const std::string& path) {
-  CsvParser parser;
-  CsvState st;
-  bool row_open = false;  // a row has started but not ended
-  int line = 0;
-  std::size_t pos = 0;
-  while (pos < text.size()) {
-    // A line ends at "\n", "\r\n" or a lone "\r".
-    const auto nl = text.find_first_of("\r\n", pos);
-    std::size_t end = text.size();
-    if (nl != std::string_view::npos) {
-      end = nl + 1;
-      if (text[nl] == '\r' && end < text.size() && text[end] == '\n') ++end;
-    }
-    const std::string_view phys = text.substr(pos, end - pos);
-    pos = end;
-    ++line;
-    if (!row_open) {
-      const std::string_view t = Trim(phys);
-      if (t.empty() || t.front() == '#') continue;
-      st.current.line = line;
-    }
-    st.row_ended = false;
-    const std::size_t n = csv_parse(parser.get(), phys.data(), phys.size(), OnField, OnRowEnd, &st);
-    if (n != phys.size()) {
-      throw InputError(InputKind::kRecords, path, line,
-                       std::string("malformed CSV: ") + csv_strerror(csv_error(parser.get())) +
-                           " (a quote inside a field must be doubled, and a quoted field must "
-                           "start and end with a quote)");
-    }
-    // An unquoted row ends at its newline; only an open quoted field keeps
-    // the row going onto the next physical line. A last line without a
-    // newline is finished by csv_fini below.
-    row_open = !st.row_ended;
-  }
-  const int open_line = st.current.line;
-  st.row_ended = false;
-  if (csv_fini(parser.get(), OnField, OnRowEnd, &st) != 0) {
-    throw InputError(
-        InputKind::kRecords, path, open_line,
-        "malformed CSV: a quoted field in the row starting on this line is never closed");
-  }
-  return std::move(st.rows);
 }
 
 // ---------------------------------------------------------------------------
@@ -320,138 +252,266 @@ double ParseTime(std::string_view text) {
   return total;
 }
 
+// ---------------------------------------------------------------------------
+// CsvRowSplitter
+
+struct CsvRowSplitter::State {
+  csv_parser parser;
+  CsvState st;
+  State() {
+    if (csv_init(&parser, CSV_STRICT | CSV_STRICT_FINI | CSV_APPEND_NULL) != 0) {
+      throw std::bad_alloc();
+    }
+  }
+  ~State() { csv_free(&parser); }
+};
+
+CsvRowSplitter::CsvRowSplitter(std::string path)
+    : path_(std::move(path)), state_(std::make_unique<State>()) {}
+
+CsvRowSplitter::~CsvRowSplitter() = default;
+
+void CsvRowSplitter::Reset() {
+  state_ = std::make_unique<State>();
+  row_open_ = false;
+}
+
+void CsvRowSplitter::FeedLine(std::string_view phys, std::vector<CsvRow>* out) {
+  ++line_;
+  if (!row_open_) {
+    const std::string_view t = Trim(phys);
+    if (t.empty() || t.front() == '#') return;
+    state_->st.current.line = line_;
+  }
+  CsvState& st = state_->st;
+  st.out = out;
+  st.row_ended = false;
+  const std::size_t n = csv_parse(&state_->parser, phys.data(), phys.size(), OnField, OnRowEnd, &st);
+  if (n != phys.size()) {
+    const std::string reason =
+        std::string("malformed CSV: ") + csv_strerror(csv_error(&state_->parser)) +
+        " (a quote inside a field must be doubled, and a quoted field must start and end with a "
+        "quote)";
+    Reset();
+    throw InputError(InputKind::kRecords, path_, line_, reason);
+  }
+  // An unquoted row ends at its newline; only an open quoted field keeps the
+  // row going onto the next physical line. A last line without a newline is
+  // finished by Finish().
+  row_open_ = !st.row_ended;
+}
+
+void CsvRowSplitter::Finish(std::vector<CsvRow>* out) {
+  CsvState& st = state_->st;
+  st.out = out;
+  const int open_line = st.current.line;
+  st.row_ended = false;
+  if (csv_fini(&state_->parser, OnField, OnRowEnd, &st) != 0) {
+    Reset();
+    throw InputError(
+        InputKind::kRecords, path_, open_line,
+        "malformed CSV: a quoted field in the row starting on this line is never closed");
+  }
+  row_open_ = false;
+}
+
+std::string_view NextPhysicalLine(std::string_view text, std::size_t* pos) {
+  if (*pos >= text.size()) return {};
+  const auto nl = text.find_first_of("\r\n", *pos);
+  std::size_t end = text.size();
+  if (nl != std::string_view::npos) {
+    end = nl + 1;
+    if (text[nl] == '\r' && end < text.size() && text[end] == '\n') ++end;
+  }
+  const std::string_view line = text.substr(*pos, end - *pos);
+  *pos = end;
+  return line;
+}
+
+std::string_view StripByteOrderMark(std::string_view text) {
+  if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  return text;
+}
+
+// ---------------------------------------------------------------------------
+// RecordRowParser
+
+RecordRowParser::RecordRowParser(const CsvRow& header, std::string path)
+    : path_(std::move(path)), header_line_(header.line), columns_(header.fields.size()) {
+  const auto fail = [&](const std::string& reason) {
+    return InputError(InputKind::kRecords, path_, header.line, reason);
+  };
+  for (std::size_t i = 0; i < header.fields.size(); ++i) {
+    const std::string name = Lower(Trim(header.fields[i]));
+    if (name.empty()) {
+      throw fail("column " + std::to_string(i + 1) + " of the header has no name");
+    }
+    const auto it = ColumnNames().find(name);
+    if (it == ColumnNames().end()) {
+      throw fail("unknown column '" + std::string(Trim(header.fields[i])) +
+                 "' (known columns: " + KnownColumnList() + ")");
+    }
+    const int col = static_cast<int>(it->second);
+    if (index_.count(col)) throw fail("duplicate column '" + name + "'");
+    index_[col] = i;
+  }
+  const bool has_m = index_.count(static_cast<int>(Column::kDistanceM)) > 0;
+  const bool has_yd = index_.count(static_cast<int>(Column::kDistanceYd)) > 0;
+  if (has_m && has_yd) {
+    throw fail("both 'distance_m' and 'distance_yd' columns are given: use one");
+  }
+  if (!has_m && !has_yd) {
+    throw fail(
+        "missing required column 'distance_m' (or 'distance_yd'); is the header row missing?");
+  }
+  if (!index_.count(static_cast<int>(Column::kTime))) {
+    throw fail("missing required column 'time'; is the header row missing?");
+  }
+  yards_ = has_yd;
+}
+
+bool RecordRowParser::has_set_column() const {
+  return index_.count(static_cast<int>(Column::kSet)) > 0;
+}
+
+std::string RecordRowParser::SetOf(const CsvRow& row) const {
+  const auto it = index_.find(static_cast<int>(Column::kSet));
+  if (it == index_.end() || it->second >= row.fields.size()) return {};
+  return std::string(Trim(row.fields[it->second]));
+}
+
+Record RecordRowParser::Parse(const CsvRow& row) const {
+  const auto fail = [&](const std::string& reason) {
+    return InputError(InputKind::kRecords, path_, row.line, reason);
+  };
+  if (row.fields.size() != columns_) {
+    throw fail("row has " + std::to_string(row.fields.size()) + " fields but the header (line " +
+               std::to_string(header_line_) + ") has " + std::to_string(columns_) +
+               " columns (quote a field that contains a comma)");
+  }
+  const auto field = [&](Column c) -> std::string {
+    const auto it = index_.find(static_cast<int>(c));
+    return it == index_.end() ? std::string() : std::string(Trim(row.fields[it->second]));
+  };
+  const Column dist_col = yards_ ? Column::kDistanceYd : Column::kDistanceM;
+  const double unit = yards_ ? kMetresPerYard : 1.0;
+  const char* unit_name = yards_ ? "yd" : "m";
+  Record rec;
+  rec.line = row.line;
+
+  const std::string dist_text = field(dist_col);
+  if (dist_text.empty()) throw fail("distance is empty");
+  if (dist_text.front() == '-') {
+    throw fail("distance '" + dist_text + "' is negative: it must be positive");
+  }
+  double dist = 0.0;
+  try {
+    if (!IsPlainDecimal(dist_text)) throw std::invalid_argument("not a number");
+    dist = ToDouble(dist_text);
+  } catch (const std::invalid_argument&) {
+    throw fail("distance '" + dist_text + "' is not a number (expected e.g. 100)");
+  }
+  if (!std::isfinite(dist)) throw fail("distance '" + dist_text + "' is not finite");
+  if (dist <= 0.0) throw fail("distance '" + dist_text + "' is zero: it must be positive");
+  rec.distance_m = dist * unit;
+  if (rec.distance_m > kMaxDistanceM) {
+    throw fail("distance " + dist_text + " " + unit_name + " is above " + Num(kMaxDistanceM) +
+               " m: not a pool race");
+  }
+
+  rec.time_text = field(Column::kTime);
+  try {
+    rec.time_s = ParseTime(rec.time_text);
+  } catch (const std::invalid_argument& e) {
+    throw fail(e.what());
+  }
+  const double speed = rec.distance_m / rec.time_s;
+  if (speed > kMaxSpeed || speed < kMinSpeed) {
+    const std::string what = "mean speed " + Fixed2(speed) + " m/s (" + dist_text + " " +
+                             unit_name + " in " + rec.time_text + ")";
+    if (speed > kMaxSpeed) {
+      throw fail(what + " is faster than " + Num(kMaxSpeed) +
+                 " m/s, beyond any swimmer: check the time and the distance unit");
+    }
+    throw fail(what + " is slower than " + Num(kMinSpeed) +
+               " m/s: check the time and the distance unit");
+  }
+
+  rec.athlete = field(Column::kAthlete);
+  rec.stroke = field(Column::kStroke);
+  rec.sex = field(Column::kSex);
+  rec.competition = field(Column::kCompetition);
+  rec.date = field(Column::kDate);
+  rec.source = field(Column::kSource);
+  rec.set = field(Column::kSet);
+  const std::string pool = field(Column::kPool);
+  if (!pool.empty()) {
+    rec.pool = Upper(pool);
+    if (rec.pool != "LCM" && rec.pool != "SCM" && rec.pool != "SCY") {
+      throw fail("unknown pool '" + pool +
+                 "' (expected LCM for 50 m, SCM for 25 m or SCY for 25 yd)");
+    }
+  }
+  const std::string splits = field(Column::kSplits);
+  try {
+    rec.splits_s = ParseSplits(splits, rec.time_s);
+  } catch (const std::invalid_argument& e) {
+    throw fail(e.what());
+  }
+  return rec;
+}
+
+void ValidateRecordGroup(std::vector<Record>* group, const std::string& set,
+                         const std::string& path) {
+  std::stable_sort(group->begin(), group->end(),
+                   [](const Record& a, const Record& b) { return a.distance_m < b.distance_m; });
+  const std::string in_set = set.empty() ? std::string() : " in set '" + set + "'";
+  for (std::size_t i = 1; i < group->size(); ++i) {
+    const Record& prev = (*group)[i - 1];
+    const Record& cur = (*group)[i];
+    const int later = std::max(prev.line, cur.line);
+    if (SameDistance(prev.distance_m, cur.distance_m)) {
+      throw InputError(InputKind::kRecords, path, later,
+                       "duplicate distance " + Num(cur.distance_m) + " m" + in_set + " (lines " +
+                           std::to_string(std::min(prev.line, cur.line)) + " and " +
+                           std::to_string(later) +
+                           "); use a 'set' column to hold several record sets in one file");
+    }
+    if (cur.time_s <= prev.time_s) {
+      throw InputError(InputKind::kRecords, path, cur.line,
+                       "time " + cur.time_text + " for " + Num(cur.distance_m) + " m" + in_set +
+                           " is not longer than " + prev.time_text + " for " +
+                           Num(prev.distance_m) + " m (line " + std::to_string(prev.line) +
+                           "): times must grow with distance");
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Whole files
+
 RecordSet ParseRecords(std::string_view text, const std::string& path) {
   const auto fail = [&path](int line, const std::string& reason) {
     return InputError(InputKind::kRecords, path, line, reason);
   };
-  // A UTF-8 byte order mark, as spreadsheet programs write.
-  if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  text = StripByteOrderMark(text);
   if (Trim(text).empty()) throw fail(0, "the record file is empty");
 
-  std::vector<Row> rows = ReadCsvRows(text, path);
+  std::vector<CsvRow> rows;
+  CsvRowSplitter splitter(path);
+  std::size_t pos = 0;
+  while (pos < text.size()) splitter.FeedLine(NextPhysicalLine(text, &pos), &rows);
+  splitter.Finish(&rows);
   if (rows.empty()) {
     throw fail(0, "no header row: the file holds only comments and blank lines");
   }
-
-  // Header.
-  const Row& header = rows.front();
-  std::vector<Column> columns;
-  std::map<Column, std::size_t> index;
-  for (std::size_t i = 0; i < header.fields.size(); ++i) {
-    const std::string name = Lower(Trim(header.fields[i]));
-    if (name.empty()) {
-      throw fail(header.line, "column " + std::to_string(i + 1) + " of the header has no name");
-    }
-    const auto it = ColumnNames().find(name);
-    if (it == ColumnNames().end()) {
-      throw fail(header.line, "unknown column '" + std::string(Trim(header.fields[i])) +
-                                  "' (known columns: " + KnownColumnList() + ")");
-    }
-    if (index.count(it->second)) {
-      throw fail(header.line, "duplicate column '" + name + "'");
-    }
-    index[it->second] = i;
-    columns.push_back(it->second);
-  }
-  const bool has_m = index.count(Column::kDistanceM) > 0;
-  const bool has_yd = index.count(Column::kDistanceYd) > 0;
-  if (has_m && has_yd) {
-    throw fail(header.line, "both 'distance_m' and 'distance_yd' columns are given: use one");
-  }
-  if (!has_m && !has_yd) {
-    throw fail(header.line,
-               "missing required column 'distance_m' (or 'distance_yd'); is the header row "
-               "missing?");
-  }
-  if (!index.count(Column::kTime)) {
-    throw fail(header.line, "missing required column 'time'; is the header row missing?");
-  }
-  const Column dist_col = has_m ? Column::kDistanceM : Column::kDistanceYd;
-  const double unit = has_m ? 1.0 : kMetresPerYard;
-  const char* unit_name = has_m ? "m" : "yd";
-
-  // Data rows.
+  const RecordRowParser parser(rows.front(), path);
   std::vector<Record> records;
-  for (std::size_t r = 1; r < rows.size(); ++r) {
-    const Row& row = rows[r];
-    if (row.fields.size() != columns.size()) {
-      throw fail(row.line, "row has " + std::to_string(row.fields.size()) +
-                               " fields but the header (line " + std::to_string(header.line) +
-                               ") has " + std::to_string(columns.size()) +
-                               " columns (quote a field that contains a comma)");
-    }
-    const auto field = [&](Column c) -> std::string {
-      const auto it = index.find(c);
-      return it == index.end() ? std::string() : std::string(Trim(row.fields[it->second]));
-    };
-    Record rec;
-    rec.line = row.line;
-
-    const std::string dist_text = field(dist_col);
-    if (dist_text.empty()) throw fail(row.line, "distance is empty");
-    if (dist_text.front() == '-') {
-      throw fail(row.line, "distance '" + dist_text + "' is negative: it must be positive");
-    }
-    double dist = 0.0;
-    try {
-      if (!IsPlainDecimal(dist_text)) throw std::invalid_argument("not a number");
-      dist = ToDouble(dist_text);
-    } catch (const std::invalid_argument&) {
-      throw fail(row.line, "distance '" + dist_text + "' is not a number (expected e.g. 100)");
-    }
-    if (!std::isfinite(dist)) throw fail(row.line, "distance '" + dist_text + "' is not finite");
-    if (dist <= 0.0) {
-      throw fail(row.line, "distance '" + dist_text + "' is zero: it must be positive");
-    }
-    rec.distance_m = dist * unit;
-    if (rec.distance_m > kMaxDistanceM) {
-      throw fail(row.line, "distance " + dist_text + " " + unit_name + " is above " +
-                               Num(kMaxDistanceM) + " m: not a pool race");
-    }
-
-    rec.time_text = field(Column::kTime);
-    try {
-      rec.time_s = ParseTime(rec.time_text);
-    } catch (const std::invalid_argument& e) {
-      throw fail(row.line, e.what());
-    }
-    const double speed = rec.distance_m / rec.time_s;
-    const std::string what = "mean speed " + Fixed2(speed) + " m/s (" + dist_text + " " +
-                             unit_name + " in " + rec.time_text + ")";
-    if (speed > kMaxSpeed) {
-      throw fail(row.line, what + " is faster than " + Num(kMaxSpeed) +
-                               " m/s, beyond any swimmer: check the time and the distance unit");
-    }
-    if (speed < kMinSpeed) {
-      throw fail(row.line, what + " is slower than " + Num(kMinSpeed) +
-                               " m/s: check the time and the distance unit");
-    }
-
-    rec.athlete = field(Column::kAthlete);
-    rec.stroke = field(Column::kStroke);
-    rec.sex = field(Column::kSex);
-    rec.competition = field(Column::kCompetition);
-    rec.date = field(Column::kDate);
-    rec.source = field(Column::kSource);
-    rec.set = field(Column::kSet);
-    const std::string pool = field(Column::kPool);
-    if (!pool.empty()) {
-      rec.pool = Upper(pool);
-      if (rec.pool != "LCM" && rec.pool != "SCM" && rec.pool != "SCY") {
-        throw fail(row.line, "unknown pool '" + pool +
-                                 "' (expected LCM for 50 m, SCM for 25 m or SCY for 25 yd)");
-      }
-    }
-    const std::string splits = field(Column::kSplits);
-    try {
-      rec.splits_s = ParseSplits(splits, rec.time_s);
-    } catch (const std::invalid_argument& e) {
-      throw fail(row.line, e.what());
-    }
-    records.push_back(std::move(rec));
+  records.reserve(rows.size() - 1);
+  for (std::size_t r = 1; r < rows.size(); ++r) records.push_back(parser.Parse(rows[r]));
+  if (records.empty()) {
+    throw fail(parser.header_line(), "no records: the file has a header but no data rows");
   }
-  if (records.empty())
-    throw fail(header.line, "no records: the file has a header but no data rows");
 
   // Group by set (in order of first appearance), sort each by distance.
   std::vector<std::string> set_order;
@@ -467,26 +527,7 @@ RecordSet ParseRecords(std::string_view text, const std::string& path) {
     for (const Record& r : records) {
       if (r.set == set) group.push_back(r);
     }
-    std::stable_sort(group.begin(), group.end(),
-                     [](const Record& a, const Record& b) { return a.distance_m < b.distance_m; });
-    const std::string in_set = set.empty() ? std::string() : " in set '" + set + "'";
-    for (std::size_t i = 1; i < group.size(); ++i) {
-      const Record& prev = group[i - 1];
-      const Record& cur = group[i];
-      const int later = std::max(prev.line, cur.line);
-      if (SameDistance(prev.distance_m, cur.distance_m)) {
-        throw fail(later, "duplicate distance " + Num(cur.distance_m) + " m" + in_set + " (lines " +
-                              std::to_string(std::min(prev.line, cur.line)) + " and " +
-                              std::to_string(later) +
-                              "); use a 'set' column to hold several record sets in one file");
-      }
-      if (cur.time_s <= prev.time_s) {
-        throw fail(cur.line, "time " + cur.time_text + " for " + Num(cur.distance_m) + " m" +
-                                 in_set + " is not longer than " + prev.time_text + " for " +
-                                 Num(prev.distance_m) + " m (line " + std::to_string(prev.line) +
-                                 "): times must grow with distance");
-      }
-    }
+    ValidateRecordGroup(&group, set, path);
     for (Record& r : group) out.records.push_back(std::move(r));
   }
   return out;

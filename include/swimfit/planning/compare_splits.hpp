@@ -1,0 +1,68 @@
+// Real race splits beside the model's: how far the Wang & Wang (2006) model's
+// minimum-time plan is from what a swimmer actually did.
+//
+// Split convention (record files, `splits` column): cumulative times, evenly
+// spaced. The spacing is 50 (metres, or yards in a 25-yard pool) when the
+// splits fit in the race that way, as official results give them; otherwise
+// the race distance over the number of splits (a 100 m short-course race with
+// four splits is split every 25 m). The last split may be the final time.
+//
+// Two errors are reported, because they answer different questions:
+//  * level: model time minus real time at each split (the model's T*(D) for
+//    the race is not the swimmer's time unless the model was fitted to it);
+//  * shape: the model's splits rescaled to the real final time, minus the
+//    real splits: how well the model's pacing (fast start, cruise, closing
+//    glide) matches the real one, whatever the level.
+// The model has no dive start, no turns and no underwater phase, so its first
+// 50 m is slower than a real one (a dive gives a swimmer ~0.5-1 s on the
+// first length) and its later lengths faster.
+#ifndef SWIMFIT_PLANNING_COMPARE_SPLITS_HPP_
+#define SWIMFIT_PLANNING_COMPARE_SPLITS_HPP_
+
+#include <optional>
+#include <vector>
+
+#include "swimfit/io/records.hpp"
+#include "swimfit/planning/plan.hpp"
+
+namespace swimfit {
+
+struct SplitComparisonRow {
+  double distance_m = 0.0;
+  double distance_in_unit = 0.0;
+  double real_time = 0.0;      // cumulative (s)
+  double model_time = 0.0;     // cumulative (s), the minimum-time plan
+  double real_interval = 0.0;  // since the previous split (s)
+  double model_interval = 0.0;
+  double level_error = 0.0;        // model_time - real_time (s)
+  double scaled_model_time = 0.0;  // model_time * real_final / model_final
+  double shape_error = 0.0;        // scaled_model_time - real_time (s)
+};
+
+struct RaceSplitComparison {
+  Record record;
+  Pool pool;
+  double split_every_m = 0.0;  // spacing of the splits (m)
+  RacePlan plan;               // the model's plan for the record's distance
+  std::vector<SplitComparisonRow> rows;
+  double final_error = 0.0;  // T*(D) - real final time (s)
+  double max_abs_level_error = 0.0;
+  double rms_interval_error = 0.0;  // RMS of model - real lap interval (s)
+  double max_abs_shape_error = 0.0;
+  double rms_shape_interval_error = 0.0;  // RMS over intervals, rescaled model
+};
+
+// The pool a record was swum in ("LCM" -> 50m, "SCM" -> 25m, "SCY" -> 25yd),
+// or nullopt when the record does not say.
+std::optional<Pool> PoolOfRecord(const Record& record);
+
+// Compares one record that has splits. `pool` overrides the record's own.
+// Throws InputError(kRecords, file, record.line, reason) when the record has
+// no splits or they cannot be placed (see the convention above).
+RaceSplitComparison CompareSplits(const ModelParameters& p, const Record& record,
+                                  const std::string& file, const std::optional<Pool>& pool,
+                                  const PlanOptions& options = {});
+
+}  // namespace swimfit
+
+#endif  // SWIMFIT_PLANNING_COMPARE_SPLITS_HPP_

@@ -1,0 +1,74 @@
+// Rendering figures with gnuplot (Debian's gnuplot-nox: terminals svg and
+// pngcairo).
+//
+// A figure is its data (a CSV table, so that a user can replot it with any
+// tool) and a gnuplot script that plots that CSV. Rendering a figure called
+// NAME into DIR writes
+//     DIR/NAME.csv  the data (header row, one column per quantity; a column
+//                   shorter than the others is padded with empty cells,
+//                   which gnuplot reads as missing)
+//     DIR/NAME.gp   the script; `cd DIR && gnuplot NAME.gp` replots it
+//     DIR/NAME.svg, DIR/NAME.png
+// The CSV and the script are written atomically; gnuplot renders to hidden
+// temporary files that are renamed over the SVG and the PNG only when it
+// succeeded, so a reader never sees half a figure.
+#ifndef SWIMFIT_PLOTTING_GNUPLOT_HPP_
+#define SWIMFIT_PLOTTING_GNUPLOT_HPP_
+
+#include <string>
+#include <vector>
+
+namespace swimfit {
+
+// A column-oriented table. Columns may differ in length (a figure's curve and
+// its record points share one CSV).
+class CsvTable {
+ public:
+  // Adds a numeric column, each value written so that it reads back exactly;
+  // NaN and infinite values become empty cells.
+  void AddColumn(std::string name, const std::vector<double>& values);
+  void AddTextColumn(std::string name, std::vector<std::string> values);
+  std::string ToCsv() const;
+  std::size_t columns() const { return names_.size(); }
+
+ private:
+  std::vector<std::string> names_;
+  std::vector<std::vector<std::string>> cells_;
+};
+
+struct Figure {
+  std::string name;   // file stem, e.g. "fig1_switch_times"
+  std::string description;  // one line, for the script's header comment
+  CsvTable data;
+  // gnuplot commands that draw the figure on the current terminal, reading
+  // the CSV through the variable `datafile` (columns by their header names).
+  // Run once per terminal after `reset`, so they must set everything they use.
+  std::string body;
+  int width = 1000;  // pixels (PNG) and SVG user units
+  int height = 650;
+};
+
+struct RenderOptions {
+  // The gnuplot executable: a path, or a name looked up on PATH. Empty: the
+  // environment variable SWIMFIT_GNUPLOT if set, else "gnuplot".
+  std::string gnuplot;
+  std::string font = "DejaVu Sans,13";
+};
+
+// The complete script for `figure` (what RenderFigures writes as NAME.gp).
+std::string GnuplotScript(const Figure& figure, const RenderOptions& options = {});
+
+// Renders every figure into `dir` (created if missing), with one gnuplot
+// process per core, each rendering its share of the figures in turn. Throws InputError(kOutput, path, 0, reason) when `dir`
+// cannot be created or written, when gnuplot is not installed (the message
+// says how to install it), when gnuplot fails (its own error message is
+// included) or when it leaves an empty file.
+void RenderFigures(const std::vector<Figure>& figures, const std::string& dir,
+                   const RenderOptions& options = {});
+
+// Quotes `text` as a gnuplot string literal (double quotes, backslash escapes).
+std::string GnuplotString(const std::string& text);
+
+}  // namespace swimfit
+
+#endif  // SWIMFIT_PLOTTING_GNUPLOT_HPP_

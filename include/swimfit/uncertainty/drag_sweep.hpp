@@ -1,0 +1,51 @@
+// How the fitted b and E0* depend on the drag coefficient a, which the
+// records cannot fix (the paper takes a = 0.32 /m from passive-drag data;
+// active drag suggests about 0.47 /m).
+//
+// Why both grow with a: stage 1 makes full thrust swim the sprint distance D
+// in T. With V near Ve for most of a sprint, D ~ Ve*T - ln(2)/a, so Ve =
+// (D + ln(2)/a)/T falls only slowly with a, while b = a*Ve^2 grows almost in
+// proportion to a. E0 is spent as b per metre at full thrust, so the feasible
+// interval (b*D_full(T_sprint), b*D_full(T_next)) and E0* move with b.
+#ifndef SWIMFIT_UNCERTAINTY_DRAG_SWEEP_HPP_
+#define SWIMFIT_UNCERTAINTY_DRAG_SWEEP_HPP_
+
+#include <string>
+#include <vector>
+
+#include "swimfit/calibration/calibrate.hpp"
+
+namespace swimfit {
+
+struct DragSweepPoint {
+  double a = 0.0;
+  bool ok = false;
+  std::string reason;  // why the fit failed, when !ok
+  double b = 0.0, Ve = 0.0, r = 0.0;
+  double E0 = 0.0, E0_lo = 0.0, E0_hi = 0.0;
+  bool E0_on_bound = false;
+  std::string structure;
+  double cost = 0.0;
+  double critical_time = 0.0;
+};
+
+// from, from + step, ..., to (the end included within step/1000). Throws
+// std::invalid_argument unless 0 < from <= to and step > 0, or for more than
+// 10^5 points.
+std::vector<double> DragGrid(double from, double to, double step);
+
+// "0.25:0.50:0.01" -> DragGrid(0.25, 0.50, 0.01). Throws std::invalid_argument.
+std::vector<double> ParseDragGrid(const std::string& text);
+
+// Calibrates at every a (threads: 0 = all cores). A failed fit is a point
+// with ok = false and its reason, not an exception.
+std::vector<DragSweepPoint> SweepDrag(const FitSpec& spec, const RecordSet& records,
+                                      const std::vector<double>& drags,
+                                      const SolverOptions& solver = {}, int threads = 1);
+
+std::string FormatDragSweepReport(const std::vector<DragSweepPoint>& points);
+std::string DragSweepJson(const std::vector<DragSweepPoint>& points);  // a JSON array as text
+
+}  // namespace swimfit
+
+#endif  // SWIMFIT_UNCERTAINTY_DRAG_SWEEP_HPP_

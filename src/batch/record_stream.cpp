@@ -1,0 +1,381 @@
+#include "swimfit/batch/record_stream.hpp"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <optional>
+#include <string_view>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "swimfit/io/error.hpp"
+#include "swimfit/io/record_rows.hpp"
+
+namespace fs = std::filesystem;
+
+namespace swimfit {
+namespace {
+
+// Set ids already seen, as 64-bit FNV-1a hashes in an open-addressing table
+// (8 bytes a slot, at most half full). A false "seen again" needs two of the
+// ids to collide in 64 bits: about n^2/2^65, 3e-8 at 10^6 sets.
+class SeenIds {
+ public:
+  // True if `id` was inserted before.
+  bool Insert(std::string_view id) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : id) h = (h ^ c) * 1099511628211ull;
+    if (h == 0) h = 1;  // 0 marks an empty slot
+    if (2 * (count_ + 1) > slots_.size()) Grow();
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t i = h & mask;; i = (i + 1) & mask) {
+      if (slots_[i] == h) return true;
+      if (slots_[i] == 0) {
+        slots_[i] = h;
+        ++count_;
+        return false;
+      }
+    }
+  }
+
+ private:
+  void Grow() {
+    std::vector<std::uint64_t> old = std::move(slots_);
+    slots_.assign(std::max<std::size_t>(1024, 2 * old.size()), 0);
+    const std::size_t mask = slots_.size() - 1;
+    for (std::uint64_t h : old) {
+      if (h == 0) continue;
+      std::size_t i = h & mask;
+      while (slots_[i] != 0) i = (i + 1) & mask;
+      slots_[i] = h;
+    }
+  }
+  std::vector<std::uint64_t> slots_;
+  std::size_t count_ = 0;
+};
+
+std::string FileName(const std::string& path) { return fs::path(path).filename().string(); }
+
+}  // namespace
+
+class RecordSetStream::Source {
+ public:
+  virtual ~Source() = default;
+  // Appends the next set(s) to `ready`; false when the input is exhausted.
+  virtual bool Fill(std::deque<BatchItem>* ready) = 0;
+  virtual double fraction() const = 0;
+};
+
+namespace {
+
+// One record file, read in chunks of 1 MiB.
+class FileSource final : public RecordSetStream::Source {
+ public:
+  explicit FileSource(std::string path) : path_(std::move(path)), splitter_(path_) {
+    errno = 0;
+    file_ = std::fopen(path_.c_str(), "rb");
+    if (!file_) {
+      const int err = errno;
+      throw Fail(0, std::string("cannot open the record file: ") +
+                        (err ? std::strerror(err) : "unknown error"));
+    }
+    struct stat st;
+    if (fstat(fileno(file_), &st) == 0 && S_ISREG(st.st_mode)) total_ = st.st_size;
+    // Read up to the header now, so a bad header stops the batch before it
+    // writes anything.
+    while (!parser_ && ReadRows()) {
+    }
+    if (!parser_) {
+      throw Fail(0, saw_text_ ? "no header row: the file holds only comments and blank lines"
+                              : "the record file is empty");
+    }
+  }
+  ~FileSource() override {
+    if (file_) std::fclose(file_);
+  }
+
+  bool Fill(std::deque<BatchItem>* ready) override {
+    while (true) {
+      // Rows already split (the header read may have split some).
+      for (; row_ < rows_.size(); ++row_) {
+        AddRow(rows_[row_], ready);
+      }
+      rows_.clear();
+      row_ = 0;
+      if (!ready->empty()) return true;
+      if (done_) break;
+      ReadRows();
+    }
+    if (!data_rows_) {
+      throw Fail(parser_->header_line(), "no records: the file has a header but no data rows");
+    }
+    if (open_) {
+      Close(ready);
+      return true;
+    }
+    return false;
+  }
+
+  double fraction() const override {
+    return total_ > 0 ? std::min(1.0, static_cast<double>(consumed_) / total_) : 0.0;
+  }
+
+ private:
+  InputError Fail(int line, const std::string& reason) const {
+    return InputError(InputKind::kRecords, path_, line, reason);
+  }
+
+  // Reads one physical line, splits it, and keeps the rows it completes.
+  // False at the end of the file.
+  bool ReadRows() {
+    if (done_) return false;
+    std::string_view line;
+    if (!NextLine(&line)) {
+      done_ = true;
+      try {
+        splitter_.Finish(&rows_);
+      } catch (const InputError& e) {
+        CsvError(e);
+      }
+      if (!parser_ && !rows_.empty()) MakeParser();
+      return false;
+    }
+    if (!saw_text_ && line.find_first_not_of(" \t\r\n\f\v") != std::string_view::npos) {
+      saw_text_ = true;
+    }
+    try {
+      splitter_.FeedLine(line, &rows_);
+    } catch (const InputError& e) {
+      CsvError(e);
+    }
+    // An unclosed quote would swallow the rest of the file into one row:
+    // past 1 MiB the row is given up and parsing restarts on the next line.
+    if (splitter_.row_open() && consumed_ - open_row_start_ > (1u << 20)) {
+      splitter_.Reset();
+      CsvError(Fail(open_row_line_, "malformed CSV: a quoted field in the row starting on this "
+                                    "line runs on for more than 1 MiB"));
+    }
+    if (!splitter_.row_open()) {
+      open_row_line_ = splitter_.line() + 1;
+      open_row_start_ = consumed_;
+    }
+    if (!parser_ && !rows_.empty()) MakeParser();
+    return true;
+  }
+
+  void MakeParser() {
+    parser_.emplace(rows_.front(), path_);
+    row_ = 1;  // the header is not data
+  }
+
+  // Malformed CSV: the row's set is unknown. Before the header it is fatal;
+  // otherwise it fails the set being read, or the next one.
+  void CsvError(const InputError& e) {
+    if (!parser_ && rows_.empty()) throw e;
+    if (open_) {
+      if (error_.empty()) error_ = e.what();
+    } else if (pending_error_.empty()) {
+      pending_error_ = e.what();
+    }
+  }
+
+  void AddRow(const CsvRow& row, std::deque<BatchItem>* ready) {
+    ++data_rows_;
+    const std::string set =
+        parser_->has_set_column() ? parser_->SetOf(row) : FileName(path_);
+    if (!open_ || set != id_) {
+      if (open_) Close(ready);
+      Open(set, row.line);
+    }
+    try {
+      Record r = parser_->Parse(row);
+      if (error_.empty()) records_.push_back(std::move(r));
+    } catch (const InputError& e) {
+      if (error_.empty()) error_ = e.what();
+      records_.clear();
+    }
+  }
+
+  void Open(const std::string& id, int line) {
+    open_ = true;
+    id_ = id;
+    first_line_ = line;
+    records_.clear();
+    error_ = std::move(pending_error_);
+    pending_error_.clear();
+    if (parser_->has_set_column() && seen_.Insert(id) && error_.empty()) {
+      error_ = Fail(line, fmt::format("set '{}' appears again here after other sets: the rows "
+                                      "of a set must be contiguous in a batch file (sort it by "
+                                      "set); its earlier rows were fitted on their own",
+                                      id))
+                   .what();
+    }
+  }
+
+  void Close(std::deque<BatchItem>* ready) {
+    BatchItem item;
+    item.id = id_;
+    item.first_line = first_line_;
+    if (error_.empty()) {
+      try {
+        ValidateRecordGroup(&records_, parser_->has_set_column() ? id_ : std::string(), path_);
+      } catch (const InputError& e) {
+        error_ = e.what();
+      }
+    }
+    item.error = std::move(error_);
+    if (item.error.empty()) {
+      item.records.path = path_;
+      item.records.records = std::move(records_);
+    }
+    records_.clear();
+    error_.clear();
+    open_ = false;
+    ready->push_back(std::move(item));
+  }
+
+  // The next physical line of the file, terminator included.
+  bool NextLine(std::string_view* line) {
+    while (true) {
+      const std::string_view rest(buf_.data() + pos_, buf_.size() - pos_);
+      const auto nl = rest.find_first_of("\r\n");
+      // A '\r' at the end of the buffer may be the first half of "\r\n".
+      const bool complete =
+          nl != std::string_view::npos && (rest[nl] == '\n' || nl + 1 < rest.size() || eof_);
+      if (complete || (eof_ && !rest.empty())) {
+        std::size_t p = 0;
+        *line = NextPhysicalLine(rest, &p);
+        pos_ += p;
+        consumed_ += p;
+        return true;
+      }
+      if (eof_) return false;
+      buf_.erase(0, pos_);
+      pos_ = 0;
+      const std::size_t old = buf_.size();
+      buf_.resize(old + kChunk);
+      const std::size_t n = std::fread(buf_.data() + old, 1, kChunk, file_);
+      buf_.resize(old + n);
+      if (n < kChunk) {
+        if (std::ferror(file_)) throw Fail(0, "cannot read the record file: read error");
+        eof_ = true;
+      }
+      if (first_read_) {
+        first_read_ = false;
+        const std::string_view stripped = StripByteOrderMark(buf_);
+        pos_ = buf_.size() - stripped.size();
+        consumed_ += pos_;
+      }
+    }
+  }
+
+  static constexpr std::size_t kChunk = 1 << 20;
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  std::uintmax_t total_ = 0, consumed_ = 0;
+  std::string buf_;
+  std::size_t pos_ = 0;
+  bool eof_ = false, first_read_ = true, done_ = false, saw_text_ = false;
+  CsvRowSplitter splitter_;
+  int open_row_line_ = 1;
+  std::uintmax_t open_row_start_ = 0;
+  std::optional<RecordRowParser> parser_;
+  std::vector<CsvRow> rows_;
+  std::size_t row_ = 0;
+  std::size_t data_rows_ = 0;
+  // The set being read.
+  bool open_ = false;
+  std::string id_;
+  int first_line_ = 0;
+  std::vector<Record> records_;
+  std::string error_, pending_error_;
+  SeenIds seen_;
+};
+
+// A directory of record files, each read whole.
+class DirectorySource final : public RecordSetStream::Source {
+ public:
+  explicit DirectorySource(const std::string& dir) {
+    std::error_code ec;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+      if (it->path().extension() == ".csv" && it->is_regular_file(ec)) {
+        files_.push_back(it->path().string());
+      }
+    }
+    if (ec) {
+      throw InputError(InputKind::kRecords, dir, 0, "cannot list the directory: " + ec.message());
+    }
+    if (files_.empty()) {
+      throw InputError(InputKind::kRecords, dir, 0, "the directory holds no *.csv record files");
+    }
+    std::sort(files_.begin(), files_.end());
+  }
+
+  bool Fill(std::deque<BatchItem>* ready) override {
+    if (next_ >= files_.size()) return false;
+    const std::string& path = files_[next_++];
+    const std::string name = FileName(path);
+    try {
+      RecordSet all = ReadRecords(path);
+      // ReadRecords groups the records by set, so each set is one run.
+      for (std::size_t i = 0; i < all.records.size();) {
+        std::size_t j = i;
+        while (j < all.records.size() && all.records[j].set == all.records[i].set) ++j;
+        BatchItem item;
+        const std::string& set = all.records[i].set;
+        item.id = set.empty() ? name : name + "/" + set;
+        item.records.path = path;
+        item.records.records.assign(std::make_move_iterator(all.records.begin() + i),
+                                    std::make_move_iterator(all.records.begin() + j));
+        ready->push_back(std::move(item));
+        i = j;
+      }
+    } catch (const InputError& e) {
+      BatchItem item;
+      item.id = name;
+      item.error = e.what();
+      ready->push_back(std::move(item));
+    }
+    return true;
+  }
+
+  double fraction() const override {
+    return files_.empty() ? 1.0 : static_cast<double>(next_) / files_.size();
+  }
+
+ private:
+  std::vector<std::string> files_;
+  std::size_t next_ = 0;
+};
+
+}  // namespace
+
+RecordSetStream::RecordSetStream(const std::string& path) : path_(path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    source_ = std::make_unique<DirectorySource>(path);
+  } else {
+    source_ = std::make_unique<FileSource>(path);
+  }
+}
+
+RecordSetStream::~RecordSetStream() = default;
+
+bool RecordSetStream::Next(BatchItem* item) {
+  while (ready_.empty()) {
+    if (!source_->Fill(&ready_)) return false;
+  }
+  *item = std::move(ready_.front());
+  ready_.pop_front();
+  item->index = next_index_++;
+  return true;
+}
+
+double RecordSetStream::fraction() const { return source_->fraction(); }
+
+}  // namespace swimfit

@@ -1,0 +1,44 @@
+// Where `plan` and `simulate` take the model from: a fit spec (calibrated on
+// the spot), the JSON that `swimfit fit --json` wrote, or explicit values.
+#ifndef SWIMFIT_CLI_MODEL_SOURCE_HPP_
+#define SWIMFIT_CLI_MODEL_SOURCE_HPP_
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swimfit/control/optimal.hpp"
+
+namespace swimfit::cli {
+
+struct ModelSource {
+  std::string spec_path;  // --spec fits/X.toml
+  std::string fit_path;   // --fit FILE.json
+  std::optional<double> a, b, E0;
+};
+
+struct LoadedModel {
+  ModelParameters model;
+  std::string description;          // "fits/wang2006.toml (calibrated)", ...
+  std::vector<std::string> inputs;  // files read, never to be overwritten
+};
+
+// Adds --spec, --fit, --a, --b, --E0 to `cmd`.
+void AddModelOptions(CLI::App* cmd, ModelSource& source);
+
+// Throws InputError: kUsage when the options do not say one source (or --a
+// is given with a spec or fit, or a value is not positive and finite); kSpec
+// for a fit JSON that cannot be read or lacks model.a, model.b, model.E0;
+// whatever ReadSpec/ReadRecords/Calibrate throw for a spec.
+LoadedModel LoadModel(const ModelSource& source);
+
+// Refuses (InputError kOutput) to write `target` over any of `inputs`.
+void CheckNotAnInput(const std::string& target, const std::vector<std::string>& inputs);
+
+// Parses a time given on the command line ("48.30", "1:45.35"); kUsage on error.
+double ParseTimeOption(const std::string& text, const std::string& option);
+
+}  // namespace swimfit::cli
+
+#endif  // SWIMFIT_CLI_MODEL_SOURCE_HPP_

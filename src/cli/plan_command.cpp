@@ -1,0 +1,137 @@
+// `swimfit plan`: the minimum-time plan for a race, and real splits beside
+// the model's (--compare-splits).
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "commands.hpp"
+#include "model_source.hpp"
+#include "swimfit/io/atomic_write.hpp"
+#include "swimfit/io/error.hpp"
+#include "swimfit/io/records.hpp"
+#include "swimfit/planning/compare_splits.hpp"
+#include "swimfit/planning/plan.hpp"
+#include "swimfit/planning/plan_format.hpp"
+
+namespace swimfit::cli {
+namespace {
+
+struct PlanCommandOptions {
+  ModelSource model;
+  std::optional<double> distance;  // in the pool's unit
+  std::string pool = "50m";
+  bool json = false;
+  std::string csv_path;
+  double resolution = 0.1;
+  std::string compare_path;
+  std::string plots_dir;  // --plots (plot_command.cpp): the plan and pacing figures
+};
+
+Pool ParsePoolOption(const std::string& text) {
+  const auto pool = ParsePool(text);
+  if (!pool) {
+    throw InputError(InputKind::kUsage, "", 0,
+                     "--pool must be 25m, 50m or 25yd, not '" + text + "'");
+  }
+  return *pool;
+}
+
+int RunPlan(const PlanCommandOptions& o) {
+  const LoadedModel loaded = LoadModel(o.model);
+  if (!(std::isfinite(o.resolution))) {
+    throw InputError(InputKind::kUsage, "", 0, "--resolution must be a finite number of seconds");
+  }
+  PlanOptions options;
+  options.resolution = o.resolution;
+
+  std::string text;
+  nlohmann::json doc;
+  std::string csv;
+  std::vector<std::string> inputs = loaded.inputs;
+  std::optional<std::pair<double, Pool>> plot_race;  // --plots: the race to draw
+  if (!o.compare_path.empty()) {
+    // Real splits beside the model's, for every record of the file that has
+    // them (or only the one at --distance).
+    const RecordSet records = ReadRecords(o.compare_path);
+    inputs.push_back(o.compare_path);
+    std::vector<RaceSplitComparison> comparisons;
+    for (const Record& r : records.records) {
+      if (r.splits_s.empty()) continue;
+      // Where the race was swum (the record's pool column), else --pool.
+      const Pool pool = PoolOfRecord(r).value_or(ParsePoolOption(o.pool));
+      if (o.distance && std::fabs(*o.distance * pool.unit_m - r.distance_m) > 1e-9 * r.distance_m) {
+        continue;
+      }
+      comparisons.push_back(CompareSplits(loaded.model, r, o.compare_path, pool, options));
+    }
+    if (comparisons.empty()) {
+      throw InputError(InputKind::kRecords, o.compare_path, 0,
+                       o.distance ? fmt::format("no record of {:g} with splits", *o.distance)
+                                  : std::string("no record has splits (column `splits`)"));
+    }
+    text = FormatModelHeader(loaded.model, loaded.description);
+    doc["model"] = {{"a", loaded.model.a},
+                    {"b", loaded.model.b},
+                    {"E0", loaded.model.E0},
+                    {"source", loaded.description}};
+    doc["comparisons"] = nlohmann::json::array();
+    for (const auto& c : comparisons) {
+      text += "\n" + FormatSplitComparison(c, o.compare_path);
+      doc["comparisons"].push_back(SplitComparisonJson(c, o.compare_path));
+    }
+    if (!o.csv_path.empty()) csv = TrajectoryCsv(comparisons.front().plan.trajectory);
+    plot_race = std::make_pair(comparisons.front().plan.distance_m, comparisons.front().pool);
+  } else {
+    if (!o.distance) {
+      throw InputError(InputKind::kUsage, "", 0,
+                       "give --distance (in the pool's unit), or --compare-splits RECORDS.csv");
+    }
+    const Pool pool = ParsePoolOption(o.pool);
+    const RacePlan plan = MinimumTimePlan(loaded.model, *o.distance * pool.unit_m, pool, options);
+    text = FormatModelHeader(loaded.model, loaded.description) + "\n" + FormatPlan(plan);
+    doc = PlanJson(plan);
+    doc["model"]["source"] = loaded.description;
+    if (!o.csv_path.empty()) csv = TrajectoryCsv(plan.trajectory);
+    plot_race = std::make_pair(plan.distance_m, pool);
+  }
+  // Everything is computed before anything is written: no partial output.
+  if (!o.csv_path.empty()) {
+    CheckNotAnInput(o.csv_path, inputs);
+    WriteFileAtomically(o.csv_path, csv);
+  }
+  if (!o.plots_dir.empty() && plot_race) {
+    WritePlanPlots(loaded.model, loaded.description, plot_race->first, plot_race->second,
+                   o.plots_dir);
+  }
+  const std::string out = o.json ? doc.dump(2) + "\n" : text;
+  std::fputs(out.c_str(), stdout);
+  return kExitOk;
+}
+
+}  // namespace
+
+Command AddPlanCommand(CLI::App& app) {
+  auto o = std::make_shared<PlanCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "plan", "the minimum-time plan for a race: time, cruise speed and force, splits");
+  AddModelOptions(cmd, o->model);
+  cmd->add_option("--distance", o->distance,
+                  "race distance in the pool's unit (m, or yd for --pool 25yd)");
+  cmd->add_option("--pool", o->pool, "pool length: 25m, 50m (default) or 25yd");
+  cmd->add_flag("--json", o->json, "print one JSON document instead of the table");
+  cmd->add_option("--csv", o->csv_path, "write the trajectory (t, D, V, u, E) to this CSV file");
+  cmd->add_option("--resolution", o->resolution, "seconds between trajectory samples (0.1)");
+  cmd->add_option("--compare-splits", o->compare_path,
+                  "record file with a splits column: the model's splits beside the real ones");
+  cmd->add_option("--plots", o->plots_dir,
+                  "also render the plan and pacing-comparison figures into this directory");
+  return {cmd, [o] { return RunPlan(*o); }};
+}
+
+}  // namespace swimfit::cli

@@ -1,0 +1,104 @@
+// `swimfit plot SPEC.toml --out DIR`: every figure of a fit (the paper's
+// Figures 1-3, the fit, a race plan and a pacing comparison), rendered by
+// gnuplot as SVG and PNG with the data beside them as CSV.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "swimfit/calibration/calibrate.hpp"
+#include "swimfit/io/error.hpp"
+#include "swimfit/io/records.hpp"
+#include "swimfit/io/spec.hpp"
+#include "swimfit/planning/plan.hpp"
+#include "swimfit/plotting/figures.hpp"
+#include "swimfit/plotting/gnuplot.hpp"
+
+namespace swimfit::cli {
+namespace {
+
+struct PlotOptions {
+  std::string spec_path;
+  std::string out_dir;
+  double distance = 100.0;
+  std::string pool = "50m";
+  double profile_tf = 48.30;
+  bool all_candidates = false;
+};
+
+FigureOptions ToFigureOptions(const PlotOptions& o) {
+  FigureOptions f;
+  const auto pool = ParsePool(o.pool);
+  if (!pool) {
+    throw InputError(InputKind::kUsage, "", 0,
+                     "--pool must be 25m, 50m or 25yd, not '" + o.pool + "'");
+  }
+  if (!(o.distance > 0.0) || !std::isfinite(o.distance)) {
+    throw InputError(InputKind::kUsage, "", 0,
+                     fmt::format("--distance {} is not a positive race distance", o.distance));
+  }
+  if (!(o.profile_tf > 0.0) || !std::isfinite(o.profile_tf)) {
+    throw InputError(InputKind::kUsage, "", 0,
+                     fmt::format("--tf {} is not a positive race time", o.profile_tf));
+  }
+  f.pool = *pool;
+  f.race_distance_m = o.distance * pool->unit_m;  // given in the pool's unit
+  f.profile_tf = o.profile_tf;
+  f.switch_all_candidates = o.all_candidates;
+  return f;
+}
+
+void PrintWritten(const std::vector<Figure>& figures, const std::string& dir) {
+  for (const auto& f : figures) {
+    std::printf("%s/%s.{csv,gp,svg,png}  %s\n", dir.c_str(), f.name.c_str(),
+                f.description.c_str());
+  }
+}
+
+int RunPlot(const PlotOptions& o) {
+  const FigureOptions options = ToFigureOptions(o);  // bad options fail before the fit
+  const FitSpec spec = ReadSpec(o.spec_path);
+  const FitResult result = Calibrate(spec, ReadRecords(spec.records_path));
+  const std::vector<Figure> figures = FitFigures(result, options);
+  RenderFigures(figures, o.out_dir);
+  PrintWritten(figures, o.out_dir);
+  return kExitOk;
+}
+
+}  // namespace
+
+void WriteFitPlots(const FitResult& result, const std::string& dir) {
+  const std::vector<Figure> figures = FitFigures(result);
+  RenderFigures(figures, dir);
+}
+
+void WritePlanPlots(const ModelParameters& model, const std::string& label, double distance_m,
+                    const Pool& pool, const std::string& dir) {
+  FigureOptions options;
+  options.race_distance_m = distance_m;
+  options.pool = pool;
+  RenderFigures(RaceFigures(model, label, options), dir);
+}
+
+Command AddPlotCommand(CLI::App& app) {
+  auto o = std::make_shared<PlotOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "plot", "fit a spec and render its figures (SVG, PNG, and the data as CSV) with gnuplot");
+  cmd->add_option("spec", o->spec_path, "fit spec (fits/*.toml)")->required();
+  cmd->add_option("--out", o->out_dir, "directory for the figures (created if missing)")
+      ->required();
+  cmd->add_option("--distance", o->distance,
+                  "race of the plan and pacing figures, in the pool's unit (default 100)");
+  cmd->add_option("--pool", o->pool, "pool of the plan figure: 25m, 50m or 25yd (default 50m)");
+  cmd->add_option("--tf", o->profile_tf, "race time of Figures 2 and 3 (s, default 48.30)");
+  cmd->add_flag("--all-candidates", o->all_candidates,
+                "Figure 1: solve every candidate structure at each tf (slower)");
+  return {cmd, [o] { return RunPlot(*o); }};
+}
+
+}  // namespace swimfit::cli

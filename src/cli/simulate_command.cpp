@@ -1,0 +1,145 @@
+// `swimfit simulate`: a pacing strategy or profile integrated by CVODES, and
+// what it costs against the optimal plan.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <string>
+
+#include "commands.hpp"
+#include "model_source.hpp"
+#include "swimfit/io/atomic_write.hpp"
+#include "swimfit/io/error.hpp"
+#include "swimfit/planning/plan_format.hpp"
+#include "swimfit/planning/simulate.hpp"
+
+namespace swimfit::cli {
+namespace {
+
+struct SimulateCommandOptions {
+  ModelSource model;
+  std::optional<double> distance;  // in the pool's unit
+  std::string pool = "50m";
+  std::string strategy;
+  std::string target_time;
+  std::optional<double> percent;
+  std::string profile_path;
+  std::string time_limit;
+  bool json = false;
+  std::string csv_path;
+  double resolution = 0.1;
+};
+
+int RunSimulate(const SimulateCommandOptions& o) {
+  // The strategy first: a bad one is reported before any calibration runs.
+  std::string name = o.strategy;
+  if (name.empty()) name = o.profile_path.empty() ? "" : "profile";
+  if (name.empty()) {
+    throw InputError(InputKind::kUsage, "", 0,
+                     "give --strategy all-out|even|negative-split|positive-split, or --profile "
+                     "FILE.csv");
+  }
+  const auto kind = ParseStrategyKind(name);
+  if (!kind) {
+    throw InputError(InputKind::kProfile, "", 0,
+                     "unknown strategy '" + name +
+                         "': want all-out, even, negative-split, positive-split or profile");
+  }
+  Strategy strategy;
+  if (*kind == StrategyKind::kTimeProfile) {
+    if (o.profile_path.empty()) {
+      throw InputError(InputKind::kUsage, "", 0, "--strategy profile needs --profile FILE.csv");
+    }
+    strategy = ReadProfile(o.profile_path);
+  } else {
+    if (!o.profile_path.empty()) {
+      throw InputError(InputKind::kUsage, "", 0,
+                       "--profile goes with --strategy profile, not " + name);
+    }
+    strategy.kind = *kind;
+    strategy.source = "--strategy " + name;
+  }
+  const bool split = *kind == StrategyKind::kNegativeSplit || *kind == StrategyKind::kPositiveSplit;
+  if (split && !o.percent) {
+    throw InputError(InputKind::kUsage, "", 0, "--strategy " + name + " needs --percent P");
+  }
+  if (!split && o.percent) {
+    throw InputError(InputKind::kUsage, "", 0,
+                     "--percent goes with negative-split or positive-split");
+  }
+  if (o.percent) strategy.split_percent = *o.percent;
+  const bool paced = *kind == StrategyKind::kEvenPace || split;
+  if (!o.target_time.empty()) {
+    if (!paced) {
+      throw InputError(InputKind::kUsage, "", 0,
+                       "--target-time goes with even, negative-split or positive-split");
+    }
+    strategy.target_time = ParseTimeOption(o.target_time, "--target-time");
+  }
+  if (!o.distance) throw InputError(InputKind::kUsage, "", 0, "give --distance");
+  const auto pool = ParsePool(o.pool);
+  if (!pool) {
+    throw InputError(InputKind::kUsage, "", 0,
+                     "--pool must be 25m, 50m or 25yd, not '" + o.pool + "'");
+  }
+  if (!std::isfinite(o.resolution)) {
+    throw InputError(InputKind::kUsage, "", 0, "--resolution must be a finite number of seconds");
+  }
+  const LoadedModel loaded = LoadModel(o.model);
+
+  SimulationOptions options;
+  options.pool = *pool;
+  options.distance_m = *o.distance * pool->unit_m;
+  options.resolution = o.csv_path.empty() && !o.json ? 0.0 : o.resolution;
+  if (!o.time_limit.empty()) options.time_limit = ParseTimeOption(o.time_limit, "--time");
+  const SimulationResult result = Simulate(loaded.model, strategy, options);
+
+  // Everything is computed before anything is written: no partial output.
+  const std::string text = FormatModelHeader(loaded.model, loaded.description) + "\n" +
+                           FormatSimulation(result, options);
+  nlohmann::json doc = SimulationJson(result, options);
+  doc["model"] = {{"a", loaded.model.a},
+                  {"b", loaded.model.b},
+                  {"E0", loaded.model.E0},
+                  {"source", loaded.description}};
+  if (!o.csv_path.empty()) {
+    std::vector<std::string> inputs = loaded.inputs;
+    inputs.push_back(o.profile_path);
+    CheckNotAnInput(o.csv_path, inputs);
+    WriteFileAtomically(o.csv_path, TrajectoryCsv(result.trajectory));
+  }
+  const std::string out = o.json ? doc.dump(2) + "\n" : text;
+  std::fputs(out.c_str(), stdout);
+  return kExitOk;
+}
+
+}  // namespace
+
+Command AddSimulateCommand(CLI::App& app) {
+  auto o = std::make_shared<SimulateCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "simulate", "integrate a pacing strategy with CVODES and compare it with the optimal plan");
+  AddModelOptions(cmd, o->model);
+  cmd->add_option("--distance", o->distance,
+                  "race distance in the pool's unit (m, or yd for --pool 25yd)");
+  cmd->add_option("--pool", o->pool, "pool length: 25m, 50m (default) or 25yd");
+  cmd->add_option("--strategy", o->strategy,
+                  "all-out, even, negative-split, positive-split or profile");
+  cmd->add_option("--target-time", o->target_time,
+                  "even/split: finishing time to aim at (48.30 or 1:45.35); default: the "
+                  "fastest pace of that shape whose energy lasts");
+  cmd->add_option("--percent", o->percent,
+                  "negative/positive split: second-half target speed +/- P % of the first's");
+  cmd->add_option("--profile", o->profile_path,
+                  "profile CSV: header t,u (time -> force) or distance_m,speed (distance -> "
+                  "target speed)");
+  cmd->add_option("--time", o->time_limit,
+                  "report the distance reached in this time instead of the finishing time");
+  cmd->add_flag("--json", o->json, "print one JSON document instead of the table");
+  cmd->add_option("--csv", o->csv_path, "write the trajectory (t, D, V, u, E) to this CSV file");
+  cmd->add_option("--resolution", o->resolution, "seconds between trajectory samples (0.1)");
+  return {cmd, [o] { return RunSimulate(*o); }};
+}
+
+}  // namespace swimfit::cli

@@ -1,0 +1,314 @@
+#include "swimfit/planning/plan_format.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace swimfit {
+namespace {
+
+using nlohmann::json;
+
+// 47.61 or 1:45.35, as race times are written.
+std::string Clock(double t) {
+  if (!std::isfinite(t)) return "never";
+  if (t < 60.0) return fmt::format("{:.2f}", t);
+  const double rounded = std::round(t * 100.0) / 100.0;
+  const int minutes = static_cast<int>(rounded / 60.0);
+  return fmt::format("{}:{:05.2f}", minutes, rounded - 60.0 * minutes);
+}
+
+std::string Dist(double d_m, const Pool& pool) {
+  return fmt::format("{:g} {}", std::round(d_m / pool.unit_m * 1e6) / 1e6, pool.unit);
+}
+
+json SplitsJson(const std::vector<Split>& splits) {
+  json out = json::array();
+  for (const auto& s : splits) {
+    out.push_back({{"distance_m", s.distance_m},
+                   {"distance", s.distance_in_unit},
+                   {"time", s.time},
+                   {"interval", s.interval},
+                   {"speed", s.speed}});
+  }
+  return out;
+}
+
+json TrajectoryJson(const std::vector<TrajectorySample>& samples) {
+  json out = json::array();
+  for (const auto& s : samples) out.push_back({s.t, s.D, s.V, s.u, s.E});
+  return out;
+}
+
+// One table: a row per pool length, with the 50 (pool unit) split where one
+// falls. In a 50 m pool the two coincide and the last column is left out.
+std::string SplitTable(const std::vector<Split>& laps, const std::vector<Split>& fifties,
+                       const Pool& pool) {
+  const bool both = pool.length_in_unit() < 50.0 - 1e-9;
+  std::string out = fmt::format("  {:>9}  {:>9}  {:>7}  {:>8}", "distance", "time", "lap", "speed");
+  out += both ? fmt::format("  {:>8}\n", "per 50") : "\n";
+  for (const auto& lap : laps) {
+    out += fmt::format("  {:>9}  {:>9}  {:>7.2f}  {:>8.3f}", Dist(lap.distance_m, pool),
+                       Clock(lap.time), lap.interval, lap.speed);
+    if (both) {
+      for (const auto& f : fifties) {
+        if (std::fabs(f.distance_m - lap.distance_m) < 1e-9 * std::max(1.0, lap.distance_m)) {
+          out += fmt::format("  {:>8.2f}", f.interval);
+        }
+      }
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string FormatModelHeader(const ModelParameters& p, const std::string& source) {
+  return fmt::format(
+      "Model: a = {:.4g} /m, b = {:.5g} N/kg, E0 = {:.5g} J/kg (Ve = {:.4f} m/s, r = {:.4f} /s)\n"
+      "       from {}\n",
+      p.a, p.b, p.E0, p.Ve(), p.r(), source);
+}
+
+std::string FormatPlan(const RacePlan& plan) {
+  const Pool& pool = plan.pool;
+  std::string out =
+      fmt::format("Minimum-time plan: {} in a {} pool\n", Dist(plan.distance_m, pool), pool.name);
+  out += fmt::format("  predicted time   {}  ({:.4f} s), structure {}\n", Clock(plan.time),
+                     plan.time, plan.structure.ToPaperString());
+  out += fmt::format(
+      "  full thrust      u = 1 from the start to t1 = {:.3f} s, {:.2f} m, up to "
+      "{:.4f} m/s\n",
+      plan.full_thrust_end_time, plan.full_thrust_end_distance, plan.full_thrust_end_speed);
+  if (plan.has_cruise) {
+    out += fmt::format(
+        "  cruise           Vc = {:.4f} m/s, uc = {:.4f} (force {:.4f} N/kg), to t2 = {:.3f} s\n",
+        plan.cruise_speed, plan.cruise_force, plan.cruise_force * plan.model.b,
+        plan.cruise_end_time);
+  } else {
+    out += "  cruise           none\n";
+  }
+  if (plan.energy_runs_out) {
+    out += fmt::format("  energy           runs out at {:.3f} s, {:.2f} m (E0 = {:.2f} J/kg)\n",
+                       plan.exhaustion_time, plan.exhaustion_distance, plan.model.E0);
+  } else {
+    out += fmt::format(
+        "  energy           lasts: {:.2f} J/kg left (the race is shorter than Dmax = {:.2f} m, "
+        "so it is swum at full thrust)\n",
+        plan.energy_left, plan.critical_distance);
+  }
+  if (plan.has_glide) {
+    out += fmt::format(
+        "  glide            u = 0 for the last {:.3f} s, {:.3f} m, from {:.4f} to "
+        "{:.4f} m/s\n",
+        plan.glide_duration, plan.distance_m - plan.glide_start_distance,
+        StateAt(plan.solution.arcs, plan.model.a, plan.model.b, plan.glide_start_time).V,
+        plan.finish_speed);
+  } else {
+    out += "  glide            none\n";
+  }
+  out += fmt::format("  critical time    Tc = {:.3f} s, Dmax = {:.2f} m\n", plan.critical_time,
+                     plan.critical_distance);
+  if (plan.distance_m > 250.0) {
+    out +=
+        "  note             the model has no aerobic supply: beyond 200 m it is an "
+        "extrapolation\n";
+  }
+  out += "\nSplits (the model has no dive, turns or underwater phase)\n";
+  out += SplitTable(plan.lap_splits, plan.fifty_splits, pool);
+  return out;
+}
+
+json PlanJson(const RacePlan& plan) {
+  const Pool& pool = plan.pool;
+  json j;
+  j["model"] = {{"a", plan.model.a},
+                {"b", plan.model.b},
+                {"E0", plan.model.E0},
+                {"Ve", plan.model.Ve()},
+                {"r", plan.model.r()}};
+  j["race"] = {{"distance_m", plan.distance_m},
+               {"distance", plan.distance_m / pool.unit_m},
+               {"unit", pool.unit},
+               {"pool", pool.name},
+               {"pool_length_m", pool.length_m}};
+  j["time"] = plan.time;
+  j["structure"] = plan.structure.ToString();
+  j["critical_time"] = plan.critical_time;
+  j["critical_distance"] = plan.critical_distance;
+  j["full_thrust"] = {{"end_time", plan.full_thrust_end_time},
+                      {"end_distance", plan.full_thrust_end_distance},
+                      {"end_speed", plan.full_thrust_end_speed}};
+  j["cruise"] = plan.has_cruise ? json{{"speed", plan.cruise_speed},
+                                       {"force", plan.cruise_force},
+                                       {"force_N_per_kg", plan.cruise_force * plan.model.b},
+                                       {"start_time", plan.full_thrust_end_time},
+                                       {"end_time", plan.cruise_end_time}}
+                                : json(nullptr);
+  j["energy"] = {{"runs_out", plan.energy_runs_out}, {"left", plan.energy_left}};
+  if (plan.energy_runs_out) {
+    j["energy"]["exhaustion_time"] = plan.exhaustion_time;
+    j["energy"]["exhaustion_distance"] = plan.exhaustion_distance;
+  }
+  j["glide"] = plan.has_glide ? json{{"start_time", plan.glide_start_time},
+                                     {"start_distance", plan.glide_start_distance},
+                                     {"duration", plan.glide_duration},
+                                     {"finish_speed", plan.finish_speed}}
+                              : json(nullptr);
+  j["splits"] = {{"laps", SplitsJson(plan.lap_splits)}, {"fifties", SplitsJson(plan.fifty_splits)}};
+  j["trajectory"] = {{"columns", {"t", "D", "V", "u", "E"}},
+                     {"rows", TrajectoryJson(plan.trajectory)}};
+  return j;
+}
+
+std::string FormatSplitComparison(const RaceSplitComparison& c, const std::string& file) {
+  const Pool& pool = c.pool;
+  const Record& r = c.record;
+  std::string out = fmt::format("Real splits against the model: {}:{}\n", file, r.line);
+  out += fmt::format("  {}, {} {}, {} pool{}{}\n", r.athlete.empty() ? "(no athlete)" : r.athlete,
+                     Dist(r.distance_m, pool), r.stroke, pool.name,
+                     r.competition.empty() ? "" : ", " + r.competition,
+                     r.date.empty() ? "" : ", " + r.date);
+  if (!r.source.empty()) out += fmt::format("  source: {}\n", r.source);
+  out += fmt::format("  {:>8}  {:>8}  {:>8}  {:>7}   {:>7}  {:>7}   {:>8}  {:>7}\n", "distance",
+                     "real", "model", "model-", "real", "model", "model", "shape");
+  out += fmt::format("  {:>8}  {:>8}  {:>8}  {:>7}   {:>7}  {:>7}   {:>8}  {:>7}\n", "", "", "",
+                     "real", "lap", "lap", "scaled", "error");
+  for (const auto& row : c.rows) {
+    out += fmt::format("  {:>8}  {:>8}  {:>8}  {:>+7.2f}   {:>7.2f}  {:>7.2f}   {:>8}  {:>+7.2f}\n",
+                       Dist(row.distance_m, pool), Clock(row.real_time), Clock(row.model_time),
+                       row.level_error, row.real_interval, row.model_interval,
+                       Clock(row.scaled_model_time),
+                       std::fabs(row.shape_error) < 5e-3 ? 0.0 : row.shape_error);
+  }
+  out += fmt::format(
+      "  final time: model T* = {} s, real {} s ({:+.2f} s, {:+.2f} %)\n"
+      "  level: max |model - real| = {:.2f} s, RMS lap error {:.2f} s\n"
+      "  shape (model splits scaled to the real final time): max |error| = {:.2f} s, RMS lap "
+      "error {:.2f} s\n"
+      "  The model has no dive start, no turns and no underwater phase: its first length "
+      "starts from rest at the wall.\n",
+      Clock(c.plan.time), Clock(r.time_s), c.final_error, 100.0 * c.final_error / r.time_s,
+      c.max_abs_level_error, c.rms_interval_error, c.max_abs_shape_error,
+      c.rms_shape_interval_error);
+  return out;
+}
+
+json SplitComparisonJson(const RaceSplitComparison& c, const std::string& file) {
+  json rows = json::array();
+  for (const auto& row : c.rows) {
+    rows.push_back({{"distance_m", row.distance_m},
+                    {"distance", row.distance_in_unit},
+                    {"real_time", row.real_time},
+                    {"model_time", row.model_time},
+                    {"real_interval", row.real_interval},
+                    {"model_interval", row.model_interval},
+                    {"level_error", row.level_error},
+                    {"scaled_model_time", row.scaled_model_time},
+                    {"shape_error", row.shape_error}});
+  }
+  return {{"file", file},
+          {"line", c.record.line},
+          {"athlete", c.record.athlete},
+          {"distance_m", c.record.distance_m},
+          {"pool", c.pool.name},
+          {"real_time", c.record.time_s},
+          {"model_time", c.plan.time},
+          {"final_error", c.final_error},
+          {"split_every_m", c.split_every_m},
+          {"max_abs_level_error", c.max_abs_level_error},
+          {"rms_interval_error", c.rms_interval_error},
+          {"max_abs_shape_error", c.max_abs_shape_error},
+          {"rms_shape_interval_error", c.rms_shape_interval_error},
+          {"rows", rows}};
+}
+
+std::string FormatSimulation(const SimulationResult& r, const SimulationOptions& options) {
+  const Pool& pool = options.pool;
+  std::string out = fmt::format("Simulation (CVODES): {} in a {} pool\n",
+                                Dist(options.distance_m, pool), pool.name);
+  out += fmt::format("  strategy         {}\n", r.description);
+  if (options.time_limit) {
+    out += fmt::format("  distance in {} s {:.3f} m (the optimal plan swims {:.3f} m)\n",
+                       Clock(*options.time_limit), r.distance_reached,
+                       r.distance_reached + r.metres_short);
+  } else {
+    out += fmt::format("  finishing time   {}  ({:.4f} s)\n", Clock(r.finish_time), r.finish_time);
+  }
+  if (r.energy_ran_out && r.finished &&
+      r.exhaustion_distance >= options.distance_m * (1.0 - 1e-9)) {
+    out += "  energy           used up exactly at the finish\n";
+  } else if (r.energy_ran_out) {
+    out += fmt::format(
+        "  energy           ran out at {:.3f} s, {:.2f} m: from then on u = 0 (glide)\n",
+        r.exhaustion_time, r.exhaustion_distance);
+  } else {
+    out += fmt::format("  energy           {:.2f} J/kg left at the end\n", r.energy_left);
+  }
+  out += fmt::format("  optimal plan     {} s for {}\n", Clock(r.optimal_time),
+                     Dist(options.distance_m, pool));
+  out += fmt::format("  seconds lost     {:.3f} s against the optimal plan{}\n", r.seconds_lost,
+                     options.time_limit ? " (for the distance reached)" : "");
+  out += "\n  control switches:\n";
+  for (const auto& e : r.run.events) {
+    out += fmt::format("    t = {:8.3f} s  D = {:8.2f} m  V = {:.4f} m/s  u = {:.4f}  {}\n",
+                       e.state.t, e.state.D, e.state.V, e.u, e.what);
+  }
+  if (!r.lap_splits.empty()) {
+    out += "\nSplits\n";
+    out += SplitTable(r.lap_splits, r.fifty_splits, pool);
+  }
+  return out;
+}
+
+json SimulationJson(const SimulationResult& r, const SimulationOptions& options) {
+  json j;
+  j["strategy"] = {{"kind", StrategyName(r.strategy.kind)}, {"description", r.description}};
+  if (r.strategy.target_time) j["strategy"]["target_time"] = *r.strategy.target_time;
+  j["strategy"]["targets"] = json::array();
+  for (const auto& t : r.targets) {
+    j["strategy"]["targets"].push_back({{"from_distance", t.from_distance}, {"speed", t.speed}});
+  }
+  j["race"] = {
+      {"distance_m", options.distance_m}, {"pool", options.pool.name}, {"unit", options.pool.unit}};
+  j["finished"] = r.finished;
+  if (options.time_limit) {
+    j["time_limit"] = *options.time_limit;
+    j["distance_reached"] = r.distance_reached;
+    j["metres_short"] = r.metres_short;
+  } else {
+    j["finish_time"] = r.finish_time;
+  }
+  j["energy_left"] = r.energy_left;
+  j["energy_ran_out"] = r.energy_ran_out;
+  if (r.energy_ran_out) {
+    j["exhaustion"] = {{"time", r.exhaustion_time}, {"distance", r.exhaustion_distance}};
+  }
+  j["optimal_time"] = r.optimal_time;
+  j["seconds_lost"] = r.seconds_lost;
+  json events = json::array();
+  for (const auto& e : r.run.events) {
+    events.push_back({{"t", e.state.t},
+                      {"D", e.state.D},
+                      {"V", e.state.V},
+                      {"E", e.state.E},
+                      {"u", e.u},
+                      {"what", e.what}});
+  }
+  j["events"] = events;
+  j["splits"] = {{"laps", SplitsJson(r.lap_splits)}, {"fifties", SplitsJson(r.fifty_splits)}};
+  j["trajectory"] = {{"columns", {"t", "D", "V", "u", "E"}},
+                     {"rows", TrajectoryJson(r.trajectory)}};
+  return j;
+}
+
+std::string TrajectoryCsv(const std::vector<TrajectorySample>& samples) {
+  std::string out = "t_s,distance_m,speed_mps,u,energy_jpkg\n";
+  for (const auto& s : samples) {
+    out += fmt::format("{:.6f},{:.9g},{:.9g},{:.9g},{:.9g}\n", s.t, s.D, s.V, s.u, s.E);
+  }
+  return out;
+}
+
+}  // namespace swimfit

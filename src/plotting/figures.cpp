@@ -1,0 +1,565 @@
+#include "swimfit/plotting/figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+namespace swimfit {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Gnuplot commands shared by every panel: light grid, key in a box.
+const char* const kStyle =
+    "set grid lc rgb \"#d0d0d0\" lw 1\n"
+    "set key box opaque samplen 3 spacing 1.2\n"
+    "set border lw 1.2\n";
+
+// Escapes the characters gnuplot's enhanced text mode would interpret, for
+// text that is not ours (a spec's description) or must print literally.
+std::string Escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '&' || c == '^' || c == '_' || c == '@' || c == '~' || c == '{' || c == '}') {
+      out += '\\';
+    }
+    out += c;
+  }
+  return out;
+}
+
+// A title: `what` (enhanced markup allowed) on the first line, the escaped
+// label on the second when there is one.
+std::string Title(const std::string& what, const std::string& label) {
+  return label.empty() ? what : what + "\n" + Escape(label);
+}
+
+std::string FitLabel(const FitResult& fit) {
+  return fit.spec.description.empty() ? fit.spec.name : fit.spec.description;
+}
+
+std::string Paper(const Structure& s) { return Escape(s.ToPaperString()); }
+
+std::string ModelLine(const FitResult& fit) {
+  return fmt::format("a = {:.3g} /m, b = {:.4f} N/kg, E_0 = {:.2f} J/kg, structure {}, "
+                     "T_c = {:.2f} s",
+                     fit.model.a, fit.model.b, fit.model.E0, Paper(fit.winner().structure),
+                     fit.critical_time);
+}
+
+// Columns t, D, V, u, E of a sampled trajectory, each prefixed.
+void AddTrajectory(CsvTable& table, const std::string& prefix,
+                   const std::vector<TrajectorySample>& samples) {
+  std::vector<double> t, D, V, u, E;
+  for (const auto& s : samples) {
+    t.push_back(s.t);
+    D.push_back(s.D);
+    V.push_back(s.V);
+    u.push_back(s.u);
+    E.push_back(s.E);
+  }
+  table.AddColumn(prefix + "t_s", t);
+  table.AddColumn(prefix + "distance_m", D);
+  table.AddColumn(prefix + "speed_m_per_s", V);
+  table.AddColumn(prefix + "force_u", u);
+  table.AddColumn(prefix + "energy_J_per_kg", E);
+}
+
+// The winner at profile_tf among the fit's candidates, as in the fit's plans.
+CandidateSolution ProfileSolution(const FitResult& fit, const FigureOptions& options) {
+  return SolveOptimal(FitCandidates(fit), fit.model, options.profile_tf, options.solver).winner();
+}
+
+// Vertical dashed lines at a solution's switch times.
+std::string SwitchTimeArrows(const CandidateSolution& s) {
+  std::string out;
+  const auto switches = s.SwitchTimes();
+  for (std::size_t i = 0; i < switches.size(); ++i) {
+    out += fmt::format("set arrow from {0:.12g}, graph 0 to {0:.12g}, graph 1 nohead dt 2 "
+                       "lc rgb \"#808080\"\n",
+                       switches[i]);
+  }
+  return out;
+}
+
+// Vertical dashed lines at the splits, with their cumulative times.
+std::string SplitMarks(const std::vector<Split>& splits, bool labels) {
+  std::string out;
+  // One label per split would overlap beyond a dozen: label every k-th.
+  const std::size_t every = std::max<std::size_t>(1, (splits.size() + 9) / 10);
+  // Beyond 20 lengths the lines would grey the panel: only the labelled ones.
+  const bool all_lines = splits.size() <= 20;
+  for (std::size_t i = 0; i < splits.size(); ++i) {
+    const Split& s = splits[i];
+    if (!std::isfinite(s.time)) continue;
+    const bool labelled = i % every == every - 1 || i + 1 == splits.size();
+    if (!all_lines && !labelled) continue;
+    out += fmt::format("set arrow from {0:.12g}, graph 0 to {0:.12g}, graph 1 nohead dt 3 "
+                       "lc rgb \"#606060\"\n",
+                       s.distance_m);
+    if (labels && labelled) {
+      out += fmt::format("set label \"{:.2f} s\" at {:.12g}, graph 0.92 right offset -0.5,0 "
+                         "font \",11\" tc rgb \"#404040\"\n",
+                         s.time, s.distance_m);
+    }
+  }
+  return out;
+}
+
+// Top of a speed axis: room above the fastest sample for labels and keys.
+double SpeedTop(const std::vector<TrajectorySample>& a, const std::vector<TrajectorySample>& b) {
+  double top = 0.0;
+  for (const auto* list : {&a, &b}) {
+    for (const auto& s : *list) top = std::max(top, s.V);
+  }
+  return top > 0.0 ? 1.3 * top : 1.0;
+}
+
+std::string PlanSummary(const RacePlan& plan) {
+  return fmt::format("{:g} {} in a {} pool: T* = {:.2f} s, structure {}",
+                     plan.distance_m / plan.pool.unit_m, plan.pool.unit, plan.pool.name, plan.time,
+                     Paper(plan.structure));
+}
+
+}  // namespace
+
+const std::vector<Structure>& FitCandidates(const FitResult& fit) {
+  return fit.spec.candidates.empty() ? PaperCandidates() : fit.spec.candidates;
+}
+
+std::vector<SwitchTimePoint> SwitchTimesAgainstTf(const ModelParameters& p,
+                                                  const std::vector<Structure>& candidates,
+                                                  double lo, double hi, double step,
+                                                  const SolverOptions& options) {
+  std::vector<SwitchTimePoint> out;
+  if (!(step > 0.0) || !(hi >= lo)) return out;
+  // Counted steps, not accumulated ones, so that hi is hit exactly.
+  const long n = std::lround(std::floor((hi - lo) / step + 1e-9));
+  for (long i = 0; i <= n; ++i) {
+    const double tf = i == n && std::fabs(lo + n * step - hi) < 1e-9 ? hi : lo + i * step;
+    const OptimalSolution solved = SolveOptimal(candidates, p, tf, options);
+    const CandidateSolution& w = solved.winner();
+    const std::vector<double> switches = w.SwitchTimes();
+    SwitchTimePoint point;
+    point.tf = tf;
+    point.effective = w.effective;
+    point.t1 = switches.size() > 0 ? switches[0] : kNaN;
+    point.t2 = switches.size() > 1 ? switches[1] : kNaN;
+    static const Structure kFullThenGlide = Structure::Parse("1,0");
+    if (w.effective == kFullThenGlide) point.t2 = point.t1;
+    point.distance = w.distance;
+    out.push_back(point);
+  }
+  return out;
+}
+
+std::vector<TrajectorySample> SampleArcs(const std::vector<TrajectoryArc<double>>& arcs,
+                                         double a, double b, double samples_per_second) {
+  std::vector<TrajectorySample> out;
+  for (const auto& arc : arcs) {
+    const double length = arc.t_end - arc.t_start;
+    if (!(length > 0.0)) continue;
+    const int inside = static_cast<int>(std::ceil(length * std::max(samples_per_second, 0.0)));
+    const int n = std::max(inside, 1);
+    for (int i = 0; i <= n; ++i) {
+      const double t = i == n ? arc.t_end : arc.t_start + length * i / n;
+      TrajectorySample s = StateAt(arcs, a, b, t);
+      // StateAt gives a switch time to the arc that starts there; this sample
+      // belongs to the arc that ends there.
+      s.u = arc.u;
+      out.push_back(s);
+    }
+  }
+  return out;
+}
+
+std::vector<CurvePoint> FitCurve(const FitResult& fit, double t_max, int points,
+                                 const SolverOptions& options) {
+  std::vector<CurvePoint> out;
+  const Structure& structure = fit.winner().structure;
+  for (int i = 1; i <= points; ++i) {
+    const double t = t_max * i / points;
+    out.push_back({t, SolveCandidate(structure, fit.model, t, options).distance});
+  }
+  return out;
+}
+
+Figure SwitchTimesFigure(const FitResult& fit, const FigureOptions& options) {
+  const std::vector<Structure> winner_only{fit.winner().structure};
+  const auto& candidates = options.switch_all_candidates ? FitCandidates(fit) : winner_only;
+  const auto points = SwitchTimesAgainstTf(fit.model, candidates, options.switch_tf_lo,
+                                           options.switch_tf_hi, options.switch_tf_step,
+                                           options.solver);
+  Figure f;
+  f.name = "fig1_switch_times";
+  f.description = "optimal switch times t1*, t2* against the race time tf (paper's Figure 1)";
+  std::vector<double> tf, t1, t2, D;
+  std::vector<std::string> structure;
+  for (const auto& p : points) {
+    tf.push_back(p.tf);
+    t1.push_back(p.t1);
+    t2.push_back(p.t2);
+    D.push_back(p.distance);
+    structure.push_back(p.effective.ToString());
+  }
+  f.data.AddColumn("tf_s", tf);
+  f.data.AddColumn("t1_s", t1);
+  f.data.AddColumn("t2_s", t2);
+  f.data.AddColumn("distance_m", D);
+  f.data.AddTextColumn("structure", structure);
+
+  const double Tc = fit.critical_time;
+  std::string body = kStyle;
+  body += fmt::format(
+      "set multiplot layout 2,1 margins 0.10,0.96,0.09,0.84 spacing 0,0.07 title {} font \",14\"\n",
+      GnuplotString(Title("Optimal switch times t_1^*, t_2^* against the race time t_f "
+                          "(after Wang \\& Wang 2006, Fig. 1)",
+                          FitLabel(fit)) +
+                    "\n" + ModelLine(fit)));
+  body += fmt::format("set xrange [{:.12g}:{:.12g}]\n", options.switch_tf_lo, options.switch_tf_hi);
+  // Where the winner is not {1,uc,0} ({1} below Tc, {1,0} just above it),
+  // shade and name the band: the paper's Figure 1 shows {1,uc,0} only. t1*
+  // rises steeply to Tc at the band's edge; the t1* axis is scaled to the
+  // {1,uc,0} part so that the shape the paper shows stays readable.
+  double t1_top = 0.0;
+  double band_lo = NAN, band_hi = NAN;
+  static const Structure kCruiseGlide = Structure::Parse("1,uc,0");
+  for (const auto& p : points) {
+    if (p.effective == kCruiseGlide) {
+      if (std::isfinite(p.t1)) t1_top = std::max(t1_top, p.t1);
+    } else {
+      if (!(p.tf >= band_lo)) band_lo = p.tf;
+      band_hi = p.tf;
+    }
+  }
+  if (std::isfinite(band_lo)) {
+    body += fmt::format("set object 1 rect from {:.12g}, graph 0 to {:.12g}, graph 1 behind "
+                        "fc rgb \"#eeeeee\" fs solid noborder\n",
+                        std::max(options.switch_tf_lo, band_lo - 0.5 * options.switch_tf_step),
+                        band_hi + 0.5 * options.switch_tf_step);
+  }
+  if (Tc > options.switch_tf_lo && Tc < options.switch_tf_hi) {
+    body += fmt::format("set arrow from {0:.12g}, graph 0 to {0:.12g}, graph 1 nohead dt 2 "
+                        "lc rgb \"#808080\"\n"
+                        "set label 1 \"T_c = {0:.2f} s\" at {0:.12g}, graph 0.6 offset 0.5,0\n",
+                        Tc);
+  }
+  // t2* and t1* differ by a factor of 40: one panel each, or t1* is a flat
+  // line at the bottom of t2*'s axis.
+  body += "set ylabel \"t_2^* (s)\"\n"
+          "set format x \"\"\n"
+          "set key top left\n"
+          "plot datafile using \"tf_s\":\"t2_s\" with linespoints pt 1 ps 0.8 pi 8 lw 2 "
+          "lc rgb \"#d62728\" title \"t_2^*: cruise ends, energy exhausted (+)\", \\\n"
+          "     datafile using \"tf_s\":\"tf_s\" with lines dt 2 lw 1 lc rgb \"#404040\" "
+          "title \"t_f (the race's end)\"\n";
+  body += "unset label 1\n"
+          "set format x \"%g\"\n"
+          "set xlabel \"race time t_f (s)\"\n"
+          "set ylabel \"t_1^* (s)\"\n";
+  if (t1_top > 0.0 && std::isfinite(band_lo)) {
+    body += fmt::format("set yrange [0:{:.12g}]\n", 1.25 * t1_top);
+    body += fmt::format("set label 2 {} at {:.12g}, graph 0.6 offset 0.5,0 font \",11\"\n",
+                        GnuplotString(Escape("shaded: {1} or {1,0} wins, not {1,uc,0}")),
+                        band_hi + 0.04 * (options.switch_tf_hi - options.switch_tf_lo));
+  }
+  body += ""
+          "set key top right\n"
+          "plot datafile using \"tf_s\":\"t1_s\" with linespoints pt 6 ps 0.8 pi 8 lw 2 "
+          "lc rgb \"#1f77b4\" title \"t_1^*: full thrust ends (O)\"\n"
+          "unset multiplot\n";
+  f.body = body;
+  f.height = 750;
+  return f;
+}
+
+namespace {
+
+// Figures 2 and 3 share their layout: one quantity of the optimal trajectory
+// at profile_tf against time, the switch times marked and labelled.
+Figure ProfileFigure(const FitResult& fit, const FigureOptions& options, bool force) {
+  const CandidateSolution s = ProfileSolution(fit, options);
+  Figure f;
+  f.name = force ? "fig2_force" : "fig3_speed";
+  f.description = fmt::format("optimal {} at tf = {:.2f} s (paper's Figure {})",
+                              force ? "normalised force u*(t)" : "speed V*(t)", options.profile_tf,
+                              force ? 2 : 3);
+  AddTrajectory(f.data, "", SampleArcs(s.arcs, fit.model.a, fit.model.b,
+                                       options.samples_per_second));
+  const double Ve = fit.model.Ve();
+  std::string body = kStyle;
+  body += fmt::format(
+      "set title {} font \",14\"\n",
+      GnuplotString(Title(fmt::format("Optimal {} at t_f = {:.2f} s (after Wang \\& Wang 2006, "
+                                      "Fig. {})",
+                                      force ? "force u*(t)" : "speed V*(t)", options.profile_tf,
+                                      force ? 2 : 3),
+                          FitLabel(fit)) +
+                    "\n" + ModelLine(fit)));
+  body += fmt::format("set xrange [0:{:.12g}]\n", options.profile_tf);
+  body += force ? std::string("set yrange [-0.05:1.2]\n")
+                : fmt::format("set yrange [0:{:.12g}]\n", 1.18 * Ve);
+  body += "set xlabel \"time t (s)\"\n";
+  body += force ? "set ylabel \"normalised force u (1 = maximal thrust b)\"\n"
+                : "set ylabel \"speed V (m/s)\"\n";
+  body += SwitchTimeArrows(s);
+  const auto sw = s.SwitchTimes();
+  // The first switch is near the start, the last near the finish: labels to
+  // the right of the first and to the left of the others.
+  for (std::size_t i = 0; i < sw.size(); ++i) {
+    body += fmt::format("set label \"t_{}^* = {:.2f} s\" at {:.12g}, graph 0.95 {} offset {},0\n",
+                        i + 1, sw[i], sw[i], i == 0 ? "left" : "right", i == 0 ? 0.7 : -0.7);
+  }
+  std::string legend = (force ? "u*(t), " : "V*(t), ") + Paper(s.effective);
+  if (s.CruiseSpeed() > 0.0) {
+    legend += force ? fmt::format(": cruise force u_c = {:.3f}", s.CruiseForce())
+                    : fmt::format(": cruise speed V_c = {:.3f} m/s", s.CruiseSpeed());
+  }
+  if (!force) legend += fmt::format(", D* = {:.2f} m", s.distance);
+  body += "set key center center\n";
+  body += fmt::format("plot datafile using \"t_s\":\"{}\" with lines lw 2.5 lc rgb \"#1f77b4\" "
+                      "title {}",
+                      force ? "force_u" : "speed_m_per_s", GnuplotString(legend));
+  if (!force) {
+    body += fmt::format(
+        ", \\\n     {:.12g} with lines dt 2 lw 1.5 lc rgb \"#d62728\" title {}", Ve,
+        GnuplotString(fmt::format("terminal speed V_e = {:.3f} m/s (full thrust forever)", Ve)));
+  }
+  body += "\n";
+  f.body = body;
+  return f;
+}
+
+}  // namespace
+
+Figure ForceFigure(const FitResult& fit, const FigureOptions& options) {
+  return ProfileFigure(fit, options, true);
+}
+
+Figure SpeedFigure(const FitResult& fit, const FigureOptions& options) {
+  return ProfileFigure(fit, options, false);
+}
+
+Figure FitFigure(const FitResult& fit, const FigureOptions& options) {
+  double longest = 0.0;
+  for (const auto& r : fit.record_results) longest = std::max(longest, r.record.time_s);
+  const double t_max = 1.1 * longest;
+  const auto curve = FitCurve(fit, t_max, options.fit_curve_points, options.solver);
+  Figure f;
+  f.name = "fit";
+  f.description = "records and the fitted model's D*(t), with relative residuals";
+  std::vector<double> ct, cD, rt, rd, rD, rel, stage;
+  std::vector<std::string> labels;
+  for (const auto& p : curve) {
+    ct.push_back(p.t);
+    cD.push_back(p.D);
+  }
+  for (const auto& r : fit.record_results) {
+    rt.push_back(r.record.time_s);
+    rd.push_back(r.record.distance_m);
+    rD.push_back(r.predicted_distance);
+    rel.push_back(100.0 * r.relative_error);
+    stage.push_back(r.stage);
+    labels.push_back(fmt::format("{:g} m", r.record.distance_m));
+  }
+  f.data.AddColumn("curve_t_s", ct);
+  f.data.AddColumn("curve_distance_m", cD);
+  f.data.AddColumn("record_t_s", rt);
+  f.data.AddColumn("record_distance_m", rd);
+  f.data.AddColumn("model_distance_m", rD);
+  f.data.AddColumn("relative_error_percent", rel);
+  f.data.AddColumn("stage", stage);
+  f.data.AddTextColumn("record", labels);
+
+  double max_err = 0.0;
+  for (double e : rel) max_err = std::max(max_err, std::fabs(e));
+  const double err_range = std::max(1.0, 1.3 * max_err);
+  std::string body = kStyle;
+  body += fmt::format(
+      "set multiplot title {} font \",14\"\n",
+      GnuplotString(Title("Fit: records against the model's maximal distance D*(t)",
+                          FitLabel(fit)) +
+                    "\n" + ModelLine(fit)));
+  body += fmt::format("set xrange [0:{:.12g}]\n", t_max);
+  // The upper panel takes two thirds of the height: the residuals need less.
+  body += "set lmargin 10\nset rmargin 3\nset size 1,0.56\nset origin 0,0.32\n";
+  body += "set ylabel \"distance D (m)\"\nset format x \"\"\nset key top left\n"
+          "set offsets 0,0,graph 0.08,0\n"
+          "plot datafile using \"curve_t_s\":\"curve_distance_m\" with lines lw 2.5 "
+          "lc rgb \"#1f77b4\" title \"model D*(t) at the fitted b, E_0\"";
+  // One point style per role in the fit, listed only when a record has it.
+  struct Role {
+    int stage;
+    const char* style;
+    const char* title;
+  };
+  for (const Role& role : {Role{1, "pt 7 ps 1.6 lc rgb \"#2ca02c\"", "record, stage 1 (fits b)"},
+                           Role{2, "pt 5 ps 1.5 lc rgb \"#d62728\"", "record, stage 2 (fits E_0)"},
+                           Role{0, "pt 9 ps 1.6 lc rgb \"#ff7f0e\"", "record, not fitted"}}) {
+    if (std::find(stage.begin(), stage.end(), role.stage) == stage.end()) continue;
+    body += fmt::format(", \\\n     datafile using \"record_t_s\":(column(\"stage\") == {} ? "
+                        "column(\"record_distance_m\") : NaN) with points {} title \"{}\"",
+                        role.stage, role.style, role.title);
+  }
+  body += ", \\\n     datafile using \"record_t_s\":\"record_distance_m\":\"record\" with labels "
+          "offset 0,1.3 font \",11\" notitle\n";
+  body += "set offsets 0,0,0,0\nset size 1,0.28\nset origin 0,0.02\n";
+  body += fmt::format("set yrange [{:.6g}:{:.6g}]\n", -err_range, err_range);
+  body += "set format x \"%g\"\nset xlabel \"time t (s)\"\n"
+          "set ylabel \"(D* - D)/D (%)\"\nset key bottom left\n"
+          "plot 0 with lines lc rgb \"#404040\" notitle, \\\n"
+          "     datafile using \"record_t_s\":\"relative_error_percent\" with impulses lw 3 "
+          "lc rgb \"#d62728\" notitle, \\\n"
+          "     datafile using \"record_t_s\":\"relative_error_percent\" with points pt 7 "
+          "ps 1.2 lc rgb \"#d62728\" title \"relative residual of each record\", \\\n"
+          "     datafile using \"record_t_s\":\"relative_error_percent\":"
+          "(abs(column(\"relative_error_percent\")) < 0.005 ? \"0.00 %\" : "
+          "sprintf(\"%+.2f %%\", column(\"relative_error_percent\"))) with labels left "
+          "offset 1,0 font \",11\" notitle\n"
+          "unset multiplot\n";
+  f.body = body;
+  f.height = 800;
+  return f;
+}
+
+Figure PlanFigure(const RacePlan& plan, const std::string& label, double samples_per_second) {
+  const ModelParameters& p = plan.model;
+  Figure f;
+  f.name = "plan";
+  f.description = "minimum-time plan: speed, force and energy against distance, splits marked";
+  const auto samples = SampleArcs(plan.solution.arcs, p.a, p.b, samples_per_second);
+  AddTrajectory(f.data, "", samples);
+  std::vector<double> sd, st, si;
+  for (const auto& s : plan.lap_splits) {
+    sd.push_back(s.distance_m);
+    st.push_back(s.time);
+    si.push_back(s.interval);
+  }
+  f.data.AddColumn("split_distance_m", sd);
+  f.data.AddColumn("split_time_s", st);
+  f.data.AddColumn("split_interval_s", si);
+
+  std::string summary = PlanSummary(plan);
+  if (plan.has_cruise) {
+    summary += fmt::format("\nfull thrust to {:.1f} m ({:.2f} s), cruise at {:.3f} m/s "
+                           "(u_c = {:.3f}), energy out at {:.1f} m, glide {:.2f} s",
+                           plan.full_thrust_end_distance, plan.full_thrust_end_time,
+                           plan.cruise_speed, plan.cruise_force, plan.exhaustion_distance,
+                           plan.glide_duration);
+  }
+  std::string body = kStyle;
+  body += fmt::format(
+      "set multiplot layout 3,1 margins 0.10,0.96,0.07,0.83 spacing 0,0.035 title {} font \",14\"\n",
+      GnuplotString(Title("Minimum-time race plan", label) + "\n" + summary));
+  body += fmt::format("set xrange [0:{:.12g}]\n", plan.distance_m);
+  body += SplitMarks(plan.lap_splits, true);
+  // Headroom above the fastest speed for the split labels.
+  body += fmt::format("set yrange [0:{:.12g}]\n", SpeedTop(samples, {}));
+  body += "set format x \"\"\nset ylabel \"speed V (m/s)\"\nset key bottom right\n"
+          "plot datafile using \"distance_m\":\"speed_m_per_s\" with lines lw 2.5 "
+          "lc rgb \"#1f77b4\" title \"speed (dotted lines: splits, cumulative times)\"\n";
+  body += "unset label\nset yrange [-0.05:1.2]\nset ylabel \"force u\"\nset key bottom right\n"
+          "plot datafile using \"distance_m\":\"force_u\" with lines lw 2.5 lc rgb \"#ff7f0e\" "
+          "title \"normalised force u (1 = maximal thrust)\"\n";
+  body += fmt::format("set yrange [0:{:.12g}]\n", 1.08 * p.E0);
+  body += "set format x \"%g\"\nset xlabel \"distance (m)\"\nset ylabel \"energy E (J/kg)\"\n"
+          "set key top right\n"
+          "plot datafile using \"distance_m\":\"energy_J_per_kg\" with lines lw 2.5 "
+          "lc rgb \"#2ca02c\" title \"anaerobic energy left\"\n"
+          "unset multiplot\n";
+  f.body = body;
+  f.height = 850;
+  return f;
+}
+
+Figure PacingFigure(const RacePlan& plan, const SimulationResult& simulated,
+                    const std::string& label, double samples_per_second) {
+  const ModelParameters& p = plan.model;
+  Figure f;
+  f.name = "pacing";
+  f.description = "optimal plan against a simulated pacing strategy (CVODES)";
+  const auto optimal = SampleArcs(plan.solution.arcs, p.a, p.b, samples_per_second);
+  AddTrajectory(f.data, "optimal_", optimal);
+  AddTrajectory(f.data, "simulated_", simulated.trajectory);
+
+  const std::string sim_name = simulated.description.empty()
+                                   ? StrategyName(simulated.strategy.kind)
+                                   : simulated.description;
+  const std::string sim_result =
+      simulated.finished
+          ? fmt::format("{:.2f} s ({:.2f} s lost)", simulated.finish_time, simulated.seconds_lost)
+          : fmt::format("{:.1f} m reached", simulated.distance_reached);
+  const std::string subtitle =
+      fmt::format("{:g} {} in a {} pool: optimal plan {:.2f} s, simulated {}\nsimulated: {}",
+                  plan.distance_m / plan.pool.unit_m, plan.pool.unit, plan.pool.name, plan.time,
+                  sim_result, Escape(sim_name));
+  const std::string opt_title = fmt::format("optimal plan {}", Paper(plan.structure));
+  const std::string sim_title = "simulated " + StrategyName(simulated.strategy.kind) +
+                                (simulated.energy_ran_out
+                                     ? fmt::format(" (energy out at {:.1f} m)",
+                                                   simulated.exhaustion_distance)
+                                     : "");
+  // Only the top panel has a key: the same two curves are in every panel.
+  auto two = [&](const std::string& y, bool key) {
+    return fmt::format(
+        "plot datafile using \"optimal_distance_m\":\"optimal_{0}\" with lines lw 2.5 "
+        "lc rgb \"#1f77b4\" {1}, \\\n"
+        "     datafile using \"simulated_distance_m\":\"simulated_{0}\" with lines lw 2.5 dt 2 "
+        "lc rgb \"#d62728\" {2}\n",
+        y, key ? "title " + GnuplotString(opt_title) : std::string("notitle"),
+        key ? "title " + GnuplotString(sim_title) : std::string("notitle"));
+  };
+  std::string body = kStyle;
+  body += fmt::format(
+      "set multiplot layout 3,1 margins 0.10,0.96,0.07,0.82 spacing 0,0.035 title {} font \",14\"\n",
+      GnuplotString(Title("Pacing: the optimal plan against a simulated strategy (CVODES)", label) +
+                    "\n" + subtitle));
+  body += fmt::format("set xrange [0:{:.12g}]\n", plan.distance_m);
+  body += SplitMarks(plan.lap_splits, false);
+  body += fmt::format("set yrange [0:{:.12g}]\n", SpeedTop(optimal, simulated.trajectory));
+  body += "set format x \"\"\nset ylabel \"speed V (m/s)\"\nset key bottom center\n";
+  body += two("speed_m_per_s", true);
+  body += "unset key\nset yrange [-0.05:1.2]\nset ylabel \"force u\"\n";
+  body += two("force_u", false);
+  // The simulated energy may end below 0 by the integrator's tolerance.
+  body += fmt::format("set yrange [{:.12g}:{:.12g}]\n",
+                      std::min(0.0, simulated.energy_left) - 0.04 * p.E0, 1.08 * p.E0);
+  body += "set format x \"%g\"\nset xlabel \"distance (m)\"\nset ylabel \"energy E (J/kg)\"\n";
+  body += two("energy_J_per_kg", false);
+  body += "unset multiplot\n";
+  f.body = body;
+  f.height = 850;
+  return f;
+}
+
+std::vector<Figure> RaceFigures(const ModelParameters& p, const std::string& label,
+                                const FigureOptions& options) {
+  PlanOptions plan_options;
+  plan_options.resolution = 0.0;  // the figures sample the arcs themselves
+  const RacePlan plan = MinimumTimePlan(p, options.race_distance_m, options.pool, plan_options);
+  SimulationOptions sim;
+  sim.distance_m = options.race_distance_m;
+  sim.pool = options.pool;
+  sim.resolution = 1.0 / options.samples_per_second;
+  const SimulationResult simulated = Simulate(p, options.comparison, sim);
+  std::vector<Figure> out;
+  out.push_back(PlanFigure(plan, label, options.samples_per_second));
+  out.push_back(PacingFigure(plan, simulated, label, options.samples_per_second));
+  return out;
+}
+
+std::vector<Figure> FitFigures(const FitResult& fit, const FigureOptions& options) {
+  std::vector<Figure> out;
+  out.push_back(SwitchTimesFigure(fit, options));
+  out.push_back(ForceFigure(fit, options));
+  out.push_back(SpeedFigure(fit, options));
+  out.push_back(FitFigure(fit, options));
+  for (auto& f : RaceFigures(fit.model, FitLabel(fit), options)) out.push_back(std::move(f));
+  return out;
+}
+
+}  // namespace swimfit

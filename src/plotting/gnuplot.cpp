@@ -1,0 +1,310 @@
+#include "swimfit/plotting/gnuplot.hpp"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "swimfit/io/atomic_write.hpp"
+#include "swimfit/io/error.hpp"
+#include "swimfit_version.hpp"
+
+namespace swimfit {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Quotes a CSV cell only when it needs it (RFC 4180).
+std::string CsvCell(const std::string& cell) {
+  if (cell.find_first_of(",\"\n\r") == std::string::npos) return cell;
+  std::string out = "\"";
+  for (char c : cell) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// The gnuplot executable, resolved here rather than by execvp() in the child
+// so that "not installed" is told apart from "failed" before anything runs.
+std::string FindGnuplot(const RenderOptions& options) {
+  std::string name = options.gnuplot;
+  if (name.empty()) {
+    const char* env = std::getenv("SWIMFIT_GNUPLOT");
+    name = (env && *env) ? env : "gnuplot";
+  }
+  const std::string advice =
+      "install gnuplot (Debian: apt-get install gnuplot-nox, or scripts/install-deps), or set "
+      "SWIMFIT_GNUPLOT to its path";
+  if (name.find('/') != std::string::npos) {
+    if (::access(name.c_str(), X_OK) == 0) return name;
+    throw InputError(InputKind::kOutput, name, 0,
+                     "cannot render figures: gnuplot is not executable here; " + advice);
+  }
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "/usr/bin:/bin");
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    const fs::path candidate = fs::path(dir.empty() ? "." : dir) / name;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
+  }
+  throw InputError(InputKind::kOutput, "", 0,
+                   "cannot render figures: '" + name + "' was not found on PATH; " + advice);
+}
+
+std::string ReadWholeFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Hidden temporary names of one figure's outputs inside the output directory.
+struct Outputs {
+  const Figure* figure = nullptr;
+  std::string svg_tmp, png_tmp;
+};
+
+// One gnuplot process rendering several figures, one script after another.
+// A process per figure would cost each figure gnuplot's start-up and cairo's
+// font set-up (about half of a small figure's time); one process per core
+// keeps the parallelism.
+struct Batch {
+  std::vector<Outputs> figures;
+  pid_t pid = -1;
+  std::string log_tmp;
+  std::string spawn_error;
+};
+
+// Starts gnuplot on the batch's scripts inside `dir`:
+//     gnuplot -e "datafile='A.csv'; svgout='.A.svg.tmp.PID'; ..." A.gp -e ... B.gp
+// The variables are set before each script since gnuplot keeps them from one
+// script to the next. fork()+execv() rather than std::system(): no shell, so
+// no quoting of the user's directory name can go wrong.
+void Spawn(const std::string& gnuplot, const fs::path& dir, int index, Batch& batch) {
+  const std::string tag = std::to_string(::getpid());
+  batch.log_tmp = ".gnuplot" + std::to_string(index) + ".log.tmp." + tag;
+  std::vector<std::string> args{gnuplot};
+  for (Outputs& o : batch.figures) {
+    const std::string& name = o.figure->name;
+    o.svg_tmp = "." + name + ".svg.tmp." + tag;
+    o.png_tmp = "." + name + ".png.tmp." + tag;
+    // The names are ours ([A-Za-z0-9_.] only), so single quotes are safe.
+    args.push_back("-e");
+    args.push_back("datafile='" + name + ".csv'; svgout='" + o.svg_tmp + "'; pngout='" +
+                   o.png_tmp + "'");
+    args.push_back(name + ".gp");
+  }
+  const std::string dir_text = dir.string();
+  const std::string log_path = (dir / batch.log_tmp).string();
+  // Everything the child needs is prepared before fork(): after it only
+  // async-signal-safe calls (the parent may have threads).
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const int log_fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+  if (log_fd < 0) {
+    batch.spawn_error = "cannot create " + log_path + ": " + std::strerror(errno);
+    return;
+  }
+  const int devnull = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (::chdir(dir_text.c_str()) != 0) ::_exit(126);
+    if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
+    ::dup2(log_fd, STDOUT_FILENO);
+    ::dup2(log_fd, STDERR_FILENO);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  const int fork_errno = errno;
+  ::close(log_fd);
+  if (devnull >= 0) ::close(devnull);
+  if (pid < 0) {
+    batch.spawn_error = std::string("cannot start gnuplot: ") + std::strerror(fork_errno);
+    return;
+  }
+  batch.pid = pid;
+}
+
+// Waits for the batch; returns the reason it failed, or "" on success.
+std::string Finish(const fs::path& dir, Batch& batch) {
+  if (!batch.spawn_error.empty()) return batch.spawn_error;
+  int status = 0;
+  while (::waitpid(batch.pid, &status, 0) < 0) {
+    if (errno != EINTR) return std::string("waitpid: ") + std::strerror(errno);
+  }
+  std::string log = ReadWholeFile(dir / batch.log_tmp);
+  while (!log.empty() && (log.back() == '\n' || log.back() == ' ')) log.pop_back();
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    const std::string how = WIFEXITED(status)
+                                ? fmt::format("exit status {}", WEXITSTATUS(status))
+                                : fmt::format("signal {}", WTERMSIG(status));
+    return fmt::format("gnuplot failed ({}){}{}", how, log.empty() ? "" : ": ", log);
+  }
+  std::error_code ec;
+  for (const Outputs& o : batch.figures) {
+    for (const auto& tmp : {o.svg_tmp, o.png_tmp}) {
+      if (!fs::exists(dir / tmp, ec) || fs::file_size(dir / tmp, ec) == 0) {
+        return "gnuplot wrote no output for " + o.figure->name +
+               (log.empty() ? "" : ": " + log);
+      }
+    }
+  }
+  return "";
+}
+
+void RemoveTemporaries(const fs::path& dir, const Batch& batch) {
+  std::error_code ec;
+  for (const Outputs& o : batch.figures) {
+    fs::remove(dir / o.svg_tmp, ec);
+    fs::remove(dir / o.png_tmp, ec);
+  }
+  if (!batch.log_tmp.empty()) fs::remove(dir / batch.log_tmp, ec);
+}
+
+}  // namespace
+
+void CsvTable::AddColumn(std::string name, const std::vector<double>& values) {
+  std::vector<std::string> cells;
+  cells.reserve(values.size());
+  // The shortest text that reads back as the same double: the CSV is the
+  // figure's data exactly, and short where the numbers are.
+  for (double v : values) cells.push_back(std::isfinite(v) ? fmt::format("{}", v) : "");
+  AddTextColumn(std::move(name), std::move(cells));
+}
+
+void CsvTable::AddTextColumn(std::string name, std::vector<std::string> values) {
+  names_.push_back(std::move(name));
+  cells_.push_back(std::move(values));
+}
+
+std::string CsvTable::ToCsv() const {
+  std::size_t rows = 0;
+  for (const auto& c : cells_) rows = std::max(rows, c.size());
+  std::string out;
+  for (std::size_t j = 0; j < names_.size(); ++j) out += (j ? "," : "") + CsvCell(names_[j]);
+  out += '\n';
+  for (std::size_t i = 0; i < rows; ++i) {
+    for (std::size_t j = 0; j < cells_.size(); ++j) {
+      if (j) out += ',';
+      if (i < cells_[j].size()) out += CsvCell(cells_[j][i]);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string GnuplotString(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string GnuplotScript(const Figure& figure, const RenderOptions& options) {
+  const std::string font = GnuplotString(options.font);
+  std::string s;
+  s += fmt::format("# {}: {}\n", figure.name, figure.description);
+  s += fmt::format("# Written by swimfit {}. Replot with: cd <this directory> && gnuplot {}.gp\n",
+                   SWIMFIT_VERSION, figure.name);
+  s += "# The data are in " + figure.name + ".csv (columns named in its header row).\n";
+  s += fmt::format("if (!exists(\"datafile\")) datafile = \"{}.csv\"\n", figure.name);
+  s += fmt::format("if (!exists(\"svgout\")) svgout = \"{}.svg\"\n", figure.name);
+  s += fmt::format("if (!exists(\"pngout\")) pngout = \"{}.png\"\n", figure.name);
+  // One body, two terminals: a loop rather than `replot`, which cannot
+  // repeat a multiplot.
+  s += "do for [pass = 1:2] {\n";
+  s += "  reset\n";
+  s += "  set encoding utf8\n";
+  s += "  if (pass == 1) {\n";
+  s += fmt::format(
+      "    set terminal svg size {},{} dynamic enhanced font {} background rgb \"white\"\n",
+      figure.width, figure.height, font);
+  s += "    set output svgout\n";
+  s += "  } else {\n";
+  s += fmt::format("    set terminal pngcairo size {},{} enhanced font {} background rgb \"white\"\n",
+                   figure.width, figure.height, font);
+  s += "    set output pngout\n";
+  s += "  }\n";
+  s += "  set datafile separator comma\n";
+  s += "  set datafile columnheaders\n";
+  std::istringstream body(figure.body);
+  std::string line;
+  while (std::getline(body, line)) s += "  " + line + "\n";
+  s += "  set output\n";
+  s += "}\n";
+  // gnuplot keeps variables from one script to the next (`gnuplot a.gp b.gp`):
+  // b.gp must not plot a.gp's data.
+  s += "undefine datafile svgout pngout\n";
+  return s;
+}
+
+void RenderFigures(const std::vector<Figure>& figures, const std::string& dir,
+                   const RenderOptions& options) {
+  const std::string gnuplot = FindGnuplot(options);
+  EnsureDirectory(dir);
+  const fs::path out(dir);
+  for (const Figure& f : figures) {
+    WriteFileAtomically((out / (f.name + ".csv")).string(), f.data.ToCsv());
+    WriteFileAtomically((out / (f.name + ".gp")).string(), GnuplotScript(f, options));
+  }
+  if (figures.empty()) return;
+  const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<Batch> batches(std::min(cores, figures.size()));
+  for (std::size_t i = 0; i < figures.size(); ++i) {
+    batches[i % batches.size()].figures.push_back(Outputs{&figures[i], "", ""});
+  }
+  for (std::size_t i = 0; i < batches.size(); ++i) {
+    Spawn(gnuplot, out, static_cast<int>(i), batches[i]);
+  }
+  // Every batch is waited for (no zombies) before the first failure is thrown.
+  std::string first_error, first_path;
+  for (Batch& batch : batches) {
+    std::string error = Finish(out, batch);
+    std::error_code ec;
+    for (const Outputs& o : batch.figures) {
+      if (!error.empty()) break;
+      // The figure's files change together or not at all, as far as renames
+      // within one directory allow.
+      fs::rename(out / o.svg_tmp, out / (o.figure->name + ".svg"), ec);
+      if (!ec) fs::rename(out / o.png_tmp, out / (o.figure->name + ".png"), ec);
+      if (ec) error = "cannot rename the rendered figure into place: " + ec.message();
+    }
+    RemoveTemporaries(out, batch);
+    if (!error.empty() && first_error.empty()) {
+      first_error = error;
+      // Name the script gnuplot stopped in when its message says which.
+      first_path = (out / (batch.figures.front().figure->name + ".gp")).string();
+      for (const Outputs& o : batch.figures) {
+        if (error.find("\"" + o.figure->name + ".gp\"") != std::string::npos) {
+          first_path = (out / (o.figure->name + ".gp")).string();
+        }
+      }
+    }
+  }
+  if (!first_error.empty()) throw InputError(InputKind::kOutput, first_path, 0, first_error);
+}
+
+}  // namespace swimfit

@@ -1,0 +1,118 @@
+#include "swimfit/uncertainty/drag_sweep.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "swimfit/uncertainty/parallel.hpp"
+
+namespace swimfit {
+
+std::vector<double> DragGrid(double from, double to, double step) {
+  if (!(from > 0.0) || !(to >= from) || !(step > 0.0) || !std::isfinite(from + to + step)) {
+    throw std::invalid_argument(
+        fmt::format("drag grid {:g}:{:g}:{:g} must have 0 < from <= to and step > 0", from, to,
+                    step));
+  }
+  const double count = std::floor((to - from) / step + 1e-3) + 1.0;
+  if (count > 1e5) throw std::invalid_argument("drag grid has more than 10^5 points");
+  std::vector<double> out;
+  // k*step from `from`, not repeated addition: no drift over many points.
+  for (long k = 0; k < static_cast<long>(count); ++k) out.push_back(from + k * step);
+  return out;
+}
+
+std::vector<double> ParseDragGrid(const std::string& text) {
+  double v[3];
+  std::size_t pos = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t colon = text.find(':', pos);
+    if ((i < 2) != (colon != std::string::npos)) {
+      throw std::invalid_argument("drag grid '" + text + "' is not FROM:TO:STEP (e.g. 0.25:0.50:0.01)");
+    }
+    const std::string part = text.substr(pos, colon == std::string::npos ? std::string::npos : colon - pos);
+    std::size_t used = 0;
+    try {
+      v[i] = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (part.empty() || used != part.size()) {
+      throw std::invalid_argument("drag grid '" + text + "': '" + part + "' is not a number");
+    }
+    pos = colon + 1;
+  }
+  return DragGrid(v[0], v[1], v[2]);
+}
+
+std::vector<DragSweepPoint> SweepDrag(const FitSpec& spec_in, const RecordSet& records,
+                                      const std::vector<double>& drags,
+                                      const SolverOptions& solver, int threads) {
+  FitSpec spec = spec_in;
+  spec.reference_E0.reset();
+  spec.plan_times.clear();
+  spec.grid_step.reset();
+  spec.expected.clear();
+  spec.published.clear();
+  std::vector<DragSweepPoint> points(drags.size());
+  ParallelFor(drags.size(), threads, [&](std::size_t i) {
+    DragSweepPoint& p = points[i];
+    p.a = drags[i];
+    try {
+      FitSpec s = spec;
+      s.a = drags[i];
+      const FitResult fit = Calibrate(s, records, solver);
+      p.b = fit.model.b;
+      p.Ve = fit.stage1.Ve;
+      p.r = fit.stage1.r;
+      p.E0 = fit.model.E0;
+      p.E0_lo = fit.E0_interval.first;
+      p.E0_hi = fit.E0_interval.second;
+      p.E0_on_bound = fit.winner().E0.on_lower_bound || fit.winner().E0.on_upper_bound;
+      p.structure = fit.winner().structure.ToString();
+      p.cost = fit.winner().cost;
+      p.critical_time = fit.critical_time;
+      p.ok = true;
+    } catch (const std::exception& e) {
+      p.reason = e.what();
+    }
+  });
+  return points;
+}
+
+std::string FormatDragSweepReport(const std::vector<DragSweepPoint>& points) {
+  std::string out = "\nSweep of the drag coefficient a (b and E0* refitted at each a)\n";
+  out += fmt::format("  {:>8} {:>10} {:>9} {:>11} {:>23} {:>12} {:>9}  {}\n", "a (1/m)",
+                     "b (N/kg)", "Ve (m/s)", "E0* (J/kg)", "E0 interval (J/kg)", "cost", "Tc (s)",
+                     "structure");
+  for (const auto& p : points) {
+    if (!p.ok) {
+      out += fmt::format("  {:>8.4f}  failed: {}\n", p.a, p.reason);
+      continue;
+    }
+    out += fmt::format("  {:>8.4f} {:>10.6f} {:>9.5f} {:>11.4f} {:>23} {:>12.5e} {:>9.3f}  {{{}}}{}\n",
+                       p.a, p.b, p.Ve, p.E0, fmt::format("({:.3f}, {:.3f})", p.E0_lo, p.E0_hi),
+                       p.cost, p.critical_time, p.structure, p.E0_on_bound ? " on a bound" : "");
+  }
+  return out;
+}
+
+std::string DragSweepJson(const std::vector<DragSweepPoint>& points) {
+  nlohmann::json arr = nlohmann::json::array();
+  for (const auto& p : points) {
+    nlohmann::json j = {{"a", p.a}, {"ok", p.ok}};
+    if (!p.ok) {
+      j["reason"] = p.reason;
+    } else {
+      j.update({{"b", p.b}, {"Ve", p.Ve}, {"r", p.r}, {"E0", p.E0},
+                {"E0_interval", {p.E0_lo, p.E0_hi}}, {"E0_on_bound", p.E0_on_bound},
+                {"structure", p.structure}, {"cost", p.cost}, {"critical_time", p.critical_time}});
+    }
+    arr.push_back(j);
+  }
+  return arr.dump();
+}
+
+}  // namespace swimfit

@@ -1,0 +1,301 @@
+// swimfit plan: the minimum-time plan, its inverse problems, splits, pools,
+// real-split comparison and the CLI end to end.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "swimfit/io/error.hpp"
+#include "swimfit/io/records.hpp"
+#include "swimfit/planning/compare_splits.hpp"
+#include "swimfit/planning/plan.hpp"
+
+namespace swimfit {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kSource = SWIMFIT_SOURCE_DIR;
+const std::string kCli = SWIMFIT_CLI;
+
+// The paper's model (b from 21.98 s over 50 m, this code's E0), a women's
+// set and a made-up third with a higher drag.
+const ModelParameters kPaper{0.32, 1.8024826393679263, 176.3212468134553};
+const ModelParameters kWomen{0.32, 1.5055538897644605, 148.35606130091284};
+const ModelParameters kThird{0.45, 2.6, 120.0};
+
+Pool P(const char* name) { return *ParsePool(name); }
+
+// ---- CLI helper (as in test_cli.cpp) --------------------------------------
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+struct RunResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+RunResult RunCli(const std::vector<std::string>& args) {
+  static int counter = 0;
+  const fs::path base =
+      fs::temp_directory_path() /
+      ("swimfit_plan_run_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+  const std::string out = base.string() + ".out", err = base.string() + ".err";
+  std::string command = "cd " + Quote(kSource) + " && " + Quote(kCli);
+  for (const auto& a : args) command += " " + Quote(a);
+  command += " >" + Quote(out) + " 2>" + Quote(err);
+  const int status = std::system(command.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = ReadFile(out);
+  r.err = ReadFile(err);
+  fs::remove(out);
+  fs::remove(err);
+  return r;
+}
+std::string Describe(const RunResult& r) {
+  return "exit " + std::to_string(r.exit_code) + "\n--- stdout:\n" + r.out.substr(0, 2000) +
+         "\n--- stderr:\n" + r.err;
+}
+bool Contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+void ExpectUserError(const RunResult& r, int code, const std::string& where,
+                     const std::string& reason) {
+  EXPECT_EQ(r.exit_code, code) << Describe(r);
+  EXPECT_EQ(r.out, "") << Describe(r);
+  EXPECT_TRUE(Contains(r.err, "swimfit: error: " + where + ": ")) << where << "\n" << Describe(r);
+  EXPECT_TRUE(Contains(r.err, reason)) << reason << "\n" << Describe(r);
+}
+fs::path TempPath(const std::string& name) {
+  return fs::temp_directory_path() / ("swimfit_plan_" + std::to_string(::getpid()) + "_" + name);
+}
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const fs::path p = TempPath(name);
+  std::ofstream(p, std::ios::binary) << text;
+  return p.string();
+}
+// ---------------------------------------------------------------------------
+
+// D*(T*(D)) = D and T*(D*(T)) = T: the two faces of eq. 12 invert each other
+// over 25 m to 1500 m (the {1} regime below Dmax, the {1,0} window just above
+// Tc, and {1,uc,0}) for three parameter sets.
+TEST(PlanInverse, DistanceOfMinimumTime) {
+  for (const auto& p : {kPaper, kWomen, kThird}) {
+    for (double D : {25.0, 50.0, 75.0, 97.0, 100.0, 150.0, 200.0, 400.0, 800.0, 1500.0}) {
+      const double T = MinimumRaceTime(p, D);
+      ASSERT_TRUE(std::isfinite(T)) << D;
+      EXPECT_NEAR(MaximumDistance(p, T), D, 1e-9 * D) << "D = " << D << ", b = " << p.b;
+    }
+  }
+}
+
+TEST(PlanInverse, TimeOfMaximumDistance) {
+  for (const auto& p : {kPaper, kWomen, kThird}) {
+    const double Tc = CriticalTime(p);
+    for (double T :
+         {10.0, 21.98, Tc * 0.999, Tc * 1.001, Tc + 0.3, 48.30, 105.35, 300.0, 1000.0, 2500.0}) {
+      const double D = MaximumDistance(p, T);
+      EXPECT_NEAR(MinimumRaceTime(p, D), T, 1e-9 * T) << "T = " << T << ", b = " << p.b;
+    }
+  }
+}
+
+// Splits: increasing, intervals sum to the time, each equals TimeAtDistance,
+// the 50 m splits are every other 25 m split, and the last is T*(D).
+TEST(PlanSplits, ConsistentWithTimeAtDistance) {
+  const RacePlan plan = MinimumTimePlan(kPaper, 200.0, P("25m"));
+  ASSERT_EQ(plan.lap_splits.size(), 8u);
+  ASSERT_EQ(plan.fifty_splits.size(), 4u);
+  double sum = 0.0, previous = 0.0;
+  for (std::size_t i = 0; i < plan.lap_splits.size(); ++i) {
+    const Split& s = plan.lap_splits[i];
+    EXPECT_DOUBLE_EQ(s.distance_m, 25.0 * (i + 1));
+    EXPECT_GT(s.time, previous);
+    previous = s.time;
+    sum += s.interval;
+    if (i + 1 < plan.lap_splits.size()) {
+      EXPECT_DOUBLE_EQ(s.time,
+                       TimeAtDistance(plan.solution.arcs, kPaper.a, kPaper.b, s.distance_m));
+    }
+    if (i % 2 == 1) {
+      EXPECT_DOUBLE_EQ(plan.fifty_splits[i / 2].time, s.time);
+    }
+  }
+  EXPECT_NEAR(sum, plan.time, 1e-12 * plan.time);
+  EXPECT_NEAR(plan.lap_splits.back().time, plan.time, 1e-12 * plan.time);
+  double sum50 = 0.0;
+  for (const auto& s : plan.fifty_splits) sum50 += s.interval;
+  EXPECT_NEAR(sum50, plan.time, 1e-12 * plan.time);
+}
+
+TEST(PlanSplits, PoolLengths) {
+  EXPECT_EQ(P("SCY").name, "25yd");
+  EXPECT_EQ(P("lcm").name, "50m");
+  EXPECT_DOUBLE_EQ(P("25yd").length_m, 22.86);
+  EXPECT_FALSE(ParsePool("33m").has_value());
+  // 100 yd in a 25-yard pool: four lengths of 22.86 m, splits named in yards.
+  const RacePlan yards = MinimumTimePlan(kPaper, 100 * kMetresPerYard, P("25yd"));
+  ASSERT_EQ(yards.lap_splits.size(), 4u);
+  ASSERT_EQ(yards.fifty_splits.size(), 2u);
+  EXPECT_NEAR(yards.lap_splits[2].distance_in_unit, 75.0, 1e-12);
+  EXPECT_NEAR(yards.fifty_splits[0].distance_m, 45.72, 1e-12);
+  EXPECT_NEAR(yards.time, MinimumRaceTime(kPaper, 91.44), 1e-12);
+  // The pool does not change the plan (no turns in the model), only the splits.
+  const RacePlan lc = MinimumTimePlan(kPaper, 100.0, P("50m"));
+  const RacePlan sc = MinimumTimePlan(kPaper, 100.0, P("25m"));
+  EXPECT_EQ(lc.lap_splits.size(), 2u);
+  EXPECT_EQ(sc.lap_splits.size(), 4u);
+  EXPECT_DOUBLE_EQ(lc.time, sc.time);
+  EXPECT_DOUBLE_EQ(lc.lap_splits[0].time, sc.lap_splits[1].time);
+  // A race that is not a whole number of lengths is a usage error.
+  try {
+    MinimumTimePlan(kPaper, 60.0, P("25m"));
+    ADD_FAILURE() << "no error for 60 m in a 25 m pool";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.exit_code(), kExitUsage);
+  }
+}
+
+// What the plan says against Pontryagin's facts (control/optimal.hpp): the
+// closing glide lasts 1/(2 a Vc), covers ln(3/2)/a and ends at 2 Vc/3;
+// energy runs out at t2; full thrust ends at Vc.
+TEST(PlanFields, CruiseGlidePlan) {
+  const RacePlan plan = MinimumTimePlan(kPaper, 100.0, P("50m"));
+  EXPECT_EQ(plan.structure.ToString(), "1,uc,0");
+  ASSERT_TRUE(plan.has_cruise && plan.has_glide && plan.energy_runs_out);
+  const double Vc = plan.cruise_speed;
+  EXPECT_NEAR(plan.full_thrust_end_speed, Vc, 1e-12);
+  EXPECT_NEAR(plan.cruise_force, kPaper.a * Vc * Vc / kPaper.b, 1e-12);
+  EXPECT_NEAR(plan.glide_duration, 1.0 / (2.0 * kPaper.a * Vc), 1e-9);
+  EXPECT_NEAR(plan.distance_m - plan.glide_start_distance, std::log(1.5) / kPaper.a, 1e-9);
+  EXPECT_NEAR(plan.finish_speed, 2.0 * Vc / 3.0, 1e-9);
+  EXPECT_NEAR(plan.exhaustion_time, plan.glide_start_time, 1e-12);
+  EXPECT_NEAR(plan.cruise_end_time, plan.exhaustion_time, 1e-12);
+  EXPECT_NEAR(plan.energy_left, 0.0, 1e-9);
+}
+
+TEST(PlanFields, SprintBelowDmaxIsFullThrust) {
+  const RacePlan plan = MinimumTimePlan(kPaper, 50.0, P("50m"));
+  EXPECT_EQ(plan.structure.ToString(), "1");
+  EXPECT_FALSE(plan.energy_runs_out);
+  EXPECT_FALSE(plan.has_cruise);
+  EXPECT_NEAR(plan.energy_left, kPaper.E0 - kPaper.b * 50.0, 1e-9);  // b J/kg per metre
+  EXPECT_NEAR(plan.time, 21.98, 1e-9);                               // b was fitted to exactly this
+}
+
+TEST(PlanTrajectory, SamplesAtResolution) {
+  PlanOptions options;
+  options.resolution = 0.5;
+  const RacePlan plan = MinimumTimePlan(kPaper, 100.0, P("25m"), options);
+  ASSERT_GT(plan.trajectory.size(), 10u);
+  EXPECT_DOUBLE_EQ(plan.trajectory[3].t, 1.5);
+  EXPECT_DOUBLE_EQ(plan.trajectory.back().t, plan.time);
+  EXPECT_NEAR(plan.trajectory.back().D, 100.0, 1e-9);
+  EXPECT_NEAR(plan.trajectory.back().E, 0.0, 1e-9);
+  EXPECT_EQ(plan.trajectory.front().u, 1.0);
+  EXPECT_EQ(plan.trajectory.back().u, 0.0);
+  // Within the first arc the sample is the closed form of eq. 28.
+  const TrajectorySample& s = plan.trajectory[2];
+  EXPECT_NEAR(s.V, kPaper.Ve() * std::tanh(kPaper.r() * s.t / 2.0), 1e-12);
+  for (std::size_t i = 1; i < plan.trajectory.size(); ++i) {
+    EXPECT_GT(plan.trajectory[i].D, plan.trajectory[i - 1].D);
+    EXPECT_LE(plan.trajectory[i].E, plan.trajectory[i - 1].E + 1e-12);
+  }
+}
+
+TEST(PlanCompareSplits, Biedermann) {
+  const std::string file = kSource + "/records/biedermann2009_men_200free_lcm.csv";
+  const RecordSet records = ReadRecords(file);
+  ASSERT_EQ(records.records.size(), 1u);
+  const RaceSplitComparison c = CompareSplits(kPaper, records.records[0], file, std::nullopt);
+  EXPECT_EQ(c.pool.name, "50m");
+  EXPECT_DOUBLE_EQ(c.split_every_m, 50.0);
+  ASSERT_EQ(c.rows.size(), 4u);
+  EXPECT_DOUBLE_EQ(c.rows[0].real_time, 24.23);
+  EXPECT_DOUBLE_EQ(c.rows[1].real_interval, 50.12 - 24.23);
+  EXPECT_NEAR(c.final_error, c.plan.time - 102.0, 1e-12);
+  EXPECT_NEAR(c.rows.back().shape_error, 0.0, 1e-9);  // scaled to the real final time
+  // No dive in the model: its first 50 m, scaled, is slower than the real one.
+  EXPECT_GT(c.rows[0].shape_error, 0.5);
+}
+
+// ---- CLI -------------------------------------------------------------------
+
+std::string FitJson() {
+  return WriteTemp("fit.json",
+                   json{{"model", {{"a", kPaper.a}, {"b", kPaper.b}, {"E0", kPaper.E0}}}}.dump());
+}
+
+TEST(PlanCli, TableJsonAndCsv) {
+  const std::string fit = FitJson();
+  const RunResult table = RunCli({"plan", "--fit", fit, "--distance", "100", "--pool", "25m"});
+  ASSERT_EQ(table.exit_code, kExitOk) << Describe(table);
+  EXPECT_TRUE(Contains(table.out, "predicted time")) << table.out;
+  EXPECT_TRUE(Contains(table.out, "{1,uc,0}")) << table.out;
+  const RunResult j = RunCli({"plan", "--fit", fit, "--distance", "100", "--json"});
+  ASSERT_EQ(j.exit_code, kExitOk) << Describe(j);
+  const json doc = json::parse(j.out);
+  EXPECT_NEAR(doc["time"].get<double>(), MinimumRaceTime(kPaper, 100.0), 1e-12);
+  EXPECT_EQ(doc["splits"]["laps"].size(), 2u);
+  const std::string csv = TempPath("traj.csv").string();
+  const RunResult c =
+      RunCli({"plan", "--a", "0.32", "--b", std::to_string(kPaper.b), "--E0",
+              std::to_string(kPaper.E0), "--distance", "100", "--csv", csv, "--resolution", "1"});
+  ASSERT_EQ(c.exit_code, kExitOk) << Describe(c);
+  const std::string text = ReadFile(csv);
+  EXPECT_EQ(text.rfind("t_s,distance_m,speed_mps,u,energy_jpkg\n", 0), 0u) << text;
+  EXPECT_GT(std::count(text.begin(), text.end(), '\n'), 40);
+  fs::remove(csv);
+}
+
+TEST(PlanCli, FromSpecAndCompareSplits) {
+  const RunResult r = RunCli({"plan", "--spec", "fits/wang2006.toml", "--compare-splits",
+                              "records/cielo2009_men_100free_lcm.csv"});
+  ASSERT_EQ(r.exit_code, kExitOk) << Describe(r);
+  EXPECT_TRUE(Contains(r.out, "Cesar Cielo")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "22.17")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "no dive start")) << r.out;
+}
+
+TEST(PlanCli, Errors) {
+  const std::string fit = FitJson();
+  ExpectUserError(RunCli({"plan", "--fit", fit, "--distance", "100", "--pool", "33m"}), kExitUsage,
+                  "<input>", "--pool must be");
+  ExpectUserError(RunCli({"plan", "--fit", fit, "--distance", "110", "--pool", "25m"}), kExitUsage,
+                  "<input>", "whole number of lengths");
+  ExpectUserError(RunCli({"plan", "--distance", "100"}), kExitUsage, "<input>", "give the model");
+  const std::string bad = WriteTemp("bad.json", "{\n  \"model\": {\n    \"a\": 0.32,\n  oops\n}");
+  ExpectUserError(RunCli({"plan", "--fit", bad, "--distance", "100"}), kExitBadSpec, bad + ":4",
+                  "not JSON");
+  const std::string nob = WriteTemp("nob.json", R"({"model": {"a": 0.32, "E0": 1}})");
+  ExpectUserError(RunCli({"plan", "--fit", nob, "--distance", "100"}), kExitBadSpec, nob,
+                  "model.b");
+  // --compare-splits on a file without splits.
+  ExpectUserError(RunCli({"plan", "--fit", fit, "--compare-splits",
+                          "records/sydney2000_men_freestyle_lcm.csv"}),
+                  kExitBadRecords, "records/sydney2000_men_freestyle_lcm.csv",
+                  "no record has splits");
+  // Never overwrite an input.
+  ExpectUserError(RunCli({"plan", "--fit", fit, "--distance", "100", "--csv", fit}), kExitOutput,
+                  fit, "refusing to overwrite");
+}
+
+}  // namespace
+}  // namespace swimfit

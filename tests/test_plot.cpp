@@ -1,0 +1,520 @@
+// Figures: the data behind each one against the solvers it claims to plot,
+// every file rendered and well-formed, and the failures (no gnuplot, an
+// output "directory" that is a file, a script gnuplot rejects) as user errors.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "swimfit/calibration/calibrate.hpp"
+#include "swimfit/check/cvodes_integrator.hpp"
+#include "swimfit/control/optimal.hpp"
+#include "swimfit/io/error.hpp"
+#include "swimfit/io/records.hpp"
+#include "swimfit/io/spec.hpp"
+#include "swimfit/model/arcs.hpp"
+#include "swimfit/planning/plan.hpp"
+#include "swimfit/planning/simulate.hpp"
+#include "swimfit/plotting/figures.hpp"
+#include "swimfit/plotting/gnuplot.hpp"
+
+namespace swimfit {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSource = SWIMFIT_SOURCE_DIR;
+const std::string kCli = SWIMFIT_CLI;
+
+const FitResult& WangFit() {
+  static const FitResult fit = [] {
+    const FitSpec spec = ReadSpec(kSource + "/fits/wang2006.toml");
+    return Calibrate(spec, ReadRecords(spec.records_path));
+  }();
+  return fit;
+}
+
+// A parsed CSV: columns by header name; empty cells are NaN.
+class Csv {
+ public:
+  explicit Csv(const std::string& text) {
+    std::istringstream in(text);
+    std::string line;
+    bool header = true;
+    while (std::getline(in, line)) {
+      const std::vector<std::string> cells = Split(line);
+      if (header) {
+        names_ = cells;
+        columns_.resize(cells.size());
+        header = false;
+        continue;
+      }
+      EXPECT_EQ(cells.size(), names_.size()) << line;
+      for (std::size_t j = 0; j < names_.size() && j < cells.size(); ++j) {
+        columns_[j].push_back(cells[j]);
+      }
+    }
+  }
+  bool Has(const std::string& name) const {
+    return std::find(names_.begin(), names_.end(), name) != names_.end();
+  }
+  const std::vector<std::string>& Text(const std::string& name) const {
+    const auto it = std::find(names_.begin(), names_.end(), name);
+    EXPECT_NE(it, names_.end()) << "no column " << name;
+    return columns_.at(static_cast<std::size_t>(it - names_.begin()));
+  }
+  // The numeric column, trailing padding (empty cells) dropped.
+  std::vector<double> Num(const std::string& name) const {
+    std::vector<double> out;
+    for (const auto& c : Text(name)) out.push_back(c.empty() ? NAN : std::stod(c));
+    while (!out.empty() && std::isnan(out.back())) out.pop_back();
+    return out;
+  }
+
+ private:
+  static std::vector<std::string> Split(const std::string& line) {
+    std::vector<std::string> out(1);
+    bool quoted = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (quoted) {
+        if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+          out.back() += '"';
+          ++i;
+        } else if (c == '"') {
+          quoted = false;
+        } else {
+          out.back() += c;
+        }
+      } else if (c == '"') {
+        quoted = true;
+      } else if (c == ',') {
+        out.emplace_back();
+      } else {
+        out.back() += c;
+      }
+    }
+    return out;
+  }
+  std::vector<std::string> names_;
+  std::vector<std::vector<std::string>> columns_;
+};
+
+Csv DataOf(const Figure& f) { return Csv(f.data.ToCsv()); }
+
+// The CSV holds every double exactly; what is left is the solvers' rounding
+// between two ways of computing the same number.
+void ExpectClose(double got, double want, const std::string& what) {
+  EXPECT_NEAR(got, want, 1e-12 * std::max(1.0, std::fabs(want))) << what;
+}
+
+class TempDir {
+ public:
+  TempDir() {
+    path_ = fs::temp_directory_path() /
+            ("swimfit_plot_" + std::to_string(::getpid()) + "_" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// ---------------------------------------------------------------------------
+// The data behind each figure.
+
+TEST(PlotData, Figure1SwitchTimesAreSolveOptimalsOverAllTenCandidates) {
+  const FitResult& fit = WangFit();
+  const Figure f = SwitchTimesFigure(fit);  // winner-only shortcut by default
+  const Csv csv = DataOf(f);
+  const auto tf = csv.Num("tf_s");
+  const auto t1 = csv.Num("t1_s");
+  const auto t2 = csv.Num("t2_s");
+  ASSERT_EQ(tf.size(), 245u);  // [44, 105] at 0.25 s
+  EXPECT_EQ(tf.front(), 44.0);
+  EXPECT_EQ(tf.back(), 105.0);
+  // The full search at a handful of tf across the range: same winner, same
+  // switch times. This is what licenses the shortcut.
+  for (std::size_t i : {0u, 17u, 60u, 133u, 200u, 244u}) {
+    const OptimalSolution full = SolveOptimal(PaperCandidates(), fit.model, tf[i]);
+    const auto sw = full.winner().SwitchTimes();
+    ASSERT_EQ(sw.size(), 2u) << "tf = " << tf[i];
+    EXPECT_EQ(full.winner().effective.ToString(), "1,uc,0");
+    ExpectClose(t1[i], sw[0], "t1 at tf " + std::to_string(tf[i]));
+    ExpectClose(t2[i], sw[1], "t2 at tf " + std::to_string(tf[i]));
+    EXPECT_EQ(csv.Text("structure")[i], "1,uc,0");
+  }
+  // Pontryagin's glide (optimal.hpp): tf - t2 = 1/(2*a*Vc), Vc the speed at t1.
+  for (std::size_t i = 0; i < tf.size(); i += 40) {
+    const double Vc = full_thrust(fit.model.a, fit.model.b, 0.0, t1[i]).V;
+    EXPECT_NEAR(tf[i] - t2[i], 1.0 / (2.0 * fit.model.a * Vc), 1e-8);
+  }
+}
+
+TEST(PlotData, Figure1LeavesSwitchTimesEmptyBelowTc) {
+  const FitResult& fit = WangFit();
+  const auto points = SwitchTimesAgainstTf(fit.model, {fit.winner().structure},
+                                           fit.critical_time - 2.0, fit.critical_time + 2.0, 0.5);
+  ASSERT_EQ(points.size(), 9u);
+  EXPECT_TRUE(std::isnan(points.front().t1));  // {1}: no switch at all
+  EXPECT_EQ(points.front().effective.ToString(), "1");
+  EXPECT_FALSE(std::isnan(points.back().t2));
+  // Just above Tc the {1,uc,0} family is {1,0}: full thrust ends when the
+  // energy does, at Tc, and both switch times are Tc.
+  int degenerate = 0;
+  for (const auto& p : points) {
+    if (p.effective.ToString() != "1,0") continue;
+    ++degenerate;
+    EXPECT_NEAR(p.t1, fit.critical_time, 1e-9) << p.tf;
+    EXPECT_EQ(p.t1, p.t2) << p.tf;
+  }
+  EXPECT_GT(degenerate, 0);
+}
+
+TEST(PlotData, Figures2And3AreTheArcsClosedForms) {
+  const FitResult& fit = WangFit();
+  const double a = fit.model.a, b = fit.model.b;
+  const CandidateSolution s = SolveOptimal(PaperCandidates(), fit.model, 48.30).winner();
+  const auto sw = s.SwitchTimes();
+  ASSERT_EQ(sw.size(), 2u);
+  const double t1 = sw[0], t2 = sw[1];
+  const double Vc = s.CruiseSpeed();
+  const double uc = s.CruiseForce();
+  for (const Figure& f : {ForceFigure(fit), SpeedFigure(fit)}) {
+    const Csv csv = DataOf(f);
+    const auto t = csv.Num("t_s");
+    const auto V = csv.Num("speed_m_per_s");
+    const auto u = csv.Num("force_u");
+    const auto D = csv.Num("distance_m");
+    ASSERT_GT(t.size(), 900u);  // 20 samples a second over 48.3 s
+    EXPECT_EQ(t.front(), 0.0);
+    ExpectClose(t.back(), 48.30, "finish");
+    ExpectClose(D.back(), s.distance, "D*(48.30)");
+    int jumps = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      // eqs. 31, 32: u = 1 with the tanh rise until t1, u = uc at Vc until
+      // t2, then u = 0 and the glide Vc/(1 + a*Vc*(t - t2)). Each sample
+      // carries its arc's u, so at t1 and t2 there is one sample of each side.
+      const std::string at = "t = " + std::to_string(t[i]);
+      if (u[i] == 1.0) {
+        EXPECT_LE(t[i], t1) << at;
+        ExpectClose(V[i], full_thrust(a, b, 0.0, t[i]).V, "V, " + at);
+      } else if (u[i] == 0.0) {
+        EXPECT_GE(t[i], t2) << at;
+        ExpectClose(V[i], glide(a, Vc, t[i] - t2).V, "V, " + at);
+      } else {
+        EXPECT_GE(t[i], t1) << at;
+        EXPECT_LE(t[i], t2) << at;
+        ExpectClose(u[i], uc, "uc, " + at);
+        ExpectClose(V[i], Vc, "Vc, " + at);
+      }
+      if (i > 0 && t[i] == t[i - 1] && u[i] != u[i - 1]) ++jumps;
+    }
+    EXPECT_EQ(jumps, 2) << "u* jumps at t1 and t2, drawn as vertical lines";
+  }
+}
+
+TEST(PlotData, Figure3AgreesWithCvodes) {
+  // An independent check: CVODES integrates the force of Figure 2 and must
+  // find the speed of Figure 3.
+  const FitResult& fit = WangFit();
+  const Csv csv = DataOf(SpeedFigure(fit));
+  const auto t = csv.Num("t_s");
+  const auto V = csv.Num("speed_m_per_s");
+  const CandidateSolution s = SolveOptimal(PaperCandidates(), fit.model, 48.30).winner();
+  std::vector<ControlPiece> pieces;
+  for (const auto& arc : s.arcs) {
+    if (arc.t_end > arc.t_start) pieces.push_back({arc.t_end, arc.u});
+  }
+  std::vector<double> times;
+  std::vector<double> want;
+  for (std::size_t i = 1; i < t.size(); i += 37) {
+    if (t[i] == t[i - 1] || (!times.empty() && t[i] <= times.back())) continue;
+    times.push_back(t[i]);
+    want.push_back(V[i]);
+  }
+  const auto states = CvodesIntegrator().Sample(fit.model.a, fit.model.b, fit.model.E0, pieces,
+                                                times);
+  ASSERT_EQ(states.size(), times.size());
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    EXPECT_NEAR(states[i].V, want[i], 1e-8) << "t = " << times[i];
+  }
+}
+
+TEST(PlotData, FitFigureIsTheRecordsAndTheFittedCurve) {
+  const FitResult& fit = WangFit();
+  const Csv csv = DataOf(FitFigure(fit));
+  const auto rt = csv.Num("record_t_s");
+  const auto rd = csv.Num("record_distance_m");
+  const auto rD = csv.Num("model_distance_m");
+  const auto rel = csv.Num("relative_error_percent");
+  ASSERT_EQ(rt.size(), fit.record_results.size());
+  for (std::size_t i = 0; i < rt.size(); ++i) {
+    const RecordResult& r = fit.record_results[i];
+    EXPECT_EQ(rt[i], r.record.time_s);
+    EXPECT_EQ(rd[i], r.record.distance_m);
+    ExpectClose(rD[i], r.predicted_distance, "D* of record");
+    ExpectClose(rel[i], 100.0 * r.relative_error, "residual");
+  }
+  // The published numbers (Table 1, at the fitted rather than the rounded
+  // E0): 100 m in 48.30 s is predicted at 107.62 m.
+  EXPECT_NEAR(rD[1], 107.6178453, 1e-6);
+  const auto ct = csv.Num("curve_t_s");
+  const auto cD = csv.Num("curve_distance_m");
+  ASSERT_EQ(ct.size(), 300u);
+  ExpectClose(ct.back(), 1.1 * 105.35, "curve end");
+  for (std::size_t i = 0; i < ct.size(); i += 23) {
+    ExpectClose(cD[i], SolveCandidate(fit.winner().structure, fit.model, ct[i]).distance,
+                "D*(t)");
+  }
+  for (std::size_t i = 1; i < cD.size(); ++i) EXPECT_GT(cD[i], cD[i - 1]) << "D* increases";
+}
+
+TEST(PlotData, PlanFigureIsTheMinimumTimePlan) {
+  const FitResult& fit = WangFit();
+  const Pool pool = *ParsePool("25m");
+  const RacePlan plan = MinimumTimePlan(fit.model, 100.0, pool);
+  const Csv csv = DataOf(PlanFigure(plan, "test"));
+  const auto sd = csv.Num("split_distance_m");
+  const auto st = csv.Num("split_time_s");
+  ASSERT_EQ(sd.size(), 4u);  // every 25 m
+  for (std::size_t i = 0; i < sd.size(); ++i) {
+    EXPECT_EQ(sd[i], plan.lap_splits[i].distance_m);
+    ExpectClose(st[i], plan.lap_splits[i].time, "split");
+  }
+  const auto t = csv.Num("t_s");
+  const auto D = csv.Num("distance_m");
+  const auto V = csv.Num("speed_m_per_s");
+  const auto E = csv.Num("energy_J_per_kg");
+  ExpectClose(t.back(), plan.time, "T*(100)");
+  EXPECT_NEAR(D.back(), 100.0, 1e-9);
+  EXPECT_EQ(E.front(), fit.model.E0);
+  EXPECT_NEAR(E.back(), 0.0, 1e-6);  // the energy runs out (tf > Tc)
+  for (std::size_t i = 0; i < t.size(); i += 31) {
+    const TrajectorySample s = StateAt(plan.solution.arcs, fit.model.a, fit.model.b, t[i]);
+    ExpectClose(D[i], s.D, "D(t)");
+    ExpectClose(V[i], s.V, "V(t)");
+    ExpectClose(E[i], s.E, "E(t)");
+  }
+}
+
+TEST(PlotData, PacingFigureIsThePlanAndTheSimulation) {
+  const FitResult& fit = WangFit();
+  FigureOptions options;
+  options.race_distance_m = 200.0;
+  const auto figures = RaceFigures(fit.model, "test", options);
+  ASSERT_EQ(figures.size(), 2u);
+  EXPECT_EQ(figures[0].name, "plan");
+  EXPECT_EQ(figures[1].name, "pacing");
+  const Csv csv = DataOf(figures[1]);
+  SimulationOptions sim;
+  sim.distance_m = 200.0;
+  sim.resolution = 1.0 / options.samples_per_second;
+  const SimulationResult want = Simulate(fit.model, options.comparison, sim);
+  const auto st = csv.Num("simulated_t_s");
+  const auto sD = csv.Num("simulated_distance_m");
+  ASSERT_EQ(st.size(), want.trajectory.size());
+  for (std::size_t i = 0; i < st.size(); i += 50) {
+    ExpectClose(st[i], want.trajectory[i].t, "t");
+    ExpectClose(sD[i], want.trajectory[i].D, "D");
+  }
+  EXPECT_GT(want.seconds_lost, 0.0);  // even pace loses to the optimum
+  const auto ot = csv.Num("optimal_t_s");
+  const auto oD = csv.Num("optimal_distance_m");
+  ExpectClose(ot.back(), MinimumRaceTime(fit.model, 200.0), "T*(200)");
+  EXPECT_NEAR(oD.back(), 200.0, 1e-9);
+}
+
+TEST(PlotData, CsvPadsShortColumnsAndQuotes) {
+  CsvTable t;
+  t.AddColumn("x", {1.0, 2.5, NAN});
+  t.AddColumn("y", {3.0});
+  t.AddTextColumn("s", {"1,uc,0", "say \"hi\""});
+  EXPECT_EQ(t.ToCsv(), "x,y,s\n1,3,\"1,uc,0\"\n2.5,,\"say \"\"hi\"\"\"\n,,\n");
+}
+
+// ---------------------------------------------------------------------------
+// Rendering.
+
+void ExpectRendered(const fs::path& dir, const std::string& name) {
+  for (const char* ext : {".csv", ".gp", ".svg", ".png"}) {
+    const fs::path p = dir / (name + ext);
+    ASSERT_TRUE(fs::exists(p)) << p;
+    EXPECT_GT(fs::file_size(p), 100u) << p;
+  }
+  const std::string png = ReadFile(dir / (name + ".png"));
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << name;
+  const std::string svg = ReadFile(dir / (name + ".svg"));
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u) << name;
+  EXPECT_NE(svg.find("<svg"), std::string::npos) << name;
+  EXPECT_NE(svg.find("</svg>"), std::string::npos) << name;
+  EXPECT_NE(svg.find("<path"), std::string::npos) << name << ": nothing drawn";
+  const std::string gp = ReadFile(dir / (name + ".gp"));
+  EXPECT_NE(gp.find(name + ".csv"), std::string::npos);
+}
+
+bool NoTemporaries(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().filename().string().find(".tmp") != std::string::npos) return false;
+  }
+  return true;
+}
+
+TEST(PlotRender, EveryFigureOfAFitRenders) {
+  TempDir dir;
+  const auto figures = FitFigures(WangFit());
+  ASSERT_EQ(figures.size(), 6u);
+  RenderFigures(figures, dir.path().string());
+  for (const char* name :
+       {"fig1_switch_times", "fig2_force", "fig3_speed", "fit", "plan", "pacing"}) {
+    ExpectRendered(dir.path(), name);
+  }
+  EXPECT_TRUE(NoTemporaries(dir.path()));
+  // The titles made it into the SVG (text, not paths, with `dynamic`).
+  EXPECT_NE(ReadFile(dir.path() / "fig1_switch_times.svg").find("Fig. 1"), std::string::npos);
+}
+
+TEST(PlotRender, TheScriptReplotsFromItsDirectory) {
+  TempDir dir;
+  RenderFigures({ForceFigure(WangFit())}, dir.path().string());
+  fs::remove(dir.path() / "fig2_force.png");
+  const std::string command =
+      "cd '" + dir.path().string() + "' && gnuplot fig2_force.gp >/dev/null 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  ExpectRendered(dir.path(), "fig2_force");
+}
+
+TEST(PlotRender, AGnuplotErrorIsAnOutputErrorAndLeavesOldFiguresAlone) {
+  TempDir dir;
+  Figure good = ForceFigure(WangFit());
+  RenderFigures({good}, dir.path().string());
+  const std::string old_png = ReadFile(dir.path() / "fig2_force.png");
+  Figure bad = good;
+  bad.body = "plot datafile using \"no_such_column\":\"t_s\" with lines\n";
+  try {
+    RenderFigures({bad}, dir.path().string());
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.exit_code(), kExitOutput);
+    EXPECT_NE(std::string(e.what()).find("gnuplot failed"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("fig2_force.gp"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(ReadFile(dir.path() / "fig2_force.png"), old_png);
+  EXPECT_TRUE(NoTemporaries(dir.path()));
+}
+
+TEST(PlotRender, MissingGnuplotIsAnOutputError) {
+  TempDir dir;
+  RenderOptions options;
+  options.gnuplot = "/nonexistent/gnuplot";
+  try {
+    RenderFigures({ForceFigure(WangFit())}, (dir.path() / "out").string(), options);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.exit_code(), kExitOutput);
+    EXPECT_NE(std::string(e.what()).find("gnuplot-nox"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir.path() / "out"));  // nothing written
+}
+
+// ---------------------------------------------------------------------------
+// The command line.
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+CliRun RunCli(const std::string& args, const std::string& env = "") {
+  const fs::path base = fs::temp_directory_path() / ("swimfit_plot_run_" +
+                                                     std::to_string(::getpid()));
+  const std::string command = "cd '" + kSource + "' && " + env + " '" + kCli + "' " + args +
+                              " >'" + base.string() + ".out' 2>'" + base.string() + ".err'";
+  const int status = std::system(command.c_str());
+  CliRun r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = ReadFile(base.string() + ".out");
+  r.err = ReadFile(base.string() + ".err");
+  fs::remove(base.string() + ".out");
+  fs::remove(base.string() + ".err");
+  return r;
+}
+
+TEST(PlotCli, PlotWritesEveryFigure) {
+  TempDir dir;
+  const CliRun r = RunCli("plot fits/wang2006.toml --out '" + (dir.path() / "figs").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* name :
+       {"fig1_switch_times", "fig2_force", "fig3_speed", "fit", "plan", "pacing"}) {
+    ExpectRendered(dir.path() / "figs", name);
+  }
+}
+
+TEST(PlotCli, OutputDirectoryThatIsAFileExitsWithOutputError) {
+  TempDir dir;
+  const fs::path file = dir.path() / "not_a_dir";
+  std::ofstream(file) << "x";
+  const CliRun r = RunCli("plot fits/wang2006.toml --out '" + file.string() + "'");
+  EXPECT_EQ(r.exit_code, kExitOutput) << r.err;
+  EXPECT_NE(r.err.find("not a directory"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+  const CliRun fit = RunCli("fit fits/wang2006.toml --plots '" + file.string() + "'");
+  EXPECT_EQ(fit.exit_code, kExitOutput) << fit.err;
+  EXPECT_EQ(fit.out, "") << "no report when its figures could not be written";
+}
+
+TEST(PlotCli, NoGnuplotExitsWithOutputError) {
+  TempDir dir;
+  const CliRun r = RunCli("plot fits/wang2006.toml --out '" + dir.path().string() + "'",
+                       "SWIMFIT_GNUPLOT=no-such-gnuplot-here");
+  EXPECT_EQ(r.exit_code, kExitOutput) << r.err;
+  EXPECT_NE(r.err.find("was not found on PATH"), std::string::npos) << r.err;
+}
+
+TEST(PlotCli, BadPoolIsAUsageError) {
+  TempDir dir;
+  const CliRun r =
+      RunCli("plot fits/wang2006.toml --pool 33m --out '" + dir.path().string() + "'");
+  EXPECT_EQ(r.exit_code, kExitUsage) << r.err;
+}
+
+TEST(PlotCli, FitAndPlanTakePlots) {
+  TempDir dir;
+  const CliRun fit = RunCli("fit fits/wang2006.toml --plots '" + (dir.path() / "fit").string() + "'");
+  ASSERT_EQ(fit.exit_code, 0) << fit.err;
+  EXPECT_NE(fit.out, "");
+  ExpectRendered(dir.path() / "fit", "fig1_switch_times");
+  ExpectRendered(dir.path() / "fit", "fit");
+  const CliRun plan = RunCli("plan --spec fits/wang2006.toml --distance 100 --pool 25m --plots '" +
+                          (dir.path() / "plan").string() + "'");
+  ASSERT_EQ(plan.exit_code, 0) << plan.err;
+  ExpectRendered(dir.path() / "plan", "plan");
+  ExpectRendered(dir.path() / "plan", "pacing");
+  EXPECT_FALSE(fs::exists(dir.path() / "plan" / "fit.png"));
+}
+
+}  // namespace
+}  // namespace swimfit
