@@ -72,7 +72,7 @@ SetOutcome FitSet(const BatchItem& item, const BatchOptions& options) {
     return o;
   }
   try {
-    const FitResult fit = Calibrate(options.spec, item.records, options.solver);
+    const FitResult fit = Calibrate(options.spec, item.records, options.solver, Detail::kLean);
     o.b = fit.model.b;
     o.Ve = fit.stage1.Ve;
     o.r = fit.stage1.r;

@@ -119,7 +119,8 @@ std::string DistanceKey(double d) { return fmt::format("{:g}", d); }
 
 }  // namespace
 
-Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind kind) {
+Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind kind,
+                       bool standard_errors) {
   Stage1Result out;
   // Start from the b whose terminal speed is 10 % above the mean speed.
   double b = 0.0;
@@ -140,13 +141,16 @@ Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind
   out.b.value = b;
   out.Ve = terminal_speed(a, b);
   out.r = rate_constant(a, b);
-  AddUncertainty(problem, &b, static_cast<int>(sprint.size()), summary.final_cost, out.b);
+  if (standard_errors) {
+    AddUncertainty(problem, &b, static_cast<int>(sprint.size()), summary.final_cost, out.b);
+  }
   return out;
 }
 
 CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
                        const std::vector<Record>& records, ResidualKind kind,
-                       std::pair<double, double> interval, const SolverOptions& options) {
+                       std::pair<double, double> interval, const SolverOptions& options,
+                       bool standard_errors) {
   CandidateFit out;
   out.structure = structure;
   double E0 = 0.0;
@@ -168,7 +172,11 @@ CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
     problem.SetParameterLowerBound(&E0, 0, interval.first);
     problem.SetParameterUpperBound(&E0, 0, interval.second);
     ceres::Solve(LeastSquaresOptions(), &problem, &summary);
+    // Structures solved exactly ({1,uc,0} by Pontryagin, those with no free
+    // arc in closed form) have no continuation to confirm.
+    const bool exact = structure.free_arcs() == 0 || structure == Structure::Parse("1,uc,0");
     const bool confirmed =
+        exact ||
         std::all_of(residuals.begin(), residuals.end(), [&](const OptimalRecordResidual* r) {
           return std::abs(r->Residual(E0) - r->GlobalResidual(E0)) <= kConfirmTolerance;
         });
@@ -177,7 +185,9 @@ CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
     out.cost = summary.final_cost;
     out.E0.value = E0;
     MarkBounds(interval.first, interval.second, out.E0);
-    AddUncertainty(problem, &E0, static_cast<int>(records.size()), summary.final_cost, out.E0);
+    if (standard_errors) {
+      AddUncertainty(problem, &E0, static_cast<int>(records.size()), summary.final_cost, out.E0);
+    }
     break;
   }
   const ModelParameters fitted{model.a, model.b, E0};
@@ -242,7 +252,9 @@ GridFit FitEnergyOnGrid(const std::vector<Structure>& candidates, const ModelPar
   return out;
 }
 
-FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverOptions& options) {
+FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverOptions& options,
+                    Detail detail) {
+  const bool full = detail == Detail::kFull;
   FitResult out;
   out.spec = spec;
   out.records = records;
@@ -297,7 +309,7 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
   out.stage2_distances = stage2;
 
   // Stage 1: b from the sprint under full thrust (eq. 30).
-  out.stage1 = FitSprint(spec.a, sprint, spec.residual);
+  out.stage1 = FitSprint(spec.a, sprint, spec.residual, full);
   if (!out.stage1.status.usable) {
     throw InputError(InputKind::kSolver, records.path, 0,
                      "stage 1 (b from the sprint record) failed: " + out.stage1.status.message);
@@ -327,7 +339,7 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
       spec.candidates.empty() ? PaperCandidates() : spec.candidates;
   for (const auto& structure : candidates) {
     out.candidates.push_back(
-        FitEnergy(structure, out.model, longer, spec.residual, out.E0_interval, options));
+        FitEnergy(structure, out.model, longer, spec.residual, out.E0_interval, options, full));
     const CandidateFit& fit = out.candidates.back();
     if (!fit.status.usable) {
       throw InputError(InputKind::kSolver, records.path, 0,
@@ -338,7 +350,7 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
       out.best = out.candidates.size() - 1;
     }
   }
-  if (spec.grid_step) {
+  if (full && spec.grid_step) {
     out.grid = FitEnergyOnGrid(candidates, out.model, longer, spec.residual, out.E0_interval,
                                *spec.grid_step, options);
   }
@@ -354,7 +366,9 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
   const Structure& winner = out.winner().structure;
   for (const auto& r : records.records) {
     out.record_results.push_back(Evaluate(r, stage_of(r.distance_m), winner, out.model, options));
+    if (!full) out.record_results.back().plan.reset();
   }
+  if (!full) return out;
   if (spec.reference_E0) {
     const ModelParameters ref{out.model.a, out.model.b, *spec.reference_E0};
     std::vector<RecordResult> results;

@@ -63,7 +63,7 @@ std::vector<DragSweepPoint> SweepDrag(const FitSpec& spec_in, const RecordSet& r
     try {
       FitSpec s = spec;
       s.a = drags[i];
-      const FitResult fit = Calibrate(s, records, solver);
+      const FitResult fit = Calibrate(s, records, solver, Detail::kLean);
       p.b = fit.model.b;
       p.Ve = fit.stage1.Ve;
       p.r = fit.stage1.r;

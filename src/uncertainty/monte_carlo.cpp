@@ -101,7 +101,7 @@ MonteCarloResult RunMonteCarlo(const FitSpec& spec_in, const RecordSet& records,
       sspec.a = drag[s];
       RecordSet perturbed = records;
       for (std::size_t j = 0; j < m; ++j) perturbed.records[j].time_s += dt[s * m + j];
-      const FitResult fit = Calibrate(sspec, perturbed, solver);
+      const FitResult fit = Calibrate(sspec, perturbed, solver, Detail::kLean);
       out.a = fit.model.a;
       out.b = fit.model.b;
       out.Ve = fit.stage1.Ve;

@@ -106,16 +106,23 @@ struct FitResult {
 // Runs both stages. Throws InputError: kRecords when the records do not fit
 // the spec's stages (missing distance, too few records), kInfeasible for an
 // empty E0 interval, kSolver when Ceres fails.
+// How much a calibration computes beyond b, E0 and the predicted times.
+enum class Detail {
+  kFull,  // standard errors, plans for every record, the grid, reference and plans of the spec
+  kLean,  // none of those: for batch runs and Monte Carlo, where only the values matter
+};
 FitResult Calibrate(const FitSpec& spec, const RecordSet& records,
-                    const SolverOptions& options = {});
+                    const SolverOptions& options = {}, Detail detail = Detail::kFull);
 
 // Stage 1 alone: b from sprint records under full thrust.
-Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind kind);
+Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind kind,
+                       bool standard_errors = true);
 
 // Stage 2 for one structure: E0 on [lo, hi].
 CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
                        const std::vector<Record>& records, ResidualKind kind,
-                       std::pair<double, double> interval, const SolverOptions& options = {});
+                       std::pair<double, double> interval, const SolverOptions& options = {},
+                       bool standard_errors = true);
 
 // The paper's grid method: every E0 = k*step in [lo, hi], every candidate.
 GridFit FitEnergyOnGrid(const std::vector<Structure>& candidates, const ModelParameters& model,
