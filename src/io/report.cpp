@@ -7,6 +7,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "swimfit/planning/compare_splits.hpp"
+#include "swimfit/planning/plan_format.hpp"
 #include "swimfit_version.hpp"
 
 namespace swimfit {
@@ -116,6 +118,12 @@ nlohmann::json PlanJson(const CandidateSolution& plan) {
                       {"method", plan.method},
                       {"arcs", arcs}};
   return j;
+}
+
+PlanOptions NoTrajectory() {
+  PlanOptions options;
+  options.resolution = 0.0;  // the comparison needs the splits, not the samples
+  return options;
 }
 
 nlohmann::json StatusJson(const SolverStatus& s) {
@@ -285,6 +293,14 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
   out += fmt::format("\nRecords at the fitted E0* = {:.4f} J/kg ({})\n", r.model.E0,
                      w.structure.ToPaperString());
   AppendRecords(out, r.record_results);
+  // Records that carry real splits: the model's minimum-time splits beside
+  // them (issue 3, section 4), at the fitted parameters.
+  for (const auto& rr : r.record_results) {
+    if (rr.record.splits_s.empty()) continue;
+    out += "\n" + FormatSplitComparison(
+                      CompareSplits(r.model, rr.record, r.records.path, std::nullopt, NoTrajectory()),
+                      r.records.path);
+  }
   if (r.reference_results) {
     const ModelParameters ref{r.model.a, r.model.b, *spec.reference_E0};
     out += fmt::format("\nRecords at the reference E0 = {:g} J/kg (Tc = {:.4f} s, Dmax = {:.4f} m)\n",
@@ -367,6 +383,13 @@ std::string FormatJson(const FitResult& r, const Comparisons& c) {
                  {"cost", r.grid->cost}};
   }
   j["records"] = RecordsJson(r.record_results);
+  for (std::size_t i = 0; i < r.record_results.size(); ++i) {
+    const RecordResult& rr = r.record_results[i];
+    if (rr.record.splits_s.empty()) continue;
+    j["records"][i]["splits_comparison"] = SplitComparisonJson(
+        CompareSplits(r.model, rr.record, r.records.path, std::nullopt, NoTrajectory()),
+        r.records.path);
+  }
   if (r.reference_results) {
     j["reference"] = {{"E0", *r.spec.reference_E0}, {"records", RecordsJson(*r.reference_results)}};
   }
