@@ -3,8 +3,6 @@
 // parameter recovery on synthetic sets generated from the model, and the CLI
 // (exit code 10, --out, JSON lines).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -17,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support.hpp"
 #include "swimfit/batch/batch.hpp"
 #include "swimfit/batch/record_stream.hpp"
 #include "swimfit/batch/synthetic.hpp"
@@ -28,36 +27,7 @@ namespace swimfit {
 namespace {
 
 namespace fs = std::filesystem;
-
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() /
-            ("swimfit_batch_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string Write(const std::string& name, const std::string& text) const {
-    std::ofstream(path_ / name, std::ios::binary) << text;
-    return (path_ / name).string();
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using namespace testing_support;
 
 std::vector<BatchItem> ReadAll(const std::string& path) {
   RecordSetStream stream(path);
@@ -428,24 +398,11 @@ TEST(Batch, SameOutputWhateverTheThreadCount) {
 // ---------------------------------------------------------------------------
 // The CLI.
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-CliRun RunCli(const TempDir& dir, const std::string& args) {
-  const std::string out = (dir.path() / "stdout").string();
-  const std::string err = (dir.path() / "stderr").string();
-  const std::string command = std::string(SWIMFIT_CLI) + " " + args + " >" + out + " 2>" + err;
-  const int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadFile(out), ReadFile(err)};
-}
-
 TEST(BatchCli, ExitCodeTenWhenASetFailsAndSummaryOnStderr) {
   TempDir dir;
   const std::string path = dir.Write(
       "b.csv", "set,distance_m,time\ns,50,21.98\ns,100,48.30\ns,200,105.35\nt,50,21.98\n");
-  const CliRun r = RunCli(dir, "batch " + path);
+  const RunResult r = RunCliLine("batch " + path);
   EXPECT_EQ(r.exit_code, kExitBatchFailures) << r.err;
   EXPECT_NE(r.err.find("2 sets read, 1 fitted, 1 failed"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find('\r'), std::string::npos) << "progress bar when stderr is not a terminal";
@@ -454,8 +411,8 @@ TEST(BatchCli, ExitCodeTenWhenASetFailsAndSummaryOnStderr) {
   const std::string good = dir.Write(
       "g.csv", "set,distance_m,time\ns,50,21.98\ns,100,48.30\ns,200,105.35\n");
   const std::string out_file = (dir.path() / "results.jsonl").string();
-  const CliRun ok = RunCli(dir, "batch " + good + " --format jsonl --out " + out_file +
-                                    " --candidates '1,uc,0;1,0'");
+  const RunResult ok = RunCliLine("batch " + good + " --format jsonl --out " + out_file +
+                                  " --candidates '1,uc,0;1,0'");
   EXPECT_EQ(ok.exit_code, kExitOk) << ok.err;
   EXPECT_EQ(ok.out, "");
   const auto j = nlohmann::json::parse(ReadFile(out_file));
@@ -465,10 +422,10 @@ TEST(BatchCli, ExitCodeTenWhenASetFailsAndSummaryOnStderr) {
 TEST(BatchCli, UsageAndInputErrors) {
   TempDir dir;
   const std::string good = dir.Write("g.csv", "set,distance_m,time\ns,50,21.98\ns,100,48.30\n");
-  EXPECT_EQ(RunCli(dir, "batch " + good + " --candidates '2,0'").exit_code, kExitUsage);
-  EXPECT_EQ(RunCli(dir, "batch " + good + " --format xml").exit_code, kExitUsage);
-  EXPECT_EQ(RunCli(dir, "batch " + good + " --seed 3").exit_code, kExitUsage);
-  const CliRun bad = RunCli(dir, "batch " + dir.Write("h.csv", "set,dist,time\n"));
+  EXPECT_EQ(RunCliLine("batch " + good + " --candidates '2,0'").exit_code, kExitUsage);
+  EXPECT_EQ(RunCliLine("batch " + good + " --format xml").exit_code, kExitUsage);
+  EXPECT_EQ(RunCliLine("batch " + good + " --seed 3").exit_code, kExitUsage);
+  const RunResult bad = RunCliLine("batch " + dir.Write("h.csv", "set,dist,time\n"));
   EXPECT_EQ(bad.exit_code, kExitBadRecords) << bad.err;
   EXPECT_EQ(bad.out, "") << "no output before the header is known to be good";
 }

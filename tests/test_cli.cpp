@@ -3,8 +3,6 @@
 // error must give its documented exit code (io/error.hpp), name the file and
 // line and the reason on stderr, and print nothing on stdout.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -16,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "support.hpp"
 #include "swimfit/io/error.hpp"
 
 namespace swimfit {
@@ -23,108 +22,11 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using namespace testing_support;
 
 const std::string kSource = SWIMFIT_SOURCE_DIR;
-const std::string kCli = SWIMFIT_CLI;
 const std::string kSydney = kSource + "/records/sydney2000_men_freestyle_lcm.csv";
 const std::string kTokyo = kSource + "/records/tokyo2020_men_freestyle_lcm.csv";
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void WriteFile(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
-
-// Single-quotes `s` for the shell.
-std::string Quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
-}
-
-// A fresh directory for one test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() /
-            ("swimfit_cli_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-  std::string Write(const std::string& name, const std::string& text) const {
-    WriteFile(path_ / name, text);
-    return (path_ / name).string();
-  }
-
- private:
-  fs::path path_;
-};
-
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-// Runs `swimfit ARGS...` in the repository root (so that relative paths such
-// as fits/wang2006.toml work as in the README).
-RunResult RunCli(const std::vector<std::string>& args) {
-  static int counter = 0;
-  const fs::path base =
-      fs::temp_directory_path() /
-      ("swimfit_cli_run_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-  const fs::path out = base.string() + ".out";
-  const fs::path err = base.string() + ".err";
-  std::string command = "cd " + Quote(kSource) + " && " + Quote(kCli);
-  for (const auto& a : args) command += " " + Quote(a);
-  command += " >" + Quote(out.string()) + " 2>" + Quote(err.string());
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = ReadFile(out);
-  r.err = ReadFile(err);
-  std::error_code ec;
-  fs::remove(out, ec);
-  fs::remove(err, ec);
-  return r;
-}
-
-std::string Describe(const RunResult& r) {
-  return "exit " + std::to_string(r.exit_code) + "\n--- stdout:\n" + r.out.substr(0, 2000) +
-         "\n--- stderr:\n" + r.err;
-}
-
-bool Contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
-// A user error: the exit code, nothing on stdout, and one message on stderr
-// naming `where` ("file:line" or "file") and containing `reason`.
-void ExpectUserError(const RunResult& r, int exit_code, const std::string& where,
-                     const std::string& reason) {
-  EXPECT_EQ(r.exit_code, exit_code) << Describe(r);
-  EXPECT_EQ(r.out, "") << "partial output on stdout\n" << Describe(r);
-  EXPECT_TRUE(Contains(r.err, "swimfit: error: " + where + ": ")) << "want '" << where << "'\n"
-                                                                  << Describe(r);
-  EXPECT_TRUE(Contains(r.err, reason)) << "want '" << reason << "'\n" << Describe(r);
-}
 
 json ParseJson(const RunResult& r) {
   try {

@@ -2,8 +2,6 @@
 // every file rendered and well-formed, and the failures (no gnuplot, an
 // output "directory" that is a file, a script gnuplot rejects) as user errors.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "support.hpp"
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/check/cvodes_integrator.hpp"
 #include "swimfit/control/optimal.hpp"
@@ -31,9 +30,9 @@ namespace swimfit {
 namespace {
 
 namespace fs = std::filesystem;
+using namespace testing_support;
 
 const std::string kSource = SWIMFIT_SOURCE_DIR;
-const std::string kCli = SWIMFIT_CLI;
 
 const FitResult& WangFit() {
   static const FitResult fit = [] {
@@ -115,32 +114,6 @@ Csv DataOf(const Figure& f) { return Csv(f.data.ToCsv()); }
 // between two ways of computing the same number.
 void ExpectClose(double got, double want, const std::string& what) {
   EXPECT_NEAR(got, want, 1e-12 * std::max(1.0, std::fabs(want))) << what;
-}
-
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() /
-            ("swimfit_plot_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // ---------------------------------------------------------------------------
@@ -443,29 +416,10 @@ TEST(PlotRender, MissingGnuplotIsAnOutputError) {
 // ---------------------------------------------------------------------------
 // The command line.
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-CliRun RunCli(const std::string& args, const std::string& env = "") {
-  const fs::path base = fs::temp_directory_path() / ("swimfit_plot_run_" +
-                                                     std::to_string(::getpid()));
-  const std::string command = "cd '" + kSource + "' && " + env + " '" + kCli + "' " + args +
-                              " >'" + base.string() + ".out' 2>'" + base.string() + ".err'";
-  const int status = std::system(command.c_str());
-  CliRun r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = ReadFile(base.string() + ".out");
-  r.err = ReadFile(base.string() + ".err");
-  fs::remove(base.string() + ".out");
-  fs::remove(base.string() + ".err");
-  return r;
-}
-
 TEST(PlotCli, PlotWritesEveryFigure) {
   TempDir dir;
-  const CliRun r = RunCli("plot fits/wang2006.toml --out '" + (dir.path() / "figs").string() + "'");
+  const RunResult r =
+      RunCliLine("plot fits/wang2006.toml --out '" + (dir.path() / "figs").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* name :
        {"fig1_switch_times", "fig2_force", "fig3_speed", "fit", "plan", "pacing"}) {
@@ -477,39 +431,41 @@ TEST(PlotCli, OutputDirectoryThatIsAFileExitsWithOutputError) {
   TempDir dir;
   const fs::path file = dir.path() / "not_a_dir";
   std::ofstream(file) << "x";
-  const CliRun r = RunCli("plot fits/wang2006.toml --out '" + file.string() + "'");
+  const RunResult r = RunCliLine("plot fits/wang2006.toml --out '" + file.string() + "'");
   EXPECT_EQ(r.exit_code, kExitOutput) << r.err;
   EXPECT_NE(r.err.find("not a directory"), std::string::npos) << r.err;
   EXPECT_EQ(r.out, "");
-  const CliRun fit = RunCli("fit fits/wang2006.toml --plots '" + file.string() + "'");
+  const RunResult fit = RunCliLine("fit fits/wang2006.toml --plots '" + file.string() + "'");
   EXPECT_EQ(fit.exit_code, kExitOutput) << fit.err;
   EXPECT_EQ(fit.out, "") << "no report when its figures could not be written";
 }
 
 TEST(PlotCli, NoGnuplotExitsWithOutputError) {
   TempDir dir;
-  const CliRun r = RunCli("plot fits/wang2006.toml --out '" + dir.path().string() + "'",
-                       "SWIMFIT_GNUPLOT=no-such-gnuplot-here");
+  const RunResult r = RunCliLine("plot fits/wang2006.toml --out '" + dir.path().string() + "'",
+                                 "SWIMFIT_GNUPLOT=no-such-gnuplot-here");
   EXPECT_EQ(r.exit_code, kExitOutput) << r.err;
   EXPECT_NE(r.err.find("was not found on PATH"), std::string::npos) << r.err;
 }
 
 TEST(PlotCli, BadPoolIsAUsageError) {
   TempDir dir;
-  const CliRun r =
-      RunCli("plot fits/wang2006.toml --pool 33m --out '" + dir.path().string() + "'");
+  const RunResult r =
+      RunCliLine("plot fits/wang2006.toml --pool 33m --out '" + dir.path().string() + "'");
   EXPECT_EQ(r.exit_code, kExitUsage) << r.err;
 }
 
 TEST(PlotCli, FitAndPlanTakePlots) {
   TempDir dir;
-  const CliRun fit = RunCli("fit fits/wang2006.toml --plots '" + (dir.path() / "fit").string() + "'");
+  const RunResult fit =
+      RunCliLine("fit fits/wang2006.toml --plots '" + (dir.path() / "fit").string() + "'");
   ASSERT_EQ(fit.exit_code, 0) << fit.err;
   EXPECT_NE(fit.out, "");
   ExpectRendered(dir.path() / "fit", "fig1_switch_times");
   ExpectRendered(dir.path() / "fit", "fit");
-  const CliRun plan = RunCli("plan --spec fits/wang2006.toml --distance 100 --pool 25m --plots '" +
-                          (dir.path() / "plan").string() + "'");
+  const RunResult plan =
+      RunCliLine("plan --spec fits/wang2006.toml --distance 100 --pool 25m --plots '" +
+                 (dir.path() / "plan").string() + "'");
   ASSERT_EQ(plan.exit_code, 0) << plan.err;
   ExpectRendered(dir.path() / "plan", "plan");
   ExpectRendered(dir.path() / "plan", "pacing");

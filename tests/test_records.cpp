@@ -1,12 +1,12 @@
 // Record files: parsing, provenance, and every error a user can make.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
 
+#include "support.hpp"
 #include "swimfit/io/error.hpp"
 #include "swimfit/io/records.hpp"
 
@@ -14,6 +14,7 @@ namespace swimfit {
 namespace {
 
 namespace fs = std::filesystem;
+using namespace testing_support;
 
 const std::string kSource = SWIMFIT_SOURCE_DIR;
 
@@ -42,30 +43,6 @@ void ExpectTimeError(const std::string& text, const std::string& phrase) {
         << "reason '" << e.what() << "' lacks '" << phrase << "'";
   }
 }
-
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() /
-            ("swimfit_records_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string Write(const std::string& name, const std::string& text) const {
-    const fs::path p = path_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 // ---------------------------------------------------------------------------
 // ParseTime

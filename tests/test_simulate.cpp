@@ -1,8 +1,6 @@
 // swimfit simulate: CVODES pacing against the closed forms and the optimal
 // plan; profiles and strategies that cannot be swum, through the real CLI.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -13,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "support.hpp"
 #include "swimfit/io/error.hpp"
 #include "swimfit/model/arcs.hpp"
 #include "swimfit/planning/plan.hpp"
@@ -21,68 +20,12 @@
 namespace swimfit {
 namespace {
 
-namespace fs = std::filesystem;
 using nlohmann::json;
+using namespace testing_support;
 
-const std::string kSource = SWIMFIT_SOURCE_DIR;
-const std::string kCli = SWIMFIT_CLI;
 const ModelParameters kPaper{0.32, 1.8024826393679263, 176.3212468134553};
 const ModelParameters kWomen{0.32, 1.5055538897644605, 148.35606130091284};
 
-// ---- CLI helper (as in test_cli.cpp) --------------------------------------
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-std::string Quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-struct RunResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-RunResult RunCli(const std::vector<std::string>& args) {
-  static int counter = 0;
-  const fs::path base =
-      fs::temp_directory_path() /
-      ("swimfit_sim_run_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-  const std::string out = base.string() + ".out", err = base.string() + ".err";
-  std::string command = "cd " + Quote(kSource) + " && " + Quote(kCli);
-  for (const auto& a : args) command += " " + Quote(a);
-  command += " >" + Quote(out) + " 2>" + Quote(err);
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = ReadFile(out);
-  r.err = ReadFile(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
-}
-std::string Describe(const RunResult& r) {
-  return "exit " + std::to_string(r.exit_code) + "\n--- stdout:\n" + r.out.substr(0, 2000) +
-         "\n--- stderr:\n" + r.err;
-}
-bool Contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-void ExpectUserError(const RunResult& r, int code, const std::string& where,
-                     const std::string& reason) {
-  EXPECT_EQ(r.exit_code, code) << Describe(r);
-  EXPECT_EQ(r.out, "") << Describe(r);
-  EXPECT_TRUE(Contains(r.err, "swimfit: error: " + where + ": ")) << where << "\n" << Describe(r);
-  EXPECT_TRUE(Contains(r.err, reason)) << reason << "\n" << Describe(r);
-}
-std::string WriteTemp(const std::string& name, const std::string& text) {
-  const fs::path p =
-      fs::temp_directory_path() / ("swimfit_sim_" + std::to_string(::getpid()) + "_" + name);
-  std::ofstream(p, std::ios::binary) << text;
-  return p.string();
-}
 std::vector<std::string> Model() {
   return {"--a", "0.32", "--b", "1.8024826393679263", "--E0", "176.3212468134553"};
 }

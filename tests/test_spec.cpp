@@ -1,13 +1,12 @@
 // Fit specs (TOML) and atomic output writes.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <string>
 
+#include "support.hpp"
 #include "swimfit/io/atomic_write.hpp"
 #include "swimfit/io/error.hpp"
 #include "swimfit/io/spec.hpp"
@@ -16,21 +15,14 @@ namespace swimfit {
 namespace {
 
 namespace fs = std::filesystem;
+using namespace testing_support;
 
 class SpecTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("swimfit_spec_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
     fs::create_directories(dir_ / "fits");
     fs::create_directories(dir_ / "records");
     std::ofstream(dir_ / "records" / "r.csv") << "distance_m,time\n50,21.98\n100,48.30\n";
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
   }
 
   // Writes fits/<name>.toml and returns its path.
@@ -57,7 +49,8 @@ class SpecTest : public ::testing::Test {
   }
 
   static constexpr const char* kRecords = "records = \"../records/r.csv\"\n";
-  fs::path dir_;
+  TempDir tmp_;  // removed with the fixture
+  const fs::path dir_ = tmp_.path();
 };
 
 TEST_F(SpecTest, FullSpec) {
@@ -315,20 +308,15 @@ TEST_F(SpecTest, RecordsFile) {
 // ---------------------------------------------------------------------------
 // Atomic writes
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
 TEST_F(SpecTest, WriteFileAtomically) {
   const fs::path out = dir_ / "out.json";
   WriteFileAtomically(out.string(), "first");
-  EXPECT_EQ(Slurp(out), "first");
+  EXPECT_EQ(ReadFile(out), "first");
   struct stat st;
   ASSERT_EQ(::stat(out.c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 0777, 0644u);
   WriteFileAtomically(out.string(), std::string("second\0with nul", 15));
-  EXPECT_EQ(Slurp(out), std::string("second\0with nul", 15));
+  EXPECT_EQ(ReadFile(out), std::string("second\0with nul", 15));
   // No temporary file is left behind.
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir_)) files += e.is_regular_file() ? 1 : 0;

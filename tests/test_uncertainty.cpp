@@ -2,7 +2,6 @@
 // Monte Carlo (reproducible, intervals of the size the sensitivities predict)
 // and the sweep of b and E0* against the drag a.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -13,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support.hpp"
 #include "swimfit/control/structure.hpp"
 #include "swimfit/io/error.hpp"
 #include "swimfit/io/records.hpp"
@@ -23,6 +23,8 @@
 
 namespace swimfit {
 namespace {
+
+using namespace testing_support;
 
 const std::string kSource = SWIMFIT_SOURCE_DIR;
 const std::string kSydney = kSource + "/records/sydney2000_men_freestyle_lcm.csv";
@@ -176,22 +178,11 @@ TEST(DragSweep, BAndE0GrowWithDrag) {
   EXPECT_THROW(ParseDragGrid("a:0.5:0.01"), std::invalid_argument);
 }
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
+// Runs `swimfit ARGS` in the repository root; stdout into `out`.
 int RunCli(const std::string& args, std::string* out) {
-  const std::string file = ::testing::TempDir() + "/swimfit_unc_" +
-                           ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const int status = std::system(("cd " + kSource + " && " + SWIMFIT_CLI + " " + args + " >" +
-                                  file + " 2>" + file + ".err").c_str());
-  *out = ReadFile(file);
-  std::remove(file.c_str());
-  std::remove((file + ".err").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const RunResult r = RunCliLine(args);
+  *out = r.out;
+  return r.exit_code;
 }
 
 TEST(UncertaintyCli, FitWithMonteCarloAndSweep) {
