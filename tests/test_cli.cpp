@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -42,13 +41,17 @@ json ParseJson(const RunResult& r) {
 TEST(CliBasics, Version) {
   const RunResult r = RunCli({"--version"});
   EXPECT_EQ(r.exit_code, kExitOk) << Describe(r);
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.out, m, std::regex(R"(^swimfit (\d+\.\d+\.\d+)\s*$)")))
-      << Describe(r);
+  // "swimfit X.Y.Z\n": three dot-separated numbers.
+  const std::string prefix = "swimfit ";
+  ASSERT_EQ(r.out.rfind(prefix, 0), 0u) << Describe(r);
+  const std::string version = r.out.substr(prefix.size(), r.out.find_last_not_of(" \n") + 1 -
+                                                              prefix.size());
+  ASSERT_EQ(std::count(version.begin(), version.end(), '.'), 2) << version;
+  ASSERT_EQ(version.find_first_not_of("0123456789."), std::string::npos) << version;
   // The same version as the JSON document carries.
   const RunResult fit = RunCli({"fit", "fits/wang2006.toml", "--json"});
   ASSERT_EQ(fit.exit_code, kExitOk) << Describe(fit);
-  EXPECT_EQ(ParseJson(fit).value("swimfit_version", ""), m[1].str());
+  EXPECT_EQ(ParseJson(fit).value("swimfit_version", ""), version);
 }
 
 TEST(CliBasics, Help) {
@@ -354,28 +357,43 @@ TEST(CliCheck, PaperSpecPasses) {
   EXPECT_TRUE(Contains(r.out, "all fitted values within tolerance")) << Describe(r);
 }
 
+// Replaces the first line of `text` that starts with `start` by `line`.
+bool ReplaceLine(std::string& text, const std::string& start, const std::string& line) {
+  const std::size_t at = text.find("\n" + start);
+  if (at == std::string::npos) return false;
+  const std::size_t end = text.find('\n', at + 1);
+  text.replace(at + 1, end == std::string::npos ? std::string::npos : end - at - 1, line);
+  return true;
+}
+
+// The first line of `text` that starts with `start` (without its newline),
+// or "" if there is none.
+std::string LineStartingWith(const std::string& text, const std::string& start) {
+  const std::size_t at = text.find("\n" + start);
+  if (at == std::string::npos) return "";
+  const std::size_t end = text.find('\n', at + 1);
+  return text.substr(at + 1, end == std::string::npos ? std::string::npos : end - at - 1);
+}
+
 TEST(CliCheck, MovedValueFails) {
   TempDir dir;
   std::string spec = ReadFile(kSource + "/fits/wang2006.toml");
   // Make the records path absolute: the copy lives elsewhere.
-  const std::regex records_line(R"(\nrecords = "[^"]*"\n)");
-  ASSERT_TRUE(std::regex_search(spec, records_line));
-  spec = std::regex_replace(spec, records_line, "\nrecords = \"" + kSydney + "\"\n",
-                            std::regex_constants::format_first_only);
-  // Move one expected value: r (1.5189...) to 1.6.
-  const std::regex r_line(R"(\nr = \{ value = [0-9.eE+-]+,)");
-  ASSERT_TRUE(std::regex_search(spec, r_line)) << "no expected r in the spec";
-  spec = std::regex_replace(spec, r_line, "\nr = { value = 1.6,",
-                            std::regex_constants::format_first_only);
+  ASSERT_TRUE(ReplaceLine(spec, "records = ", "records = \"" + kSydney + "\""));
+  // Move one expected value: r (1.5189...) to 1.6. The first line starting
+  // with "r = " is the one in [expected].
+  ASSERT_TRUE(ReplaceLine(spec, "r = { value = ", "r = { value = 1.6, tolerance = 1e-8 }"))
+      << "no expected r in the spec";
   const std::string path = dir.Write("moved.toml", spec);
 
   const RunResult r = RunCli({"check", path});
   EXPECT_EQ(r.exit_code, kExitRegression) << Describe(r);
   EXPECT_TRUE(Contains(r.out, "REGRESSION")) << Describe(r);
   // The row of the moved value fails and names it; b, for one, still passes.
-  std::smatch m;
-  EXPECT_TRUE(std::regex_search(r.out, m, std::regex(R"(\n  r +[^\n]*FAIL)"))) << Describe(r);
-  EXPECT_TRUE(std::regex_search(r.out, m, std::regex(R"(\n  b +[^\n]* ok\n)"))) << Describe(r);
+  EXPECT_TRUE(Contains(LineStartingWith(r.out, "  r "), "FAIL")) << Describe(r);
+  const std::string b_row = LineStartingWith(r.out, "  b ");
+  ASSERT_GE(b_row.size(), 3u) << Describe(r);
+  EXPECT_EQ(b_row.substr(b_row.size() - 3), " ok") << Describe(r);
 }
 
 }  // namespace
