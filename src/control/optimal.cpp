@@ -12,7 +12,6 @@
 namespace swimfit {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Fills in arcs, distance, energy and the collapsed structure.
 CandidateSolution Finish(const Structure& structure, std::vector<double> fractions,
