@@ -12,7 +12,6 @@
 namespace swimfit {
 namespace {
 
-
 // Fills in arcs, distance, energy and the collapsed structure.
 CandidateSolution Finish(const Structure& structure, std::vector<double> fractions,
                          const ModelParameters& p, double tf, std::string method,
