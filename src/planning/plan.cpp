@@ -33,6 +33,13 @@ std::string Lower(std::string_view text) {
   return out;
 }
 
+
+bool Positive(const TrajectoryArc<double>& arc, double tolerance) {
+  return arc.t_end - arc.t_start >= tolerance;
+}
+
+}  // namespace
+
 void ValidateParameters(const ModelParameters& p) {
   auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
   if (!positive(p.a) || !positive(p.b) || !positive(p.E0)) {
@@ -42,12 +49,6 @@ void ValidateParameters(const ModelParameters& p) {
                                  p.a, p.b, p.E0));
   }
 }
-
-bool Positive(const TrajectoryArc<double>& arc, double tolerance) {
-  return arc.t_end - arc.t_start >= tolerance;
-}
-
-}  // namespace
 
 std::optional<Pool> ParsePool(std::string_view text) {
   const std::string t = Lower(text);

@@ -88,15 +88,6 @@ double SolveSpeed(F f, double lo, double hi) {
   return 0.5 * (x_lo + x_hi);
 }
 
-void ValidateParameters(const ModelParameters& p) {
-  auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
-  if (!positive(p.a) || !positive(p.b) || !positive(p.E0)) {
-    throw InputError(InputKind::kUsage, "", 0,
-                     fmt::format("model parameters must be positive and finite (a = {}, b = {}, "
-                                 "E0 = {})",
-                                 p.a, p.b, p.E0));
-  }
-}
 
 // u at time t of a run: the control of the last switch at or before t.
 double ControlAt(const PacingRun& run, double t) {

@@ -51,11 +51,6 @@ std::vector<DragSweepPoint> SweepDrag(const FitSpec& spec_in, const RecordSet& r
                                       const std::vector<double>& drags,
                                       const SolverOptions& solver, int threads) {
   FitSpec spec = spec_in;
-  spec.reference_E0.reset();
-  spec.plan_times.clear();
-  spec.grid_step.reset();
-  spec.expected.clear();
-  spec.published.clear();
   std::vector<DragSweepPoint> points(drags.size());
   ParallelFor(drags.size(), threads, [&](std::size_t i) {
     DragSweepPoint& p = points[i];

@@ -65,13 +65,9 @@ MonteCarloResult RunMonteCarlo(const FitSpec& spec_in, const RecordSet& records,
       !std::isfinite(o.time_half_width + o.time_sigma + o.drag_rel_sigma)) {
     throw std::invalid_argument("Monte Carlo widths must be finite and non-negative");
   }
-  // The samples need the fitted values only: no reference E0, plans or grid.
+  // The samples need the fitted values only: Calibrate(..., Detail::kLean)
+  // skips the grid, the reference E0 and the plans.
   FitSpec spec = spec_in;
-  spec.reference_E0.reset();
-  spec.plan_times.clear();
-  spec.grid_step.reset();
-  spec.expected.clear();
-  spec.published.clear();
 
   const std::size_t n = static_cast<std::size_t>(o.samples);
   const std::size_t m = records.records.size();
