@@ -5,6 +5,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
+#include <stdexcept>
+#include <string_view>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -20,6 +23,7 @@
 
 #include <fmt/format.h>
 
+#include "swimfit/core/text.hpp"
 #include "swimfit/io/atomic_write.hpp"
 #include "swimfit/io/error.hpp"
 #include "swimfit_version.hpp"
@@ -28,6 +32,26 @@ namespace swimfit {
 namespace {
 
 namespace fs = std::filesystem;
+
+// A figure's name is a file stem that the scripts and the command line quote
+// without escaping: letters, digits and '_' only, by construction.
+void CheckFigureName(const std::string& name) {
+  const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  });
+  if (!ok) throw std::logic_error("figure name '" + ToPrintableLine(name) + "' is not a plain file stem");
+}
+
+// Text for a '#' comment line: one line, and never ending in a backslash
+// (gnuplot would continue the comment into the next command).
+std::string GnuplotComment(std::string_view text) {
+  std::string line = ToPrintableLine(text);
+  while (!line.empty() && (line.back() == '\\' || line.back() == ' ')) line.pop_back();
+  for (char& c : line) {
+    if (c == '`') c = '\'';
+  }
+  return line;
+}
 
 // Quotes a CSV cell only when it needs it (RFC 4180).
 std::string CsvCell(const std::string& cell) {
@@ -210,23 +234,124 @@ std::string CsvTable::ToCsv() const {
   return out;
 }
 
-std::string GnuplotString(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
+std::string GnuplotString(std::string_view text) {
+  // Runs of text go in single quotes, where gnuplot expands neither
+  // backquotes nor macros and no character is special but the quote itself.
+  // A quote or a line break cannot be written inside one (gnuplot's scanner
+  // misreads a doubled quote next to the opening one), so each is joined in
+  // as a double-quoted literal of ours, "'" or "\n".
+  const std::string valid = ToValidUtf8(text);
+  std::string out;
+  std::string run;
+  const auto append = [&out](const std::string& piece) {
+    if (!out.empty()) out += '.';
+    out += piece;
+  };
+  const auto flush = [&] {
+    if (!run.empty()) append("'" + run + "'");
+    run.clear();
+  };
+  for (char c : valid) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\'') {
+      flush();
+      append("\"'\"");
+    } else if (c == '\n') {
+      flush();
+      append("\"\\n\"");
+    } else if (u < 0x20 || u == 0x7F) {
+      run += ' ';  // NUL, CR, tab and the other controls: nothing to draw
+    } else {
+      run += c;
+    }
+  }
+  flush();
+  return out.empty() ? "''" : out;
+}
+
+void CheckScriptInert(std::string_view script) {
+  // The words that make gnuplot run a command, read a file as commands or
+  // evaluate a string as commands. swimfit's scripts never use them.
+  static const char* const kForbiddenWords[] = {"system", "shell", "load", "call", "eval",
+                                                "evaluate", "import", "save", "cd", "pipe"};
+  const auto fail = [&](std::size_t line, const std::string& what) {
+    throw std::logic_error(fmt::format("gnuplot script line {} would not be inert: {}", line, what));
+  };
+  std::size_t line = 1;
+  bool statement_start = true;
+  for (std::size_t i = 0; i < script.size(); ++i) {
+    const char c = script[i];
     if (c == '\n') {
-      out += "\\n";
+      ++line;
+      statement_start = true;
       continue;
     }
-    out += c;
+    if (c == '\'') {  // single-quoted: '' is a quote, a line break ends it badly
+      for (++i;; ++i) {
+        if (i >= script.size() || script[i] == '\n') fail(line, "unterminated single quote");
+        if (script[i] == '\'') {
+          if (i + 1 < script.size() && script[i + 1] == '\'') {
+            ++i;
+            continue;
+          }
+          break;
+        }
+      }
+      statement_start = false;
+      continue;
+    }
+    if (c == '"') {  // double-quoted: backslash escapes; no backquote may appear
+      for (++i;; ++i) {
+        if (i >= script.size() || script[i] == '\n') fail(line, "unterminated double quote");
+        if (script[i] == '\\') {
+          ++i;
+          if (i < script.size() && script[i] == '\n') fail(line, "line continued inside a string");
+          continue;
+        }
+        if (script[i] == '`') fail(line, "a backquote in a double-quoted string");
+        if (script[i] == '@') fail(line, "an @ in a double-quoted string");
+        if (script[i] == '"') break;
+      }
+      statement_start = false;
+      continue;
+    }
+    if (c == '#') {  // a comment: to the end of the line, never continued
+      const std::size_t end = std::min(script.find('\n', i), script.size());
+      const std::string_view comment = script.substr(i, end - i);
+      if (comment.find('`') != std::string_view::npos) fail(line, "a backquote in a comment");
+      if (!comment.empty() && comment.back() == '\\') fail(line, "a comment continued");
+      i = end - 1;
+      continue;
+    }
+    if (c == '`') fail(line, "a backquote");
+    if (c == '@') fail(line, "a macro (@)");
+    if (c == ';' || c == '{') {
+      statement_start = true;
+      continue;
+    }
+    if (c == ' ' || c == '\t') continue;
+    if (c == '!' && statement_start) fail(line, "a shell command (!)");
+    statement_start = false;
+    if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
+      std::size_t j = i;
+      while (j < script.size() &&
+             (std::isalnum(static_cast<unsigned char>(script[j])) || script[j] == '_')) {
+        ++j;
+      }
+      const std::string_view word = script.substr(i, j - i);
+      for (const char* bad : kForbiddenWords) {
+        if (word == bad) fail(line, fmt::format("the command word '{}'", word));
+      }
+      i = j - 1;
+    }
   }
-  return out + "\"";
 }
 
 std::string GnuplotScript(const Figure& figure, const RenderOptions& options) {
   const std::string font = GnuplotString(options.font);
   std::string s;
-  s += fmt::format("# {}: {}\n", figure.name, figure.description);
+  CheckFigureName(figure.name);
+  s += fmt::format("# {}: {}\n", figure.name, GnuplotComment(figure.description));
   s += fmt::format("# Written by swimfit {}. Replot with: cd <this directory> && gnuplot {}.gp\n",
                    SWIMFIT_VERSION, figure.name);
   s += "# The data are in " + figure.name + ".csv (columns named in its header row).\n";
@@ -258,6 +383,7 @@ std::string GnuplotScript(const Figure& figure, const RenderOptions& options) {
   // gnuplot keeps variables from one script to the next (`gnuplot a.gp b.gp`):
   // b.gp must not plot a.gp's data.
   s += "undefine datafile svgout pngout\n";
+  CheckScriptInert(s);
   return s;
 }
 

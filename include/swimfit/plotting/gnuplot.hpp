@@ -16,6 +16,7 @@
 #define SWIMFIT_PLOTTING_GNUPLOT_HPP_
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace swimfit {
@@ -66,8 +67,20 @@ std::string GnuplotScript(const Figure& figure, const RenderOptions& options = {
 void RenderFigures(const std::vector<Figure>& figures, const std::string& dir,
                    const RenderOptions& options = {});
 
-// Quotes `text` as a gnuplot string literal (double quotes, backslash escapes).
-std::string GnuplotString(const std::string& text);
+// `text` as an inert gnuplot string expression, the only way text that is
+// not swimfit's own (a spec's description, an athlete's or a file's name)
+// enters a script: single-quoted, where gnuplot expands neither backquotes
+// nor @macros, with quotes doubled; line breaks joined in as "\n"; other
+// control characters (NUL, CR, tab) as spaces; invalid UTF-8 as U+FFFD.
+std::string GnuplotString(std::string_view text);
+
+// Throws std::logic_error (a bug in swimfit, not in the input) unless
+// `script` is inert: no backquote outside single quotes, no @macro, no shell
+// command (!), no word that runs or loads commands (system, shell, load,
+// call, eval, evaluate, import, save, cd, pipe), no unterminated string and
+// no comment continued onto the next line. GnuplotScript() checks every
+// script it returns.
+void CheckScriptInert(std::string_view script);
 
 }  // namespace swimfit
 

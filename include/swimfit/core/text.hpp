@@ -1,0 +1,33 @@
+// Text from the user is bytes: swimfit keeps it as given in its text output
+// and makes it valid wherever a format demands more (UTF-8 in JSON, inert
+// literals in gnuplot scripts, single lines in comments).
+#ifndef SWIMFIT_CORE_TEXT_HPP_
+#define SWIMFIT_CORE_TEXT_HPP_
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace swimfit {
+
+// The byte offset of the first byte of `text` that does not start a
+// well-formed UTF-8 sequence (overlong forms, surrogates and code points
+// above U+10FFFF are ill-formed), or std::string_view::npos if all is valid.
+std::size_t FindInvalidUtf8(std::string_view text);
+
+inline bool IsValidUtf8(std::string_view text) {
+  return FindInvalidUtf8(text) == std::string_view::npos;
+}
+
+// `text` with every ill-formed UTF-8 byte replaced by U+FFFD (one per byte,
+// as the Unicode standard's "maximal subpart" practice for single bytes).
+// Sets *replaced (when given) to whether anything was replaced.
+std::string ToValidUtf8(std::string_view text, bool* replaced = nullptr);
+
+// `text` as one printable line: valid UTF-8, each control character (C0,
+// DEL) replaced by a space. For comments and one-line labels.
+std::string ToPrintableLine(std::string_view text);
+
+}  // namespace swimfit
+
+#endif  // SWIMFIT_CORE_TEXT_HPP_
