@@ -12,7 +12,7 @@
 
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/calibration/residuals.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"
 #include "swimfit/model/arcs.hpp"

@@ -1,6 +1,6 @@
 // The swimfit command line, end to end: the real binary (SWIMFIT_CLI) run
 // through the shell with stdout and stderr captured to files. Every user
-// error must give its documented exit code (io/error.hpp), name the file and
+// error must give its documented exit code (core/error.hpp), name the file and
 // line and the reason on stderr, and print nothing on stdout.
 #include <gtest/gtest.h>
 
@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "support.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
 
 namespace swimfit {
 namespace {
@@ -289,7 +289,7 @@ TEST(CliOptions, BadDrag) {
     EXPECT_TRUE(Contains(r.err, "--drag")) << Describe(r);
   }
   // Not a number at all: CLI11's own conversion error, with CLI11's own exit
-  // code (io/error.hpp: CLI11 uses 100-127; ours stay below).
+  // code (core/error.hpp: CLI11 uses 100-127; ours stay below).
   const RunResult r = RunCli({"fit", "--records", kSydney, "--drag", "abc"});
   EXPECT_GE(r.exit_code, 100) << Describe(r);
   EXPECT_LE(r.exit_code, 127) << Describe(r);

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "swimfit/check/cvodes_integrator.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
 #include "swimfit/model/arcs.hpp"
 
 namespace swimfit {

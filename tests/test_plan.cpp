@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "support.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/planning/compare_splits.hpp"
 #include "swimfit/planning/plan.hpp"
@@ -220,10 +220,10 @@ TEST(PlanCli, FromSpecAndCompareSplits) {
 TEST(PlanCli, Errors) {
   const std::string fit = FitJson();
   ExpectUserError(RunCli({"plan", "--fit", fit, "--distance", "100", "--pool", "33m"}), kExitUsage,
-                  "<input>", "--pool must be");
+                  "<command line>", "--pool must be");
   ExpectUserError(RunCli({"plan", "--fit", fit, "--distance", "110", "--pool", "25m"}), kExitUsage,
-                  "<input>", "whole number of lengths");
-  ExpectUserError(RunCli({"plan", "--distance", "100"}), kExitUsage, "<input>", "give the model");
+                  "<command line>", "whole number of lengths");
+  ExpectUserError(RunCli({"plan", "--distance", "100"}), kExitUsage, "<command line>", "give the model");
   const std::string bad = WriteTemp("bad.json", "{\n  \"model\": {\n    \"a\": 0.32,\n  oops\n}");
   ExpectUserError(RunCli({"plan", "--fit", bad, "--distance", "100"}), kExitBadSpec, bad + ":4",
                   "not JSON");

@@ -17,7 +17,7 @@
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/check/cvodes_integrator.hpp"
 #include "swimfit/control/optimal.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"
 #include "swimfit/model/arcs.hpp"

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "support.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
 #include "swimfit/io/records.hpp"
 
 namespace swimfit {
@@ -279,7 +279,7 @@ TEST(RecordsErrors, UnreadableFile) {
     EXPECT_EQ(e.kind(), InputKind::kRecords);
     EXPECT_EQ(e.file(), missing);
     EXPECT_EQ(e.line(), 0);
-    EXPECT_NE(e.reason().find("cannot open the record file"), std::string::npos) << e.reason();
+    EXPECT_NE(e.reason().find("does not exist"), std::string::npos) << e.reason();
   }
   try {
     ReadRecords(dir.path().string());

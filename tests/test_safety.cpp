@@ -2,14 +2,20 @@
 // the tool, or cost the user a file. Each test is one class of defect; the
 // cases inside it are the instances a user or an attacker would try.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
+#include <cstdio>
+#include <fstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "support.hpp"
 #include "swimfit/core/text.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/core/input_file.hpp"
+#include "swimfit/core/output.hpp"
 #include "swimfit/plotting/gnuplot.hpp"
 
 namespace swimfit {
@@ -152,6 +158,151 @@ TEST(GnuplotSafety, HostileFileNamesRunNothing) {
       EXPECT_NE(fs::path(file).filename(), "PWNED") << "a command ran for: " << name;
     }
   }
+}
+
+// ---------------------------------------------------------------------------
+// The output layer.
+
+class OutputTest : public ::testing::Test {
+ protected:
+  static void WriteOne(const std::string& path, std::string_view contents) {
+    OutputSet set;
+    set.Add(path, contents);
+    set.Commit();
+  }
+  std::vector<std::string> Files() const { return Tree(dir_); }
+  TempDir tmp_;
+  const fs::path& dir_ = tmp_.path();
+};
+
+// ---------------------------------------------------------------------------
+// The output layer: atomic files, sets that change together, inputs kept
+
+TEST_F(OutputTest, WriteFileAtomically) {
+  const fs::path out = dir_ / "out.json";
+  WriteOne(out.string(), "first");
+  EXPECT_EQ(ReadFile(out), "first");
+  struct stat st;
+  ASSERT_EQ(::stat(out.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0644u);
+  WriteOne(out.string(), std::string("second\0with nul", 15));
+  EXPECT_EQ(ReadFile(out), std::string("second\0with nul", 15));
+  // No temporary file is left behind.
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir_)) files += e.is_regular_file() ? 1 : 0;
+  EXPECT_EQ(files, 1);
+}
+
+TEST_F(OutputTest, WriteFileAtomicallyErrors) {
+  const std::string bad = (dir_ / "no_such_dir" / "out.json").string();
+  try {
+    WriteOne(bad, "x");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.kind(), InputKind::kOutput);
+    EXPECT_EQ(e.exit_code(), kExitOutput);
+    EXPECT_EQ(e.file(), bad);
+    EXPECT_EQ(e.line(), 0);
+    EXPECT_NE(e.reason().find("does not exist"), std::string::npos) << e.reason();
+  }
+  try {
+    WriteOne(dir_.string(), "x");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.kind(), InputKind::kOutput);
+    EXPECT_NE(e.reason().find("is a directory"), std::string::npos) << e.reason();
+  }
+}
+
+TEST_F(OutputTest, EnsureDirectory) {
+  const fs::path nested = dir_ / "a" / "b" / "c";
+  EnsureDirectory(nested.string());
+  EXPECT_TRUE(fs::is_directory(nested));
+  EnsureDirectory(nested.string());  // existing: fine
+  const fs::path file = dir_ / "plain";
+  std::ofstream(file) << "x";
+  try {
+    EnsureDirectory(file.string());
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.kind(), InputKind::kOutput);
+    EXPECT_EQ(e.file(), file.string());
+    EXPECT_NE(e.reason().find("not a directory"), std::string::npos) << e.reason();
+  }
+  try {
+    EnsureDirectory((file / "sub").string());
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.kind(), InputKind::kOutput);
+    EXPECT_NE(e.reason().find("cannot create the directory"), std::string::npos) << e.reason();
+  }
+}
+
+TEST_F(OutputTest, AnInputIsNeverOverwrittenWhateverItsName) {
+  const std::string records = (dir_ / "records.csv").string();
+  WriteFile(records, "distance_m,time\n50,21.98\n");
+  fs::create_symlink(records, dir_ / "link.csv");
+  fs::create_hard_link(records, dir_ / "hard.csv");
+  (void)ReadInputFile(records, InputKind::kRecords);
+  for (const std::string& target :
+       {records, (dir_ / "link.csv").string(), (dir_ / "hard.csv").string(),
+        (dir_ / "." / "records.csv").string()}) {
+    try {
+      WriteOne(target, "x");
+      ADD_FAILURE() << "overwrote " << target;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.exit_code(), kExitOutput);
+      EXPECT_NE(e.reason().find("input"), std::string::npos) << e.reason();
+    }
+  }
+  EXPECT_EQ(ReadFile(records), "distance_m,time\n50,21.98\n");
+}
+
+TEST_F(OutputTest, ASetChangesTogetherOrNotAtAll) {
+  WriteOne((dir_ / "report.txt").string(), "old report");
+  WriteOne((dir_ / "fit.json").string(), "old json");
+  {
+    OutputSet set;
+    set.Add((dir_ / "report.txt").string(), "new report");
+    EXPECT_THROW(set.Add((dir_ / "missing_dir" / "fit.json").string(), "new json"), InputError);
+    // The set is abandoned: nothing of it is renamed.
+  }
+  EXPECT_EQ(ReadFile(dir_ / "report.txt"), "old report");
+  EXPECT_EQ(ReadFile(dir_ / "fit.json"), "old json");
+  EXPECT_EQ(Files().size(), 2u) << "temporaries left";
+  // A commit that fails (a target became a directory after it was staged)
+  // changes no file and leaves no temporary.
+  OutputSet set;
+  set.Add((dir_ / "report.txt").string(), "new report");
+  set.Add((dir_ / "zz").string(), "new zz");
+  fs::create_directory(dir_ / "zz");
+  fs::create_directory(dir_ / "zz" / "occupied");
+  EXPECT_THROW(set.Commit(), InputError);
+  EXPECT_EQ(ReadFile(dir_ / "report.txt"), "old report");
+  EXPECT_EQ(Files().size(), 4u) << "temporaries or backups left: " << ::testing::PrintToString(Files());
+}
+
+TEST_F(OutputTest, TemporariesAreUniquePerWriter) {
+  const std::string target = (dir_ / "out.csv").string();
+  OutputSet a, b;
+  a.Add(target, "a");
+  b.Add(target, "b");
+  EXPECT_NE(a.TemporaryName(target), b.TemporaryName(target));
+  StreamedOutput s1(target), s2(target);
+  std::fputs("one", s1.file());
+  std::fputs("two", s2.file());
+  s1.Commit();
+  EXPECT_EQ(ReadFile(target), "one");
+  s2.Commit();
+  EXPECT_EQ(ReadFile(target), "two");
+}
+
+TEST_F(OutputTest, AnAbandonedStreamLeavesNothing) {
+  {
+    StreamedOutput s((dir_ / "big.csv").string());
+    std::fputs("partial", s.file());
+  }
+  EXPECT_TRUE(Files().empty());
 }
 
 }  // namespace

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "support.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
 #include "swimfit/model/arcs.hpp"
 #include "swimfit/planning/plan.hpp"
 #include "swimfit/planning/simulate.hpp"
@@ -201,7 +201,7 @@ TEST(SimulateCli, BadProfilesAndStrategies) {
   ExpectUserError(RunCli(Args({"simulate", "--distance", "100", "--profile", dup})),
                   kExitBadProfile, dup + ":4", "duplicate");
   ExpectUserError(RunCli(Args({"simulate", "--distance", "100", "--strategy", "sprint"})),
-                  kExitBadProfile, "<input>", "unknown strategy 'sprint'");
+                  kExitBadProfile, "<command line>", "unknown strategy 'sprint'");
   ExpectUserError(RunCli(Args({"simulate", "--distance", "100", "--strategy", "even",
                                "--target-time", "40.00"})),
                   kExitBadProfile, "--strategy even", "cannot be reached");
@@ -212,7 +212,7 @@ TEST(SimulateCli, BadProfilesAndStrategies) {
   ExpectUserError(RunCli(Args({"simulate", "--distance", "100", "--profile", stop})),
                   kExitBadProfile, stop, "does not finish");
   ExpectUserError(RunCli(Args({"simulate", "--distance", "100", "--strategy", "negative-split"})),
-                  kExitUsage, "<input>", "--percent");
+                  kExitUsage, "<command line>", "--percent");
   ExpectUserError(RunCli(Args({"simulate", "--distance", "100", "--strategy", "negative-split",
                                "--percent", "150"})),
                   kExitBadProfile, "--strategy negative-split", "outside [0, 100)");

@@ -7,8 +7,7 @@
 #include <string>
 
 #include "support.hpp"
-#include "swimfit/io/atomic_write.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
 #include "swimfit/io/spec.hpp"
 
 namespace swimfit {
@@ -213,7 +212,7 @@ TEST_F(SpecTest, MissingFile) {
     EXPECT_EQ(e.kind(), InputKind::kSpec);
     EXPECT_EQ(e.file(), path);
     EXPECT_EQ(e.line(), 0);
-    EXPECT_NE(e.reason().find("cannot open"), std::string::npos) << e.reason();
+    EXPECT_NE(e.reason().find("does not exist"), std::string::npos) << e.reason();
   }
 }
 
@@ -240,7 +239,7 @@ TEST_F(SpecTest, WrongTypes) {
   ExpectSpecError(std::string(kRecords) + "name = 3\n", 2,
                   "'name' must be a string, not an integer");
   ExpectSpecError(std::string(kRecords) + "\n\n[model]\na = \"0.32\"\n", 5,
-                  "model.a (the drag coefficient, 1/m) must be a number, not a string");
+                  "model.a must be a number, not a string");
   ExpectSpecError(std::string(kRecords) + "[stage1]\ndistances = 50\n", 3,
                   "stage1.distances must be an array of numbers, not an integer");
   ExpectSpecError(std::string(kRecords) + "[stage2]\ndistances = [100,\n  \"200\"]\n", 4,
@@ -255,16 +254,16 @@ TEST_F(SpecTest, WrongTypes) {
 }
 
 TEST_F(SpecTest, BadValues) {
-  ExpectSpecError(std::string(kRecords) + "[model]\na = 0\n", 3, "must be positive, not 0");
-  ExpectSpecError(std::string(kRecords) + "[model]\na = -0.32\n", 3, "must be positive");
+  ExpectSpecError(std::string(kRecords) + "[model]\na = 0\n", 3, "model.a = 0 is outside the valid range of the drag coefficient a, [0.01, 2] 1/m");
+  ExpectSpecError(std::string(kRecords) + "[model]\na = -0.32\n", 3, "is outside the valid range");
   ExpectSpecError(std::string(kRecords) + "[model]\na = nan\n", 3, "must be finite");
   ExpectSpecError(std::string(kRecords) + "[model]\na = inf\n", 3, "must be finite");
   ExpectSpecError(std::string(kRecords) + "[stage1]\ndistances = [-50]\n", 3,
-                  "stage1.distances element 1 must be positive, not -50");
+                  "stage1.distances element 1 = -50 is outside the valid range of the race distance");
   ExpectSpecError(std::string(kRecords) + "[stage2]\ngrid_step = 0\n", 3,
-                  "stage2.grid_step (J/kg) must be positive");
+                  "stage2.grid_step = 0 is outside the valid range");
   ExpectSpecError(std::string(kRecords) + "[report]\nplan_times = [48.3, -1]\n", 3,
-                  "report.plan_times element 2 must be positive");
+                  "report.plan_times element 2 = -1 is outside the valid range");
   ExpectSpecError(std::string(kRecords) + "[expected]\nb = { value = 1.8, tolerance = -1e-5 }\n", 3,
                   "expected.b.tolerance must not be negative");
   ExpectSpecError(std::string(kRecords) + "[expected]\nb = { tolerance = 1e-5 }\n", 3,
@@ -305,68 +304,6 @@ TEST_F(SpecTest, RecordsFile) {
   ExpectSpecError("records = 5\n", 1, "'records' must be a string");
 }
 
-// ---------------------------------------------------------------------------
-// Atomic writes
-
-TEST_F(SpecTest, WriteFileAtomically) {
-  const fs::path out = dir_ / "out.json";
-  WriteFileAtomically(out.string(), "first");
-  EXPECT_EQ(ReadFile(out), "first");
-  struct stat st;
-  ASSERT_EQ(::stat(out.c_str(), &st), 0);
-  EXPECT_EQ(st.st_mode & 0777, 0644u);
-  WriteFileAtomically(out.string(), std::string("second\0with nul", 15));
-  EXPECT_EQ(ReadFile(out), std::string("second\0with nul", 15));
-  // No temporary file is left behind.
-  int files = 0;
-  for (const auto& e : fs::directory_iterator(dir_)) files += e.is_regular_file() ? 1 : 0;
-  EXPECT_EQ(files, 1);
-}
-
-TEST_F(SpecTest, WriteFileAtomicallyErrors) {
-  const std::string bad = (dir_ / "no_such_dir" / "out.json").string();
-  try {
-    WriteFileAtomically(bad, "x");
-    ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.kind(), InputKind::kOutput);
-    EXPECT_EQ(e.exit_code(), kExitOutput);
-    EXPECT_EQ(e.file(), bad);
-    EXPECT_EQ(e.line(), 0);
-    EXPECT_NE(e.reason().find("does not exist"), std::string::npos) << e.reason();
-  }
-  try {
-    WriteFileAtomically(dir_.string(), "x");
-    ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.kind(), InputKind::kOutput);
-    EXPECT_NE(e.reason().find("is a directory"), std::string::npos) << e.reason();
-  }
-}
-
-TEST_F(SpecTest, EnsureDirectory) {
-  const fs::path nested = dir_ / "a" / "b" / "c";
-  EnsureDirectory(nested.string());
-  EXPECT_TRUE(fs::is_directory(nested));
-  EnsureDirectory(nested.string());  // existing: fine
-  const fs::path file = dir_ / "plain";
-  std::ofstream(file) << "x";
-  try {
-    EnsureDirectory(file.string());
-    ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.kind(), InputKind::kOutput);
-    EXPECT_EQ(e.file(), file.string());
-    EXPECT_NE(e.reason().find("not a directory"), std::string::npos) << e.reason();
-  }
-  try {
-    EnsureDirectory((file / "sub").string());
-    ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.kind(), InputKind::kOutput);
-    EXPECT_NE(e.reason().find("cannot create the directory"), std::string::npos) << e.reason();
-  }
-}
 
 }  // namespace
 }  // namespace swimfit

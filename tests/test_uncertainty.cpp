@@ -14,7 +14,7 @@
 
 #include "support.hpp"
 #include "swimfit/control/structure.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"
 #include "swimfit/uncertainty/drag_sweep.hpp"

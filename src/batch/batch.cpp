@@ -14,7 +14,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/json.hpp"
+#include "swimfit/core/error.hpp"
 #include "swimfit/uncertainty/parallel.hpp"
 
 namespace swimfit {
@@ -133,7 +134,7 @@ std::string FormatOutcome(const SetOutcome& o, const BatchOptions& options) {
     } else {
       j["reason"] = o.reason;
     }
-    return j.dump() + "\n";
+    return DumpJson(j, -1) + "\n";
   }
   fmt::memory_buffer out;
   const auto sep = [&] { out.push_back(','); };

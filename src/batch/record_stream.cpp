@@ -13,7 +13,8 @@
 
 #include <fmt/format.h>
 
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/core/input_file.hpp"
 #include "swimfit/io/record_rows.hpp"
 
 namespace fs = std::filesystem;
@@ -77,15 +78,9 @@ namespace {
 class FileSource final : public RecordSetStream::Source {
  public:
   explicit FileSource(std::string path) : path_(std::move(path)), splitter_(path_) {
-    errno = 0;
-    file_ = std::fopen(path_.c_str(), "rb");
-    if (!file_) {
-      const int err = errno;
-      throw Fail(0, std::string("cannot open the record file: ") +
-                        (err ? std::strerror(err) : "unknown error"));
-    }
+    file_ = OpenInputStream(path_, InputKind::kRecords);
     struct stat st;
-    if (fstat(fileno(file_), &st) == 0 && S_ISREG(st.st_mode)) total_ = st.st_size;
+    if (fstat(fileno(file_.get()), &st) == 0) total_ = st.st_size;
     // Read up to the header now, so a bad header stops the batch before it
     // writes anything.
     while (!parser_ && ReadRows()) {
@@ -94,9 +89,6 @@ class FileSource final : public RecordSetStream::Source {
       throw Fail(0, saw_text_ ? "no header row: the file holds only comments and blank lines"
                               : "the record file is empty");
     }
-  }
-  ~FileSource() override {
-    if (file_) std::fclose(file_);
   }
 
   bool Fill(std::deque<BatchItem>* ready) override {
@@ -259,10 +251,10 @@ class FileSource final : public RecordSetStream::Source {
       pos_ = 0;
       const std::size_t old = buf_.size();
       buf_.resize(old + kChunk);
-      const std::size_t n = std::fread(buf_.data() + old, 1, kChunk, file_);
+      const std::size_t n = std::fread(buf_.data() + old, 1, kChunk, file_.get());
       buf_.resize(old + n);
       if (n < kChunk) {
-        if (std::ferror(file_)) throw Fail(0, "cannot read the record file: read error");
+        if (std::ferror(file_.get())) throw Fail(0, "cannot read the record file: read error");
         eof_ = true;
       }
       if (first_read_) {
@@ -276,7 +268,7 @@ class FileSource final : public RecordSetStream::Source {
 
   static constexpr std::size_t kChunk = 1 << 20;
   std::string path_;
-  std::FILE* file_ = nullptr;
+  InputStream file_;  // closed on every path, a throwing constructor too
   std::uintmax_t total_ = 0, consumed_ = 0;
   std::string buf_;
   std::size_t pos_ = 0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -12,9 +13,35 @@
 #include <fmt/format.h>
 
 #include "swimfit/control/structure.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/core/limits.hpp"
 #include "swimfit/uncertainty/random.hpp"
 
 namespace swimfit {
+
+void ValidateSyntheticOptions(const SyntheticOptions& o) {
+  const auto fail = [](const std::string& reason) {
+    throw InputError(InputKind::kUsage, "", 0, reason);
+  };
+  if (o.sets < 1 || o.sets > kMaxSyntheticSets) {
+    fail(fmt::format("the number of sets must be between 1 and {}", kMaxSyntheticSets));
+  }
+  if (const std::string r = OutOfRange(kDragRange, o.a, "--drag"); !r.empty()) fail(r);
+  if (!(o.time_noise >= 0.0 && o.time_noise <= 10.0)) {
+    fail(fmt::format("--noise = {} must be between 0 and 10 s", o.time_noise));
+  }
+  if (o.distances.size() < 2 || o.distances.size() > kMaxSyntheticDistances) {
+    fail(fmt::format("--distances needs between 2 and {} distances", kMaxSyntheticDistances));
+  }
+  std::vector<double> sorted = o.distances;
+  for (double d : sorted) {
+    if (const std::string r = OutOfRange(kDistanceRange, d, "--distances"); !r.empty()) fail(r);
+  }
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+    fail("--distances lists a distance twice");
+  }
+}
 
 SyntheticSet MakeSyntheticSet(const SyntheticOptions& o, std::size_t index) {
   std::mt19937_64 rng(MixSeed(o.seed, index));
@@ -28,7 +55,10 @@ SyntheticSet MakeSyntheticSet(const SyntheticOptions& o, std::size_t index) {
   std::sort(distances.begin(), distances.end());
   for (double d : distances) {
     const double t = MinimumTime(kCruiseGlide, s.truth, d);
-    if (!std::isfinite(t)) throw std::invalid_argument(fmt::format("{:g} m is out of reach", d));
+    if (!std::isfinite(t)) {
+      throw InputError(InputKind::kUsage, "", 0,
+                       fmt::format("--distances: {:g} m is out of the model's reach", d));
+    }
     s.exact_times.push_back(t);
     Record r;
     r.distance_m = d;
@@ -43,6 +73,7 @@ SyntheticSet MakeSyntheticSet(const SyntheticOptions& o, std::size_t index) {
 }
 
 void WriteSyntheticCsv(const SyntheticOptions& o, std::FILE* out) {
+  ValidateSyntheticOptions(o);
   std::fputs("set,distance_m,time\n", out);
   const int threads = o.threads > 0 ? o.threads
                                     : std::max(1u, std::thread::hardware_concurrency());
@@ -52,19 +83,28 @@ void WriteSyntheticCsv(const SyntheticOptions& o, std::FILE* out) {
   for (std::size_t first = 0; first < o.sets; first += kBlock) {
     const std::size_t n = std::min(kBlock, o.sets - first);
     std::vector<std::thread> workers;
+    // A worker's exception is carried to this thread: none may escape one.
+    std::vector<std::exception_ptr> errors(threads);
     for (int w = 0; w < threads; ++w) {
       workers.emplace_back([&, w] {
-        for (std::size_t i = w; i < n; i += threads) {
-          const SyntheticSet s = MakeSyntheticSet(o, first + i);
-          std::string& t = text[i];
-          t.clear();
-          for (const Record& r : s.records) {
-            t += fmt::format("{},{:g},{}\n", s.id, r.distance_m, r.time_text);
+        try {
+          for (std::size_t i = w; i < n; i += threads) {
+            const SyntheticSet s = MakeSyntheticSet(o, first + i);
+            std::string& t = text[i];
+            t.clear();
+            for (const Record& r : s.records) {
+              t += fmt::format("{},{:g},{}\n", s.id, r.distance_m, r.time_text);
+            }
           }
+        } catch (...) {
+          errors[w] = std::current_exception();
         }
       });
     }
     for (auto& w : workers) w.join();
+    for (const auto& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
     for (std::size_t i = 0; i < n; ++i) std::fwrite(text[i].data(), 1, text[i].size(), out);
   }
 }

@@ -8,7 +8,8 @@
 #include <fmt/format.h>
 
 #include "swimfit/calibration/residuals.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/core/limits.hpp"
 
 namespace swimfit {
 namespace {
@@ -141,7 +142,7 @@ Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind
   out.b.value = b;
   out.Ve = terminal_speed(a, b);
   out.r = rate_constant(a, b);
-  if (standard_errors) {
+  if (standard_errors && out.status.usable) {
     AddUncertainty(problem, &b, static_cast<int>(sprint.size()), summary.final_cost, out.b);
   }
   return out;
@@ -184,6 +185,9 @@ CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
     out.status = StatusOf(summary);
     out.cost = summary.final_cost;
     out.E0.value = E0;
+    // A failed solve has nothing to give the covariance (and Ceres would
+    // evaluate at a point where the residuals fail); the caller reports it.
+    if (!out.status.usable) return out;
     MarkBounds(interval.first, interval.second, out.E0);
     if (standard_errors) {
       AddUncertainty(problem, &E0, static_cast<int>(records.size()), summary.final_cost, out.E0);
@@ -200,13 +204,29 @@ CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
 GridFit FitEnergyOnGrid(const std::vector<Structure>& candidates, const ModelParameters& model,
                         const std::vector<Record>& records, ResidualKind kind,
                         std::pair<double, double> interval, double step,
-                        const SolverOptions& options) {
+                        const SolverOptions& options, const std::string& spec_path) {
   GridFit out;
   out.step = step;
   out.cost = std::numeric_limits<double>::infinity();
-  const long first = static_cast<long>(std::ceil(interval.first / step - 1e-12));
-  const long last = static_cast<long>(std::floor(interval.second / step + 1e-12));
-  out.points = last >= first ? static_cast<std::size_t>(last - first + 1) : 0;
+  // In doubles first: a tiny step must not overflow the integer grid index.
+  const double first_d = std::ceil(interval.first / step - 1e-12);
+  const double last_d = std::floor(interval.second / step + 1e-12);
+  const double points = last_d - first_d + 1.0;
+  if (!(step > 0.0) || !(points >= 1.0)) {
+    throw InputError(InputKind::kSpec, spec_path, 0,
+                     fmt::format("stage2.grid_step = {:g} J/kg leaves no grid point in the "
+                                 "feasible E0 interval ({:.4f}, {:.4f}): use a smaller step",
+                                 step, interval.first, interval.second));
+  }
+  if (points > static_cast<double>(kMaxGridPoints)) {
+    throw InputError(InputKind::kSpec, spec_path, 0,
+                     fmt::format("stage2.grid_step = {:g} J/kg makes {:.3g} grid points over the "
+                                 "feasible E0 interval ({:.4f}, {:.4f}); the limit is {}",
+                                 step, points, interval.first, interval.second, kMaxGridPoints));
+  }
+  const long first = static_cast<long>(first_d);
+  const long last = static_cast<long>(last_d);
+  out.points = static_cast<std::size_t>(last - first + 1);
   for (const auto& structure : candidates) {
     std::vector<std::unique_ptr<OptimalRecordResidual>> residuals;
     for (const auto& r : records) {
@@ -342,9 +362,16 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
         FitEnergy(structure, out.model, longer, spec.residual, out.E0_interval, options, full));
     const CandidateFit& fit = out.candidates.back();
     if (!fit.status.usable) {
+      // The time residual has no value where a record's distance is out of
+      // the structure's reach (T* is infinite), which is where Ceres stops.
+      const std::string why =
+          spec.residual == ResidualKind::kTime
+              ? " (with the time residual, an E0 at which the structure cannot reach a "
+                "record's distance leaves the residual undefined; try the relative residual)"
+              : "";
       throw InputError(InputKind::kSolver, records.path, 0,
-                       fmt::format("stage 2 for {} failed: {}", structure.ToPaperString(),
-                                   fit.status.message));
+                       fmt::format("stage 2 for {} failed: {}{}", structure.ToPaperString(),
+                                   fit.status.message, why));
     }
     if (fit.cost < out.candidates[out.best].cost * (1.0 - 1e-9)) {
       out.best = out.candidates.size() - 1;
@@ -352,7 +379,7 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
   }
   if (full && spec.grid_step) {
     out.grid = FitEnergyOnGrid(candidates, out.model, longer, spec.residual, out.E0_interval,
-                               *spec.grid_step, options);
+                               *spec.grid_step, options, stage_file);
   }
   out.model.E0 = out.winner().E0.value;
   out.critical_time = CriticalTime(out.model);

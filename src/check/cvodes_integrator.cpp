@@ -33,7 +33,7 @@
 #include <string>
 #include <type_traits>
 
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
 
 namespace swimfit {
 namespace {

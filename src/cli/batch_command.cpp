@@ -14,12 +14,14 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "model_source.hpp"
 #include "swimfit/batch/batch.hpp"
 #include "swimfit/batch/record_stream.hpp"
 #include "swimfit/batch/synthetic.hpp"
 #include "swimfit/calibration/residual_kind.hpp"
 #include "swimfit/control/structure.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/core/output.hpp"
 #include "swimfit/io/spec.hpp"
 #include "uncertainty_options.hpp"
 
@@ -35,9 +37,9 @@ struct BatchCliOptions {
   std::string residual;
   std::string candidates;
   std::string format = "csv";
-  std::string out;
+  std::optional<std::string> out;
   int threads = 0;
-  std::size_t chunk = 16;
+  long long chunk = 16;  // signed: "-1" is an error
   bool no_progress = false;
   UncertaintyCliOptions uncertainty;
 };
@@ -66,11 +68,10 @@ std::vector<Structure> ParseCandidates(const std::string& text) {
 
 BatchOptions MakeOptions(const BatchCliOptions& o) {
   BatchOptions b;
-  b.spec = o.spec_path.empty() ? DefaultSpec(o.input) : ReadSpec(o.spec_path);
+  b.spec = o.spec_path.empty() ? DefaultSpec(o.input)
+                               : ReadSpec(o.spec_path, /*check_records=*/false);
   if (o.drag) {
-    if (!(*o.drag > 0.0) || !std::isfinite(*o.drag)) {
-      throw Usage(fmt::format("--drag {} is not a positive drag coefficient (1/m)", *o.drag));
-    }
+    RequireInRange(kDragRange, *o.drag, "--drag");
     b.spec.a = *o.drag;
   }
   if (!o.residual.empty()) {
@@ -91,10 +92,14 @@ BatchOptions MakeOptions(const BatchCliOptions& o) {
   } else {
     throw Usage("--format must be csv or jsonl, not '" + o.format + "'");
   }
-  if (o.threads < 0) throw Usage("--threads must be 0 (all cores) or positive");
-  if (o.chunk < 1) throw Usage("--chunk must be positive");
+  if (o.threads < 0 || o.threads > 1024) {
+    throw Usage("--threads must be 0 (all cores) or between 1 and 1024");
+  }
+  if (o.chunk < 1 || o.chunk > static_cast<long long>(kMaxBatchChunk)) {
+    throw Usage(fmt::format("--chunk must be between 1 and {}", kMaxBatchChunk));
+  }
   b.threads = o.threads;
-  b.chunk = o.chunk;
+  b.chunk = static_cast<std::size_t>(o.chunk);
   b.monte_carlo = MonteCarloFromCli(o.uncertainty);
   return b;
 }
@@ -128,19 +133,11 @@ int RunBatchCommand(const BatchCliOptions& o) {
   // output exists.
   RecordSetStream input(o.input);
 
-  std::FILE* out = stdout;
-  fs::path tmp;
-  if (!o.out.empty()) {
-    std::error_code ec;
-    if (fs::exists(o.out, ec) && fs::equivalent(o.out, o.input, ec)) {
-      throw InputError(InputKind::kOutput, o.out, 0, "refusing to overwrite the input");
-    }
-    // Written under a temporary name and renamed at the end: a reader never
-    // sees half a result file, and a failed run leaves the old one.
-    tmp = fs::path(o.out).parent_path() / ("." + fs::path(o.out).filename().string() + ".partial");
-    out = std::fopen(tmp.c_str(), "wb");
-    if (!out) throw InputError(InputKind::kOutput, o.out, 0, "cannot create the output file");
-  }
+  // Written under a unique temporary name and renamed at the end: a reader
+  // never sees half a result file, and a failed run leaves the old one.
+  std::optional<StreamedOutput> file;
+  if (o.out) file.emplace(*o.out);
+  std::FILE* out = file ? file->file() : stdout;
   ProgressBar bar;
   const bool show = !o.no_progress && isatty(fileno(stderr));
   BatchSummary summary;
@@ -150,27 +147,10 @@ int RunBatchCommand(const BatchCliOptions& o) {
                             : BatchProgress());
   } catch (...) {
     bar.Finish();
-    if (!tmp.empty()) {
-      std::fclose(out);
-      std::error_code ec;
-      fs::remove(tmp, ec);
-    }
     throw;
   }
   bar.Finish();
-  if (!tmp.empty()) {
-    if (std::fclose(out) != 0) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw InputError(InputKind::kOutput, o.out, 0, "cannot write the output file");
-    }
-    std::error_code ec;
-    fs::rename(tmp, o.out, ec);
-    if (ec) {
-      fs::remove(tmp, ec);
-      throw InputError(InputKind::kOutput, o.out, 0, "cannot rename the output into place");
-    }
-  }
+  if (file) file->Commit();
   std::fprintf(stderr,
                "swimfit batch: %zu sets read, %zu fitted, %zu failed in %.2f s (%.0f sets/s, %d "
                "threads)\n",
@@ -182,29 +162,30 @@ int RunBatchCommand(const BatchCliOptions& o) {
 }
 
 struct SynthCliOptions {
-  std::size_t sets = 1000;
+  long long sets = 1000;  // signed: "-1" is an error, not 2^64 - 1 sets
   std::uint64_t seed = 1;
   double noise = 0.0;
   std::vector<double> distances{50.0, 100.0, 200.0};
   double a = 0.32;
-  std::string out;
+  std::optional<std::string> out;
 };
 
 int RunSynthesize(const SynthCliOptions& o) {
-  if (!(o.noise >= 0.0) || o.distances.size() < 2 || !(o.a > 0.0)) {
-    throw Usage("synthesize needs --noise >= 0, --drag > 0 and at least two distances");
-  }
+  if (o.sets < 1) throw Usage(fmt::format("the number of sets must be positive, not {}", o.sets));
   SyntheticOptions s;
-  s.sets = o.sets;
+  s.sets = static_cast<std::size_t>(o.sets);
   s.seed = o.seed;
   s.time_noise = o.noise;
   s.distances = o.distances;
   s.a = o.a;
-  std::FILE* out = o.out.empty() ? stdout : std::fopen(o.out.c_str(), "wb");
-  if (!out) throw InputError(InputKind::kOutput, o.out, 0, "cannot create the output file");
-  WriteSyntheticCsv(s, out);
-  const bool ok = std::fflush(out) == 0 && (o.out.empty() || std::fclose(out) == 0);
-  if (!ok) throw InputError(InputKind::kOutput, o.out, 0, "cannot write the output file");
+  ValidateSyntheticOptions(s);
+  if (!o.out) {
+    WriteSyntheticCsv(s, stdout);
+    return kExitOk;
+  }
+  StreamedOutput out(*o.out);
+  WriteSyntheticCsv(s, out.file());
+  out.Commit();
   return kExitOk;
 }
 

@@ -16,6 +16,7 @@ namespace swimfit {
 struct FitResult;
 struct ModelParameters;
 struct Pool;
+class OutputSet;
 }  // namespace swimfit
 
 namespace swimfit::cli {
@@ -35,12 +36,14 @@ Command AddSimulateCommand(CLI::App& app);  // simulate_command.cpp
 Command AddBatchCommand(CLI::App& app);       // batch_command.cpp
 Command AddSynthesizeCommand(CLI::App& app);  // batch_command.cpp
 
-// Renders every figure of a fit into `dir` (plot_command.cpp), for `fit --plots`.
-void WriteFitPlots(const FitResult& result, const std::string& dir);
-// Renders the plan and pacing-comparison figures of one race into `dir`, for
-// `plan --plots`. `label` names the model's source in the titles.
-void WritePlanPlots(const ModelParameters& model, const std::string& label, double distance_m,
-                    const Pool& pool, const std::string& dir);
+// Renders every figure of a fit into `dir` as part of `outputs`
+// (plot_command.cpp), for `fit --plots`.
+void StageFitPlots(const FitResult& result, const std::string& dir, OutputSet& outputs);
+// Renders the plan and pacing-comparison figures of one race into `dir` as
+// part of `outputs`, for `plan --plots`. `label` names the model's source in
+// the titles.
+void StagePlanPlots(const ModelParameters& model, const std::string& label, double distance_m,
+                    const Pool& pool, const std::string& dir, OutputSet& outputs);
 
 }  // namespace swimfit::cli
 

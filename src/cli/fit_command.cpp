@@ -10,11 +10,13 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
-#include "uncertainty_options.hpp"  // issue 4: --monte-carlo, --sweep-drag
+#include "model_source.hpp"
+#include "uncertainty_options.hpp"
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/calibration/residual_kind.hpp"
-#include "swimfit/io/atomic_write.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/core/output.hpp"
+#include "swimfit/core/text.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/report.hpp"
 #include "swimfit/io/spec.hpp"
@@ -30,11 +32,9 @@ struct FitOptions {
   std::optional<double> drag;
   std::string residual;
   bool json = false;
-  std::string out_dir;
-  std::string plots_dir;  // --plots: render the fit's figures here
-  // --- issue 4, uncertainty (uncertainty_options.hpp) ---
-  UncertaintyCliOptions uncertainty;
-  // --- end issue 4 ---
+  std::optional<std::string> out_dir;
+  std::optional<std::string> plots_dir;  // --plots: render the fit's figures here
+  UncertaintyCliOptions uncertainty;     // --monte-carlo, --sweep-drag
 };
 
 FitSpec LoadSpec(const FitOptions& o) {
@@ -46,10 +46,7 @@ FitSpec LoadSpec(const FitOptions& o) {
   }
   FitSpec spec = o.spec_path.empty() ? DefaultSpec(o.records_path) : ReadSpec(o.spec_path);
   if (o.drag) {
-    if (!(*o.drag > 0.0) || !std::isfinite(*o.drag)) {
-      throw InputError(InputKind::kUsage, "", 0,
-                       fmt::format("--drag {} is not a positive drag coefficient (1/m)", *o.drag));
-    }
+    RequireInRange(kDragRange, *o.drag, "--drag");
     spec.a = *o.drag;
     spec.a_source = "given on the command line";
     spec.expected.clear();  // expected values belong to the spec's own a
@@ -70,18 +67,6 @@ FitSpec LoadSpec(const FitOptions& o) {
   return spec;
 }
 
-// Refuses to write over any file the user gave as input.
-void CheckNotAnInput(const fs::path& target, const std::vector<std::string>& inputs) {
-  std::error_code ec;
-  for (const auto& in : inputs) {
-    if (in.empty()) continue;
-    if (fs::exists(target, ec) && fs::equivalent(target, in, ec)) {
-      throw InputError(InputKind::kOutput, target.string(), 0,
-                       "refusing to overwrite an input file");
-    }
-  }
-}
-
 int RunFit(const FitOptions& o) {
   const FitSpec spec = LoadSpec(o);
   const RecordSet records = ReadRecords(spec.records_path);
@@ -90,39 +75,67 @@ int RunFit(const FitOptions& o) {
   // Everything is computed before anything is written: no partial output.
   std::string report = FormatReport(result, comparisons);
   std::string json = FormatJson(result, comparisons);
-  // --- issue 4: Monte Carlo and the drag sweep, appended to report and JSON ---
+  // Monte Carlo and the drag sweep, appended to the report and the JSON.
   AppendUncertainty(o.uncertainty, spec, records, &report, &json);
-  // --- end issue 4 ---
-  if (!o.out_dir.empty()) {
-    EnsureDirectory(o.out_dir);
-    const std::vector<std::string> inputs{spec.path, spec.records_path};
-    const fs::path report_path = fs::path(o.out_dir) / "report.txt";
-    const fs::path json_path = fs::path(o.out_dir) / "fit.json";
-    CheckNotAnInput(report_path, inputs);
-    CheckNotAnInput(json_path, inputs);
-    WriteFileAtomically(report_path.string(), report);
-    WriteFileAtomically(json_path.string(), json);
+  OutputSet outputs;  // report, JSON and figures change together
+  if (o.out_dir) {
+    EnsureDirectory(*o.out_dir);
+    outputs.Add((fs::path(*o.out_dir) / "report.txt").string(), report);
+    outputs.Add((fs::path(*o.out_dir) / "fit.json").string(), json);
   }
-  if (!o.plots_dir.empty()) WriteFitPlots(result, o.plots_dir);
-  std::fputs(o.json ? json.c_str() : report.c_str(), stdout);
+  if (o.plots_dir) StageFitPlots(result, *o.plots_dir, outputs);
+  outputs.Commit();
+  WriteStdout(o.json ? json : report);
   return kExitOk;
 }
 
+// One spec of `swimfit check`: its rows on stdout; true when every value is
+// within tolerance. Throws InputError for a spec that cannot be checked.
+bool CheckOneSpec(const std::string& path) {
+  const FitSpec spec = ReadSpec(path);
+  if (spec.expected.empty() && !spec.expected_structure) {
+    throw InputError(InputKind::kSpec, path, 0,
+                     "has no [expected] values: `check` would compare nothing");
+  }
+  const FitResult result = Calibrate(spec, ReadRecords(spec.records_path));
+  const Comparisons c = Compare(result);
+  for (const auto& row : c.regression) {
+    if (!row.known) {
+      throw InputError(InputKind::kSpec, path, row.line,
+                       "[expected] names '" + row.name +
+                           "', which is not a quantity this fit produces (see the quantity "
+                           "names in the README)");
+    }
+  }
+  std::string out = fmt::format("{}: {} expected values\n", path, c.regression.size());
+  for (const auto& row : c.regression) {
+    out += fmt::format("  {:<28} {:5.1f} digits  {}\n", row.name, row.correct_digits,
+                       row.pass ? "ok" : "FAIL: " + row.reason);
+  }
+  if (c.expected_structure_failure) out += "  FAIL: " + *c.expected_structure_failure + "\n";
+  WriteStdout(out);
+  return c.regression_passed();
+}
+
+// Every spec is checked, a bad one reported and the next one tried; the exit
+// code is the first bad spec's, else 8 for a regression, else 0.
 int RunCheck(const std::vector<std::string>& specs) {
   bool all = true;
+  int first_error = kExitOk;
   for (const auto& path : specs) {
-    const FitSpec spec = ReadSpec(path);
-    const FitResult result = Calibrate(spec, ReadRecords(spec.records_path));
-    const Comparisons c = Compare(result);
-    std::printf("%s: %zu expected values\n", path.c_str(), c.regression.size());
-    for (const auto& row : c.regression) {
-      std::printf("  %-28s %5.1f digits  %s\n", row.name.c_str(), row.correct_digits,
-                  row.pass ? "ok" : ("FAIL: " + row.reason).c_str());
+    try {
+      all = CheckOneSpec(path) && all;
+    } catch (const InputError& e) {
+      std::fprintf(stderr, "swimfit: error: %s\n", ToPrintableText(e.what()).c_str());
+      WriteStdout(path + ": not checked (see the error above)\n");
+      if (first_error == kExitOk) first_error = e.exit_code();
     }
-    if (c.expected_structure_failure) std::printf("  FAIL: %s\n", c.expected_structure_failure->c_str());
-    all = all && c.regression_passed();
   }
-  std::printf("%s\n", all ? "all fitted values within tolerance" : "REGRESSION: fitted values moved");
+  if (first_error != kExitOk) {
+    WriteStdout("CHECK INCOMPLETE: at least one spec could not be checked\n");
+    return first_error;
+  }
+  WriteStdout(all ? "all fitted values within tolerance\n" : "REGRESSION: fitted values moved\n");
   return all ? kExitOk : kExitRegression;
 }
 
@@ -138,7 +151,7 @@ Command AddFitCommand(CLI::App& app) {
   cmd->add_flag("--json", o->json, "print one JSON document instead of the report");
   cmd->add_option("--out", o->out_dir, "also write report.txt and fit.json into this directory");
   cmd->add_option("--plots", o->plots_dir, "also render the fit's figures into this directory");
-  AddUncertaintyOptions(cmd, &o->uncertainty, /*sweep=*/true);  // issue 4
+  AddUncertaintyOptions(cmd, &o->uncertainty, /*sweep=*/true);
   return {cmd, [o] { return RunFit(*o); }};
 }
 

@@ -9,14 +9,35 @@
 #include <glog/logging.h>
 
 #include "commands.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/core/output.hpp"
+#include "swimfit/core/text.hpp"
 #include "swimfit_version.hpp"
+
+namespace {
+
+// Runs the parsed subcommand; its result on stdout is checked too (a full
+// disk or a closed pipe is an output error, not a success).
+int Run(const std::vector<swimfit::cli::Command>& commands) {
+  for (const auto& command : commands) {
+    if (command.app->parsed()) {
+      const int code = command.run();
+      swimfit::FlushStdout();
+      return code;
+    }
+  }
+  return swimfit::kExitInternal;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace swimfit;
+  // Before any thread starts: an interrupt removes temporaries and children.
+  InstallInterruptCleanup();
   google::InitGoogleLogging(argv[0]);
   FLAGS_logtostderr = true;
-  FLAGS_minloglevel = 2;  // Ceres is silent unless --verbose
+  FLAGS_minloglevel = 3;  // Ceres is silent (even its errors, which swimfit reports) unless --verbose
 
   CLI::App app{"swimfit: calibrate the Wang & Wang (2006) optimal-pacing model of sprint swimming"};
   app.set_version_flag("--version", std::string("swimfit ") + SWIMFIT_VERSION);
@@ -35,15 +56,12 @@ int main(int argc, char** argv) {
   }
   if (verbose) FLAGS_minloglevel = 0;
   try {
-    for (const auto& command : commands) {
-      if (command.app->parsed()) return command.run();
-    }
+    return Run(commands);
   } catch (const InputError& e) {
-    std::fprintf(stderr, "swimfit: error: %s\n", e.what());
+    std::fprintf(stderr, "swimfit: error: %s\n", ToPrintableText(e.what()).c_str());
     return e.exit_code();
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "swimfit: internal error: %s\n", e.what());
+    std::fprintf(stderr, "swimfit: internal error: %s\n", ToPrintableText(e.what()).c_str());
     return kExitInternal;
   }
-  return kExitInternal;
 }

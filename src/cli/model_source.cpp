@@ -9,7 +9,8 @@
 #include <sstream>
 
 #include "swimfit/calibration/calibrate.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/core/input_file.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"
 
@@ -18,20 +19,9 @@ namespace fs = std::filesystem;
 namespace swimfit::cli {
 namespace {
 
-void RequirePositive(const std::optional<double>& v, const char* name) {
-  if (v && !(std::isfinite(*v) && *v > 0.0)) {
-    throw InputError(InputKind::kUsage, "", 0,
-                     fmt::format("{} {} is not positive and finite", name, *v));
-  }
-}
-
 // model.a, model.b, model.E0 of a `swimfit fit --json` document.
 ModelParameters ReadFitJson(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(InputKind::kSpec, path, 0, "cannot open the fit file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  const std::string text = ReadInputFile(path, InputKind::kSpec);
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text);
@@ -54,16 +44,12 @@ ModelParameters ReadFitJson(const std::string& path) {
       throw InputError(InputKind::kSpec, path, 0,
                        fmt::format("model.{} is missing or not a number", key));
     }
-    const double v = it->get<double>();
-    if (!(std::isfinite(v) && v > 0.0)) {
-      throw InputError(InputKind::kSpec, path, 0,
-                       fmt::format("model.{} = {} is not positive and finite", key, v));
-    }
-    return v;
+    return it->get<double>();
   };
   p.a = get("a");
   p.b = get("b");
   p.E0 = get("E0");
+  CheckModelParameters(p, InputKind::kSpec, path, "model.");
   return p;
 }
 
@@ -107,23 +93,16 @@ LoadedModel LoadModel(const ModelSource& s) {
       throw InputError(InputKind::kUsage, "", 0,
                        "--b and --E0 are both needed (--a defaults to 0.32)");
     }
-    RequirePositive(s.a, "--a");
-    RequirePositive(s.b, "--b");
-    RequirePositive(s.E0, "--E0");
     out.model = ModelParameters{s.a.value_or(0.32), *s.b, *s.E0};
+    CheckModelParameters(out.model, InputKind::kUsage, "", "--");
     out.description = "given on the command line";
   }
   return out;
 }
 
-void CheckNotAnInput(const std::string& target, const std::vector<std::string>& inputs) {
-  std::error_code ec;
-  for (const auto& in : inputs) {
-    if (in.empty()) continue;
-    if (fs::exists(target, ec) && fs::equivalent(target, in, ec)) {
-      throw InputError(InputKind::kOutput, target, 0, "refusing to overwrite an input file");
-    }
-  }
+void RequireInRange(const Range& range, double value, std::string_view option) {
+  const std::string reason = OutOfRange(range, value, option);
+  if (!reason.empty()) throw InputError(InputKind::kUsage, "", 0, reason);
 }
 
 double ParseTimeOption(const std::string& text, const std::string& option) {

@@ -6,9 +6,11 @@
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "swimfit/control/optimal.hpp"
+#include "swimfit/core/limits.hpp"
 
 namespace swimfit::cli {
 
@@ -33,8 +35,8 @@ void AddModelOptions(CLI::App* cmd, ModelSource& source);
 // whatever ReadSpec/ReadRecords/Calibrate throw for a spec.
 LoadedModel LoadModel(const ModelSource& source);
 
-// Refuses (InputError kOutput) to write `target` over any of `inputs`.
-void CheckNotAnInput(const std::string& target, const std::vector<std::string>& inputs);
+// Throws InputError(kUsage) naming `option` unless `value` lies in `range`.
+void RequireInRange(const Range& range, double value, std::string_view option);
 
 // Parses a time given on the command line ("48.30", "1:45.35"); kUsage on error.
 double ParseTimeOption(const std::string& text, const std::string& option);

@@ -12,8 +12,9 @@
 
 #include "commands.hpp"
 #include "model_source.hpp"
-#include "swimfit/io/atomic_write.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/core/json.hpp"
+#include "swimfit/core/output.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/planning/compare_splits.hpp"
 #include "swimfit/planning/plan.hpp"
@@ -27,10 +28,10 @@ struct PlanCommandOptions {
   std::optional<double> distance;  // in the pool's unit
   std::string pool = "50m";
   bool json = false;
-  std::string csv_path;
+  std::optional<std::string> csv_path;
   double resolution = 0.1;
   std::string compare_path;
-  std::string plots_dir;  // --plots (plot_command.cpp): the plan and pacing figures
+  std::optional<std::string> plots_dir;  // --plots (plot_command.cpp): plan and pacing figures
 };
 
 Pool ParsePoolOption(const std::string& text) {
@@ -44,22 +45,19 @@ Pool ParsePoolOption(const std::string& text) {
 
 int RunPlan(const PlanCommandOptions& o) {
   const LoadedModel loaded = LoadModel(o.model);
-  if (!(std::isfinite(o.resolution))) {
-    throw InputError(InputKind::kUsage, "", 0, "--resolution must be a finite number of seconds");
-  }
+  RequireInRange(kResolutionRange, o.resolution, "--resolution");
   PlanOptions options;
-  options.resolution = o.resolution;
+  // Trajectory samples only where they are shown: the CSV, the JSON, figures.
+  options.resolution = o.csv_path || o.json || o.plots_dir ? o.resolution : 0.0;
 
   std::string text;
   nlohmann::json doc;
   std::string csv;
-  std::vector<std::string> inputs = loaded.inputs;
   std::optional<std::pair<double, Pool>> plot_race;  // --plots: the race to draw
   if (!o.compare_path.empty()) {
     // Real splits beside the model's, for every record of the file that has
     // them (or only the one at --distance).
     const RecordSet records = ReadRecords(o.compare_path);
-    inputs.push_back(o.compare_path);
     std::vector<RaceSplitComparison> comparisons;
     for (const Record& r : records.records) {
       if (r.splits_s.empty()) continue;
@@ -85,7 +83,7 @@ int RunPlan(const PlanCommandOptions& o) {
       text += "\n" + FormatSplitComparison(c, o.compare_path);
       doc["comparisons"].push_back(SplitComparisonJson(c, o.compare_path));
     }
-    if (!o.csv_path.empty()) csv = TrajectoryCsv(comparisons.front().plan.trajectory);
+    if (o.csv_path) csv = TrajectoryCsv(comparisons.front().plan.trajectory);
     plot_race = std::make_pair(comparisons.front().plan.distance_m, comparisons.front().pool);
   } else {
     if (!o.distance) {
@@ -93,24 +91,23 @@ int RunPlan(const PlanCommandOptions& o) {
                        "give --distance (in the pool's unit), or --compare-splits RECORDS.csv");
     }
     const Pool pool = ParsePoolOption(o.pool);
+    RequireInRange(kDistanceRange, *o.distance * pool.unit_m, "--distance (in metres)");
     const RacePlan plan = MinimumTimePlan(loaded.model, *o.distance * pool.unit_m, pool, options);
     text = FormatModelHeader(loaded.model, loaded.description) + "\n" + FormatPlan(plan);
     doc = PlanJson(plan);
     doc["model"]["source"] = loaded.description;
-    if (!o.csv_path.empty()) csv = TrajectoryCsv(plan.trajectory);
+    if (o.csv_path) csv = TrajectoryCsv(plan.trajectory);
     plot_race = std::make_pair(plan.distance_m, pool);
   }
   // Everything is computed before anything is written: no partial output.
-  if (!o.csv_path.empty()) {
-    CheckNotAnInput(o.csv_path, inputs);
-    WriteFileAtomically(o.csv_path, csv);
+  OutputSet outputs;
+  if (o.csv_path) outputs.Add(*o.csv_path, csv);
+  if (o.plots_dir && plot_race) {
+    StagePlanPlots(loaded.model, loaded.description, plot_race->first, plot_race->second,
+                   *o.plots_dir, outputs);
   }
-  if (!o.plots_dir.empty() && plot_race) {
-    WritePlanPlots(loaded.model, loaded.description, plot_race->first, plot_race->second,
-                   o.plots_dir);
-  }
-  const std::string out = o.json ? doc.dump(2) + "\n" : text;
-  std::fputs(out.c_str(), stdout);
+  outputs.Commit();
+  WriteStdout(o.json ? DumpJson(doc, 2) : text);
   return kExitOk;
 }
 

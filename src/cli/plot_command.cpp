@@ -12,7 +12,8 @@
 
 #include "commands.hpp"
 #include "swimfit/calibration/calibrate.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/core/output.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"
 #include "swimfit/planning/plan.hpp"
@@ -55,8 +56,7 @@ FigureOptions ToFigureOptions(const PlotOptions& o) {
 
 void PrintWritten(const std::vector<Figure>& figures, const std::string& dir) {
   for (const auto& f : figures) {
-    std::printf("%s/%s.{csv,gp,svg,png}  %s\n", dir.c_str(), f.name.c_str(),
-                f.description.c_str());
+    WriteStdout(fmt::format("{}/{}.{{csv,gp,svg,png}}  {}\n", dir, f.name, f.description));
   }
 }
 
@@ -65,24 +65,25 @@ int RunPlot(const PlotOptions& o) {
   const FitSpec spec = ReadSpec(o.spec_path);
   const FitResult result = Calibrate(spec, ReadRecords(spec.records_path));
   const std::vector<Figure> figures = FitFigures(result, options);
-  RenderFigures(figures, o.out_dir);
+  OutputSet outputs;
+  StageFigures(figures, o.out_dir, outputs);
+  outputs.Commit();
   PrintWritten(figures, o.out_dir);
   return kExitOk;
 }
 
 }  // namespace
 
-void WriteFitPlots(const FitResult& result, const std::string& dir) {
-  const std::vector<Figure> figures = FitFigures(result);
-  RenderFigures(figures, dir);
+void StageFitPlots(const FitResult& result, const std::string& dir, OutputSet& outputs) {
+  StageFigures(FitFigures(result), dir, outputs);
 }
 
-void WritePlanPlots(const ModelParameters& model, const std::string& label, double distance_m,
-                    const Pool& pool, const std::string& dir) {
+void StagePlanPlots(const ModelParameters& model, const std::string& label, double distance_m,
+                    const Pool& pool, const std::string& dir, OutputSet& outputs) {
   FigureOptions options;
   options.race_distance_m = distance_m;
   options.pool = pool;
-  RenderFigures(RaceFigures(model, label, options), dir);
+  StageFigures(RaceFigures(model, label, options), dir, outputs);
 }
 
 Command AddPlotCommand(CLI::App& app) {

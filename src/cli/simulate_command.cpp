@@ -9,8 +9,9 @@
 
 #include "commands.hpp"
 #include "model_source.hpp"
-#include "swimfit/io/atomic_write.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/core/json.hpp"
+#include "swimfit/core/output.hpp"
 #include "swimfit/planning/plan_format.hpp"
 #include "swimfit/planning/simulate.hpp"
 
@@ -27,7 +28,7 @@ struct SimulateCommandOptions {
   std::string profile_path;
   std::string time_limit;
   bool json = false;
-  std::string csv_path;
+  std::optional<std::string> csv_path;
   double resolution = 0.1;
 };
 
@@ -83,16 +84,19 @@ int RunSimulate(const SimulateCommandOptions& o) {
     throw InputError(InputKind::kUsage, "", 0,
                      "--pool must be 25m, 50m or 25yd, not '" + o.pool + "'");
   }
-  if (!std::isfinite(o.resolution)) {
-    throw InputError(InputKind::kUsage, "", 0, "--resolution must be a finite number of seconds");
-  }
+  RequireInRange(kResolutionRange, o.resolution, "--resolution");
+  RequireInRange(kDistanceRange, *o.distance * pool->unit_m, "--distance (in metres)");
   const LoadedModel loaded = LoadModel(o.model);
 
   SimulationOptions options;
   options.pool = *pool;
   options.distance_m = *o.distance * pool->unit_m;
-  options.resolution = o.csv_path.empty() && !o.json ? 0.0 : o.resolution;
-  if (!o.time_limit.empty()) options.time_limit = ParseTimeOption(o.time_limit, "--time");
+  options.resolution = !o.csv_path && !o.json ? 0.0 : o.resolution;
+  if (!o.time_limit.empty()) {
+    options.time_limit = ParseTimeOption(o.time_limit, "--time");
+    RequireInRange(kRaceTimeRange, *options.time_limit, "--time");
+  }
+  if (strategy.target_time) RequireInRange(kRaceTimeRange, *strategy.target_time, "--target-time");
   const SimulationResult result = Simulate(loaded.model, strategy, options);
 
   // Everything is computed before anything is written: no partial output.
@@ -103,14 +107,10 @@ int RunSimulate(const SimulateCommandOptions& o) {
                   {"b", loaded.model.b},
                   {"E0", loaded.model.E0},
                   {"source", loaded.description}};
-  if (!o.csv_path.empty()) {
-    std::vector<std::string> inputs = loaded.inputs;
-    inputs.push_back(o.profile_path);
-    CheckNotAnInput(o.csv_path, inputs);
-    WriteFileAtomically(o.csv_path, TrajectoryCsv(result.trajectory));
-  }
-  const std::string out = o.json ? doc.dump(2) + "\n" : text;
-  std::fputs(out.c_str(), stdout);
+  OutputSet outputs;
+  if (o.csv_path) outputs.Add(*o.csv_path, TrajectoryCsv(result.trajectory));
+  outputs.Commit();
+  WriteStdout(o.json ? DumpJson(doc, 2) : text);
   return kExitOk;
 }
 

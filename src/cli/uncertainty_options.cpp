@@ -6,7 +6,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/core/json.hpp"
+#include "swimfit/core/limits.hpp"
 #include "swimfit/uncertainty/drag_sweep.hpp"
 
 namespace swimfit::cli {
@@ -36,7 +38,10 @@ std::optional<MonteCarloOptions> MonteCarloFromCli(const UncertaintyCliOptions& 
   const auto usage = [](const std::string& reason) {
     return InputError(InputKind::kUsage, "", 0, reason);
   };
-  if (o.monte_carlo < 0) throw usage("--monte-carlo must be a positive number of samples");
+  if (o.monte_carlo < 0 || o.monte_carlo > static_cast<long long>(kMaxMonteCarloDraws)) {
+    throw usage(fmt::format("--monte-carlo must be a number of samples between 1 and {}",
+                            kMaxMonteCarloDraws));
+  }
   if (o.monte_carlo == 0) {
     if (o.time_sigma || o.drag_rel_sigma != 0.0 || o.time_resolution != 0.005 ||
         o.seed != kDefaultMonteCarloSeed) {
@@ -88,7 +93,7 @@ void AppendUncertainty(const UncertaintyCliOptions& o, const FitSpec& spec,
     *report += FormatDragSweepReport(points);
     doc["drag_sweep"] = nlohmann::json::parse(DragSweepJson(points));
   }
-  *json = doc.dump(2) + "\n";
+  *json = DumpJson(doc, 2);
 }
 
 }  // namespace swimfit::cli

@@ -15,7 +15,7 @@
 namespace swimfit::cli {
 
 struct UncertaintyCliOptions {
-  int monte_carlo = 0;  // samples; 0 = off
+  long long monte_carlo = 0;  // samples; 0 = off (signed: "-1" is an error)
   std::uint64_t seed = kDefaultMonteCarloSeed;
   std::optional<double> time_sigma;  // Gaussian; otherwise uniform +-time_resolution
   double time_resolution = 0.005;

@@ -4,10 +4,13 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 #include <boost/math/tools/roots.hpp>
 #include <ceres/ceres.h>
+
+#include "swimfit/core/limits.hpp"
 
 namespace swimfit {
 namespace {
@@ -206,6 +209,17 @@ CandidateSolution PolishAndSnap(const Structure& structure, const ModelParameter
 }
 
 }  // namespace
+
+void CheckModelParameters(const ModelParameters& p, InputKind kind, const std::string& file,
+                          std::string_view prefix) {
+  const std::string pre(prefix);
+  for (const auto& [range, value, name] :
+       {std::tuple{kDragRange, p.a, "a"}, std::tuple{kForceRange, p.b, "b"},
+        std::tuple{kEnergyRange, p.E0, "E0"}}) {
+    const std::string reason = OutOfRange(range, value, pre + name);
+    if (!reason.empty()) throw InputError(kind, file, 0, reason);
+  }
+}
 
 double CriticalTime(const ModelParameters& p) {
   return full_thrust_duration_to_energy(p.a, p.b, 0.0, p.E0);

@@ -1,6 +1,9 @@
 #include "swimfit/control/structure.hpp"
 
 #include <stdexcept>
+#include <string>
+
+#include "swimfit/core/limits.hpp"
 
 namespace swimfit {
 namespace {
@@ -15,6 +18,12 @@ std::string_view Trim(std::string_view s) {
 
 void Validate(const std::vector<ArcKind>& arcs) {
   if (arcs.empty()) throw std::invalid_argument("empty control structure");
+  if (arcs.size() > kMaxArcs) {
+    // The global search grows exponentially with the free arcs.
+    throw std::invalid_argument(std::to_string(arcs.size()) + " arcs: a structure has at most " +
+                                std::to_string(kMaxArcs) +
+                                " (the paper's longest candidate has six)");
+  }
   if (arcs.front() != ArcKind::kFull) {
     // V(0) = 0: a glide or a cruise at rest does nothing (section 3, case 2).
     throw std::invalid_argument("a control structure must start with full thrust '1'");

@@ -71,4 +71,13 @@ std::string ToPrintableLine(std::string_view text) {
   return out;
 }
 
+std::string ToPrintableText(std::string_view text) {
+  std::string out = ToValidUtf8(text);
+  for (char& c : out) {
+    const auto u = static_cast<unsigned char>(c);
+    if ((u < 0x20 && c != '\n' && c != '\t') || u == 0x7F) c = ' ';
+  }
+  return out;
+}
+
 }  // namespace swimfit

@@ -18,7 +18,8 @@
 #include <utility>
 #include <vector>
 
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/core/input_file.hpp"
 #include "swimfit/io/record_rows.hpp"
 
 namespace swimfit {
@@ -534,25 +535,8 @@ RecordSet ParseRecords(std::string_view text, const std::string& path) {
 }
 
 RecordSet ReadRecords(const std::string& path) {
-  const auto fail = [&path](const std::string& reason) {
-    return InputError(InputKind::kRecords, path, 0, reason);
-  };
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw fail("cannot read the record file: it is a directory");
-  }
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw fail(std::string("cannot open the record file: ") +
-               (err ? std::strerror(err) : "unknown error"));
-  }
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  if (in.bad()) throw fail("cannot read the record file: read error");
-  const std::string text = buf.str();
-  if (text.empty()) throw fail("the record file is empty");
+  const std::string text = ReadInputFile(path, InputKind::kRecords);
+  if (text.empty()) throw InputError(InputKind::kRecords, path, 0, "the record file is empty");
   return ParseRecords(text, path);
 }
 

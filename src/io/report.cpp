@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "swimfit/core/json.hpp"
 #include "swimfit/planning/compare_splits.hpp"
 #include "swimfit/planning/plan_format.hpp"
 #include "swimfit_version.hpp"
@@ -175,8 +176,10 @@ Comparisons Compare(const FitResult& result) {
     row.name = e.name;
     row.expected = e.value;
     row.tolerance = e.tolerance;
+    row.line = e.line;
     const auto it = q.find(e.name);
     if (it == q.end()) {
+      row.known = false;
       row.reason = fmt::format("{}:{}: '{}' is not a quantity this fit produces", spec.path,
                                e.line, e.name);
     } else {
@@ -413,7 +416,7 @@ std::string FormatJson(const FitResult& r, const Comparisons& c) {
                          {"matches", p.matches}, {"reproduced_by", p.replay}, {"note", p.note}});
   }
   j["published"] = published;
-  return j.dump(2) + "\n";
+  return DumpJson(j, 2);
 }
 
 }  // namespace swimfit

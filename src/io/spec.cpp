@@ -1,5 +1,6 @@
 #include "swimfit/io/spec.hpp"
 
+#include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -15,7 +16,10 @@
 #include <utility>
 #include <vector>
 
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/core/input_file.hpp"
+#include "swimfit/core/text.hpp"
+#include "swimfit/core/limits.hpp"
 
 namespace swimfit {
 namespace {
@@ -69,7 +73,8 @@ void SortByLine(std::vector<T>& v) {
 // Reads one spec, turning every problem into an InputError at its line.
 class SpecReader {
  public:
-  explicit SpecReader(std::string path) : path_(std::move(path)) {}
+  SpecReader(std::string path, bool check_records)
+      : path_(std::move(path)), check_records_(check_records) {}
 
   [[noreturn]] void Fail(int line, const std::string& reason) const {
     throw InputError(InputKind::kSpec, path_, line, reason);
@@ -119,19 +124,20 @@ class SpecReader {
     return v;
   }
 
-  double Positive(const toml::node& n, const std::string& what) const {
+  double InRange(const toml::node& n, const Range& range, const std::string& what) const {
     const double v = Number(n, what);
-    if (v <= 0.0) Fail(LineOf(n), what + " must be positive, not " + Num(v));
+    const std::string reason = OutOfRange(range, v, what);
+    if (!reason.empty()) Fail(LineOf(n), reason);
     return v;
   }
 
-  std::vector<double> PositiveArray(const toml::node& n, const std::string& what) const {
+  std::vector<double> RangeArray(const toml::node& n, const Range& range,
+                                 const std::string& what) const {
     const toml::array* a = n.as_array();
     if (!a) Fail(LineOf(n), what + " must be an array of numbers, not " + TypeName(n));
     std::vector<double> out;
     for (std::size_t i = 0; i < a->size(); ++i) {
-      const toml::node& e = *a->get(i);
-      out.push_back(Positive(e, what + " element " + std::to_string(i + 1)));
+      out.push_back(InRange(*a->get(i), range, what + " element " + std::to_string(i + 1)));
     }
     return out;
   }
@@ -147,14 +153,15 @@ class SpecReader {
   }
 
   FitSpec Read() {
-    std::error_code ec;
-    if (fs::is_directory(path_, ec)) Fail(0, "cannot read the spec: it is a directory");
-    std::ifstream in(path_, std::ios::binary);
-    if (!in) Fail(0, "cannot open the spec file");
-    std::ostringstream buf;
-    buf << in.rdbuf();
-    if (in.bad()) Fail(0, "cannot read the spec file");
-    const std::string text = buf.str();
+    const std::string text = ReadInputFile(path_, InputKind::kSpec);
+    // TOML is UTF-8; toml++ 3.3 misbehaves on some ill-formed sequences, so
+    // they never reach it.
+    const std::size_t bad = FindInvalidUtf8(text);
+    if (bad != std::string::npos) {
+      Fail(LineOfOffset(text, bad),
+           fmt::format("invalid UTF-8 (byte 0x{:02X}): a spec is UTF-8 text",
+                       static_cast<unsigned char>(text[bad])));
+    }
 
     toml::table root;
     try {
@@ -186,7 +193,7 @@ class SpecReader {
       const toml::table& t = Table(*n, "[stage1]");
       CheckKeys(t, {"distances"}, "[stage1]");
       if (const toml::node* d = t.get("distances")) {
-        spec.stage1_distances = PositiveArray(*d, "stage1.distances");
+        spec.stage1_distances = RangeArray(*d, kDistanceRange, "stage1.distances");
       }
     }
     if (const toml::node* n = root.get("stage2")) ReadStage2(Table(*n, "[stage2]"), spec);
@@ -206,22 +213,22 @@ class SpecReader {
     if (p.is_relative()) p = fs::path(path_).parent_path() / p;
     p = p.lexically_normal();
     spec.records_path = p.string();
-    std::error_code ec;
-    if (!fs::exists(p, ec)) {
-      Fail(LineOf(n), "records file '" + spec.records_path + "' does not exist ('" + rel +
-                          "' is taken relative to the spec's directory)");
+    if (!check_records_) return;
+    try {
+      (void)OpenInputStream(spec.records_path, InputKind::kSpec);
+    } catch (const InputError& e) {
+      std::string reason = "records file '" + spec.records_path + "' " + e.reason();
+      if (e.reason() == "does not exist") {
+        reason += " ('" + rel + "' is taken relative to the spec's directory)";
+      }
+      Fail(LineOf(n), reason);
     }
-    if (fs::is_directory(p, ec)) {
-      Fail(LineOf(n), "records file '" + spec.records_path + "' is a directory");
-    }
-    std::ifstream probe(p, std::ios::binary);
-    if (!probe) Fail(LineOf(n), "records file '" + spec.records_path + "' cannot be read");
   }
 
   void ReadModel(const toml::table& t, FitSpec& spec) const {
     CheckKeys(t, {"a", "a_source"}, "[model]");
     if (const toml::node* n = t.get("a")) {
-      spec.a = Positive(*n, "model.a (the drag coefficient, 1/m)");
+      spec.a = InRange(*n, kDragRange, "model.a");
       // Another value than the paper's needs its own source.
       if (spec.a != 0.32) spec.a_source.clear();
     }
@@ -231,7 +238,7 @@ class SpecReader {
   void ReadStage2(const toml::table& t, FitSpec& spec) const {
     CheckKeys(t, {"distances", "residual", "candidates", "grid_step"}, "[stage2]");
     if (const toml::node* n = t.get("distances")) {
-      spec.stage2_distances = PositiveArray(*n, "stage2.distances");
+      spec.stage2_distances = RangeArray(*n, kDistanceRange, "stage2.distances");
     }
     if (const toml::node* n = t.get("residual")) {
       const std::string s = String(*n, "stage2.residual");
@@ -264,17 +271,17 @@ class SpecReader {
       }
     }
     if (const toml::node* n = t.get("grid_step")) {
-      spec.grid_step = Positive(*n, "stage2.grid_step (J/kg)");
+      spec.grid_step = InRange(*n, kGridStepRange, "stage2.grid_step");
     }
   }
 
   void ReadReport(const toml::table& t, FitSpec& spec) const {
     CheckKeys(t, {"reference_E0", "plan_times"}, "[report]");
     if (const toml::node* n = t.get("reference_E0")) {
-      spec.reference_E0 = Positive(*n, "report.reference_E0 (J/kg)");
+      spec.reference_E0 = InRange(*n, kEnergyRange, "report.reference_E0");
     }
     if (const toml::node* n = t.get("plan_times")) {
-      spec.plan_times = PositiveArray(*n, "report.plan_times");
+      spec.plan_times = RangeArray(*n, kRaceTimeRange, "report.plan_times");
     }
   }
 
@@ -338,11 +345,14 @@ class SpecReader {
   }
 
   std::string path_;
+  bool check_records_ = true;  // the records file must exist and be readable
 };
 
 }  // namespace
 
-FitSpec ReadSpec(const std::string& path) { return SpecReader(path).Read(); }
+FitSpec ReadSpec(const std::string& path, bool check_records) {
+  return SpecReader(path, check_records).Read();
+}
 
 FitSpec DefaultSpec(const std::string& records_path) {
   FitSpec spec;

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
 
 namespace swimfit {
 

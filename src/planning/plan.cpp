@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
 
 namespace swimfit {
 namespace {
@@ -41,13 +41,7 @@ bool Positive(const TrajectoryArc<double>& arc, double tolerance) {
 }  // namespace
 
 void ValidateParameters(const ModelParameters& p) {
-  auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
-  if (!positive(p.a) || !positive(p.b) || !positive(p.E0)) {
-    throw InputError(InputKind::kUsage, "", 0,
-                     fmt::format("model parameters must be positive and finite (a = {}, b = {}, "
-                                 "E0 = {})",
-                                 p.a, p.b, p.E0));
-  }
+  CheckModelParameters(p, InputKind::kUsage, "", "");
 }
 
 std::optional<Pool> ParsePool(std::string_view text) {

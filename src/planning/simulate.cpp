@@ -14,7 +14,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/core/input_file.hpp"
 
 namespace swimfit {
 namespace {
@@ -209,11 +210,7 @@ Strategy ParseProfile(std::string_view text, const std::string& path) {
 }
 
 Strategy ReadProfile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Fail(path, 0, "cannot open the profile file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseProfile(text.str(), path);
+  return ParseProfile(ReadInputFile(path, InputKind::kProfile), path);
 }
 
 IdealPace SwimSpeedTargets(const ModelParameters& p, const std::vector<SpeedTarget>& targets,

@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string_view>
 #include <cerrno>
+#include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -24,8 +26,9 @@
 #include <fmt/format.h>
 
 #include "swimfit/core/text.hpp"
-#include "swimfit/io/atomic_write.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/core/limits.hpp"
+#include "swimfit/core/output.hpp"
 #include "swimfit_version.hpp"
 
 namespace swimfit {
@@ -98,10 +101,20 @@ std::string ReadWholeFile(const fs::path& path) {
   return s.str();
 }
 
-// Hidden temporary names of one figure's outputs inside the output directory.
+// Seconds a gnuplot process may run: SWIMFIT_GNUPLOT_TIMEOUT, else the limit.
+double GnuplotTimeout() {
+  if (const char* env = std::getenv("SWIMFIT_GNUPLOT_TIMEOUT")) {
+    char* end = nullptr;
+    const double v = std::strtod(env, &end);
+    if (end != env && *end == '\0' && v > 0.0 && std::isfinite(v)) return v;
+  }
+  return kGnuplotTimeoutSeconds;
+}
+
+// The temporary names (in the output directory) of one figure's files.
 struct Outputs {
   const Figure* figure = nullptr;
-  std::string svg_tmp, png_tmp;
+  std::string csv_tmp, gp_tmp, svg_tmp, png_tmp;
 };
 
 // One gnuplot process rendering several figures, one script after another.
@@ -111,44 +124,45 @@ struct Outputs {
 struct Batch {
   std::vector<Outputs> figures;
   pid_t pid = -1;
-  std::string log_tmp;
+  std::string log_path;  // full path of gnuplot's stdout and stderr
   std::string spawn_error;
 };
 
 // Starts gnuplot on the batch's scripts inside `dir`:
-//     gnuplot -e "datafile='A.csv'; svgout='.A.svg.tmp.PID'; ..." A.gp -e ... B.gp
+//     gnuplot -e "datafile='.A.csv.X'; svgout='.A.svg.X'; ..." .A.gp.X -e ... .B.gp.X
 // The variables are set before each script since gnuplot keeps them from one
-// script to the next. fork()+execv() rather than std::system(): no shell, so
-// no quoting of the user's directory name can go wrong.
-void Spawn(const std::string& gnuplot, const fs::path& dir, int index, Batch& batch) {
-  const std::string tag = std::to_string(::getpid());
-  batch.log_tmp = ".gnuplot" + std::to_string(index) + ".log.tmp." + tag;
+// script to the next. Every name is a temporary of ours ([A-Za-z0-9._-]
+// only), so single quotes are safe. fork()+execv() rather than std::system():
+// no shell, so no quoting of the user's directory name can go wrong.
+void Spawn(const std::string& gnuplot, const fs::path& dir, Batch& batch) {
   std::vector<std::string> args{gnuplot};
   for (Outputs& o : batch.figures) {
-    const std::string& name = o.figure->name;
-    o.svg_tmp = "." + name + ".svg.tmp." + tag;
-    o.png_tmp = "." + name + ".png.tmp." + tag;
-    // The names are ours ([A-Za-z0-9_.] only), so single quotes are safe.
     args.push_back("-e");
-    args.push_back("datafile='" + name + ".csv'; svgout='" + o.svg_tmp + "'; pngout='" +
+    args.push_back("datafile='" + o.csv_tmp + "'; svgout='" + o.svg_tmp + "'; pngout='" +
                    o.png_tmp + "'");
-    args.push_back(name + ".gp");
+    args.push_back(o.gp_tmp);
   }
   const std::string dir_text = dir.string();
-  const std::string log_path = (dir / batch.log_tmp).string();
   // Everything the child needs is prepared before fork(): after it only
   // async-signal-safe calls (the parent may have threads).
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
-  const int log_fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+  try {
+    batch.log_path = MakeTemporary(dir_text, "gnuplot.log");
+  } catch (const InputError& e) {
+    batch.spawn_error = e.reason();
+    return;
+  }
+  const int log_fd = ::open(batch.log_path.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
   if (log_fd < 0) {
-    batch.spawn_error = "cannot create " + log_path + ": " + std::strerror(errno);
+    batch.spawn_error = "cannot open " + batch.log_path + ": " + std::strerror(errno);
     return;
   }
   const int devnull = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
   const pid_t pid = ::fork();
   if (pid == 0) {
+    ChildSignalReset();  // the parent blocks SIGINT/SIGTERM for its watcher
     if (::chdir(dir_text.c_str()) != 0) ::_exit(126);
     if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
     ::dup2(log_fd, STDOUT_FILENO);
@@ -164,17 +178,45 @@ void Spawn(const std::string& gnuplot, const fs::path& dir, int index, Batch& ba
     return;
   }
   batch.pid = pid;
+  TrackChild(pid);
 }
 
-// Waits for the batch; returns the reason it failed, or "" on success.
-std::string Finish(const fs::path& dir, Batch& batch) {
+// Waits for the batch, killing it past the timeout; returns the reason it
+// failed, or "" on success.
+std::string Finish(const fs::path& dir, Batch& batch, double timeout_s) {
   if (!batch.spawn_error.empty()) return batch.spawn_error;
   int status = 0;
-  while (::waitpid(batch.pid, &status, 0) < 0) {
-    if (errno != EINTR) return std::string("waitpid: ") + std::strerror(errno);
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  bool timed_out = false;
+  for (;;) {
+    const pid_t r = ::waitpid(batch.pid, &status, WNOHANG);
+    if (r == batch.pid) break;
+    if (r < 0 && errno != EINTR) {
+      UntrackChild(batch.pid);
+      return std::string("waitpid: ") + std::strerror(errno);
+    }
+    if (!timed_out && std::chrono::steady_clock::now() > deadline) {
+      ::kill(batch.pid, SIGKILL);
+      timed_out = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  std::string log = ReadWholeFile(dir / batch.log_tmp);
+  UntrackChild(batch.pid);
+  std::string log = ReadWholeFile(batch.log_path);
+  // gnuplot names the script it stopped in: the user knows it as NAME.gp.
+  for (const Outputs& o : batch.figures) {
+    for (std::size_t at; (at = log.find(o.gp_tmp)) != std::string::npos;) {
+      log.replace(at, o.gp_tmp.size(), o.figure->name + ".gp");
+    }
+  }
+  log = ToValidUtf8(log);
   while (!log.empty() && (log.back() == '\n' || log.back() == ' ')) log.pop_back();
+  if (timed_out) {
+    return fmt::format("gnuplot did not finish within {:g} s and was stopped (set "
+                       "SWIMFIT_GNUPLOT_TIMEOUT to allow longer)",
+                       timeout_s);
+  }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     const std::string how = WIFEXITED(status)
                                 ? fmt::format("exit status {}", WEXITSTATUS(status))
@@ -184,22 +226,13 @@ std::string Finish(const fs::path& dir, Batch& batch) {
   std::error_code ec;
   for (const Outputs& o : batch.figures) {
     for (const auto& tmp : {o.svg_tmp, o.png_tmp}) {
-      if (!fs::exists(dir / tmp, ec) || fs::file_size(dir / tmp, ec) == 0) {
+      if (fs::file_size(dir / tmp, ec) == 0 || ec) {
         return "gnuplot wrote no output for " + o.figure->name +
                (log.empty() ? "" : ": " + log);
       }
     }
   }
   return "";
-}
-
-void RemoveTemporaries(const fs::path& dir, const Batch& batch) {
-  std::error_code ec;
-  for (const Outputs& o : batch.figures) {
-    fs::remove(dir / o.svg_tmp, ec);
-    fs::remove(dir / o.png_tmp, ec);
-  }
-  if (!batch.log_tmp.empty()) fs::remove(dir / batch.log_tmp, ec);
 }
 
 }  // namespace
@@ -387,38 +420,40 @@ std::string GnuplotScript(const Figure& figure, const RenderOptions& options) {
   return s;
 }
 
-void RenderFigures(const std::vector<Figure>& figures, const std::string& dir,
-                   const RenderOptions& options) {
+void StageFigures(const std::vector<Figure>& figures, const std::string& dir, OutputSet& outputs,
+                  const RenderOptions& options) {
   const std::string gnuplot = FindGnuplot(options);
   EnsureDirectory(dir);
   const fs::path out(dir);
+  std::vector<Outputs> staged;
   for (const Figure& f : figures) {
-    WriteFileAtomically((out / (f.name + ".csv")).string(), f.data.ToCsv());
-    WriteFileAtomically((out / (f.name + ".gp")).string(), GnuplotScript(f, options));
+    const std::string stem = (out / f.name).string();
+    Outputs o;
+    o.figure = &f;
+    outputs.Add(stem + ".csv", f.data.ToCsv());
+    o.csv_tmp = outputs.TemporaryName(stem + ".csv");
+    outputs.Add(stem + ".gp", GnuplotScript(f, options));
+    o.gp_tmp = outputs.TemporaryName(stem + ".gp");
+    o.svg_tmp = outputs.AddExternal(stem + ".svg");
+    o.png_tmp = outputs.AddExternal(stem + ".png");
+    staged.push_back(o);
   }
   if (figures.empty()) return;
   const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
   std::vector<Batch> batches(std::min(cores, figures.size()));
-  for (std::size_t i = 0; i < figures.size(); ++i) {
-    batches[i % batches.size()].figures.push_back(Outputs{&figures[i], "", ""});
+  for (std::size_t i = 0; i < staged.size(); ++i) {
+    batches[i % batches.size()].figures.push_back(staged[i]);
   }
-  for (std::size_t i = 0; i < batches.size(); ++i) {
-    Spawn(gnuplot, out, static_cast<int>(i), batches[i]);
-  }
+  for (Batch& batch : batches) Spawn(gnuplot, out, batch);
   // Every batch is waited for (no zombies) before the first failure is thrown.
+  const double timeout = GnuplotTimeout();
   std::string first_error, first_path;
   for (Batch& batch : batches) {
-    std::string error = Finish(out, batch);
-    std::error_code ec;
-    for (const Outputs& o : batch.figures) {
-      if (!error.empty()) break;
-      // The figure's files change together or not at all, as far as renames
-      // within one directory allow.
-      fs::rename(out / o.svg_tmp, out / (o.figure->name + ".svg"), ec);
-      if (!ec) fs::rename(out / o.png_tmp, out / (o.figure->name + ".png"), ec);
-      if (ec) error = "cannot rename the rendered figure into place: " + ec.message();
+    const std::string error = Finish(out, batch, timeout);
+    if (!batch.log_path.empty()) {
+      ::unlink(batch.log_path.c_str());
+      UntrackTemporary(batch.log_path);
     }
-    RemoveTemporaries(out, batch);
     if (!error.empty() && first_error.empty()) {
       first_error = error;
       // Name the script gnuplot stopped in when its message says which.
@@ -431,6 +466,13 @@ void RenderFigures(const std::vector<Figure>& figures, const std::string& dir,
     }
   }
   if (!first_error.empty()) throw InputError(InputKind::kOutput, first_path, 0, first_error);
+}
+
+void RenderFigures(const std::vector<Figure>& figures, const std::string& dir,
+                   const RenderOptions& options) {
+  OutputSet outputs;
+  StageFigures(figures, dir, outputs, options);
+  outputs.Commit();
 }
 
 }  // namespace swimfit

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "swimfit/core/json.hpp"
 #include "swimfit/uncertainty/parallel.hpp"
 
 namespace swimfit {
@@ -107,7 +108,7 @@ std::string DragSweepJson(const std::vector<DragSweepPoint>& points) {
     }
     arr.push_back(j);
   }
-  return arr.dump();
+  return DumpJson(arr, -1);
 }
 
 }  // namespace swimfit

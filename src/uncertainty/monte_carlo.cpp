@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "swimfit/core/json.hpp"
 #include "swimfit/uncertainty/parallel.hpp"
 #include "swimfit/uncertainty/random.hpp"
 
@@ -208,7 +209,7 @@ std::string MonteCarloJson(const MonteCarloResult& mc) {
   nlohmann::json w = nlohmann::json::object();
   for (const auto& [s, count] : mc.winners) w[s] = count;
   j["winners"] = w;
-  return j.dump();
+  return DumpJson(j, -1);
 }
 
 }  // namespace swimfit

@@ -40,6 +40,11 @@ struct SyntheticSet {
   std::vector<Record> records;    // with noise, set = id
 };
 
+// Throws InputError(kUsage) unless sets, distances (2 to
+// kMaxSyntheticDistances, distinct, each in kDistanceRange), a (kDragRange)
+// and the noise (0 to 10 s) are valid. WriteSyntheticCsv checks first.
+void ValidateSyntheticOptions(const SyntheticOptions& options);
+
 // Set `index` of the stream: depends only on (options, index), so any slice
 // of a large synthetic file can be regenerated on its own.
 SyntheticSet MakeSyntheticSet(const SyntheticOptions& options, std::size_t index);

@@ -125,10 +125,12 @@ CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
                        bool standard_errors = true);
 
 // The paper's grid method: every E0 = k*step in [lo, hi], every candidate.
+// Throws InputError(kSpec, spec_path) when the grid has no point or more
+// than kMaxGridPoints (core/limits.hpp).
 GridFit FitEnergyOnGrid(const std::vector<Structure>& candidates, const ModelParameters& model,
                         const std::vector<Record>& records, ResidualKind kind,
                         std::pair<double, double> interval, double step,
-                        const SolverOptions& options = {});
+                        const SolverOptions& options = {}, const std::string& spec_path = "");
 
 // Every number a fit produces, by name: the vocabulary of [expected] and
 // [published] in spec files: "b", "Ve", "r", "E0", "cost", "E0_grid", then

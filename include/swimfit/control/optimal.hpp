@@ -24,7 +24,10 @@
 #define SWIMFIT_CONTROL_OPTIMAL_HPP_
 
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include "swimfit/core/error.hpp"
 
 #include "swimfit/control/structure.hpp"
 #include "swimfit/control/trajectory.hpp"
@@ -39,6 +42,13 @@ struct ModelParameters {
   double Ve() const { return terminal_speed(a, b); }
   double r() const { return rate_constant(a, b); }
 };
+
+// Throws InputError(kind, file, 0, reason) unless a, b and E0 lie in their
+// valid ranges (kDragRange, kForceRange, kEnergyRange in core/limits.hpp).
+// `prefix` names the fields in the message: "--" for options (--a), "model."
+// for a fit file (model.a).
+void CheckModelParameters(const ModelParameters& p, InputKind kind, const std::string& file,
+                          std::string_view prefix);
 
 // Critical time Tc: when full thrust from rest has spent E0 (eq. 29 with
 // equality). For tf <= Tc the optimum is {1}.

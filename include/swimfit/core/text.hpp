@@ -28,6 +28,9 @@ std::string ToValidUtf8(std::string_view text, bool* replaced = nullptr);
 // DEL) replaced by a space. For comments and one-line labels.
 std::string ToPrintableLine(std::string_view text);
 
+// The same, but line breaks and tabs are kept: for messages on a terminal.
+std::string ToPrintableText(std::string_view text);
+
 }  // namespace swimfit
 
 #endif  // SWIMFIT_CORE_TEXT_HPP_

@@ -21,6 +21,8 @@ struct RegressionRow {
   // significant digits, capped at 15 (exact).
   double correct_digits = 0.0;
   bool pass = false;
+  bool known = true;   // false: the name is not a quantity the fit produces
+  int line = 0;        // of the name in the spec
   std::string reason;  // for a failure: what moved, or that the name is unknown
 };
 

@@ -80,10 +80,13 @@ struct FitSpec {
 };
 
 // Reads and validates a spec. Throws InputError(kSpec, path, line, reason) for
-// TOML syntax errors, wrong types, unknown keys, a non-positive a, an unknown
-// residual kind, a malformed structure, a negative tolerance, or a missing or
-// unreadable records file.
-FitSpec ReadSpec(const std::string& path);
+// a file that cannot be read (core/input_file.hpp), invalid UTF-8, TOML
+// syntax errors, wrong types, unknown keys, a value outside its valid range
+// (core/limits.hpp), an unknown residual kind, a malformed structure, a
+// negative tolerance, or (when `check_records`) a missing or unreadable
+// records file. `check_records` is false where the spec gives only settings
+// (`batch --spec`).
+FitSpec ReadSpec(const std::string& path, bool check_records = true);
 
 // A spec with defaults for `swimfit fit --records FILE`.
 FitSpec DefaultSpec(const std::string& records_path);

@@ -135,8 +135,9 @@ std::vector<Split> SplitsAt(const std::vector<TrajectoryArc<double>>& arcs, doub
 // metres, the finish last.
 std::vector<double> SplitDistances(double distance_m, double every_m);
 
-// Throws InputError(kUsage) unless a, b and E0 are positive and finite: the
-// check every planning entry point makes before it solves anything.
+// Throws InputError(kUsage) unless a, b and E0 lie in their valid ranges
+// (core/limits.hpp): the check every planning entry point makes before it
+// solves anything.
 void ValidateParameters(const ModelParameters& p);
 
 }  // namespace swimfit

@@ -9,9 +9,9 @@
 //                   which gnuplot reads as missing)
 //     DIR/NAME.gp   the script; `cd DIR && gnuplot NAME.gp` replots it
 //     DIR/NAME.svg, DIR/NAME.png
-// The CSV and the script are written atomically; gnuplot renders to hidden
-// temporary files that are renamed over the SVG and the PNG only when it
-// succeeded, so a reader never sees half a figure.
+// All four are written to hidden temporary files and renamed into place
+// together, and only when gnuplot succeeded: a reader never sees half a
+// figure, nor a new script beside an old picture.
 #ifndef SWIMFIT_PLOTTING_GNUPLOT_HPP_
 #define SWIMFIT_PLOTTING_GNUPLOT_HPP_
 
@@ -20,6 +20,8 @@
 #include <vector>
 
 namespace swimfit {
+
+class OutputSet;
 
 // A column-oriented table. Columns may differ in length (a figure's curve and
 // its record points share one CSV).
@@ -59,11 +61,19 @@ struct RenderOptions {
 // The complete script for `figure` (what RenderFigures writes as NAME.gp).
 std::string GnuplotScript(const Figure& figure, const RenderOptions& options = {});
 
-// Renders every figure into `dir` (created if missing), with one gnuplot
-// process per core, each rendering its share of the figures in turn. Throws InputError(kOutput, path, 0, reason) when `dir`
+// Renders every figure into `dir` (created if missing) as staged files of
+// `outputs` (core/output.hpp): the CSV, the script, the SVG and the PNG of
+// every figure change together when `outputs` is committed, or not at all.
+// One gnuplot process per core renders its share of the figures in turn;
+// one that runs past the timeout (kGnuplotTimeoutSeconds, or
+// SWIMFIT_GNUPLOT_TIMEOUT seconds) is killed. Throws InputError(kOutput, path, 0, reason) when `dir`
 // cannot be created or written, when gnuplot is not installed (the message
 // says how to install it), when gnuplot fails (its own error message is
 // included) or when it leaves an empty file.
+void StageFigures(const std::vector<Figure>& figures, const std::string& dir,
+                  OutputSet& outputs, const RenderOptions& options = {});
+
+// StageFigures into a set of their own, committed at once.
 void RenderFigures(const std::vector<Figure>& figures, const std::string& dir,
                    const RenderOptions& options = {});
 

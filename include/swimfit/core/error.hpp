@@ -4,8 +4,8 @@
 // problem is not tied to one line) and the reason. The CLI turns it into one
 // message and one exit code in one place (src/cli/main.cpp); library code
 // never prints or exits.
-#ifndef SWIMFIT_IO_ERROR_HPP_
-#define SWIMFIT_IO_ERROR_HPP_
+#ifndef SWIMFIT_CORE_ERROR_HPP_
+#define SWIMFIT_CORE_ERROR_HPP_
 
 #include <stdexcept>
 #include <string>
@@ -60,7 +60,8 @@ class InputError : public std::runtime_error {
 
  private:
   static std::string Format(const std::string& file, int line, const std::string& reason) {
-    std::string where = file.empty() ? std::string("<input>") : file;
+    // An error tied to no file is about the command line.
+    std::string where = file.empty() ? std::string("<command line>") : file;
     if (line > 0) where += ":" + std::to_string(line);
     return where + ": " + reason;
   }
@@ -73,4 +74,4 @@ class InputError : public std::runtime_error {
 
 }  // namespace swimfit
 
-#endif  // SWIMFIT_IO_ERROR_HPP_
+#endif  // SWIMFIT_CORE_ERROR_HPP_
