@@ -123,20 +123,17 @@ TEST(Records, QuotedFieldsCommentsAndMinutes) {
   EXPECT_EQ(rs.Find(400.0), nullptr);
 }
 
-TEST(Records, QuotedNewlineKeepsPhysicalLineNumbers) {
-  const std::string text =
-      "distance_m,time,source\n"
-      "50,21.98,\"first line\n"
-      "# not a comment inside quotes\n"
-      "third\"\n"
-      "100,48.30,x\n"
-      "200,1:45.35,x\n";
-  const RecordSet rs = ParseRecords(text, "mem.csv");
-  ASSERT_EQ(rs.records.size(), 3u);
-  EXPECT_EQ(rs.records[0].line, 2);
-  EXPECT_EQ(rs.records[0].source, "first line\n# not a comment inside quotes\nthird");
-  EXPECT_EQ(rs.records[1].line, 5);
-  EXPECT_EQ(rs.records[2].line, 6);
+TEST(Records, AQuotedFieldIsOneLine) {
+  // Commas and doubled quotes inside quotes are data...
+  const RecordSet rs = ParseRecords(
+      "distance_m,time,athlete\n50,21.98,\"Hall Jr., Gary \"\"the Shark\"\"\"\n100,48.30,x\n",
+      "mem.csv");
+  ASSERT_EQ(rs.records.size(), 2u);
+  EXPECT_EQ(rs.records[0].athlete, "Hall Jr., Gary \"the Shark\"");
+  // ...but an unbalanced quote does not swallow the records after it.
+  ExpectRecordsError(
+      "distance_m,time,athlete\n50,21.98,\"Hall\n100,48.30,van den Hoogenband\n200,1:45.35,x\n", 2,
+      "a quoted field is not closed on this line");
 }
 
 TEST(Records, CrlfBomAndNoFinalNewline) {
@@ -346,7 +343,9 @@ TEST(RecordsErrors, FieldCount) {
 
 TEST(RecordsErrors, MalformedCsv) {
   ExpectRecordsError("distance_m,time,athlete\n50,21.98,\"x\"y\n", 2, "malformed CSV");
-  ExpectRecordsError("distance_m,time,athlete\n50,21.98,x\n100,48.30,\"open\n", 3, "never closed");
+  ExpectRecordsError("distance_m,time,athlete\n50,21.98,x\n100,48.30,\"open\n", 3,
+                     "not closed on this line");
+  ExpectRecordsError("distance_m,time,athlete\n50,21.98,x\n100,48.30,\"open", 3, "never closed");
 }
 
 TEST(RecordsErrors, BadDistance) {

@@ -15,6 +15,7 @@
 
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/input_file.hpp"
+#include "swimfit/core/limits.hpp"
 #include "swimfit/io/record_rows.hpp"
 
 namespace fs = std::filesystem;
@@ -145,17 +146,6 @@ class FileSource final : public RecordSetStream::Source {
     } catch (const InputError& e) {
       CsvError(e);
     }
-    // An unclosed quote would swallow the rest of the file into one row:
-    // past 1 MiB the row is given up and parsing restarts on the next line.
-    if (splitter_.row_open() && consumed_ - open_row_start_ > (1u << 20)) {
-      splitter_.Reset();
-      CsvError(Fail(open_row_line_, "malformed CSV: a quoted field in the row starting on this "
-                                    "line runs on for more than 1 MiB"));
-    }
-    if (!splitter_.row_open()) {
-      open_row_line_ = splitter_.line() + 1;
-      open_row_start_ = consumed_;
-    }
     if (!parser_ && !rows_.empty()) MakeParser();
     return true;
   }
@@ -247,6 +237,11 @@ class FileSource final : public RecordSetStream::Source {
         return true;
       }
       if (eof_) return false;
+      // A line never ends: stop before it fills the memory.
+      if (rest.size() > kMaxLineBytes) {
+        throw Fail(splitter_.line() + 1,
+                   fmt::format("the line is longer than the limit of {} bytes", kMaxLineBytes));
+      }
       buf_.erase(0, pos_);
       pos_ = 0;
       const std::size_t old = buf_.size();
@@ -274,8 +269,6 @@ class FileSource final : public RecordSetStream::Source {
   std::size_t pos_ = 0;
   bool eof_ = false, first_read_ = true, done_ = false, saw_text_ = false;
   CsvRowSplitter splitter_;
-  int open_row_line_ = 1;
-  std::uintmax_t open_row_start_ = 0;
   std::optional<RecordRowParser> parser_;
   std::vector<CsvRow> rows_;
   std::size_t row_ = 0;

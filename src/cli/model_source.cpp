@@ -10,50 +10,13 @@
 
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/core/error.hpp"
-#include "swimfit/core/input_file.hpp"
+#include "swimfit/io/fit_json.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"
 
 namespace fs = std::filesystem;
 
 namespace swimfit::cli {
-namespace {
-
-// model.a, model.b, model.E0 of a `swimfit fit --json` document.
-ModelParameters ReadFitJson(const std::string& path) {
-  const std::string text = ReadInputFile(path, InputKind::kSpec);
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // The line of the byte where parsing stopped.
-    int line = 1;
-    for (std::size_t i = 0; i < text.size() && i + 1 < e.byte; ++i) line += text[i] == '\n';
-    throw InputError(InputKind::kSpec, path, line,
-                     std::string("not JSON (as written by swimfit fit --json): ") + e.what());
-  }
-  ModelParameters p;
-  const auto model = doc.find("model");
-  if (model == doc.end() || !model->is_object()) {
-    throw InputError(InputKind::kSpec, path, 0,
-                     "no \"model\" object: give the JSON that `swimfit fit --json` writes");
-  }
-  auto get = [&](const char* key) {
-    const auto it = model->find(key);
-    if (it == model->end() || !it->is_number()) {
-      throw InputError(InputKind::kSpec, path, 0,
-                       fmt::format("model.{} is missing or not a number", key));
-    }
-    return it->get<double>();
-  };
-  p.a = get("a");
-  p.b = get("b");
-  p.E0 = get("E0");
-  CheckModelParameters(p, InputKind::kSpec, path, "model.");
-  return p;
-}
-
-}  // namespace
 
 void AddModelOptions(CLI::App* cmd, ModelSource& source) {
   cmd->add_option("--spec", source.spec_path, "fit spec (fits/*.toml): calibrate, then use it");
@@ -85,7 +48,7 @@ LoadedModel LoadModel(const ModelSource& s) {
     out.description = s.spec_path + " (calibrated on " + spec.records_path + ")";
     out.inputs = {spec.path, spec.records_path};
   } else if (!s.fit_path.empty()) {
-    out.model = ReadFitJson(s.fit_path);
+    out.model = ReadFitModel(s.fit_path);
     out.description = s.fit_path;
     out.inputs = {s.fit_path};
   } else {

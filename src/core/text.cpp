@@ -1,5 +1,9 @@
 #include "swimfit/core/text.hpp"
 
+#include <cctype>
+#include <charconv>
+#include <cmath>
+
 namespace swimfit {
 namespace {
 
@@ -60,6 +64,29 @@ std::string ToValidUtf8(std::string_view text, bool* replaced) {
   }
   if (replaced) *replaced = any;
   return out;
+}
+
+std::optional<double> ParseFiniteNumber(std::string_view text) {
+  if (text.empty()) return std::nullopt;
+  // from_chars accepts "inf", "nan" and "infinity": a number starts with a
+  // digit, '-' or '.'.
+  const char c = text.front() == '-' && text.size() > 1 ? text[1] : text.front();
+  if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.')) return std::nullopt;
+  double v = 0.0;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), v,
+                                 std::chars_format::general);
+  if (r.ec != std::errc() || r.ptr != text.data() + text.size() || !std::isfinite(v)) {
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::string_view TrimBlanks(std::string_view text) {
+  const char* blanks = " \t\r\n";
+  const auto b = text.find_first_not_of(blanks);
+  if (b == std::string_view::npos) return {};
+  const auto e = text.find_last_not_of(blanks);
+  return text.substr(b, e - b + 1);
 }
 
 std::string ToPrintableLine(std::string_view text) {

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <unordered_map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -18,8 +19,12 @@
 #include <utility>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/input_file.hpp"
+#include "swimfit/core/text.hpp"
+#include "swimfit/core/limits.hpp"
 #include "swimfit/io/record_rows.hpp"
 
 namespace swimfit {
@@ -157,16 +162,37 @@ std::string KnownColumnList() {
   return out;
 }
 
-std::vector<double> ParseSplits(std::string_view text, double final_time) {
-  std::vector<double> out;
+// The split times of a `splits` field: separated by ';' (each split may have
+// blanks around it, none may be empty: an empty one would re-space the
+// others), or, without any ';', by blanks.
+std::vector<std::string_view> SplitTokens(std::string_view text) {
+  std::vector<std::string_view> out;
+  if (TrimBlanks(text).empty()) return out;
+  const bool semicolons = text.find(';') != std::string_view::npos;
   std::size_t pos = 0;
-  int index = 0;
-  while (pos < text.size()) {
-    const auto sep = text.find_first_of("; \t", pos);
+  while (pos <= text.size()) {
+    const auto sep = text.find_first_of(semicolons ? ";" : " \t", pos);
     const std::string_view tok =
         text.substr(pos, sep == std::string_view::npos ? std::string_view::npos : sep - pos);
-    pos = sep == std::string_view::npos ? text.size() : sep + 1;
-    if (tok.empty()) continue;
+    pos = sep == std::string_view::npos ? text.size() + 1 : sep + 1;
+    if (semicolons) {
+      if (TrimBlanks(tok).empty()) {
+        throw std::invalid_argument("split " + std::to_string(out.size() + 1) +
+                                    " is empty (two ';' in a row, or one at an end): every split "
+                                    "must be given, or the others would be re-spaced");
+      }
+      out.push_back(TrimBlanks(tok));
+    } else if (!tok.empty()) {
+      out.push_back(tok);
+    }
+  }
+  return out;
+}
+
+std::vector<double> ParseSplits(std::string_view text, double final_time) {
+  std::vector<double> out;
+  int index = 0;
+  for (const std::string_view tok : SplitTokens(text)) {
     ++index;
     double t = 0.0;
     try {
@@ -279,6 +305,11 @@ void CsvRowSplitter::Reset() {
 
 void CsvRowSplitter::FeedLine(std::string_view phys, std::vector<CsvRow>* out) {
   ++line_;
+  if (phys.size() > kMaxLineBytes) {
+    Reset();
+    throw InputError(InputKind::kRecords, path_, line_,
+                     fmt::format("the line is longer than the limit of {} bytes", kMaxLineBytes));
+  }
   if (!row_open_) {
     const std::string_view t = Trim(phys);
     if (t.empty() || t.front() == '#') return;
@@ -296,10 +327,18 @@ void CsvRowSplitter::FeedLine(std::string_view phys, std::vector<CsvRow>* out) {
     Reset();
     throw InputError(InputKind::kRecords, path_, line_, reason);
   }
-  // An unquoted row ends at its newline; only an open quoted field keeps the
-  // row going onto the next physical line. A last line without a newline is
-  // finished by Finish().
+  // A row is one line: a quoted field may hold commas and doubled quotes but
+  // not a line break, so that a missing closing quote is caught on its own
+  // line instead of swallowing the records after it. A last line without a
+  // newline is finished by Finish().
   row_open_ = !st.row_ended;
+  const bool terminated = !phys.empty() && (phys.back() == '\n' || phys.back() == '\r');
+  if (row_open_ && terminated) {
+    Reset();
+    throw InputError(InputKind::kRecords, path_, line_,
+                     "malformed CSV: a quoted field is not closed on this line (a quote inside a "
+                     "field must be doubled; a field may not hold a line break)");
+  }
 }
 
 void CsvRowSplitter::Finish(std::vector<CsvRow>* out) {
@@ -452,6 +491,13 @@ Record RecordRowParser::Parse(const CsvRow& row) const {
       throw fail("unknown pool '" + pool +
                  "' (expected LCM for 50 m, SCM for 25 m or SCY for 25 yd)");
     }
+    // The distance column's unit must be the pool's.
+    if (yards_ && rec.pool != "SCY") {
+      throw fail("pool " + rec.pool + " is measured in metres, but the file gives distance_yd");
+    }
+    if (!yards_ && rec.pool == "SCY") {
+      throw fail("pool SCY is measured in yards, but the file gives distance_m");
+    }
   }
   const std::string splits = field(Column::kSplits);
   try {
@@ -464,6 +510,13 @@ Record RecordRowParser::Parse(const CsvRow& row) const {
 
 void ValidateRecordGroup(std::vector<Record>* group, const std::string& set,
                          const std::string& path) {
+  if (group->size() > kMaxRecordsPerSet) {
+    throw InputError(InputKind::kRecords, path, (*group)[kMaxRecordsPerSet].line,
+                     fmt::format("{} has more than {} records: a record set is one swimmer's "
+                                 "races, one per distance",
+                                 set.empty() ? std::string("the file") : "set '" + set + "'",
+                                 kMaxRecordsPerSet));
+  }
   std::stable_sort(group->begin(), group->end(),
                    [](const Record& a, const Record& b) { return a.distance_m < b.distance_m; });
   const std::string in_set = set.empty() ? std::string() : " in set '" + set + "'";
@@ -514,21 +567,20 @@ RecordSet ParseRecords(std::string_view text, const std::string& path) {
     throw fail(parser.header_line(), "no records: the file has a header but no data rows");
   }
 
-  // Group by set (in order of first appearance), sort each by distance.
-  std::vector<std::string> set_order;
-  for (const Record& r : records) {
-    if (std::find(set_order.begin(), set_order.end(), r.set) == set_order.end()) {
-      set_order.push_back(r.set);
-    }
+  // Group by set (in order of first appearance), sort each by distance: one
+  // pass with a hash map, linear in the number of rows however many sets.
+  std::unordered_map<std::string, std::size_t> group_of;
+  std::vector<std::vector<Record>> groups;
+  for (Record& r : records) {
+    const auto [it, added] = group_of.try_emplace(r.set, groups.size());
+    if (added) groups.emplace_back();
+    groups[it->second].push_back(std::move(r));
   }
   RecordSet out;
   out.path = path;
-  for (const std::string& set : set_order) {
-    std::vector<Record> group;
-    for (const Record& r : records) {
-      if (r.set == set) group.push_back(r);
-    }
-    ValidateRecordGroup(&group, set, path);
+  out.records.reserve(records.size());
+  for (std::vector<Record>& group : groups) {
+    ValidateRecordGroup(&group, group.front().set, path);
     for (Record& r : group) out.records.push_back(std::move(r));
   }
   return out;

@@ -108,6 +108,10 @@ class SpecReader {
   std::string String(const toml::node& n, const std::string& what) const {
     const auto* s = n.as_string();
     if (!s) Fail(LineOf(n), what + " must be a string, not " + TypeName(n));
+    // "\u0000" is valid TOML, but no C string or report line survives it.
+    if (s->get().find('\0') != std::string::npos) {
+      Fail(LineOf(n), what + " holds a NUL character (\\u0000)");
+    }
     return s->get();
   }
 

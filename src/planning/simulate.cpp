@@ -16,6 +16,9 @@
 
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/input_file.hpp"
+#include "swimfit/core/limits.hpp"
+#include "swimfit/core/text.hpp"
+#include "swimfit/io/record_rows.hpp"
 
 namespace swimfit {
 namespace {
@@ -41,25 +44,12 @@ std::string Lower(std::string s) {
   throw InputError(InputKind::kProfile, file, line, reason);
 }
 
-// A number, all of the field, finite.
-double ParseNumber(const std::string& field, const std::string& file, int line, const char* what) {
-  const std::string t = Trim(field);
-  errno = 0;
-  char* end = nullptr;
-  const double v = t.empty() ? 0.0 : std::strtod(t.c_str(), &end);
-  if (t.empty() || end != t.c_str() + t.size() || errno == ERANGE || !std::isfinite(v)) {
-    Fail(file, line, fmt::format("{} '{}' is not a number", what, t));
-  }
-  return v;
-}
-
-std::vector<std::string> SplitFields(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream s(line);
-  std::string field;
-  while (std::getline(s, field, ',')) out.push_back(field);
-  if (!line.empty() && line.back() == ',') out.push_back("");
-  return out;
+// A number, all of the field (blanks around it allowed), finite.
+double ParseNumber(std::string_view field, const std::string& file, int line, const char* what) {
+  const std::string_view t = TrimBlanks(field);
+  const std::optional<double> v = ParseFiniteNumber(t);
+  if (!v) Fail(file, line, fmt::format("{} '{}' is not a number", what, ToPrintableLine(t)));
+  return *v;
 }
 
 // The shape of a named strategy as a speed law with one free speed V1: the
@@ -132,25 +122,36 @@ std::string StrategyName(StrategyKind kind) {
 Strategy ParseProfile(std::string_view text, const std::string& path) {
   Strategy s;
   s.source = path;
-  std::istringstream in{std::string(text)};
-  std::string raw;
-  int line = 0;
   bool have_header = false;
   bool by_time = true;
   std::vector<std::pair<double, double>> rows;
   std::vector<int> row_lines;
-  while (std::getline(in, raw)) {
-    ++line;
-    if (!raw.empty() && raw.back() == '\r') raw.pop_back();
-    const std::string trimmed = Trim(raw);
-    if (trimmed.empty() || trimmed[0] == '#') continue;
-    const std::vector<std::string> fields = SplitFields(trimmed);
+  // The record files' CSV layer (libcsv, RFC 4180): a BOM, any line ends,
+  // quoted fields and comment lines are read as they are in records.
+  std::vector<CsvRow> csv;
+  try {
+    CsvRowSplitter splitter(path);
+    text = StripByteOrderMark(text);
+    std::size_t pos = 0;
+    for (std::string_view l; !(l = NextPhysicalLine(text, &pos)).empty();) {
+      splitter.FeedLine(l, &csv);
+    }
+    splitter.Finish(&csv);
+  } catch (const InputError& e) {
+    Fail(path, e.line(), e.reason());
+  }
+  for (const CsvRow& row : csv) {
+    const int line = row.line;
+    const std::vector<std::string>& fields = row.fields;
     if (!have_header) {
+      std::string shown;
+      for (std::size_t i = 0; i < fields.size(); ++i) shown += (i ? "," : "") + fields[i];
+      shown = ToPrintableLine(shown);
       if (fields.size() != 2) {
         Fail(path, line,
              "the header must be 't,u' (time -> force) or 'distance_m,speed' (distance -> "
              "target speed), got '" +
-                 trimmed + "'");
+                 shown + "'");
       }
       const std::string c0 = Lower(Trim(fields[0])), c1 = Lower(Trim(fields[1]));
       if ((c0 == "t" || c0 == "time" || c0 == "t_s") && c1 == "u") {
@@ -160,7 +161,7 @@ Strategy ParseProfile(std::string_view text, const std::string& path) {
         by_time = false;
       } else {
         Fail(path, line,
-             "unknown header '" + trimmed +
+             "unknown header '" + shown +
                  "': want 't,u' (time -> force) or 'distance_m,speed' (distance -> target speed)");
       }
       have_header = true;

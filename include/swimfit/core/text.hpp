@@ -5,6 +5,7 @@
 #define SWIMFIT_CORE_TEXT_HPP_
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -23,6 +24,14 @@ inline bool IsValidUtf8(std::string_view text) {
 // as the Unicode standard's "maximal subpart" practice for single bytes).
 // Sets *replaced (when given) to whether anything was replaced.
 std::string ToValidUtf8(std::string_view text, bool* replaced = nullptr);
+
+// A decimal number that is all of `text`: an optional '-', digits, an
+// optional fraction and exponent ("1.5", "-2", "3e-2"). No blanks, no '+',
+// no hex, no inf or nan: std::nullopt for anything else or an overflow.
+std::optional<double> ParseFiniteNumber(std::string_view text);
+
+// `text` without leading and trailing blanks (space, tab, CR, LF).
+std::string_view TrimBlanks(std::string_view text);
 
 // `text` as one printable line: valid UTF-8, each control character (C0,
 // DEL) replaced by a space. For comments and one-line labels.

@@ -26,9 +26,10 @@ struct CsvRow {
   std::vector<std::string> fields;
 };
 
-// Splits physical lines into RFC 4180 rows (libcsv, strict). Comment lines
-// ('#' first non-blank) and blank lines are skipped between rows; inside a
-// quoted field that spans lines they are data.
+// Splits physical lines into RFC 4180 rows (libcsv, strict), one row per
+// line: a quoted field still open at the end of a line is an error on that
+// line. Comment lines ('#' first non-blank) and blank lines are skipped.
+// Lines longer than kMaxLineBytes are an error.
 class CsvRowSplitter {
  public:
   explicit CsvRowSplitter(std::string path);
@@ -43,7 +44,8 @@ class CsvRowSplitter {
   void FeedLine(std::string_view line, std::vector<CsvRow>* out);
   // Ends the input; throws if a quoted field was never closed.
   void Finish(std::vector<CsvRow>* out);
-  // True while a row has started but not ended (a quoted field spans lines).
+  // True while a row has started but not ended (only on a last line without
+  // a line break, until Finish()).
   bool row_open() const { return row_open_; }
   // Physical lines fed so far.
   int line() const { return line_; }

@@ -3,15 +3,18 @@
 // CSV with a header row. Required columns: distance_m (or distance_yd, which
 // is converted at 0.9144 m/yd), time (seconds such as
 // "48.30", or "m:ss.hh" such as "1:45.35", or "h:mm:ss.hh"). Optional
-// provenance columns: athlete, stroke, sex, pool (LCM, SCM, SCY), competition,
-// date, source, set (a record-set id for batch files), splits (cumulative
-// split times separated by ';' or spaces, e.g. "24.23;50.12;1:16.30").
+// provenance columns: athlete, stroke, sex, pool (LCM, SCM, SCY: LCM and SCM
+// go with distance_m, SCY with distance_yd), competition, date, source, set (a
+// record-set id for batch files), splits (cumulative split times separated by
+// ';', none of them empty, or by blanks, e.g. "24.23;50.12;1:16.30").
 // Column names are case-insensitive. Lines whose first non-blank character is
-// '#' are comments; blank lines are ignored (both only between rows: inside a
-// quoted field they are data). Quoted fields follow RFC 4180 (parsed with
-// libcsv), so "Gary Hall Jr., Anthony Ervin" is one field. Every record keeps
-// the physical line it starts on, and every error names its line. Splits must
-// increase; the last may equal the final time but not exceed it.
+// '#' are comments; blank lines are ignored. Quoted fields follow RFC 4180
+// (parsed with libcsv), so "Gary Hall Jr., Anthony Ervin" is one field, but a
+// record is one line: a quoted field may not hold a line break, so that an
+// unbalanced quote is reported on its line instead of swallowing the records
+// after it. Lines are at most kMaxLineBytes (core/limits.hpp). Every error
+// names its line. Splits must increase; the last may equal the final time
+// but not exceed it.
 #ifndef SWIMFIT_IO_RECORDS_HPP_
 #define SWIMFIT_IO_RECORDS_HPP_
 

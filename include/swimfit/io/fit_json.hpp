@@ -1,0 +1,25 @@
+// Reading back the model of a fit: the JSON that `swimfit fit --json` writes
+// (README, "JSON"), for `plan --fit` and `simulate --fit`.
+#ifndef SWIMFIT_IO_FIT_JSON_HPP_
+#define SWIMFIT_IO_FIT_JSON_HPP_
+
+#include <string>
+#include <string_view>
+
+#include "swimfit/control/optimal.hpp"
+
+namespace swimfit {
+
+// model.a, model.b and model.E0 of the document `text` (`path` names it in
+// errors). Throws InputError(kSpec, path, line, reason) when the text is not
+// JSON (line of the byte where parsing stopped), a number overflows, there is
+// no "model" object, a value is missing or not a number, or a value lies
+// outside its valid range (CheckModelParameters).
+ModelParameters ParseFitModel(std::string_view text, const std::string& path);
+
+// The same from the file `path` (read by core/input_file.hpp).
+ModelParameters ReadFitModel(const std::string& path);
+
+}  // namespace swimfit
+
+#endif  // SWIMFIT_IO_FIT_JSON_HPP_
