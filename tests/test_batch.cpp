@@ -404,7 +404,7 @@ TEST(BatchCli, ExitCodeTenWhenASetFailsAndSummaryOnStderr) {
       "b.csv", "set,distance_m,time\ns,50,21.98\ns,100,48.30\ns,200,105.35\nt,50,21.98\n");
   const RunResult r = RunCliLine("batch " + path);
   EXPECT_EQ(r.exit_code, kExitBatchFailures) << r.err;
-  EXPECT_NE(r.err.find("2 sets read, 1 fitted, 1 failed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("2 read = 1 fitted + 1 failed + 0 skipped"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find('\r'), std::string::npos) << "progress bar when stderr is not a terminal";
   EXPECT_EQ(Lines(r.out).size(), 3u) << r.out;
 

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <deque>
@@ -78,7 +79,9 @@ namespace {
 // One record file, read in chunks of 1 MiB.
 class FileSource final : public RecordSetStream::Source {
  public:
-  explicit FileSource(std::string path) : path_(std::move(path)), splitter_(path_) {
+  // `id_prefix` goes before every set id ("FILE/" in a directory).
+  explicit FileSource(std::string path, std::string id_prefix = "")
+      : path_(std::move(path)), id_prefix_(std::move(id_prefix)), splitter_(path_) {
     file_ = OpenInputStream(path_, InputKind::kRecords);
     struct stat st;
     if (fstat(fileno(file_.get()), &st) == 0) total_ = st.st_size;
@@ -201,7 +204,7 @@ class FileSource final : public RecordSetStream::Source {
 
   void Close(std::deque<BatchItem>* ready) {
     BatchItem item;
-    item.id = id_;
+    item.id = parser_->has_set_column() ? id_prefix_ + id_ : id_;
     item.first_line = first_line_;
     if (error_.empty()) {
       try {
@@ -263,6 +266,7 @@ class FileSource final : public RecordSetStream::Source {
 
   static constexpr std::size_t kChunk = 1 << 20;
   std::string path_;
+  std::string id_prefix_;
   InputStream file_;  // closed on every path, a throwing constructor too
   std::uintmax_t total_ = 0, consumed_ = 0;
   std::string buf_;
@@ -282,14 +286,33 @@ class FileSource final : public RecordSetStream::Source {
   SeenIds seen_;
 };
 
-// A directory of record files, each read whole.
+// True for a name ending in ".csv" in any case ("a.CSV" too).
+bool HasCsvExtension(const fs::path& p) {
+  std::string ext = p.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".csv";
+}
+
+// A directory of record files, each streamed by a FileSource of its own, so
+// that a bad set fails alone, as in a single file. Every entry is accounted
+// for: a *.csv entry (any case) is an input and gets its rows, fitted or
+// failed (a dangling link, a FIFO or a subdirectory named *.csv fails with
+// its reason); every other entry is skipped with its reason.
 class DirectorySource final : public RecordSetStream::Source {
  public:
-  explicit DirectorySource(const std::string& dir) {
+  DirectorySource(const std::string& dir, std::vector<SkippedEntry>* skipped) {
     std::error_code ec;
     for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-      if (it->path().extension() == ".csv" && it->is_regular_file(ec)) {
-        files_.push_back(it->path().string());
+      const fs::path& p = it->path();
+      std::error_code type_ec;
+      if (HasCsvExtension(p)) {
+        files_.push_back(p.string());
+        // Listed now, before any output opens: no output may replace it.
+        MarkAsInput(p.string());
+      } else if (it->is_directory(type_ec)) {
+        skipped->push_back({p.string(), "a directory (batch does not look into subdirectories)"});
+      } else {
+        skipped->push_back({p.string(), "not a record file (its name does not end in .csv)"});
       }
     }
     if (ec) {
@@ -299,34 +322,30 @@ class DirectorySource final : public RecordSetStream::Source {
       throw InputError(InputKind::kRecords, dir, 0, "the directory holds no *.csv record files");
     }
     std::sort(files_.begin(), files_.end());
+    std::sort(skipped->begin(), skipped->end(),
+              [](const SkippedEntry& x, const SkippedEntry& y) { return x.path < y.path; });
   }
 
   bool Fill(std::deque<BatchItem>* ready) override {
-    if (next_ >= files_.size()) return false;
-    const std::string& path = files_[next_++];
-    const std::string name = FileName(path);
-    try {
-      RecordSet all = ReadRecords(path);
-      // ReadRecords groups the records by set, so each set is one run.
-      for (std::size_t i = 0; i < all.records.size();) {
-        std::size_t j = i;
-        while (j < all.records.size() && all.records[j].set == all.records[i].set) ++j;
-        BatchItem item;
-        const std::string& set = all.records[i].set;
-        item.id = set.empty() ? name : name + "/" + set;
-        item.records.path = path;
-        item.records.records.assign(std::make_move_iterator(all.records.begin() + i),
-                                    std::make_move_iterator(all.records.begin() + j));
-        ready->push_back(std::move(item));
-        i = j;
+    while (true) {
+      if (current_) {
+        try {
+          if (current_->Fill(ready)) return true;
+        } catch (const InputError& e) {
+          // The rest of this file cannot be read: one failed row for it.
+          Fail(e, ready);
+        }
+        current_.reset();
       }
-    } catch (const InputError& e) {
-      BatchItem item;
-      item.id = name;
-      item.error = e.what();
-      ready->push_back(std::move(item));
+      if (next_ >= files_.size()) return false;
+      const std::string& path = files_[next_++];
+      try {
+        current_ = std::make_unique<FileSource>(path, FileName(path) + "/");
+      } catch (const InputError& e) {
+        Fail(e, ready);
+        return true;
+      }
     }
-    return true;
   }
 
   double fraction() const override {
@@ -334,8 +353,16 @@ class DirectorySource final : public RecordSetStream::Source {
   }
 
  private:
+  void Fail(const InputError& e, std::deque<BatchItem>* ready) const {
+    BatchItem item;
+    item.id = FileName(files_[next_ - 1]);
+    item.error = e.what();
+    ready->push_back(std::move(item));
+  }
+
   std::vector<std::string> files_;
   std::size_t next_ = 0;
+  std::unique_ptr<FileSource> current_;
 };
 
 }  // namespace
@@ -343,7 +370,7 @@ class DirectorySource final : public RecordSetStream::Source {
 RecordSetStream::RecordSetStream(const std::string& path) : path_(path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
-    source_ = std::make_unique<DirectorySource>(path);
+    source_ = std::make_unique<DirectorySource>(path, &skipped_);
   } else {
     source_ = std::make_unique<FileSource>(path);
   }

@@ -22,6 +22,7 @@
 #include "swimfit/control/structure.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/output.hpp"
+#include "swimfit/core/text.hpp"
 #include "swimfit/io/spec.hpp"
 #include "uncertainty_options.hpp"
 
@@ -151,13 +152,17 @@ int RunBatchCommand(const BatchCliOptions& o) {
   }
   bar.Finish();
   if (file) file->Commit();
-  std::fprintf(stderr,
-               "swimfit batch: %zu sets read, %zu fitted, %zu failed in %.2f s (%.0f sets/s, %d "
-               "threads)\n",
-               summary.read, summary.fitted, summary.failed, summary.seconds,
-               summary.seconds > 0 ? summary.read / summary.seconds : 0.0,
-               options.threads > 0 ? options.threads
-                                   : static_cast<int>(std::thread::hardware_concurrency()));
+  // Every entry of the input is accounted for: read = fitted + failed + skipped.
+  const std::vector<SkippedEntry>& skipped = input.skipped();
+  std::string text = fmt::format(
+      "swimfit batch: {} read = {} fitted + {} failed + {} skipped, in {:.2f} s ({:.0f} sets/s, "
+      "{} threads)\n",
+      summary.read + skipped.size(), summary.fitted, summary.failed, skipped.size(),
+      summary.seconds, summary.seconds > 0 ? summary.read / summary.seconds : 0.0,
+      options.threads > 0 ? options.threads
+                          : static_cast<int>(std::thread::hardware_concurrency()));
+  for (const SkippedEntry& e : skipped) text += "  skipped " + e.path + ": " + e.reason + "\n";
+  std::fputs(ToPrintableText(text).c_str(), stderr);
   return summary.failed > 0 ? kExitBatchFailures : kExitOk;
 }
 

@@ -9,9 +9,12 @@
 //    keeps a 64-bit hash per set id: 16 bytes per set, the only memory
 //    that grows with the input (16 MB at 10^6 sets);
 //  * one record file without a `set` column: one set, named after the file;
-//  * a directory: every *.csv file in it (by name; not recursive) is read
-//    whole with ReadRecords(); a file is one set named after the file, or,
-//    with a `set` column, one set per id named "FILE/ID".
+//  * a directory: every entry named *.csv (any case; not recursive) is
+//    streamed as one record file: a file is one set named after the file,
+//    or, with a `set` column, one set per id named "FILE/ID", and a bad set
+//    fails alone. An entry named *.csv that cannot be read (a dangling link,
+//    a FIFO, a subdirectory) is one failed set. Every other entry is skipped
+//    and listed in skipped(), with the reason.
 //
 // What fails where:
 //  * whole-input problems (unreadable file or directory, bad header) throw
@@ -38,6 +41,12 @@
 
 namespace swimfit {
 
+// A directory entry a batch did not read, and why.
+struct SkippedEntry {
+  std::string path;
+  std::string reason;
+};
+
 // One record set of a batch input, or why it cannot be fitted.
 struct BatchItem {
   std::size_t index = 0;  // 0-based position in the input
@@ -62,12 +71,15 @@ class RecordSetStream {
   // files for a directory.
   double fraction() const;
   const std::string& path() const { return path_; }
+  // Directory entries not read (empty for a file input).
+  const std::vector<SkippedEntry>& skipped() const { return skipped_; }
 
   class Source;  // implementation
 
  private:
   std::string path_;
   std::unique_ptr<Source> source_;
+  std::vector<SkippedEntry> skipped_;
   std::deque<BatchItem> ready_;  // sets read but not yet taken
   std::size_t next_index_ = 0;
 };
