@@ -2,10 +2,15 @@
 // the tool, or cost the user a file. Each test is one class of defect; the
 // cases inside it are the instances a user or an attacker would try.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/stat.h>
 
 #include <filesystem>
+#include <algorithm>
 #include <cstdio>
+#include <functional>
+#include <sstream>
+#include <utility>
 #include <fstream>
 #include <string>
 #include <string_view>
@@ -16,6 +21,7 @@
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/input_file.hpp"
 #include "swimfit/core/output.hpp"
+#include "swimfit/batch/record_stream.hpp"
 #include "swimfit/plotting/gnuplot.hpp"
 
 namespace swimfit {
@@ -158,6 +164,477 @@ TEST(GnuplotSafety, HostileFileNamesRunNothing) {
       EXPECT_NE(fs::path(file).filename(), "PWNED") << "a command ran for: " << name;
     }
   }
+}
+
+// ---------------------------------------------------------------------------
+// Crashes become errors with their exit codes.
+
+const std::string kSydney = "records/sydney2000_men_freestyle_lcm.csv";
+
+TEST(CrashSafety, AFailedCeresSolveIsASolverError) {
+  const RunResult r =
+      RunCli({"fit", "--records", kSydney, "--drag", "0.47", "--residual", "time"});
+  ExpectUserError(r, kExitSolverFailure, kSydney, "stage 2 for");
+  // Ceres' own log lines stay silent: the one message is swimfit's.
+  EXPECT_EQ(r.err.find("trust_region"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.rfind("swimfit: error: ", 0), 0u) << r.err;
+}
+
+TEST(CrashSafety, GridStepsOutsideTheIntervalAreSpecErrors) {
+  TempDir dir;
+  const std::string spec = ReadFile(kRepo + "/fits/wang2006.toml");
+  const auto with_step = [&](const std::string& step) {
+    std::string text = spec;
+    const std::string from = "grid_step = 1.0";
+    text.replace(text.find(from), from.size(), "grid_step = " + step);
+    const std::string rec = "\"../records/";
+    text.replace(text.find(rec), rec.size(), "\"" + kRepo + "/records/");
+    return dir.Write("g" + std::to_string(std::hash<std::string>{}(step)) + ".toml", text);
+  };
+  const std::string big = with_step("1000");
+  ExpectUserError(RunCli({"fit", big}), kExitBadSpec, big, "leaves no grid point");
+  for (const char* tiny : {"1e-12", "1e-300", "-1", "0"}) {
+    const std::string path = with_step(tiny);
+    const RunResult r = RunCli({"fit", path});
+    EXPECT_EQ(r.exit_code, kExitBadSpec) << tiny << "\n" << Describe(r);
+    EXPECT_NE(r.err.find("stage2.grid_step"), std::string::npos) << r.err;
+  }
+}
+
+TEST(CrashSafety, InvalidUtf8BecomesValidJsonAndSaysSo) {
+  TempDir dir;
+  const std::string records = dir.Write(
+      "latin1.csv", "distance_m,time,athlete\n50,21.98,M\xfcller\n100,48.30,M\xfcller\n"
+                    "200,1:45.35,M\xfcller\n");
+  const RunResult text = RunCli({"fit", "--records", records});
+  EXPECT_EQ(text.exit_code, 0) << Describe(text);
+  const RunResult json = RunCli({"fit", "--records", records, "--json"});
+  ASSERT_EQ(json.exit_code, 0) << Describe(json);
+  EXPECT_TRUE(IsValidUtf8(json.out));
+  EXPECT_NE(json.out.find("\"invalid_utf8_replaced\": true"), std::string::npos);
+  EXPECT_NE(json.out.find("M\xef\xbf\xbdller"), std::string::npos);
+  // A batch set id and a failing set's reason, in JSON lines.
+  const std::string batch = dir.Write(
+      "batch.csv", "set,distance_m,time\nM\xfcller,50,21.98\nM\xfcller,100,48.30\n"
+                   "M\xfcller,200,1:45.35\nbad\xff,50,21.98\nbad\xff,100,x\n");
+  const fs::path out = dir.path() / "out.jsonl";
+  const RunResult r = RunCli({"batch", batch, "--format", "jsonl", "--out", out.string()});
+  EXPECT_EQ(r.exit_code, kExitBatchFailures) << Describe(r);
+  const std::string rows = ReadFile(out);
+  EXPECT_TRUE(IsValidUtf8(rows));
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 2) << rows;
+  EXPECT_EQ(Tree(dir.path()).size(), 3u) << "a temporary was left";
+}
+
+TEST(CrashSafety, SynthesizeRejectsBadOptions) {
+  for (const std::vector<std::string>& args :
+       std::vector<std::vector<std::string>>{{"synthesize", "3", "--distances", "-50,100"},
+                                             {"synthesize", "3", "--distances", "0,100"},
+                                             {"synthesize", "3", "--distances", "100,100"},
+                                             {"synthesize", "3", "--drag", "1e300"},
+                                             {"synthesize", "3", "--noise", "-1"},
+                                             {"synthesize", "-1"},
+                                             {"synthesize", "0"}}) {
+    const RunResult r = RunCli(args);
+    EXPECT_EQ(r.exit_code, kExitUsage) << Describe(r);
+    EXPECT_EQ(r.out, "");
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Out-of-range values are user errors (2 on the command line, 4 in a file).
+
+TEST(RangeSafety, ModelParametersOutOfRange) {
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {"plan", "--b", "1.8", "--E0", "1e-300", "--distance", "100"},
+           {"plan", "--a", "1e12", "--b", "1.8", "--E0", "100", "--distance", "100"},
+           {"simulate", "--a", "1e12", "--b", "1.8", "--E0", "100", "--distance", "100",
+            "--strategy", "even"},
+           {"simulate", "--b", "1.8", "--E0", "1e-300", "--distance", "100", "--strategy",
+            "even"},
+           {"plan", "--b", "1e9", "--E0", "100", "--distance", "100"},
+           {"plan", "--b", "1.8", "--E0", "100", "--distance", "1e8"},
+           {"simulate", "--b", "1.8", "--E0", "100", "--distance", "1e9", "--strategy", "even"},
+           {"plan", "--b", "1.8", "--E0", "100", "--distance", "100", "--resolution", "-1"},
+           {"fit", "--records", kSydney, "--drag", "0"},
+           {"batch", kSydney, "--chunk", "-1"},
+           {"batch", kSydney, "--threads", "-3"},
+       }) {
+    const RunResult r = RunCli(args);
+    EXPECT_EQ(r.exit_code, kExitUsage) << ::testing::PrintToString(args) << "\n" << Describe(r);
+    EXPECT_NE(r.err.find("swimfit: error: <command line>: "), std::string::npos) << r.err;
+  }
+}
+
+TEST(RangeSafety, FitFileValuesOutOfRange) {
+  TempDir dir;
+  const RunResult fit = RunCli({"fit", "fits/wang2006.toml", "--json"});
+  ASSERT_EQ(fit.exit_code, 0);
+  for (const std::string bad : {"1e400", "-5", "1e-300", "\"x\""}) {
+    std::string text = fit.out;
+    const std::string key = "\"E0\": ";
+    const std::size_t at = text.find(key, text.find("\"model\": {")) + key.size();
+    text.replace(at, text.find_first_of(",\n}", at) - at, bad);
+    const std::string path = dir.Write("fit.json", text);
+    const RunResult r = RunCli({"plan", "--fit", path, "--distance", "100"});
+    ExpectUserError(r, kExitBadSpec, path, bad == "1e400" ? "number overflow" : "model.E0");
+  }
+}
+
+TEST(RangeSafety, LongRacesAreBoundedWork) {
+  // The longest race in range, without and with a trajectory.
+  const RunResult plan = RunCli({"plan", "--b", "1.8", "--E0", "100", "--distance", "25000"});
+  EXPECT_EQ(plan.exit_code, 0) << Describe(plan);
+  const RunResult fine = RunCli({"plan", "--b", "1.8", "--E0", "100", "--distance", "25000",
+                                 "--resolution", "0.000001", "--json"});
+  EXPECT_EQ(fine.exit_code, kExitUsage) << Describe(fine);
+  const RunResult sim = RunCli(
+      {"simulate", "--b", "1.8", "--E0", "100", "--distance", "25000", "--strategy", "even"});
+  EXPECT_EQ(sim.exit_code, 0) << Describe(sim);
+}
+
+TEST(RangeSafety, StructuresHaveAtMostEightArcs) {
+  TempDir dir;
+  const std::string spec = dir.Write(
+      "s.toml", "records = \"" + kRepo + "/" + kSydney +
+                    "\"\n[stage2]\ncandidates = [\"1,0,1,0,1,0,1,0,1,0,1,0,1,0,1,0\"]\n");
+  ExpectUserError(RunCli({"fit", spec}), kExitBadSpec, spec + ":3", "at most 8");
+}
+
+// ---------------------------------------------------------------------------
+// No input is overwritten, no output is left half-written.
+
+TEST(OutputSafety, NoCommandOverwritesAnInput) {
+  TempDir dir;
+  const std::string sydney = ReadFile(kRepo + "/" + kSydney);
+  // batch DIR --out DIR/a.csv
+  const fs::path in = dir.path() / "in";
+  fs::create_directory(in);
+  WriteFile(in / "a.csv", sydney);
+  RunResult r = RunCli({"batch", in.string(), "--out", (in / "a.csv").string()});
+  ExpectUserError(r, kExitOutput, (in / "a.csv").string(), "input");
+  EXPECT_EQ(ReadFile(in / "a.csv"), sydney);
+  // fit --records DIR/fit.csv --plots DIR: the records are named as a figure.
+  const std::string fit_csv = dir.Write("fit.csv", sydney);
+  r = RunCli({"fit", "--records", fit_csv, "--plots", dir.path().string()});
+  ExpectUserError(r, kExitOutput, fit_csv, "input");
+  EXPECT_EQ(ReadFile(fit_csv), sydney);
+  // fit --out DIR where the records are DIR/report.txt.
+  const std::string report = dir.Write("report.txt", sydney);
+  r = RunCli({"fit", "--records", report, "--out", dir.path().string()});
+  ExpectUserError(r, kExitOutput, report, "input");
+  // plan --plots with the fit JSON named plan.csv; simulate --csv over the profile.
+  const RunResult json = RunCli({"fit", "fits/wang2006.toml", "--json"});
+  const std::string plan_csv = dir.Write("plan.csv", json.out);
+  r = RunCli({"plan", "--fit", plan_csv, "--distance", "100", "--plots", dir.path().string()});
+  ExpectUserError(r, kExitOutput, plan_csv, "input");
+  EXPECT_EQ(ReadFile(plan_csv), json.out);
+  const std::string profile = dir.Write("profile.csv", "t,u\n0,1\n");
+  r = RunCli({"simulate", "--b", "1.8", "--E0", "100", "--distance", "50", "--strategy",
+              "profile", "--profile", profile, "--csv", profile});
+  ExpectUserError(r, kExitOutput, profile, "input");
+  EXPECT_EQ(ReadFile(profile), "t,u\n0,1\n");
+  // Nothing else was created.
+  for (const auto& name : Tree(dir.path())) {
+    EXPECT_NE(name.front(), '.') << "temporary left: " << name;
+  }
+}
+
+TEST(OutputSafety, AFailedSetKeepsTheOldFiles) {
+  TempDir dir;
+  WriteFile(dir.path() / "report.txt", "old report");
+  fs::create_directory(dir.path() / "fit.json");  // the second file cannot be written
+  const RunResult r = RunCli({"fit", "fits/wang2006.toml", "--out", dir.path().string()});
+  EXPECT_EQ(r.exit_code, kExitOutput) << Describe(r);
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(ReadFile(dir.path() / "report.txt"), "old report");
+  EXPECT_EQ(Tree(dir.path()).size(), 2u) << ::testing::PrintToString(Tree(dir.path()));
+  // Figures are a set too: gnuplot fails, the old figures stay, no new script.
+  const fs::path figs = dir.path() / "figs";
+  ASSERT_EQ(RunCli({"plot", "fits/wang2006.toml", "--out", figs.string()}).exit_code, 0);
+  const std::string old_png = ReadFile(figs / "fit.png");
+  fs::remove(figs / "fit.gp");
+  const RunResult bad = RunCliLine("plot fits/wang2006.toml --out " + Quote(figs.string()),
+                                   "SWIMFIT_GNUPLOT=/bin/false");
+  EXPECT_EQ(bad.exit_code, kExitOutput) << Describe(bad);
+  EXPECT_EQ(ReadFile(figs / "fit.png"), old_png);
+  EXPECT_FALSE(fs::exists(figs / "fit.gp"));
+  for (const auto& name : Tree(figs)) EXPECT_NE(name.front(), '.') << "temporary: " << name;
+}
+
+TEST(OutputSafety, WriteErrorsOnStdoutAreOutputErrors) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full here";
+  for (const std::string& args : std::vector<std::string>{
+           "fit fits/wang2006.toml", "fit fits/wang2006.toml --json",
+        "plan --b 1.8 --E0 100 --distance 100", "plan --b 1.8 --E0 100 --distance 100 --json",
+        "simulate --b 1.8 --E0 100 --distance 100 --strategy even", "check fits/wang2006.toml",
+        "synthesize 10", "batch " + kSydney}) {
+    // The inner redirection wins over RunShell's capture of stdout.
+    const RunResult r =
+        RunShell("cd " + Quote(kRepo) + " && { " + Quote(SWIMFIT_CLI) + " " + args + " > /dev/full; }");
+    EXPECT_EQ(r.exit_code, kExitOutput) << args << "\n" << Describe(r);
+    EXPECT_NE(r.err.find("<stdout>"), std::string::npos) << r.err;
+  }
+}
+
+TEST(OutputSafety, OutputOptionsMayNotBeEmpty) {
+  for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+           {"fit", "fits/wang2006.toml", "--out", ""},
+           {"fit", "fits/wang2006.toml", "--plots", ""},
+           {"plan", "--b", "1.8", "--E0", "100", "--distance", "100", "--csv", ""},
+           {"batch", kSydney, "--out", ""},
+           {"synthesize", "3", "--out", ""}}) {
+    const RunResult r = RunCli(args);
+    EXPECT_EQ(r.exit_code, kExitOutput) << ::testing::PrintToString(args) << Describe(r);
+    EXPECT_NE(r.err.find("empty"), std::string::npos) << r.err;
+  }
+}
+
+TEST(OutputSafety, ConcurrentBatchRunsDoNotCorruptTheirTarget) {
+  TempDir dir;
+  const std::string input = (dir.path() / "in.csv").string();
+  ASSERT_EQ(RunCli({"synthesize", "400", "--out", input}).exit_code, 0);
+  const std::string out = (dir.path() / "out.csv").string();
+  const std::string one = Quote(SWIMFIT_CLI) + " batch " + Quote(input) + " --out " + Quote(out);
+  const RunResult r = RunShell("(" + one + " & " + one + " & wait)");
+  EXPECT_EQ(r.exit_code, 0) << Describe(r);
+  const std::string rows = ReadFile(out);
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 401) << "a header and 400 rows";
+  EXPECT_EQ(Tree(dir.path()).size(), 2u) << ::testing::PrintToString(Tree(dir.path()));
+}
+
+// True while process `pid` runs (a zombie, killed but not yet reaped by
+// whoever inherited it, does not).
+bool Running(int pid) {
+  const std::string stat = ReadFile("/proc/" + std::to_string(pid) + "/stat");
+  const std::size_t paren = stat.rfind(')');
+  return paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] != 'Z';
+}
+
+// A gnuplot that never finishes, and prints its pid.
+std::string WriteSlowGnuplot(const TempDir& dir) {
+  const std::string path =
+      dir.Write("slow-gnuplot", "#!/bin/sh\necho $$ >> " + Quote((dir.path() / "pids").string()) +
+                                    "\nexec sleep 600\n");
+  fs::permissions(path, fs::perms::owner_all);
+  return path;
+}
+
+TEST(OutputSafety, AHungGnuplotIsStoppedAtItsTimeout) {
+  TempDir dir;
+  const std::string gnuplot = WriteSlowGnuplot(dir);
+  const fs::path figs = dir.path() / "figs";
+  const RunResult r =
+      RunCliLine("plot fits/wang2006.toml --out " + Quote(figs.string()),
+                 "SWIMFIT_GNUPLOT=" + Quote(gnuplot) + " SWIMFIT_GNUPLOT_TIMEOUT=0.5");
+  EXPECT_EQ(r.exit_code, kExitOutput) << Describe(r);
+  EXPECT_NE(r.err.find("did not finish within 0.5 s"), std::string::npos) << r.err;
+  EXPECT_TRUE(Tree(figs).empty()) << ::testing::PrintToString(Tree(figs));
+  std::istringstream pids(ReadFile(dir.path() / "pids"));
+  for (int pid; pids >> pid;) EXPECT_FALSE(Running(pid)) << "gnuplot " << pid << " still runs";
+}
+
+TEST(OutputSafety, AnInterruptLeavesNoTemporaryAndNoChild) {
+  TempDir dir;
+  // During gnuplot: SIGTERM kills the child and removes every temporary.
+  const std::string gnuplot = WriteSlowGnuplot(dir);
+  const fs::path figs = dir.path() / "figs";
+  const RunResult r = RunShell("cd " + Quote(kRepo) + " && (SWIMFIT_GNUPLOT=" + Quote(gnuplot) +
+                               " " + Quote(SWIMFIT_CLI) + " plot fits/wang2006.toml --out " +
+                               Quote(figs.string()) +
+                               " & p=$!; sleep 1.5; kill -TERM $p; wait $p; echo $?)");
+  EXPECT_EQ(r.out, "143\n") << Describe(r);  // 128 + SIGTERM: died by the signal
+  EXPECT_TRUE(Tree(figs).empty()) << ::testing::PrintToString(Tree(figs));
+  std::istringstream pids(ReadFile(dir.path() / "pids"));
+  int count = 0;
+  for (int pid; pids >> pid; ++count) EXPECT_FALSE(Running(pid)) << "gnuplot " << pid;
+  EXPECT_GT(count, 0) << "gnuplot never started";
+  // During a batch: the old result stays, no temporary is left.
+  const std::string input = (dir.path() / "in.csv").string();
+  ASSERT_EQ(RunCli({"synthesize", "20000", "--out", input}).exit_code, 0);
+  const fs::path out = dir.path() / "out" / "fits.csv";
+  fs::create_directory(out.parent_path());
+  WriteFile(out, "old result\n");
+  const RunResult b = RunShell("(" + Quote(SWIMFIT_CLI) + " batch " + Quote(input) + " --out " +
+                               Quote(out.string()) +
+                               " 2>/dev/null & p=$!; sleep 0.5; kill -INT $p; wait $p; echo $?)");
+  EXPECT_EQ(b.out, "130\n") << Describe(b);
+  EXPECT_EQ(ReadFile(out), "old result\n");
+  EXPECT_EQ(Tree(out.parent_path()).size(), 1u) << ::testing::PrintToString(Tree(out.parent_path()));
+}
+
+TEST(OutputSafety, SynthesizeWritesAtomically) {
+  TempDir dir;
+  const std::string missing = (dir.path() / "no" / "x.csv").string();
+  ExpectUserError(RunCli({"synthesize", "5", "--out", missing}), kExitOutput, missing,
+                  "does not exist");
+  EXPECT_TRUE(Tree(dir.path()).empty());
+}
+
+// ---------------------------------------------------------------------------
+// One reader: the same failure gets the same message wherever it is given.
+
+TEST(ReaderSafety, OneMessageForEachKindOfBadFile) {
+  TempDir dir;
+  fs::create_directory(dir.path() / "adir");
+  fs::create_symlink(dir.path() / "loop1", dir.path() / "loop2");
+  fs::create_symlink(dir.path() / "loop2", dir.path() / "loop1");
+  fs::create_symlink(dir.path() / "nothing", dir.path() / "dangling");
+  ASSERT_EQ(::mkfifo((dir.path() / "fifo").c_str(), 0600), 0);
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {(dir.path() / "adir").string(), "is a directory, not a file"},
+      {(dir.path() / "loop1").string(), "is a symbolic link loop"},
+      {(dir.path() / "dangling").string(), "symbolic link to a file that does not exist"},
+      {(dir.path() / "missing").string(), "does not exist"},
+      {(dir.path() / "fifo").string(), "is not a regular file"},
+      {"/dev/zero", "is not a regular file"},
+  };
+  for (const auto& [path, reason] : cases) {
+    ExpectUserError(RunCli({"fit", "--records", path}), kExitBadRecords, path, reason);
+    ExpectUserError(RunCli({"fit", path}), kExitBadSpec, path, reason);
+    ExpectUserError(RunCli({"plan", "--fit", path, "--distance", "100"}), kExitBadSpec, path,
+                    reason);
+    ExpectUserError(RunCli({"simulate", "--b", "1.8", "--E0", "100", "--distance", "100",
+                            "--strategy", "profile", "--profile", path}),
+                    kExitBadProfile, path, reason);
+    if (path.find("adir") == std::string::npos) {
+      ExpectUserError(RunCli({"batch", path}), kExitBadRecords, path, reason);
+    }
+  }
+}
+
+TEST(ReaderSafety, NulBytesAreRejectedWithTheirLine) {
+  TempDir dir;
+  const std::string csv =
+      dir.Write("nul.csv", std::string("distance_m,time,athlete\n50,21.98,Hall\0Jr\n", 41));
+  ExpectUserError(RunCli({"fit", "--records", csv}), kExitBadRecords, csv + ":2", "NUL byte");
+  const std::string toml = dir.Write(
+      "nul.toml", "records = \"" + kRepo + "/" + kSydney + "\"\ndescription = \"a\\u0000b\"\n");
+  ExpectUserError(RunCli({"fit", toml}), kExitBadSpec, toml + ":2", "NUL character");
+}
+
+TEST(ReaderSafety, RecordFileDefects) {
+  TempDir dir;
+  const auto file = [&](const std::string& name, const std::string& text) {
+    return dir.Write(name, text);
+  };
+  const std::string empty_split = file(
+      "splits.csv", "distance_m,time,splits\n50,21.98,\n100,48.30,\n200,1:42.00,24.23;;1:16.30;1:42.00\n");
+  ExpectUserError(RunCli({"fit", "--records", empty_split}), kExitBadRecords, empty_split + ":4",
+                  "split 2 is empty");
+  const std::string quote =
+      file("quote.csv", "distance_m,time,athlete\n50,21.98,\"Hall\n100,48.30,x\n200,1:45.35,x\n");
+  ExpectUserError(RunCli({"fit", "--records", quote}), kExitBadRecords, quote + ":2",
+                  "not closed on this line");
+  const std::string yd = file("yd.csv", "distance_yd,time,pool,splits\n200,1:42.00,LCM,50.0;1:42.00\n");
+  ExpectUserError(RunCli({"fit", "--records", yd}), kExitBadRecords, yd + ":2",
+                  "measured in metres");
+  ExpectUserError(RunCli({"plan", "--b", "1.8", "--E0", "100", "--compare-splits", yd}),
+                  kExitBadRecords, yd + ":2", "measured in metres");
+  const std::string m = file("m.csv", "distance_m,time,pool\n200,1:42.00,SCY\n");
+  ExpectUserError(RunCli({"fit", "--records", m}), kExitBadRecords, m + ":2", "measured in yards");
+  const std::string toml = file("u013f.toml", "\xc4\xbf = 1\n");
+  ExpectUserError(RunCli({"fit", toml}), kExitBadSpec, toml + ":1", "TOML syntax error");
+  const std::string bracket = file("bracket.toml", "[ = 1e-300\n");
+  ExpectUserError(RunCli({"fit", bracket}), kExitBadSpec, bracket + ":1", "TOML syntax error");
+  const std::string latin = file("latin.toml", "description = \"M\xfcller\"\n");
+  ExpectUserError(RunCli({"fit", latin}), kExitBadSpec, latin + ":1", "invalid UTF-8");
+}
+
+TEST(ReaderSafety, ProfilesReadLikeRecordFiles) {
+  TempDir dir;
+  const auto simulate = [&](const std::string& text) {
+    return RunCli({"simulate", "--b", "1.8", "--E0", "100", "--distance", "50", "--strategy",
+                   "profile", "--profile", dir.Write("p.csv", text)});
+  };
+  for (const std::string& good : std::vector<std::string>{
+           std::string("\xEF\xBB\xBFt,u\n0,1\n"), std::string("t,u\r0,1\r"),
+        std::string("\"t\",\"u\"\n0,1\n"), std::string("# pacing\nt,u\r\n0,1\r\n10,0.9\r\n")}) {
+    const RunResult r = simulate(good);
+    EXPECT_EQ(r.exit_code, 0) << ::testing::PrintToString(good) << Describe(r);
+  }
+  for (const std::string bad : {"t,u\n0x0,1\n", "t,u\n0,inf\n", "t,u\n0,1\n10,nan\n",
+                                 "t,u\n0,+1\n", "t,u\n0,\"1\n"}) {
+    const RunResult r = simulate(bad);
+    EXPECT_EQ(r.exit_code, kExitBadProfile) << ::testing::PrintToString(bad) << Describe(r);
+  }
+}
+
+TEST(ReaderSafety, AFailedOpenLeaksNoDescriptor) {
+  const auto open_fds = [] {
+    return std::distance(fs::directory_iterator("/proc/self/fd"), fs::directory_iterator());
+  };
+  TempDir dir;
+  const std::string bad = dir.Write("bad.csv", "no,header,here\n1,2,3\n");
+  const auto before = open_fds();
+  for (int i = 0; i < 100; ++i) {
+    EXPECT_THROW(RecordSetStream stream(bad), InputError);
+  }
+  EXPECT_EQ(open_fds(), before);
+}
+
+TEST(ReaderSafety, ManySetIdsAreRejectedInLinearTime) {
+  TempDir dir;
+  std::string text = "set,distance_m,time\n";
+  for (int i = 0; i < 100000; ++i) text += "s" + std::to_string(i) + ",50,21.98\n";
+  const std::string path = dir.Write("ids.csv", text);
+  // Quadratic grouping took minutes here; ctest's timeout is the bound.
+  ExpectUserError(RunCli({"fit", "--records", path}), kExitBadRecords, path + ":3",
+                  "more than one record set");
+}
+
+// ---------------------------------------------------------------------------
+// Batch: every set of the input gets exactly one row; the rest is listed.
+
+TEST(BatchSafety, EveryEntryIsAccountedFor) {
+  TempDir dir;
+  const fs::path in = dir.path() / "in";
+  fs::create_directory(in);
+  const std::string sydney = ReadFile(kRepo + "/" + kSydney);
+  WriteFile(in / "a.csv", sydney);
+  WriteFile(in / "B.CSV", sydney);
+  WriteFile(in / "multi.csv",
+            "set,distance_m,time\ngood,50,21.98\ngood,100,48.30\ngood,200,1:45.35\n"
+            "bad,50,21.98\nbad,100,x\nalso,50,21.34\nalso,100,47.52\nalso,200,1:43.14\n");
+  WriteFile(in / "README.md", "notes\n");
+  fs::create_symlink(in / "nothing.csv", in / "dangling.csv");
+  ASSERT_EQ(::mkfifo((in / "fifo.csv").c_str(), 0600), 0);
+  fs::create_directory(in / "sub");
+  const RunResult r = RunCli({"batch", in.string()});
+  EXPECT_EQ(r.exit_code, kExitBatchFailures) << Describe(r);
+  // Rows: a, B, multi/good, multi/bad, multi/also, dangling, fifo = 7 and a header.
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 8) << r.out;
+  EXPECT_NE(r.err.find("9 read = 4 fitted + 3 failed + 2 skipped"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("README.md: not a record file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sub: a directory"), std::string::npos) << r.err;
+}
+
+TEST(BatchSafety, BatchSpecNeedsNoRecordsFile) {
+  TempDir dir;
+  const std::string spec = dir.Write("s.toml", "records = \"missing.csv\"\n[model]\na = 0.32\n");
+  const RunResult r = RunCli({"batch", kSydney, "--spec", spec});
+  EXPECT_EQ(r.exit_code, 0) << Describe(r);
+}
+
+// ---------------------------------------------------------------------------
+// check: every spec, and only specs that check something.
+
+TEST(CheckSafety, BadSpecsAreSpecErrorsAndTheRestIsChecked) {
+  TempDir dir;
+  const std::string records = "records = \"" + kRepo + "/" + kSydney + "\"\n";
+  const std::string typo = dir.Write("typo.toml", records + "[expected]\nEO = { value = 176, tolerance = 1 }\n");
+  const std::string none = dir.Write("none.toml", records);
+  RunResult r = RunCli({"check", typo});
+  EXPECT_EQ(r.exit_code, kExitBadSpec) << Describe(r);
+  EXPECT_NE(r.err.find("swimfit: error: " + typo + ":3: [expected] names 'EO'"), std::string::npos)
+      << r.err;
+  r = RunCli({"check", none});
+  EXPECT_EQ(r.exit_code, kExitBadSpec) << Describe(r);
+  EXPECT_NE(r.err.find(none + ": has no [expected] values"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("within tolerance"), std::string::npos) << r.out;
+  r = RunCli({"check", none, "fits/wang2006.toml"});
+  EXPECT_EQ(r.exit_code, kExitBadSpec) << Describe(r);
+  EXPECT_NE(r.out.find("fits/wang2006.toml: "), std::string::npos) << "the good spec was checked";
 }
 
 // ---------------------------------------------------------------------------

@@ -333,7 +333,11 @@ BatchSummary RunBatch(RecordSetStream& input, const BatchOptions& options_in, st
   writer.join();
   if (std::fflush(out) != 0 && write_error.empty()) write_error = "cannot write the batch output";
   if (read_error) std::rethrow_exception(read_error);
-  if (!write_error.empty()) throw InputError(InputKind::kOutput, "", 0, write_error);
+  if (!write_error.empty()) {
+    const int err = errno;
+    throw InputError(InputKind::kOutput, out == stdout ? "<stdout>" : "", 0,
+                     write_error + (err ? std::string(": ") + std::strerror(err) : ""));
+  }
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }
