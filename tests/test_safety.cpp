@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <functional>
 #include <sstream>
@@ -16,7 +17,11 @@
 #include <string_view>
 #include <vector>
 
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
 #include "support.hpp"
+#include "swimfit/core/limits.hpp"
 #include "swimfit/core/text.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/input_file.hpp"
@@ -635,6 +640,80 @@ TEST(CheckSafety, BadSpecsAreSpecErrorsAndTheRestIsChecked) {
   r = RunCli({"check", none, "fits/wang2006.toml"});
   EXPECT_EQ(r.exit_code, kExitBadSpec) << Describe(r);
   EXPECT_NE(r.out.find("fits/wang2006.toml: "), std::string::npos) << "the good spec was checked";
+}
+
+// ---------------------------------------------------------------------------
+// A property over the documented ranges (core/limits.hpp): at every corner
+// and the middle of the box of a, b, E0, at the shortest and longest race,
+// every command ends with a documented code (never 1, never a signal), prints
+// no NaN or infinity, writes JSON that parses, and finishes in bounded time.
+
+// The text output prints every number the JSON holds (where JSON writes an
+// absent value and a NaN alike as null), so it is the one checked for them.
+bool HasNonFinite(const std::string& text) {
+  for (const char* word : {"nan", "NaN", " inf", "-inf", "(inf", "infinity"}) {
+    if (text.find(word) != std::string::npos) return true;
+  }
+  return false;
+}
+
+// The eight corners of the (a, b, E0) box and a swimmer in its middle.
+struct ModelPoint {
+  double a, b, E0;
+};
+std::vector<ModelPoint> BoxPoints() {
+  std::vector<ModelPoint> out;
+  for (double a : {kDragRange.lo, kDragRange.hi}) {
+    for (double b : {kForceRange.lo, kForceRange.hi}) {
+      for (double E0 : {kEnergyRange.lo, kEnergyRange.hi}) out.push_back({a, b, E0});
+    }
+  }
+  out.push_back({0.32, 1.8, 100.0});
+  return out;
+}
+
+class PropertySafety : public ::testing::TestWithParam<ModelPoint> {};
+
+TEST_P(PropertySafety, EveryCommandEndsWellOverTheRaceDistances) {
+  const ModelPoint& p = GetParam();
+  const std::string model = fmt::format(" --a {} --b {} --E0 {}", p.a, p.b, p.E0);
+  for (const std::string& d : {std::string("50"), fmt::format("{}", kDistanceRange.hi)}) {
+    for (const std::string& command :
+         {std::string("plan"), std::string("plan --json"), std::string("simulate --strategy even"),
+          std::string("simulate --strategy all-out"),
+          std::string("simulate --strategy positive-split --percent 5 --json")}) {
+      const std::string args = command + model + " --distance " + d;
+      const auto start = std::chrono::steady_clock::now();
+      const RunResult r = RunCliLine(args);
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      EXPECT_TRUE(r.exit_code == 0 || r.exit_code == kExitUsage || r.exit_code == kExitBadProfile)
+          << args << "\n" << Describe(r);
+      EXPECT_LT(seconds, 30.0) << args;  // a hang, not a speed target
+      if (r.exit_code != 0) continue;
+      if (command.find("--json") != std::string::npos) {
+        EXPECT_NO_THROW((void)nlohmann::json::parse(r.out)) << args;
+      } else {
+        EXPECT_FALSE(HasNonFinite(r.out)) << args << "\n" << r.out.substr(0, 3000);
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Box, PropertySafety, ::testing::ValuesIn(BoxPoints()));
+
+TEST(PropertySafetyFit, FitOverTheDragRange) {
+  for (const std::string& a : {fmt::format("{}", kDragRange.lo), std::string("0.1"),
+                               std::string("1"), fmt::format("{}", kDragRange.hi)}) {
+    for (const char* residual : {"relative", "absolute", "time"}) {
+      const RunResult r =
+          RunCli({"fit", "--records", kSydney, "--drag", a, "--residual", residual, "--json"});
+      EXPECT_TRUE(r.exit_code == 0 || r.exit_code == kExitSolverFailure ||
+                  r.exit_code == kExitInfeasible)
+          << a << " " << residual << "\n" << Describe(r);
+      if (r.exit_code == 0) EXPECT_NO_THROW((void)nlohmann::json::parse(r.out));
+    }
+  }
 }
 
 // ---------------------------------------------------------------------------

@@ -395,7 +395,10 @@ SimulationResult Simulate(const ModelParameters& p, const Strategy& strategy,
   }
 
   const bool time_mode = options.time_limit.has_value();
-  const double horizon = time_mode ? *options.time_limit : kHorizonFactor * r.optimal_time;
+  // A target time far beyond the optimum is still a finish to wait for.
+  const double horizon =
+      time_mode ? *options.time_limit
+                : std::max(kHorizonFactor * r.optimal_time, 2.0 * strategy.target_time.value_or(0.0));
   const double stop_distance = time_mode ? kInf : D;
   std::vector<double> crossings;
   if (!time_mode) {
@@ -419,9 +422,9 @@ SimulationResult Simulate(const ModelParameters& p, const Strategy& strategy,
   const IntegratedState& end = r.run.final_state;
   if (!time_mode && !r.run.reached_distance) {
     Fail(src, 0,
-         fmt::format("this pacing does not finish {:.6g} m: after {:.0f} s ({:g} times the "
+         fmt::format("this pacing does not finish {:.6g} m: after {:.0f} s ({:.3g} times the "
                      "optimal {:.2f} s) it has covered {:.2f} m{}",
-                     D, horizon, kHorizonFactor, r.optimal_time, end.D,
+                     D, horizon, horizon / r.optimal_time, r.optimal_time, end.D,
                      r.run.exhausted
                          ? fmt::format(" (energy ran out at {:.2f} m)", r.run.exhausted->D)
                          : std::string()));
