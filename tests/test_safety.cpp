@@ -539,7 +539,17 @@ TEST(ReaderSafety, RecordFileDefects) {
   const std::string m = file("m.csv", "distance_m,time,pool\n200,1:42.00,SCY\n");
   ExpectUserError(RunCli({"fit", "--records", m}), kExitBadRecords, m + ":2", "measured in yards");
   const std::string toml = file("u013f.toml", "\xc4\xbf = 1\n");
-  ExpectUserError(RunCli({"fit", toml}), kExitBadSpec, toml + ":1", "TOML syntax error");
+  ExpectUserError(RunCli({"fit", toml}), kExitBadSpec, toml + ":1",
+                  "non-ASCII character outside a string or comment");
+  // Inside strings (all four kinds) and comments they are text.
+  const std::string fine = file(
+      "fine.toml", "# Gr\xc3\xbc\xc3\x9f" "e \xe2\x80\x94 comment\nrecords = \"" + kRepo + "/" +
+                       kSydney + "\"\ndescription = \"caf\xc3\xa9 \\\" \xc4\xbf\"\nname = 'M\xc3\xbcller'\n"
+                       "[model]\na_source = \"\"\"\xe2\x80\x94\"\"\"\"\n");
+  const RunResult ok = RunCli({"fit", fine});
+  EXPECT_EQ(ok.exit_code, 0) << Describe(ok);
+  const std::string after = file("after.toml", "name = \"a\" \xe2\x80\x83\n");  // an em space
+  ExpectUserError(RunCli({"fit", after}), kExitBadSpec, after + ":1", "non-ASCII character");
   const std::string bracket = file("bracket.toml", "[ = 1e-300\n");
   ExpectUserError(RunCli({"fit", bracket}), kExitBadSpec, bracket + ":1", "TOML syntax error");
   const std::string latin = file("latin.toml", "description = \"M\xfcller\"\n");

@@ -71,6 +71,45 @@ void SortByLine(std::vector<T>& v) {
 }
 
 // Reads one spec, turning every problem into an InputError at its line.
+// What toml++ may be given. TOML is UTF-8 and allows non-ASCII characters
+// only inside strings and comments (bare keys are ASCII, and so is its
+// whitespace). Debian's toml++ 3.3.0 has undefined behaviour on ill-formed
+// UTF-8 and on non-ASCII characters where it looks for whitespace
+// (is_non_ascii_horizontal_whitespace reaches __builtin_unreachable;
+// marzer/tomlplusplus#190), so neither reaches it: this scan tracks the four
+// kinds of string and comments, and fails on the first such byte with its
+// line.
+std::size_t FindNonAsciiOutsideStrings(std::string_view t) {
+  const auto starts = [&](std::size_t i, std::string_view what) {
+    return t.compare(i, what.size(), what) == 0;
+  };
+  std::size_t i = 0;
+  while (i < t.size()) {
+    const char c = t[i];
+    if (c == '#') {  // a comment, to the end of the line
+      while (i < t.size() && t[i] != '\n') ++i;
+    } else if (starts(i, "\"\"\"") || starts(i, "\'\'\'")) {  // multi-line strings
+      const std::string_view close = t.substr(i, 3);
+      const bool basic = c == '"';
+      i += 3;
+      while (i < t.size() && !starts(i, close)) i += basic && t[i] == '\\' ? 2 : 1;
+      i += 3;
+      // Up to two quotes more belong to the string ("""a""""").
+      for (int k = 0; k < 2 && i < t.size() && t[i] == c; ++k) ++i;
+    } else if (c == '"' || c == '\'') {  // one-line strings
+      const bool basic = c == '"';
+      ++i;
+      while (i < t.size() && t[i] != c && t[i] != '\n') i += basic && t[i] == '\\' ? 2 : 1;
+      ++i;
+    } else if (static_cast<unsigned char>(c) >= 0x80) {
+      return i;
+    } else {
+      ++i;
+    }
+  }
+  return std::string_view::npos;
+}
+
 class SpecReader {
  public:
   SpecReader(std::string path, bool check_records)
@@ -156,16 +195,26 @@ class SpecReader {
     }
   }
 
-  FitSpec Read() {
-    const std::string text = ReadInputFile(path_, InputKind::kSpec);
-    // TOML is UTF-8; toml++ 3.3 misbehaves on some ill-formed sequences, so
-    // they never reach it.
+  // Throws unless `text` is UTF-8 with non-ASCII characters only inside
+  // strings and comments (FindNonAsciiOutsideStrings).
+  void CheckTomlText(std::string_view text) const {
     const std::size_t bad = FindInvalidUtf8(text);
     if (bad != std::string::npos) {
       Fail(LineOfOffset(text, bad),
            fmt::format("invalid UTF-8 (byte 0x{:02X}): a spec is UTF-8 text",
                        static_cast<unsigned char>(text[bad])));
     }
+    const std::size_t outside = FindNonAsciiOutsideStrings(text);
+    if (outside != std::string::npos) {
+      Fail(LineOfOffset(text, outside),
+           "a non-ASCII character outside a string or comment (TOML allows them only there: "
+           "quote the key or the value)");
+    }
+  }
+
+  FitSpec Read() {
+    const std::string text = ReadInputFile(path_, InputKind::kSpec);
+    CheckTomlText(text);
 
     toml::table root;
     try {
