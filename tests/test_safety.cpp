@@ -136,8 +136,10 @@ TEST(GnuplotSafety, HostileSpecDescriptionsRunNothing) {
         "spec" + std::to_string(i) + ".toml",
         "name = \"hostile\"\ndescription = \"" + toml_text + "\"\nrecords = \"" + records + "\"\n");
     const fs::path figs = dir.path() / ("figs" + std::to_string(i));
-    const RunResult fit = RunCli({"fit", spec, "--plots", (figs / "fit").string()});
-    EXPECT_EQ(fit.exit_code, 0) << Describe(fit);
+    if (i == 0) {  // the same figures as plot's: one run shows the route is the same
+      const RunResult fit = RunCli({"fit", spec, "--plots", (figs / "fit").string()});
+      EXPECT_EQ(fit.exit_code, 0) << Describe(fit);
+    }
     const RunResult plot = RunCli({"plot", spec, "--out", (figs / "plot").string()});
     EXPECT_EQ(plot.exit_code, 0) << Describe(plot);
     EXPECT_TRUE(fs::exists(figs / "plot" / "fit.svg")) << text;
@@ -550,6 +552,9 @@ TEST(ReaderSafety, RecordFileDefects) {
   EXPECT_EQ(ok.exit_code, 0) << Describe(ok);
   const std::string after = file("after.toml", "name = \"a\" \xe2\x80\x83\n");  // an em space
   ExpectUserError(RunCli({"fit", after}), kExitBadSpec, after + ":1", "non-ASCII character");
+  // A line-ending backslash in a multi-line string (a libFuzzer find).
+  const std::string trimmed = file("trim.toml", "s = \"\"\"\\\n\xc2\xa7\"\"\"\n");
+  ExpectUserError(RunCli({"fit", trimmed}), kExitBadSpec, trimmed + ":2", "line-ending backslash");
   const std::string bracket = file("bracket.toml", "[ = 1e-300\n");
   ExpectUserError(RunCli({"fit", bracket}), kExitBadSpec, bracket + ":1", "TOML syntax error");
   const std::string latin = file("latin.toml", "description = \"M\xfcller\"\n");

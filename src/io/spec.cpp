@@ -92,7 +92,26 @@ std::size_t FindNonAsciiOutsideStrings(std::string_view t) {
       const std::string_view close = t.substr(i, 3);
       const bool basic = c == '"';
       i += 3;
-      while (i < t.size() && !starts(i, close)) i += basic && t[i] == '\\' ? 2 : 1;
+      while (i < t.size() && !starts(i, close)) {
+        if (basic && t[i] == '\\') {
+          // A line-ending backslash trims the blanks and line breaks after
+          // it, and toml++ asks of the first other character whether it is
+          // whitespace: that one must be ASCII too.
+          std::size_t j = i + 1;
+          while (j < t.size() && (t[j] == ' ' || t[j] == '\t')) ++j;
+          if (j < t.size() && (t[j] == '\n' || t[j] == '\r')) {
+            while (j < t.size() && (t[j] == ' ' || t[j] == '\t' || t[j] == '\n' || t[j] == '\r')) {
+              ++j;
+            }
+            if (j < t.size() && static_cast<unsigned char>(t[j]) >= 0x80) return j;
+            i = j;
+            continue;
+          }
+          i += 2;
+          continue;
+        }
+        ++i;
+      }
       i += 3;
       // Up to two quotes more belong to the string ("""a""""").
       for (int k = 0; k < 2 && i < t.size() && t[i] == c; ++k) ++i;
@@ -207,8 +226,9 @@ class SpecReader {
     const std::size_t outside = FindNonAsciiOutsideStrings(text);
     if (outside != std::string::npos) {
       Fail(LineOfOffset(text, outside),
-           "a non-ASCII character outside a string or comment (TOML allows them only there: "
-           "quote the key or the value)");
+           "a non-ASCII character outside a string or comment, or right after a line-ending "
+           "backslash (TOML allows them only inside strings and comments: quote the key or the "
+           "value)");
     }
   }
 
