@@ -49,7 +49,7 @@ endif()
 # find_package(swimfit) for C++ users.
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/swimfit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS swimfit swimfit_cli EXPORT swimfitTargets
+install(TARGETS swimfit ${SWIMFIT_LAYERS} swimfit_libcsv swimfit_cli EXPORT swimfitTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}

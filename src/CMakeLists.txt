@@ -1,22 +1,82 @@
-# Library sources: every .cpp under src/ but the CLI's.
-file(GLOB_RECURSE SWIMFIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER SWIMFIT_SOURCES EXCLUDE REGEX "/cli/")
-file(GLOB SWIMFIT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_library(swimfit ${SWIMFIT_SOURCES})
-add_library(swimfit::swimfit ALIAS swimfit)
-target_include_directories(swimfit PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(swimfit PRIVATE ${CSV_INCLUDE_DIR} ${PROJECT_BINARY_DIR}/generated)
-target_compile_options(swimfit PRIVATE ${SWIMFIT_WARNINGS})
-target_link_libraries(swimfit
-  PUBLIC Ceres::ceres Eigen3::Eigen Boost::headers
-  PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared tomlplusplus::tomlplusplus
-          nlohmann_json::nlohmann_json fmt::fmt ${CSV_LIBRARY})
+# One library per folder, each linking only the layers below it:
+#
+#   core -> model -> control -> io -> check -> calibration -> planning
+#        -> uncertainty -> batch -> report -> plotting -> cli
+#
+# A folder that includes a header of a folder above it fails at configure time
+# (scripts/check-layers, run below), and a symbol taken from an undeclared
+# layer fails to link. `swimfit` (swimfit::swimfit) is every layer at once,
+# for C++ users.
+
+execute_process(COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layers -q
+                RESULT_VARIABLE swimfit_layers_result ERROR_VARIABLE swimfit_layers_error)
+if(NOT swimfit_layers_result EQUAL 0)
+  message(FATAL_ERROR "swimfit's layers are broken:\n${swimfit_layers_error}")
+endif()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/check-layers)
+
+set(SWIMFIT_LAYERS)
+
+# swimfit_add_layer(NAME [PUBLIC deps...] [PRIVATE deps...]): the library
+# swimfit_NAME of src/NAME/*.cpp (an INTERFACE library when the folder has
+# headers only), its headers in include/swimfit/NAME/.
+function(swimfit_add_layer name)
+  cmake_parse_arguments(LAYER "" "" "PUBLIC;PRIVATE" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  set(target swimfit_${name})
+  if(sources)
+    add_library(${target} STATIC ${sources})
+    target_include_directories(${target} PUBLIC
+      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    target_include_directories(${target} PRIVATE ${PROJECT_BINARY_DIR}/generated)
+    target_compile_options(${target} PRIVATE ${SWIMFIT_WARNINGS})
+    target_link_libraries(${target} PUBLIC ${LAYER_PUBLIC} PRIVATE ${LAYER_PRIVATE})
+    set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  else()
+    add_library(${target} INTERFACE)
+    target_include_directories(${target} INTERFACE
+      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    target_link_libraries(${target} INTERFACE ${LAYER_PUBLIC})
+  endif()
+  add_library(swimfit::${name} ALIAS ${target})
+  set(SWIMFIT_LAYERS ${SWIMFIT_LAYERS} ${target} PARENT_SCOPE)
+endfunction()
+
+find_package(Threads REQUIRED)
+find_package(glog REQUIRED)
+
+# libcsv has no CMake package: a target of ours that links it by name, so
+# that no absolute path of this machine is exported to C++ users.
+add_library(swimfit_libcsv INTERFACE)
+target_include_directories(swimfit_libcsv INTERFACE $<BUILD_INTERFACE:${CSV_INCLUDE_DIR}>)
+target_link_libraries(swimfit_libcsv INTERFACE csv)
+
+swimfit_add_layer(core PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE fmt::fmt)
+swimfit_add_layer(model)
+swimfit_add_layer(control PUBLIC swimfit_core swimfit_model PRIVATE Ceres::ceres Boost::headers)
+swimfit_add_layer(io PUBLIC swimfit_control
+                  PRIVATE fmt::fmt tomlplusplus::tomlplusplus swimfit_libcsv)
+swimfit_add_layer(check PUBLIC swimfit_core
+                  PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared)
+swimfit_add_layer(calibration PUBLIC swimfit_io Ceres::ceres Eigen3::Eigen PRIVATE fmt::fmt)
+swimfit_add_layer(planning PUBLIC swimfit_io swimfit_check PRIVATE fmt::fmt Boost::headers)
+swimfit_add_layer(uncertainty PUBLIC swimfit_calibration PRIVATE fmt::fmt)
+swimfit_add_layer(batch PUBLIC swimfit_uncertainty PRIVATE fmt::fmt)
+swimfit_add_layer(report PUBLIC swimfit_calibration swimfit_planning PRIVATE fmt::fmt)
+swimfit_add_layer(plotting PUBLIC swimfit_calibration swimfit_planning PRIVATE fmt::fmt)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/swimfit_version.hpp)
 
+set(SWIMFIT_LAYERS ${SWIMFIT_LAYERS} PARENT_SCOPE)
+add_library(swimfit INTERFACE)
+add_library(swimfit::swimfit ALIAS swimfit)
+target_link_libraries(swimfit INTERFACE ${SWIMFIT_LAYERS})
+
+file(GLOB SWIMFIT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(swimfit_cli ${SWIMFIT_CLI_SOURCES})
 set_target_properties(swimfit_cli PROPERTIES OUTPUT_NAME swimfit RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(swimfit_cli PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_compile_options(swimfit_cli PRIVATE ${SWIMFIT_WARNINGS})
-target_link_libraries(swimfit_cli PRIVATE swimfit CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(swimfit_cli PRIVATE swimfit_batch swimfit_report swimfit_plotting
+                      CLI11::CLI11 fmt::fmt glog::glog)

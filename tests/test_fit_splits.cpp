@@ -7,7 +7,7 @@
 
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/io/records.hpp"
-#include "swimfit/io/report.hpp"
+#include "swimfit/report/report.hpp"
 #include "swimfit/io/spec.hpp"
 #include "swimfit/planning/compare_splits.hpp"
 #include "swimfit/planning/plan_format.hpp"

@@ -14,7 +14,7 @@
 
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/io/records.hpp"
-#include "swimfit/io/report.hpp"
+#include "swimfit/report/report.hpp"
 #include "swimfit/io/spec.hpp"
 
 namespace swimfit {

@@ -707,7 +707,7 @@ TEST_P(PropertySafety, EveryCommandEndsWellOverTheRaceDistances) {
       EXPECT_LT(seconds, 30.0) << args;  // a hang, not a speed target
       if (r.exit_code != 0) continue;
       if (command.find("--json") != std::string::npos) {
-        EXPECT_NO_THROW((void)nlohmann::json::parse(r.out)) << args;
+        EXPECT_TRUE(nlohmann::json::accept(r.out)) << args;
       } else {
         EXPECT_FALSE(HasNonFinite(r.out)) << args << "\n" << r.out.substr(0, 3000);
       }
@@ -726,7 +726,9 @@ TEST(PropertySafetyFit, FitOverTheDragRange) {
       EXPECT_TRUE(r.exit_code == 0 || r.exit_code == kExitSolverFailure ||
                   r.exit_code == kExitInfeasible)
           << a << " " << residual << "\n" << Describe(r);
-      if (r.exit_code == 0) EXPECT_NO_THROW((void)nlohmann::json::parse(r.out));
+      if (r.exit_code == 0) {
+        EXPECT_TRUE(nlohmann::json::accept(r.out));
+      }
     }
   }
 }

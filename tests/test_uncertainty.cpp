@@ -19,7 +19,7 @@
 #include "swimfit/io/spec.hpp"
 #include "swimfit/uncertainty/drag_sweep.hpp"
 #include "swimfit/uncertainty/monte_carlo.hpp"
-#include "swimfit/uncertainty/random.hpp"
+#include "swimfit/core/random.hpp"
 
 namespace swimfit {
 namespace {

@@ -16,7 +16,7 @@
 
 #include "swimfit/core/json.hpp"
 #include "swimfit/core/error.hpp"
-#include "swimfit/uncertainty/parallel.hpp"
+#include "swimfit/core/parallel.hpp"
 
 namespace swimfit {
 namespace {

@@ -15,7 +15,7 @@
 #include "swimfit/control/structure.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/limits.hpp"
-#include "swimfit/uncertainty/random.hpp"
+#include "swimfit/core/random.hpp"
 
 namespace swimfit {
 

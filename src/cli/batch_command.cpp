@@ -18,7 +18,7 @@
 #include "swimfit/batch/batch.hpp"
 #include "swimfit/batch/record_stream.hpp"
 #include "swimfit/batch/synthetic.hpp"
-#include "swimfit/calibration/residual_kind.hpp"
+#include "swimfit/io/residual_kind.hpp"
 #include "swimfit/control/structure.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/output.hpp"

@@ -13,12 +13,12 @@
 #include "model_source.hpp"
 #include "uncertainty_options.hpp"
 #include "swimfit/calibration/calibrate.hpp"
-#include "swimfit/calibration/residual_kind.hpp"
+#include "swimfit/io/residual_kind.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/output.hpp"
 #include "swimfit/core/text.hpp"
 #include "swimfit/io/records.hpp"
-#include "swimfit/io/report.hpp"
+#include "swimfit/report/report.hpp"
 #include "swimfit/io/spec.hpp"
 
 namespace fs = std::filesystem;

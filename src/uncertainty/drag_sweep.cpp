@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "swimfit/core/json.hpp"
-#include "swimfit/uncertainty/parallel.hpp"
+#include "swimfit/core/parallel.hpp"
 
 namespace swimfit {
 

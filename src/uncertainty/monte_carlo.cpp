@@ -11,8 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "swimfit/core/json.hpp"
-#include "swimfit/uncertainty/parallel.hpp"
-#include "swimfit/uncertainty/random.hpp"
+#include "swimfit/core/parallel.hpp"
+#include "swimfit/core/random.hpp"
 
 namespace swimfit {
 namespace {

@@ -17,7 +17,7 @@
 #include <utility>
 #include <vector>
 
-#include "swimfit/calibration/residual_kind.hpp"
+#include "swimfit/io/residual_kind.hpp"
 #include "swimfit/control/optimal.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"

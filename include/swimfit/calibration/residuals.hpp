@@ -17,7 +17,7 @@
 
 #include <ceres/ceres.h>
 
-#include "swimfit/calibration/residual_kind.hpp"
+#include "swimfit/io/residual_kind.hpp"
 #include "swimfit/control/optimal.hpp"
 #include "swimfit/model/arcs.hpp"
 

@@ -39,7 +39,7 @@
 #include <string>
 #include <vector>
 
-#include "swimfit/calibration/residual_kind.hpp"
+#include "swimfit/io/residual_kind.hpp"
 #include "swimfit/control/structure.hpp"
 
 namespace swimfit {

@@ -1,5 +1,5 @@
-#ifndef SWIMFIT_CALIBRATION_RESIDUAL_KIND_HPP_
-#define SWIMFIT_CALIBRATION_RESIDUAL_KIND_HPP_
+#ifndef SWIMFIT_IO_RESIDUAL_KIND_HPP_
+#define SWIMFIT_IO_RESIDUAL_KIND_HPP_
 
 #include <optional>
 #include <string>
@@ -31,4 +31,4 @@ inline std::optional<ResidualKind> ParseResidualKind(std::string_view s) {
 
 }  // namespace swimfit
 
-#endif  // SWIMFIT_CALIBRATION_RESIDUAL_KIND_HPP_
+#endif  // SWIMFIT_IO_RESIDUAL_KIND_HPP_

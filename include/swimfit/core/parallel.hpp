@@ -1,7 +1,7 @@
 // A parallel for over [0, n) with std::thread: the one pattern the
 // uncertainty code needs (independent fits, results stored by index).
-#ifndef SWIMFIT_UNCERTAINTY_PARALLEL_HPP_
-#define SWIMFIT_UNCERTAINTY_PARALLEL_HPP_
+#ifndef SWIMFIT_CORE_PARALLEL_HPP_
+#define SWIMFIT_CORE_PARALLEL_HPP_
 
 #include <algorithm>
 #include <atomic>
@@ -37,4 +37,4 @@ void ParallelFor(std::size_t n, int threads, const Body& body) {
 
 }  // namespace swimfit
 
-#endif  // SWIMFIT_UNCERTAINTY_PARALLEL_HPP_
+#endif  // SWIMFIT_CORE_PARALLEL_HPP_

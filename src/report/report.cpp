@@ -1,4 +1,4 @@
-#include "swimfit/io/report.hpp"
+#include "swimfit/report/report.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // What a fit prints: the readable report, the JSON document, and the
 // comparisons with expected (regression) and published (paper) values.
-#ifndef SWIMFIT_IO_REPORT_HPP_
-#define SWIMFIT_IO_REPORT_HPP_
+#ifndef SWIMFIT_REPORT_REPORT_HPP_
+#define SWIMFIT_REPORT_REPORT_HPP_
 
 #include <optional>
 #include <string>
@@ -59,4 +59,4 @@ std::string FormatJson(const FitResult& result, const Comparisons& comparisons);
 
 }  // namespace swimfit
 
-#endif  // SWIMFIT_IO_REPORT_HPP_
+#endif  // SWIMFIT_REPORT_REPORT_HPP_

@@ -5,8 +5,8 @@
 // and libc++ give different numbers). So the variates are made here from the
 // engine's raw 64-bit output: a uniform from its top 53 bits, a normal by
 // Box-Muller from two uniforms. Same seed, same numbers, on any compiler.
-#ifndef SWIMFIT_UNCERTAINTY_RANDOM_HPP_
-#define SWIMFIT_UNCERTAINTY_RANDOM_HPP_
+#ifndef SWIMFIT_CORE_RANDOM_HPP_
+#define SWIMFIT_CORE_RANDOM_HPP_
 
 #include <cmath>
 #include <cstdint>
@@ -44,4 +44,4 @@ inline std::uint64_t MixSeed(std::uint64_t seed, std::uint64_t index) {
 
 }  // namespace swimfit
 
-#endif  // SWIMFIT_UNCERTAINTY_RANDOM_HPP_
+#endif  // SWIMFIT_CORE_RANDOM_HPP_
