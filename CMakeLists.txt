@@ -11,6 +11,7 @@ endif()
 option(SWIMFIT_BUILD_TESTS "Build the test suite" ON)
 option(SWIMFIT_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(SWIMFIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SWIMFIT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; see scripts/fuzz)" OFF)
 
 if(SWIMFIT_SANITIZE)
   # Eigen switches to its hand-made aligned allocator under ASan
@@ -18,6 +19,18 @@ if(SWIMFIT_SANITIZE)
   # without ASan and frees with plain free(): keep both on malloc's alignment.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SWIMFIT_FUZZ)
+  # Everything (library, CLI, tests) is built with libFuzzer's coverage
+  # instrumentation, ASan and UBSan; tests/fuzz links the targets with
+  # -fsanitize=fuzzer. Same Eigen alignment setting as SWIMFIT_SANITIZE.
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SWIMFIT_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -44,6 +57,9 @@ if(SWIMFIT_BUILD_TESTS)
 endif()
 if(SWIMFIT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(SWIMFIT_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # find_package(swimfit) for C++ users.
