@@ -235,8 +235,11 @@ void CheckNames(const std::string& text) {
   }
 }
 
-// The command line: the input's lines are the arguments.
+// The command line: the input's lines are the arguments. Only for inputs
+// with a '-' (every option has one; without, CLI11 has only extras to
+// reject), as building the app is most of this target's time.
 void CheckCommandLine(const std::string& text) {
+  if (text.find('-') == std::string::npos) return;
   std::vector<std::string> args;
   for (std::size_t pos = 0; pos <= text.size();) {
     const auto nl = text.find('\n', pos);

@@ -5,13 +5,22 @@
 // Expected rejection: InputError(kSpec, path, line) with a line in the file.
 // Oracle: the reader accepts exactly when the text is JSON with a "model"
 // object whose a, b and E0 are numbers, finite and positive, and then returns
-// those three values (checked with a parse of our own, by nlohmann::json).
+// those three values (checked with a parse of our own, by nlohmann::json; a
+// number too large for a double, which nlohmann reports as out_of_range, is
+// not JSON the reader can use: it must reject it as well).
+//
+// Known finding: ReadFitJson catches only nlohmann's parse_error, so such a
+// number escapes as json::out_of_range (the CLI: "internal error", exit 1).
+// With SWIMFIT_FUZZ_KNOWN=fit-json-out-of-range in the environment that
+// exception counts as a rejection, to fuzz on past it.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "fuzz_support.hpp"
 #include "model_source.hpp"
@@ -27,6 +36,8 @@ std::optional<swimfit::ModelParameters> Expected(const std::string& text) {
   try {
     doc = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error&) {
+    return std::nullopt;
+  } catch (const nlohmann::json::out_of_range&) {
     return std::nullopt;
   }
   if (!doc.is_object()) return std::nullopt;
@@ -47,6 +58,11 @@ std::optional<swimfit::ModelParameters> Expected(const std::string& text) {
   return p;
 }
 
+bool Tolerated(const char* finding) {
+  const char* known = std::getenv("SWIMFIT_FUZZ_KNOWN");
+  return known && std::string_view(known).find(finding) != std::string_view::npos;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -61,6 +77,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const swimfit::InputError& e) {
     swimfit::fuzz::CheckInputError(e, swimfit::InputKind::kSpec, path,
                                    swimfit::fuzz::LineBound(text), "LoadModel(--fit)");
+  } catch (const nlohmann::json::out_of_range& e) {
+    if (!Tolerated("fit-json-out-of-range")) {
+      swimfit::fuzz::UnexpectedException("LoadModel(--fit)", e);
+    }
   } catch (const std::exception& e) {
     swimfit::fuzz::UnexpectedException("LoadModel(--fit)", e);
   }
