@@ -23,7 +23,7 @@
 // line by line and reports a set's first problem; ParseRecords splits the
 // whole file first), so it is not compared.
 //
-// The stream reads 1 MiB chunks. About one input in 32 (chosen by a hash of
+// The stream reads 1 MiB chunks. About one input in 64 (chosen by a hash of
 // the input, so it reproduces) is prefixed by a comment line that puts a
 // chunk boundary at a hash-chosen offset inside the input, to exercise lines
 // and "\r\n" pairs split across chunks; the comment changes nothing else.
@@ -53,6 +53,22 @@ constexpr std::size_t kStreamChunk = std::size_t{1} << 20;  // record_stream.cpp
 
 enum class Header { kNone, kNoSetColumn, kSetColumn };
 
+// NextPhysicalLine() (record_rows.hpp) by hand, for the harness's own passes:
+// the library's find_first_of() calls memchr once per byte, which ASan
+// intercepts, and the 1 MiB padding line would cost a lot.
+std::string_view NextLine(std::string_view text, std::size_t* pos) {
+  if (*pos >= text.size()) return {};
+  std::size_t end = *pos;
+  while (end < text.size() && text[end] != '\n' && text[end] != '\r') ++end;
+  if (end < text.size()) {
+    if (text[end] == '\r' && end + 1 < text.size() && text[end + 1] == '\n') ++end;
+    ++end;
+  }
+  const std::string_view line = text.substr(*pos, end - *pos);
+  *pos = end;
+  return line;
+}
+
 // What the header says, with the same pieces both readers are built from:
 // kNone when there is no header row or it is invalid (both readers then
 // reject the input as a whole).
@@ -62,9 +78,7 @@ Header ReadHeader(std::string_view text, const std::string& path) {
     swimfit::CsvRowSplitter splitter(path);
     std::vector<swimfit::CsvRow> rows;
     std::size_t pos = 0;
-    while (rows.empty() && pos < text.size()) {
-      splitter.FeedLine(swimfit::NextPhysicalLine(text, &pos), &rows);
-    }
+    while (rows.empty() && pos < text.size()) splitter.FeedLine(NextLine(text, &pos), &rows);
     if (rows.empty()) splitter.Finish(&rows);
     if (rows.empty()) return Header::kNone;
     const swimfit::RecordRowParser parser(rows.front(), path);
@@ -79,7 +93,7 @@ int PhysicalLines(std::string_view text) {
   int n = 0;
   std::size_t pos = 0;
   while (pos < text.size()) {
-    swimfit::NextPhysicalLine(text, &pos);
+    NextLine(text, &pos);
     ++n;
   }
   return n;
@@ -271,10 +285,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   auto& scratch = swimfit::fuzz::Scratch::Get("records");
   std::string text(reinterpret_cast<const char*>(data), size);
   const std::uint64_t h = Hash(data, size);
-  if (size > 0 && h % 32 == 0) {
+  if (size > 0 && h % 64 == 0) {
     // A comment line of kStreamChunk - k bytes: the first chunk ends k bytes
     // into the input.
-    const std::size_t k = (h >> 5) % (size + 1);
+    const std::size_t k = (h >> 6) % (size + 1);
     std::string padded = "#";
     padded.append(kStreamChunk - k - 2, 'x');
     padded += '\n';
