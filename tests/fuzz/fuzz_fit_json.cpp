@@ -16,11 +16,9 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-#include <string_view>
 
 #include "fuzz_support.hpp"
 #include "model_source.hpp"
@@ -58,11 +56,6 @@ std::optional<swimfit::ModelParameters> Expected(const std::string& text) {
   return p;
 }
 
-bool Tolerated(const char* finding) {
-  const char* known = std::getenv("SWIMFIT_FUZZ_KNOWN");
-  return known && std::string_view(known).find(finding) != std::string_view::npos;
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -72,18 +65,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   swimfit::cli::ModelSource source;
   source.fit_path = path;
   std::optional<swimfit::cli::LoadedModel> loaded;
+  const int fd = swimfit::fuzz::LowestFreeFd();
   try {
     loaded = swimfit::cli::LoadModel(source);
   } catch (const swimfit::InputError& e) {
     swimfit::fuzz::CheckInputError(e, swimfit::InputKind::kSpec, path,
                                    swimfit::fuzz::LineBound(text), "LoadModel(--fit)");
   } catch (const nlohmann::json::out_of_range& e) {
-    if (!Tolerated("fit-json-out-of-range")) {
+    if (!swimfit::fuzz::Known("fit-json-out-of-range")) {
       swimfit::fuzz::UnexpectedException("LoadModel(--fit)", e);
     }
   } catch (const std::exception& e) {
     swimfit::fuzz::UnexpectedException("LoadModel(--fit)", e);
   }
+  if (swimfit::fuzz::LowestFreeFd() != fd) Finding("LoadModel(--fit) leaked file descriptor %d", fd);
   const auto expected = Expected(text);
   if (expected.has_value() != loaded.has_value()) {
     Finding("LoadModel(--fit) %s a fit JSON that the oracle %s", loaded ? "accepted" : "rejected",

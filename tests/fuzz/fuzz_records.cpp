@@ -27,6 +27,8 @@
 // the input, so it reproduces) is prefixed by a comment line that puts a
 // chunk boundary at a hash-chosen offset inside the input, to exercise lines
 // and "\r\n" pairs split across chunks; the comment changes nothing else.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -209,7 +211,19 @@ void Check(const std::string& text, const std::string& path, const std::string& 
   const int lines = PhysicalLines(text);
   const Header header = ReadHeader(text, path);
   const WholeResult whole = ReadWhole(text, path, lines);
+  const int fd = swimfit::fuzz::LowestFreeFd();
   const StreamResult stream = ReadStream(path, lines);
+  if (swimfit::fuzz::LowestFreeFd() != fd) {
+    // Known at 292cd82: FileSource's constructor fopen()s, then throws on a
+    // whole-input problem without fclose() (no destructor runs), one
+    // descriptor per rejected input. Tolerated: close it (the FILE stays).
+    if (!swimfit::fuzz::Known("stream-fd-leak")) {
+      Finding("RecordSetStream leaked file descriptor %d (%s)", fd,
+              stream.threw ? ("it threw: " + stream.error).c_str() : "it did not throw");
+    }
+    ::close(fd);
+    if (swimfit::fuzz::LowestFreeFd() != fd) Finding("RecordSetStream leaked several descriptors");
+  }
   CheckItems(stream, path);
 
   if (header == Header::kNone && whole.ok) {

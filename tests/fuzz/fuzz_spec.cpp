@@ -121,6 +121,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   auto& scratch = swimfit::fuzz::Scratch::Get("spec");
   scratch.Write("fits/spec.toml", data, size);
   const std::string text(reinterpret_cast<const char*>(data), size);
+  const int fd = swimfit::fuzz::LowestFreeFd();
   try {
     const swimfit::FitSpec spec = swimfit::ReadSpec(path);
     CheckSpec(spec, path);
@@ -130,5 +131,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const std::exception& e) {
     swimfit::fuzz::UnexpectedException("ReadSpec", e);
   }
+  if (swimfit::fuzz::LowestFreeFd() != fd) Finding("ReadSpec leaked file descriptor %d", fd);
   return 0;
 }

@@ -88,6 +88,21 @@ class Scratch {
   fs::path dir_;
 };
 
+// The lowest file descriptor not in use: what the next open() returns. Equal
+// before and after a call unless the call leaked a descriptor.
+inline int LowestFreeFd() {
+  const int fd = ::dup(2);
+  if (fd >= 0) ::close(fd);
+  return fd;
+}
+
+// True if `finding` is listed in $SWIMFIT_FUZZ_KNOWN: a known finding the
+// target then tolerates, to fuzz on past it (see README.md).
+inline bool Known(const char* finding) {
+  const char* known = std::getenv("SWIMFIT_FUZZ_KNOWN");
+  return known && std::string(known).find(finding) != std::string::npos;
+}
+
 // Checks what every InputError promises: the expected kind and file, a line
 // that is 0 or within the input (`max_line`), and a reason.
 inline void CheckInputError(const InputError& e, InputKind kind, const std::string& file,
