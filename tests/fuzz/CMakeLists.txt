@@ -5,8 +5,7 @@
 # scripts/fuzz; seed corpora are in corpus/<name>/, dictionaries in dict/.
 set(SWIMFIT_FUZZ_TARGETS records spec profile fit_json cli_numbers)
 
-# The CLI sources that the fit-JSON and command-line targets call into
-# (ReadFitJson is file-local to model_source.cpp: reached via LoadModel).
+# The CLI sources that the command-line target calls into.
 set(SWIMFIT_FUZZ_CLI_SOURCES
     ${PROJECT_SOURCE_DIR}/src/cli/model_source.cpp
     ${PROJECT_SOURCE_DIR}/src/cli/uncertainty_options.cpp)
@@ -35,7 +34,12 @@ target_link_libraries(fuzz_spec PRIVATE tomlplusplus::tomlplusplus)
 # by PR #305). With this option (default) the instrumented copy compiled into
 # fuzz_spec gets upstream's fix (`default: return false;` in that function),
 # so that the fuzzer gets past it to swimfit's own checks; OFF reproduces it.
-option(SWIMFIT_FUZZ_TOMLPP_FIX "fuzz_spec: patch toml++ 3.3.0's unreachable whitespace case" ON)
+#
+# swimfit's spec reader keeps every input that reaches that case away from
+# toml++ (FindNonAsciiOutsideStrings in src/io/spec.cpp), so by default the
+# target runs toml++ as Debian ships it: a finding then means the guard has a
+# hole. ON fuzzes past the bug to the rest of the spec reader.
+option(SWIMFIT_FUZZ_TOMLPP_FIX "fuzz_spec: patch toml++ 3.3.0's unreachable whitespace case" OFF)
 if(SWIMFIT_FUZZ_TOMLPP_FIX)
   find_path(SWIMFIT_TOMLPP_INCLUDE_DIR NAMES toml++/toml.h REQUIRED)
   set(patched ${CMAKE_CURRENT_BINARY_DIR}/tomlplusplus-patched)
@@ -67,7 +71,7 @@ if(SWIMFIT_FUZZ_TOMLPP_FIX)
   endif()
 endif()
 
-foreach(name fit_json cli_numbers)
+foreach(name cli_numbers)
   target_sources(fuzz_${name} PRIVATE ${SWIMFIT_FUZZ_CLI_SOURCES})
   target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
   target_link_libraries(fuzz_${name} PRIVATE CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

@@ -42,7 +42,7 @@
 #include "model_source.hpp"
 #include "swimfit/calibration/residual_kind.hpp"
 #include "swimfit/control/structure.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/planning/plan.hpp"
 #include "swimfit/planning/simulate.hpp"

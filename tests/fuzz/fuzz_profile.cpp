@@ -13,7 +13,7 @@
 #include <string>
 
 #include "fuzz_support.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
 #include "swimfit/planning/simulate.hpp"
 
 namespace {

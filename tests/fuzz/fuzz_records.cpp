@@ -38,7 +38,7 @@
 
 #include "fuzz_support.hpp"
 #include "swimfit/batch/record_stream.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
 #include "swimfit/io/record_rows.hpp"
 #include "swimfit/io/records.hpp"
 
@@ -214,15 +214,8 @@ void Check(const std::string& text, const std::string& path, const std::string& 
   const int fd = swimfit::fuzz::LowestFreeFd();
   const StreamResult stream = ReadStream(path, lines);
   if (swimfit::fuzz::LowestFreeFd() != fd) {
-    // Known at 292cd82: FileSource's constructor fopen()s, then throws on a
-    // whole-input problem without fclose() (no destructor runs), one
-    // descriptor per rejected input. Tolerated: close it (the FILE stays).
-    if (!swimfit::fuzz::Known("stream-fd-leak")) {
-      Finding("RecordSetStream leaked file descriptor %d (%s)", fd,
-              stream.threw ? ("it threw: " + stream.error).c_str() : "it did not throw");
-    }
-    ::close(fd);
-    if (swimfit::fuzz::LowestFreeFd() != fd) Finding("RecordSetStream leaked several descriptors");
+    Finding("RecordSetStream leaked file descriptor %d (%s)", fd,
+            stream.threw ? ("it threw: " + stream.error).c_str() : "it did not throw");
   }
   CheckItems(stream, path);
 

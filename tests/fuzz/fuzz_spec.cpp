@@ -20,7 +20,7 @@
 
 #include "fuzz_support.hpp"
 #include "swimfit/control/structure.hpp"
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
 #include "swimfit/io/spec.hpp"
 
 namespace {

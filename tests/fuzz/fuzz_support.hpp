@@ -20,7 +20,7 @@
 #include <system_error>
 #include <typeinfo>
 
-#include "swimfit/io/error.hpp"
+#include "swimfit/core/error.hpp"
 
 namespace swimfit::fuzz {
 
@@ -94,13 +94,6 @@ inline int LowestFreeFd() {
   const int fd = ::dup(2);
   if (fd >= 0) ::close(fd);
   return fd;
-}
-
-// True if `finding` is listed in $SWIMFIT_FUZZ_KNOWN: a known finding the
-// target then tolerates, to fuzz on past it (see README.md).
-inline bool Known(const char* finding) {
-  const char* known = std::getenv("SWIMFIT_FUZZ_KNOWN");
-  return known && std::string(known).find(finding) != std::string::npos;
 }
 
 // Checks what every InputError promises: the expected kind and file, a line
