@@ -37,6 +37,7 @@ struct MaxErrors {
   double d = 0.0;
   double e = 0.0;
   double t = 0.0;
+  int comparisons = 0;  // states and times compared in this process
 };
 MaxErrors& Observed() {
   static MaxErrors errors;
@@ -47,6 +48,8 @@ class ReportMaxErrors : public ::testing::Environment {
  public:
   void TearDown() override {
     const MaxErrors& e = Observed();
+    // ctest runs one test per process: only those that compared report.
+    if (e.comparisons == 0) return;
     std::printf("[cvodes] max relative error vs closed form: V %.3g, D %.3g, E %.3g, t %.3g\n", e.v,
                 e.d, e.e, e.t);
   }
@@ -66,6 +69,7 @@ void ExpectState(const IntegratedState& s, double E0, double V, double D, double
                  const std::string& where) {
   const double ev = RelErr(s.V, V);
   const double ed = RelErr(s.D, D);
+  ++Observed().comparisons;
   Observed().v = std::max(Observed().v, ev);
   Observed().d = std::max(Observed().d, ed);
   EXPECT_LE(ev, kRelTol) << where << ": V = " << s.V << ", closed form " << V;
@@ -81,6 +85,7 @@ void ExpectState(const IntegratedState& s, double E0, double V, double D, double
 
 void ExpectTime(double actual, double expected, const std::string& where) {
   const double et = RelErr(actual, expected);
+  ++Observed().comparisons;
   Observed().t = std::max(Observed().t, et);
   EXPECT_LE(et, kRelTol) << where << ": t = " << actual << ", closed form " << expected;
 }

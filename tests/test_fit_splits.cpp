@@ -1,5 +1,5 @@
-// `swimfit fit` shows a record's real splits beside the model's (issue 3,
-// section 4): the report and the JSON carry the comparison for every record
+// `swimfit fit` shows a record's real splits beside the model's:
+// the report and the JSON carry the comparison for every record
 // that has a splits column, computed at the fitted parameters.
 #include <gtest/gtest.h>
 

@@ -175,16 +175,18 @@ TEST(DefaultSpec, Defaults) {
   EXPECT_TRUE(s.published.empty());
 }
 
-TEST_F(SpecTest, ShippedSpecsReadIfPresent) {
+TEST_F(SpecTest, ShippedSpecsRead) {
   const fs::path fits = fs::path(SWIMFIT_SOURCE_DIR) / "fits";
-  if (!fs::is_directory(fits)) GTEST_SKIP() << "no fits/ directory yet";
+  int specs = 0;
   for (const auto& entry : fs::directory_iterator(fits)) {
     if (entry.path().extension() != ".toml") continue;
     SCOPED_TRACE(entry.path().string());
     EXPECT_NO_THROW(ReadSpec(entry.path().string()));
+    ++specs;
   }
+  EXPECT_GE(specs, 4) << "the shipped fits/*.toml are missing";
   const fs::path wang = fits / "wang2006.toml";
-  if (!fs::exists(wang)) return;
+  ASSERT_TRUE(fs::exists(wang));
   const FitSpec s = ReadSpec(wang.string());
   EXPECT_EQ(s.name, "wang2006");
   EXPECT_EQ(fs::path(s.records_path).filename(), "sydney2000_men_freestyle_lcm.csv");

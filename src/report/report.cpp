@@ -297,7 +297,7 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
                      w.structure.ToPaperString());
   AppendRecords(out, r.record_results);
   // Records that carry real splits: the model's minimum-time splits beside
-  // them (issue 3, section 4), at the fitted parameters.
+  // them, at the fitted parameters.
   for (const auto& rr : r.record_results) {
     if (rr.record.splits_s.empty()) continue;
     out += "\n" + FormatSplitComparison(

@@ -103,14 +103,16 @@ struct FitResult {
   const CandidateFit& winner() const { return candidates[best]; }
 };
 
-// Runs both stages. Throws InputError: kRecords when the records do not fit
-// the spec's stages (missing distance, too few records), kInfeasible for an
-// empty E0 interval, kSolver when Ceres fails.
 // How much a calibration computes beyond b, E0 and the predicted times.
 enum class Detail {
   kFull,  // standard errors, plans for every record, the grid, reference and plans of the spec
   kLean,  // none of those: for batch runs and Monte Carlo, where only the values matter
 };
+
+// Runs both stages. Throws InputError: kRecords when the records do not fit
+// the spec's stages (missing distance, too few records), kSpec for a grid
+// with no point or too many, kInfeasible for an empty E0 interval, kSolver
+// when Ceres fails.
 FitResult Calibrate(const FitSpec& spec, const RecordSet& records,
                     const SolverOptions& options = {}, Detail detail = Detail::kFull);
 

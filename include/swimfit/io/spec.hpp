@@ -31,7 +31,7 @@
 //   Ve = { value = 2.37, decimals = 2, note = "..." }
 //
 // Quantity names in [expected] and [published] are the ones listed by
-// FitQuantityNames() (calibration/calibrate.hpp).
+// FitQuantities() (calibration/calibrate.hpp) produces.
 #ifndef SWIMFIT_IO_SPEC_HPP_
 #define SWIMFIT_IO_SPEC_HPP_
 
