@@ -22,6 +22,7 @@
 
 #include "support.hpp"
 #include "swimfit/core/limits.hpp"
+#include "swimfit/io/spec.hpp"
 #include "swimfit/core/text.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/input_file.hpp"
@@ -552,13 +553,37 @@ TEST(ReaderSafety, RecordFileDefects) {
   EXPECT_EQ(ok.exit_code, 0) << Describe(ok);
   const std::string after = file("after.toml", "name = \"a\" \xe2\x80\x83\n");  // an em space
   ExpectUserError(RunCli({"fit", after}), kExitBadSpec, after + ":1", "non-ASCII character");
-  // A line-ending backslash in a multi-line string (a libFuzzer find).
-  const std::string trimmed = file("trim.toml", "s = \"\"\"\\\n\xc2\xa7\"\"\"\n");
-  ExpectUserError(RunCli({"fit", trimmed}), kExitBadSpec, trimmed + ":2", "line-ending backslash");
-  const std::string bracket = file("bracket.toml", "[ = 1e-300\n");
-  ExpectUserError(RunCli({"fit", bracket}), kExitBadSpec, bracket + ":1", "TOML syntax error");
+  // What libFuzzer found reaching toml++'s undefined behaviour: a quote in a
+  // bare value, a backslash before a non-ASCII character, blanks between.
+  for (const std::string& text : {std::string("a=1\"\xc2\xa7\n"), std::string("a=1'\xc2\xa7\n"),
+                                  std::string("s = \"\"\"\\\xc3\xa9\"\"\"\n"),
+                                  std::string("s = \"\"\"\\ \xc3\xa9\"\"\"\n")}) {
+    const std::string path = file("ub.toml", text);
+    const RunResult r = RunCli({"fit", path});
+    EXPECT_EQ(r.exit_code, kExitBadSpec) << ::testing::PrintToString(text) << Describe(r);
+  }
+  // A line-ending backslash before a non-ASCII character is a TOML string.
+  const std::string trimmed = file(
+      "trim.toml", "records = \"" + kRepo + "/" + kSydney +
+                       "\"\ndescription = \"\"\"Gro\\\n  \xc3\x9f\"\"\"\n");
+  const RunResult t = RunCli({"fit", trimmed});
+  EXPECT_EQ(t.exit_code, 0) << Describe(t);
+  EXPECT_NE(t.out.find("Gro\xc3\x9f"), std::string::npos) << t.out.substr(0, 400);
   const std::string latin = file("latin.toml", "description = \"M\xfcller\"\n");
   ExpectUserError(RunCli({"fit", latin}), kExitBadSpec, latin + ":1", "invalid UTF-8");
+}
+
+TEST(ReaderSafety, NonAsciiSpecTextKeepsItsMeaning) {
+  TempDir dir;
+  const std::string spec = dir.Write(
+      "s.toml", "# \xc3\xa9t\xc3\xa9 'not a string\nrecords = '" + kRepo + "/" + kSydney +
+                    "'\nname = 'M\xc3\xbcller \\ \"x\" \xf0\x9f\x8f\x8a'\n"
+                    "description = '''line \xc2\xa7\nC:\\path''''\n"
+                    "[model]\na_source = \"caf\xc3\xa9 \\t \\u00e9\"\n");
+  const FitSpec s = ReadSpec(spec);
+  EXPECT_EQ(s.name, "M\xc3\xbcller \\ \"x\" \xf0\x9f\x8f\x8a");
+  EXPECT_EQ(s.description, "line \xc2\xa7\nC:\\path'");
+  EXPECT_EQ(s.a_source, "caf\xc3\xa9 \t \xc3\xa9");
 }
 
 TEST(ReaderSafety, ProfilesReadLikeRecordFiles) {

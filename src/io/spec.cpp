@@ -71,62 +71,138 @@ void SortByLine(std::vector<T>& v) {
 }
 
 // Reads one spec, turning every problem into an InputError at its line.
-// What toml++ may be given. TOML is UTF-8 and allows non-ASCII characters
-// only inside strings and comments (bare keys are ASCII, and so is its
-// whitespace). Debian's toml++ 3.3.0 has undefined behaviour on ill-formed
-// UTF-8 and on non-ASCII characters where it looks for whitespace
-// (is_non_ascii_horizontal_whitespace reaches __builtin_unreachable;
-// marzer/tomlplusplus#190), so neither reaches it: this scan tracks the four
-// kinds of string and comments, and fails on the first such byte with its
-// line.
-std::size_t FindNonAsciiOutsideStrings(std::string_view t) {
+// What toml++ is given: ASCII only. Debian's toml++ 3.3.0 has undefined
+// behaviour on ill-formed UTF-8 and on many non-ASCII characters wherever it
+// asks whether a character is whitespace (is_non_ascii_horizontal_whitespace
+// reaches __builtin_unreachable; marzer/tomlplusplus#190): after a value, after
+// a quote inside a bare value, after a backslash in a multi-line string. TOML
+// allows non-ASCII characters only inside strings and comments, so the spec
+// is transcribed to ASCII with the same meaning: in a string, each non-ASCII
+// character becomes its \uXXXX (or \UXXXXXXXX) escape, a literal string that
+// holds one becomes the equivalent basic string; in a comment it becomes '?'.
+// Whatever this lexer takes for a string, the text toml++ sees is ASCII, so a
+// mistake here can only make a syntax error, never reach that case. Line
+// breaks are kept, so toml++'s line numbers stay right.
+struct AsciiToml {
+  std::string text;
+  std::size_t error_offset = std::string_view::npos;  // where transcription failed
+  std::string error;
+};
+
+AsciiToml TranscribeToAscii(std::string_view t) {
+  AsciiToml out;
+  out.text.reserve(t.size());
+  const auto fail = [&](std::size_t at, std::string reason) {
+    out.error_offset = at;
+    out.error = std::move(reason);
+    return out;
+  };
   const auto starts = [&](std::size_t i, std::string_view what) {
     return t.compare(i, what.size(), what) == 0;
+  };
+  const auto non_ascii = [&](std::size_t i) {
+    return i < t.size() && static_cast<unsigned char>(t[i]) >= 0x80;
+  };
+  // The code point of the (valid, checked before) UTF-8 sequence at i.
+  const auto escape = [&](std::size_t* i) {
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(t[k]); };
+    const unsigned char c = byte(*i);
+    const int n = c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : 2;
+    char32_t cp = c & (n == 4 ? 0x07 : n == 3 ? 0x0F : 0x1F);
+    for (int k = 1; k < n; ++k) cp = (cp << 6) | (byte(*i + k) & 0x3F);
+    *i += n;
+    return cp > 0xFFFF ? fmt::format("\\U{:08X}", static_cast<unsigned>(cp))
+                       : fmt::format("\\u{:04X}", static_cast<unsigned>(cp));
+  };
+  const auto has_non_ascii = [&](std::size_t from, std::size_t to) {
+    for (std::size_t k = from; k < to && k < t.size(); ++k) {
+      if (non_ascii(k)) return true;
+    }
+    return false;
   };
   std::size_t i = 0;
   while (i < t.size()) {
     const char c = t[i];
     if (c == '#') {  // a comment, to the end of the line
-      while (i < t.size() && t[i] != '\n') ++i;
-    } else if (starts(i, "\"\"\"") || starts(i, "\'\'\'")) {  // multi-line strings
-      const std::string_view close = t.substr(i, 3);
-      const bool basic = c == '"';
-      i += 3;
-      while (i < t.size() && !starts(i, close)) {
-        if (basic && t[i] == '\\') {
-          // A line-ending backslash trims the blanks and line breaks after
-          // it, and toml++ asks of the first other character whether it is
-          // whitespace: that one must be ASCII too.
-          std::size_t j = i + 1;
-          while (j < t.size() && (t[j] == ' ' || t[j] == '\t')) ++j;
-          if (j < t.size() && (t[j] == '\n' || t[j] == '\r')) {
-            while (j < t.size() && (t[j] == ' ' || t[j] == '\t' || t[j] == '\n' || t[j] == '\r')) {
-              ++j;
-            }
-            if (j < t.size() && static_cast<unsigned char>(t[j]) >= 0x80) return j;
-            i = j;
-            continue;
-          }
-          i += 2;
-          continue;
+      while (i < t.size() && t[i] != '\n') {
+        if (non_ascii(i)) {
+          out.text += '?';
+          ++i;
+          while (i < t.size() && (static_cast<unsigned char>(t[i]) & 0xC0) == 0x80) ++i;
+        } else {
+          out.text += t[i++];
         }
-        ++i;
       }
-      i += 3;
-      // Up to two quotes more belong to the string ("""a""""").
-      for (int k = 0; k < 2 && i < t.size() && t[i] == c; ++k) ++i;
-    } else if (c == '"' || c == '\'') {  // one-line strings
-      const bool basic = c == '"';
-      ++i;
-      while (i < t.size() && t[i] != c && t[i] != '\n') i += basic && t[i] == '\\' ? 2 : 1;
-      ++i;
-    } else if (static_cast<unsigned char>(c) >= 0x80) {
-      return i;
-    } else {
-      ++i;
+      continue;
     }
+    if (c != '"' && c != '\'') {
+      if (non_ascii(i)) {
+        return fail(i, "a non-ASCII character outside a string or comment (TOML allows them only "
+                       "there: quote the key or the value)");
+      }
+      out.text += c;
+      ++i;
+      continue;
+    }
+    // A string: find its end as TOML does.
+    const bool multi = starts(i, std::string(3, c));
+    const bool basic = c == '"';
+    const std::size_t open = multi ? 3 : 1;
+    std::size_t j = i + open;
+    while (j < t.size()) {
+      if (multi ? starts(j, std::string(3, c)) : (t[j] == c || t[j] == '\n')) break;
+      j += basic && t[j] == '\\' ? 2 : 1;
+    }
+    std::size_t close = j < t.size() && t[j] == c ? (multi ? 3 : 1) : 0;
+    // Up to two quotes more belong to a multi-line string ("""a"""").
+    std::size_t extra = 0;
+    if (multi && close) {
+      while (extra < 2 && j + 3 + extra < t.size() && t[j + 3 + extra] == c) ++extra;
+    }
+    const std::size_t end = std::min(t.size(), j + close + extra);
+    if (!has_non_ascii(i, end)) {  // ASCII: as it is
+      out.text.append(t.substr(i, end - i));
+      i = end;
+      continue;
+    }
+    out.text += multi ? "\"\"\"" : "\"";
+    std::size_t k = i + open;
+    while (k < j) {
+      const char ch = t[k];
+      if (non_ascii(k)) {
+        out.text += escape(&k);
+      } else if (basic && ch == '\\') {
+        // An escape: a backslash, then an ASCII character, or (multi-line)
+        // blanks and a line break. A non-ASCII character is no escape.
+        std::size_t m = k + 1;
+        while (multi && m < j && (t[m] == ' ' || t[m] == '\t')) ++m;
+        if (multi && m < j && (t[m] == '\n' || t[m] == '\r')) {
+          out.text.append(t.substr(k, m - k));
+          k = m;
+        } else if (non_ascii(k + 1) || (multi && non_ascii(m))) {
+          return fail(k, "a backslash before a non-ASCII character is not a TOML escape");
+        } else {
+          out.text.append(t.substr(k, std::min<std::size_t>(2, j - k)));
+          k += 2;
+        }
+      } else if (!basic && (ch == '\\' || ch == '"')) {  // literal text, escaped
+        out.text += '\\';
+        out.text += ch;
+        ++k;
+      } else {
+        out.text += ch;
+        ++k;
+      }
+    }
+    if (basic) {
+      out.text.append(t.substr(j, end - j));  // closing quotes as they are
+    } else {
+      out.text.append(extra, '\'');  // the extra quotes are the string's own
+      if (close) out.text += multi ? "\"\"\"" : "\"";
+    }
+    i = end;
   }
-  return std::string_view::npos;
+  return out;
 }
 
 class SpecReader {
@@ -214,27 +290,24 @@ class SpecReader {
     }
   }
 
-  // Throws unless `text` is UTF-8 with non-ASCII characters only inside
-  // strings and comments (FindNonAsciiOutsideStrings).
-  void CheckTomlText(std::string_view text) const {
+  // The spec as toml++ may be given it (TranscribeToAscii), or throws: the
+  // text is not UTF-8, or holds a non-ASCII character where TOML allows none.
+  std::string AsciiSpecText(std::string_view text) const {
     const std::size_t bad = FindInvalidUtf8(text);
     if (bad != std::string::npos) {
       Fail(LineOfOffset(text, bad),
            fmt::format("invalid UTF-8 (byte 0x{:02X}): a spec is UTF-8 text",
                        static_cast<unsigned char>(text[bad])));
     }
-    const std::size_t outside = FindNonAsciiOutsideStrings(text);
-    if (outside != std::string::npos) {
-      Fail(LineOfOffset(text, outside),
-           "a non-ASCII character outside a string or comment, or right after a line-ending "
-           "backslash (TOML allows them only inside strings and comments: quote the key or the "
-           "value)");
+    AsciiToml ascii = TranscribeToAscii(text);
+    if (ascii.error_offset != std::string_view::npos) {
+      Fail(LineOfOffset(text, ascii.error_offset), ascii.error);
     }
+    return std::move(ascii.text);
   }
 
   FitSpec Read() {
-    const std::string text = ReadInputFile(path_, InputKind::kSpec);
-    CheckTomlText(text);
+    const std::string text = AsciiSpecText(ReadInputFile(path_, InputKind::kSpec));
 
     toml::table root;
     try {

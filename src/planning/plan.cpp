@@ -10,13 +10,11 @@
 #include <string>
 
 #include "swimfit/core/error.hpp"
+#include "swimfit/core/limits.hpp"
 
 namespace swimfit {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-// More samples than this is a resolution mistake, not a plan.
-constexpr double kMaxSamples = 1e6;
 
 const Structure& CruiseGlide() {
   static const Structure s = Structure::Parse("1,uc,0");
@@ -106,13 +104,8 @@ std::vector<TrajectorySample> SampleTrajectory(const std::vector<TrajectoryArc<d
   std::vector<TrajectorySample> out;
   if (arcs.empty() || !(resolution > 0.0) || !std::isfinite(resolution)) return out;
   const double tf = arcs.back().t_end;
+  CheckTrajectorySamples(tf, resolution);
   const double n = std::floor(tf / resolution);
-  if (n > kMaxSamples) {
-    throw InputError(InputKind::kUsage, "", 0,
-                     fmt::format("--resolution {} s gives {:.0f} samples over {:.2f} s; at most "
-                                 "{:.0f} are written",
-                                 resolution, n, tf, kMaxSamples));
-  }
   out.reserve(static_cast<std::size_t>(n) + 2);
   for (std::size_t i = 0;; ++i) {
     const double t = static_cast<double>(i) * resolution;

@@ -432,13 +432,7 @@ SimulationResult Simulate(const ModelParameters& p, const Strategy& strategy,
   // The trajectory: a second run, now that its length is known, with the
   // samples (CVODES dense output, no restarts at the samples).
   if (options.resolution > 0.0 && std::isfinite(options.resolution)) {
-    const double n = std::floor(end.t / options.resolution);
-    if (n > 1e6) {
-      throw InputError(InputKind::kUsage, "", 0,
-                       fmt::format("--resolution {} s gives {:.0f} samples over {:.2f} s; at "
-                                   "most 1e6 are written",
-                                   options.resolution, n, end.t));
-    }
+    CheckTrajectorySamples(end.t, options.resolution);
     std::vector<double> times;
     for (std::size_t i = 0; static_cast<double>(i) * options.resolution < end.t; ++i) {
       times.push_back(static_cast<double>(i) * options.resolution);

@@ -37,7 +37,11 @@ inline constexpr Range kDistanceRange{"race distance", "m", 1.0, 25000.0};
 inline constexpr Range kRaceTimeRange{"race time", "s", 0.01, 36000.0};
 // Seconds between trajectory samples (0 means: only the arcs' end points).
 inline constexpr Range kResolutionRange{"trajectory resolution", "s", 0.0, 3600.0};
-inline constexpr std::size_t kMaxTrajectorySamples = 2000000;
+inline constexpr std::size_t kMaxTrajectorySamples = 1000000;
+
+// Throws InputError(kUsage) when sampling `duration_s` every `resolution_s`
+// seconds would give more than kMaxTrajectorySamples samples.
+void CheckTrajectorySamples(double duration_s, double resolution_s);
 
 // The paper's grid method: its step, and the number of grid points.
 inline constexpr Range kGridStepRange{"grid_step", "J/kg", 1e-3, 1e4};
