@@ -557,7 +557,8 @@ TEST(ReaderSafety, RecordFileDefects) {
   // bare value, a backslash before a non-ASCII character, blanks between.
   for (const std::string& text : {std::string("a=1\"\xc2\xa7\n"), std::string("a=1'\xc2\xa7\n"),
                                   std::string("s = \"\"\"\\\xc3\xa9\"\"\"\n"),
-                                  std::string("s = \"\"\"\\ \xc3\xa9\"\"\"\n")}) {
+                                  std::string("s = \"\"\"\\ \xc3\xa9\"\"\"\n"),
+                                  std::string("s = \"\xc3\xa9\\")}) {
     const std::string path = file("ub.toml", text);
     const RunResult r = RunCli({"fit", path});
     EXPECT_EQ(r.exit_code, kExitBadSpec) << ::testing::PrintToString(text) << Describe(r);

@@ -248,10 +248,16 @@ class FileSource final : public RecordSetStream::Source {
       buf_.erase(0, pos_);
       pos_ = 0;
       const std::size_t old = buf_.size();
-      buf_.resize(old + kChunk);
-      const std::size_t n = std::fread(buf_.data() + old, 1, kChunk, file_.get());
+      // Chunks of 1 MiB, or the whole file when it is smaller (a directory
+      // of small record files would otherwise cost 1 MiB each).
+      const std::uintmax_t left = total_ > read_ ? total_ - read_ : 0;
+      const std::size_t want =
+          static_cast<std::size_t>(std::clamp<std::uintmax_t>(left + 1, 4096, kChunk));
+      buf_.resize(old + want);
+      const std::size_t n = std::fread(buf_.data() + old, 1, want, file_.get());
       buf_.resize(old + n);
-      if (n < kChunk) {
+      read_ += n;
+      if (n < want) {
         if (std::ferror(file_.get())) throw Fail(0, "cannot read the record file: read error");
         eof_ = true;
       }
@@ -268,7 +274,7 @@ class FileSource final : public RecordSetStream::Source {
   std::string path_;
   std::string id_prefix_;
   InputStream file_;  // closed on every path, a throwing constructor too
-  std::uintmax_t total_ = 0, consumed_ = 0;
+  std::uintmax_t total_ = 0, consumed_ = 0, read_ = 0;
   std::string buf_;
   std::size_t pos_ = 0;
   bool eof_ = false, first_read_ = true, done_ = false, saw_text_ = false;

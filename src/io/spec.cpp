@@ -153,7 +153,8 @@ AsciiToml TranscribeToAscii(std::string_view t) {
       if (multi ? starts(j, std::string(3, c)) : (t[j] == c || t[j] == '\n')) break;
       j += basic && t[j] == '\\' ? 2 : 1;
     }
-    std::size_t close = j < t.size() && t[j] == c ? (multi ? 3 : 1) : 0;
+    j = std::min(j, t.size());  // an escape may have stepped past the end
+    const std::size_t close = j < t.size() && t[j] == c ? (multi ? 3 : 1) : 0;
     // Up to two quotes more belong to a multi-line string ("""a"""").
     std::size_t extra = 0;
     if (multi && close) {

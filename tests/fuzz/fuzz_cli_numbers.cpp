@@ -40,7 +40,7 @@
 
 #include "fuzz_support.hpp"
 #include "model_source.hpp"
-#include "swimfit/calibration/residual_kind.hpp"
+#include "swimfit/io/residual_kind.hpp"
 #include "swimfit/control/structure.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/io/records.hpp"

@@ -114,11 +114,14 @@ inline void CheckInputError(const InputError& e, InputKind kind, const std::stri
   if (e.reason().empty()) Finding("%s: InputError without a reason: %s", where, e.what());
 }
 
-// 1 + the number of '\n' in `text`: the highest line a parser can name
-// (a syntax error at the end of the input is on the line after the last '\n').
+// 1 + the number of line breaks in `text`: the highest line a parser can
+// name (a syntax error at the end of the input is on the line after the last).
 inline int LineBound(const std::string& text) {
+  // The readers' line breaks: "\n", "\r\n" and a lone "\r" (as old Macs wrote).
   int n = 1;
-  for (char c : text) n += c == '\n';
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\n' || (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n'))) ++n;
+  }
   return n;
 }
 
