@@ -4,17 +4,10 @@
 #include <string>
 
 #include "swimfit/core/limits.hpp"
+#include "swimfit/core/text.hpp"
 
 namespace swimfit {
 namespace {
-
-std::string_view Trim(std::string_view s) {
-  const char* ws = " \t\r\n";
-  const auto b = s.find_first_not_of(ws);
-  if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(ws);
-  return s.substr(b, e - b + 1);
-}
 
 void Validate(const std::vector<ArcKind>& arcs) {
   if (arcs.empty()) throw std::invalid_argument("empty control structure");
@@ -42,15 +35,15 @@ Structure::Structure(std::vector<ArcKind> arcs) : arcs_(std::move(arcs)) {
 }
 
 Structure Structure::Parse(std::string_view text) {
-  std::string_view s = Trim(text);
+  std::string_view s = TrimBlanks(text);
   if (!s.empty() && s.front() == '{') {
     if (s.back() != '}') throw std::invalid_argument("unbalanced braces in '" + std::string(text) + "'");
-    s = Trim(s.substr(1, s.size() - 2));
+    s = TrimBlanks(s.substr(1, s.size() - 2));
   }
   std::vector<ArcKind> arcs;
   while (true) {
     const auto comma = s.find(',');
-    const std::string_view token = Trim(s.substr(0, comma));
+    const std::string_view token = TrimBlanks(s.substr(0, comma));
     if (token == "1") {
       arcs.push_back(ArcKind::kFull);
     } else if (token == "uc") {

@@ -82,11 +82,27 @@ std::optional<double> ParseFiniteNumber(std::string_view text) {
 }
 
 std::string_view TrimBlanks(std::string_view text) {
-  const char* blanks = " \t\r\n";
+  const char* blanks = " \t\r\n\f\v";
   const auto b = text.find_first_not_of(blanks);
   if (b == std::string_view::npos) return {};
   const auto e = text.find_last_not_of(blanks);
   return text.substr(b, e - b + 1);
+}
+
+std::string AsciiLower(std::string_view text) {
+  std::string out(text);
+  for (char& c : out) {
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  }
+  return out;
+}
+
+std::string AsciiUpper(std::string_view text) {
+  std::string out(text);
+  for (char& c : out) {
+    if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
+  }
+  return out;
 }
 
 std::string ToPrintableLine(std::string_view text) {

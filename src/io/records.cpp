@@ -37,29 +37,6 @@ constexpr double kMinSpeed = 0.2;  // m/s: slower than any race
 
 constexpr const char* kTimeHint = "(expected seconds such as 48.30 or m:ss.hh such as 1:45.35)";
 
-std::string_view Trim(std::string_view s) {
-  const char* ws = " \t\r\n\f\v";
-  const auto b = s.find_first_not_of(ws);
-  if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(ws);
-  return s.substr(b, e - b + 1);
-}
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) {
-    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
-  }
-  return out;
-}
-
-std::string Upper(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) {
-    if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
-  }
-  return out;
-}
 
 // Formats a number the way a person would write it: 50, 91.44, 105.35.
 std::string Num(double x) {
@@ -227,7 +204,7 @@ const Record* RecordSet::Find(double distance_m) const {
 }
 
 double ParseTime(std::string_view text) {
-  const std::string_view s = Trim(text);
+  const std::string_view s = TrimBlanks(text);
   const std::string quoted = "'" + std::string(text) + "'";
   if (s.empty()) throw std::invalid_argument("time is empty " + std::string(kTimeHint));
   if (s.front() == '-') {
@@ -311,7 +288,7 @@ void CsvRowSplitter::FeedLine(std::string_view phys, std::vector<CsvRow>* out) {
                      fmt::format("the line is longer than the limit of {} bytes", kMaxLineBytes));
   }
   if (!row_open_) {
-    const std::string_view t = Trim(phys);
+    const std::string_view t = TrimBlanks(phys);
     if (t.empty() || t.front() == '#') return;
     state_->st.current.line = line_;
   }
@@ -382,13 +359,13 @@ RecordRowParser::RecordRowParser(const CsvRow& header, std::string path)
     return InputError(InputKind::kRecords, path_, header.line, reason);
   };
   for (std::size_t i = 0; i < header.fields.size(); ++i) {
-    const std::string name = Lower(Trim(header.fields[i]));
+    const std::string name = AsciiLower(TrimBlanks(header.fields[i]));
     if (name.empty()) {
       throw fail("column " + std::to_string(i + 1) + " of the header has no name");
     }
     const auto it = ColumnNames().find(name);
     if (it == ColumnNames().end()) {
-      throw fail("unknown column '" + std::string(Trim(header.fields[i])) +
+      throw fail("unknown column '" + std::string(TrimBlanks(header.fields[i])) +
                  "' (known columns: " + KnownColumnList() + ")");
     }
     const int col = static_cast<int>(it->second);
@@ -417,7 +394,7 @@ bool RecordRowParser::has_set_column() const {
 std::string RecordRowParser::SetOf(const CsvRow& row) const {
   const auto it = index_.find(static_cast<int>(Column::kSet));
   if (it == index_.end() || it->second >= row.fields.size()) return {};
-  return std::string(Trim(row.fields[it->second]));
+  return std::string(TrimBlanks(row.fields[it->second]));
 }
 
 Record RecordRowParser::Parse(const CsvRow& row) const {
@@ -431,7 +408,7 @@ Record RecordRowParser::Parse(const CsvRow& row) const {
   }
   const auto field = [&](Column c) -> std::string {
     const auto it = index_.find(static_cast<int>(c));
-    return it == index_.end() ? std::string() : std::string(Trim(row.fields[it->second]));
+    return it == index_.end() ? std::string() : std::string(TrimBlanks(row.fields[it->second]));
   };
   const Column dist_col = yards_ ? Column::kDistanceYd : Column::kDistanceM;
   const double unit = yards_ ? kMetresPerYard : 1.0;
@@ -486,7 +463,7 @@ Record RecordRowParser::Parse(const CsvRow& row) const {
   rec.set = field(Column::kSet);
   const std::string pool = field(Column::kPool);
   if (!pool.empty()) {
-    rec.pool = Upper(pool);
+    rec.pool = AsciiUpper(pool);
     if (rec.pool != "LCM" && rec.pool != "SCM" && rec.pool != "SCY") {
       throw fail("unknown pool '" + pool +
                  "' (expected LCM for 50 m, SCM for 25 m or SCY for 25 yd)");
@@ -549,7 +526,7 @@ RecordSet ParseRecords(std::string_view text, const std::string& path) {
     return InputError(InputKind::kRecords, path, line, reason);
   };
   text = StripByteOrderMark(text);
-  if (Trim(text).empty()) throw fail(0, "the record file is empty");
+  if (TrimBlanks(text).empty()) throw fail(0, "the record file is empty");
 
   std::vector<CsvRow> rows;
   CsvRowSplitter splitter(path);

@@ -28,17 +28,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // will in any useful sense (a glide covers only ln(1 + a*V0*t)/a).
 constexpr double kHorizonFactor = 100.0;
 
-std::string Trim(std::string_view s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
-  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
-  return std::string(s.substr(b, e - b));
-}
-
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 [[noreturn]] void Fail(const std::string& file, int line, const std::string& reason) {
   throw InputError(InputKind::kProfile, file, line, reason);
@@ -92,7 +81,7 @@ double ControlAt(const PacingRun& run, double t) {
 }  // namespace
 
 std::optional<StrategyKind> ParseStrategyKind(std::string_view text) {
-  const std::string t = Lower(Trim(text));
+  const std::string t = AsciiLower(TrimBlanks(text));
   if (t == "all-out" || t == "allout") return StrategyKind::kAllOut;
   if (t == "even" || t == "even-pace") return StrategyKind::kEvenPace;
   if (t == "negative-split") return StrategyKind::kNegativeSplit;
@@ -153,7 +142,8 @@ Strategy ParseProfile(std::string_view text, const std::string& path) {
              "target speed), got '" +
                  shown + "'");
       }
-      const std::string c0 = Lower(Trim(fields[0])), c1 = Lower(Trim(fields[1]));
+      const std::string c0 = AsciiLower(TrimBlanks(fields[0]));
+      const std::string c1 = AsciiLower(TrimBlanks(fields[1]));
       if ((c0 == "t" || c0 == "time" || c0 == "t_s") && c1 == "u") {
         by_time = true;
       } else if ((c0 == "distance_m" || c0 == "distance") &&

@@ -30,8 +30,12 @@ std::string ToValidUtf8(std::string_view text, bool* replaced = nullptr);
 // no hex, no inf or nan: std::nullopt for anything else or an overflow.
 std::optional<double> ParseFiniteNumber(std::string_view text);
 
-// `text` without leading and trailing blanks (space, tab, CR, LF).
+// `text` without leading and trailing blanks (space, tab, CR, LF, FF, VT).
 std::string_view TrimBlanks(std::string_view text);
+
+// `text` with ASCII letters in lower (upper) case; other bytes as they are.
+std::string AsciiLower(std::string_view text);
+std::string AsciiUpper(std::string_view text);
 
 // `text` as one printable line: valid UTF-8, each control character (C0,
 // DEL) replaced by a space. For comments and one-line labels.
