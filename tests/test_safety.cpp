@@ -444,13 +444,17 @@ TEST(OutputSafety, AHungGnuplotIsStoppedAtItsTimeout) {
 
 TEST(OutputSafety, AnInterruptLeavesNoTemporaryAndNoChild) {
   TempDir dir;
-  // During gnuplot: SIGTERM kills the child and removes every temporary.
+  // During gnuplot (the signal waits until it has started, however slow the
+  // fit before it): SIGTERM kills the child and removes every temporary.
   const std::string gnuplot = WriteSlowGnuplot(dir);
   const fs::path figs = dir.path() / "figs";
   const RunResult r = RunShell("cd " + Quote(kRepo) + " && (SWIMFIT_GNUPLOT=" + Quote(gnuplot) +
                                " " + Quote(SWIMFIT_CLI) + " plot fits/wang2006.toml --out " +
                                Quote(figs.string()) +
-                               " & p=$!; sleep 1.5; kill -TERM $p; wait $p; echo $?)");
+                               " & p=$!; for i in $(seq 1200); do [ -s " +
+                               Quote((dir.path() / "pids").string()) +
+                               " ] && break; sleep 0.05; done; sleep 0.2; kill -TERM $p; wait $p; "
+                               "echo $?)");
   EXPECT_EQ(r.out, "143\n") << Describe(r);  // 128 + SIGTERM: died by the signal
   EXPECT_TRUE(Tree(figs).empty()) << ::testing::PrintToString(Tree(figs));
   std::istringstream pids(ReadFile(dir.path() / "pids"));
