@@ -45,7 +45,7 @@ const std::string& SyntheticFile(std::size_t sets, std::size_t records) {
 BatchOptions Options() {
   BatchOptions o;
   o.spec = DefaultSpec("");
-  o.spec.candidates = {Structure::Parse("1,uc,0")};
+  o.spec.candidates = {CruiseGlide()};
   return o;
 }
 

@@ -69,7 +69,7 @@ void BM_Calibration(benchmark::State& state) {
   spec.grid_step.reset();
   spec.reference_E0.reset();
   spec.plan_times.clear();
-  if (state.range(0) == 0) spec.candidates = {Structure::Parse("1,uc,0")};
+  if (state.range(0) == 0) spec.candidates = {CruiseGlide()};
   state.SetLabel(state.range(0) ? "all ten candidates" : "{1,uc,0} only");
   for (auto _ : state) benchmark::DoNotOptimize(Calibrate(spec, records).model.E0);
 }
@@ -80,7 +80,7 @@ void BM_GridMethod(benchmark::State& state) {
   const std::vector<Record> records = ReadRecords(WangSpec().records_path).records;
   const std::vector<Record> longer(records.begin() + 1, records.end());
   const ModelParameters model{kA, kB, 0.0};
-  const std::vector<Structure> cands{Structure::Parse("1,uc,0")};
+  const std::vector<Structure> cands{CruiseGlide()};
   for (auto _ : state) {
     benchmark::DoNotOptimize(
         FitEnergyOnGrid(cands, model, longer, ResidualKind::kRelative, {90.124, 202.719}, 1.0).E0);
@@ -93,7 +93,7 @@ void BM_ContinuousFit(benchmark::State& state) {
   const std::vector<Record> longer(records.begin() + 1, records.end());
   const ModelParameters model{kA, kB, 0.0};
   for (auto _ : state) {
-    benchmark::DoNotOptimize(FitEnergy(Structure::Parse("1,uc,0"), model, longer,
+    benchmark::DoNotOptimize(FitEnergy(CruiseGlide(), model, longer,
                                        ResidualKind::kRelative, {90.124, 202.719})
                                  .E0.value);
   }

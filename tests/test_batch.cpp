@@ -40,7 +40,7 @@ std::vector<BatchItem> ReadAll(const std::string& path) {
 BatchOptions CruiseGlideOptions() {
   BatchOptions o;
   o.spec = DefaultSpec("");
-  o.spec.candidates = {Structure::Parse("1,uc,0")};
+  o.spec.candidates = {CruiseGlide()};
   return o;
 }
 

@@ -181,7 +181,7 @@ FitResult* CalibrationWang2006::result_ = nullptr;
 
 TEST_F(CalibrationWang2006, WinnerIsCruiseThenGlide) {
   const FitResult& r = *result_;
-  EXPECT_EQ(r.winner().structure, Structure::Parse("1,uc,0"))
+  EXPECT_EQ(r.winner().structure, CruiseGlide())
       << r.winner().structure.ToPaperString();
   EXPECT_EQ(r.stage1.distances, std::vector<double>{50.0});
   EXPECT_EQ(r.stage2_distances, (std::vector<double>{100.0, 200.0}));
@@ -198,7 +198,7 @@ TEST_F(CalibrationWang2006, GridReproducesThePapersE0) {
   ASSERT_TRUE(result_->grid.has_value());
   EXPECT_EQ(result_->grid->E0, 176.0);
   EXPECT_EQ(result_->grid->step, 1.0);
-  EXPECT_EQ(result_->grid->structure, Structure::Parse("1,uc,0"));
+  EXPECT_EQ(result_->grid->structure, CruiseGlide());
 }
 
 TEST_F(CalibrationWang2006, ContinuousE0IsNextToTheGridPoint) {
@@ -244,7 +244,7 @@ FitResult CalibrateWang(ResidualKind kind, bool grid) {
 
 TEST(CalibrationResidualKind, AbsoluteRunsToTheUpperBound) {
   const FitResult r = CalibrateWang(ResidualKind::kAbsolute, true);
-  EXPECT_EQ(r.winner().structure, Structure::Parse("1,uc,0"));
+  EXPECT_EQ(r.winner().structure, CruiseGlide());
   EXPECT_TRUE(r.winner().E0.on_upper_bound);
   EXPECT_FALSE(r.winner().E0.on_lower_bound);
   EXPECT_FALSE(r.winner().E0.standard_error.has_value());
@@ -270,14 +270,14 @@ TEST(CalibrationResidualKind, RelativeGivesThePapersGridPoint) {
 // grid: see TimeResidualsWithTheGrid.
 TEST(CalibrationResidualKind, TimeRunsToTheUpperBound) {
   const FitResult r = CalibrateWang(ResidualKind::kTime, false);
-  EXPECT_EQ(r.winner().structure, Structure::Parse("1,uc,0"));
+  EXPECT_EQ(r.winner().structure, CruiseGlide());
   EXPECT_TRUE(r.winner().E0.on_upper_bound);
   EXPECT_FALSE(r.winner().E0.standard_error.has_value());
   EXPECT_NEAR(r.model.E0, r.E0_interval.second, 1e-6);
   EXPECT_NEAR(r.critical_time, 48.30, 1e-6);
   ASSERT_EQ(r.winner().effective.size(), 2u);
   EXPECT_EQ(r.winner().effective[0], Structure::Parse("1"));
-  EXPECT_EQ(r.winner().effective[1], Structure::Parse("1,uc,0"));
+  EXPECT_EQ(r.winner().effective[1], CruiseGlide());
 }
 
 // With time residuals the grid method evaluates the bang-bang candidates at
@@ -289,11 +289,11 @@ TEST(CalibrationResidualKind, TimeResidualsWithTheGrid) {
   // grid-searched candidates slow on a grid of 112 points.
   FitSpec spec = ReadSpec(kWangSpec);
   spec.residual = ResidualKind::kTime;
-  spec.candidates = {Structure::Parse("1,0"), Structure::Parse("1,uc,0")};
+  spec.candidates = {FullGlide(), CruiseGlide()};
   FitResult r;
   EXPECT_NO_THROW(r = Calibrate(spec, ReadRecords(spec.records_path)));
   ASSERT_TRUE(r.grid.has_value());
-  EXPECT_EQ(r.grid->structure, Structure::Parse("1,uc,0"));
+  EXPECT_EQ(r.grid->structure, CruiseGlide());
 }
 
 // ---------------------------------------------------------------------------

@@ -31,7 +31,7 @@ const std::string kSydney = kSource + "/records/sydney2000_men_freestyle_lcm.csv
 
 FitSpec CruiseGlideSpec() {
   FitSpec spec = DefaultSpec(kSydney);
-  spec.candidates = {Structure::Parse("1,uc,0")};
+  spec.candidates = {CruiseGlide()};
   return spec;
 }
 

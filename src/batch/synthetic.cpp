@@ -50,11 +50,10 @@ SyntheticSet MakeSyntheticSet(const SyntheticOptions& o, std::size_t index) {
   s.truth.a = o.a;
   s.truth.b = Uniform(rng, o.b_min, o.b_max);
   s.truth.E0 = s.truth.b * Uniform(rng, o.dmax_min, o.dmax_max);
-  static const Structure kCruiseGlide = Structure::Parse("1,uc,0");
   std::vector<double> distances = o.distances;
   std::sort(distances.begin(), distances.end());
   for (double d : distances) {
-    const double t = MinimumTime(kCruiseGlide, s.truth, d);
+    const double t = MinimumTime(CruiseGlide(), s.truth, d);
     if (!std::isfinite(t)) {
       throw InputError(InputKind::kUsage, "", 0,
                        fmt::format("--distances: {:g} m is out of the model's reach", d));

@@ -118,6 +118,127 @@ RecordResult Evaluate(const Record& record, int stage, const Structure& structur
 std::string Key(double x) { return fmt::format("{:.2f}", x); }
 std::string DistanceKey(double d) { return fmt::format("{:g}", d); }
 
+const std::vector<Structure>& CandidatesOf(const FitSpec& spec) {
+  return spec.candidates.empty() ? PaperCandidates() : spec.candidates;
+}
+
+// The feasible E0 interval (section 3, after eq. 30): full thrust must last
+// every sprint record, E0 >= b*D_full(T_sprint), and must not last the whole
+// shortest stage-2 record, E0 < b*D_full(T_next).
+std::pair<double, double> FeasibleEnergyInterval(double a, double b,
+                                                 const std::vector<Record>& sprint,
+                                                 const Record& next) {
+  double lo = 0.0;
+  for (const auto& r : sprint) lo = std::max(lo, b * FullThrustDistance(a, b, r.time_s));
+  return {lo, b * FullThrustDistance(a, b, next.time_s)};
+}
+
+// Which records feed which stage.
+struct Stages {
+  std::vector<double> stage1, stage2;  // distances (m), stage 2 in ascending order
+  std::vector<Record> sprint, longer;  // their records
+  std::string file;  // the file that errors about the stages name
+  int StageOf(double d) const {
+    if (std::find(stage1.begin(), stage1.end(), d) != stage1.end()) return 1;
+    if (std::find(stage2.begin(), stage2.end(), d) != stage2.end()) return 2;
+    return 0;
+  }
+};
+
+// One record set, the stages of the spec (or by default the first record
+// for stage 1 and all others for stage 2), each stage-2 record longer than
+// every sprint record. Throws InputError naming the file at fault.
+Stages AssignStages(const FitSpec& spec, const RecordSet& records) {
+  if (records.records.size() < 2) {
+    throw InputError(InputKind::kRecords, records.path, 0,
+                     fmt::format("{} record{} found; the calibration needs a sprint record for "
+                                 "stage 1 and at least one longer record for stage 2",
+                                 records.records.size(), records.records.size() == 1 ? "" : "s"));
+  }
+  // One record set per fit: a file with several (a `set` column naming more
+  // than one) is a batch file, and mixing sets would fit nonsense.
+  for (const auto& r : records.records) {
+    if (r.set != records.records.front().set) {
+      throw InputError(InputKind::kRecords, records.path, r.line,
+                       fmt::format("the file holds more than one record set ('{}' and '{}' in "
+                                   "the set column); a fit takes one set",
+                                   records.records.front().set, r.set));
+    }
+  }
+  Stages s;
+  s.stage1 = spec.stage1_distances;
+  if (s.stage1.empty()) s.stage1.push_back(records.records.front().distance_m);
+  s.stage2 = spec.stage2_distances;
+  if (s.stage2.empty()) {
+    for (const auto& r : records.records) {
+      if (std::find(s.stage1.begin(), s.stage1.end(), r.distance_m) == s.stage1.end()) {
+        s.stage2.push_back(r.distance_m);
+      }
+    }
+  }
+  std::sort(s.stage2.begin(), s.stage2.end());
+  // Errors about the stages name the spec, or the records file when the fit
+  // was asked for without one (`swimfit fit --records`).
+  s.file = spec.path.empty() ? records.path : spec.path;
+  s.sprint = Select(records, s.stage1, "[stage1]", s.file);
+  s.longer = Select(records, s.stage2, "[stage2]", s.file);
+  if (s.longer.empty()) {
+    throw InputError(InputKind::kRecords, records.path, 0,
+                     "no record left for stage 2: it needs a record longer than the sprint");
+  }
+  double longest_sprint = 0.0;
+  for (const auto& r : s.sprint) longest_sprint = std::max(longest_sprint, r.distance_m);
+  for (const auto& r : s.longer) {
+    if (r.distance_m <= longest_sprint) {
+      throw InputError(
+          InputKind::kSpec, s.file, 0,
+          fmt::format("the {:g} m record is in stage 2 but not longer than the {:g} m sprint "
+                      "record of stage 1",
+                      r.distance_m, longest_sprint));
+    }
+  }
+  return s;
+}
+
+// Stage 2 for every candidate into out.candidates, out.best the lowest cost
+// (the earliest on a tie, so that a structure collapsing into an earlier one
+// does not win). Throws InputError(kSolver) when a solve fails.
+void FitCandidates(const std::vector<Structure>& candidates, const std::vector<Record>& longer,
+                   bool standard_errors, const SolverOptions& options,
+                   const std::string& records_path, FitResult& out) {
+  const ResidualKind kind = out.spec.residual;
+  for (const auto& structure : candidates) {
+    out.candidates.push_back(FitEnergy(structure, out.model, longer, kind, out.E0_interval,
+                                       options, standard_errors));
+    const CandidateFit& fit = out.candidates.back();
+    if (!fit.status.usable) {
+      // The time residual has no value where a record's distance is out of
+      // the structure's reach (T* is infinite), which is where Ceres stops.
+      const std::string why =
+          kind == ResidualKind::kTime
+              ? " (with the time residual, an E0 at which the structure cannot reach a "
+                "record's distance leaves the residual undefined; try the relative residual)"
+              : "";
+      throw InputError(InputKind::kSolver, records_path, 0,
+                       fmt::format("stage 2 for {} failed: {}{}", structure.ToPaperString(),
+                                   fit.status.message, why));
+    }
+    if (fit.cost < out.candidates[out.best].cost * (1.0 - 1e-9)) {
+      out.best = out.candidates.size() - 1;
+    }
+  }
+}
+
+std::vector<RecordResult> EvaluateRecords(const RecordSet& records, const Stages& stages,
+                                          const Structure& winner, const ModelParameters& model,
+                                          const SolverOptions& options) {
+  std::vector<RecordResult> out;
+  for (const auto& r : records.records) {
+    out.push_back(Evaluate(r, stages.StageOf(r.distance_m), winner, model, options));
+  }
+  return out;
+}
+
 }  // namespace
 
 Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind kind,
@@ -175,7 +296,7 @@ CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
     ceres::Solve(LeastSquaresOptions(), &problem, &summary);
     // Structures solved exactly ({1,uc,0} by Pontryagin, those with no free
     // arc in closed form) have no continuation to confirm.
-    const bool exact = structure.free_arcs() == 0 || structure == Structure::Parse("1,uc,0");
+    const bool exact = structure.free_arcs() == 0 || structure == CruiseGlide();
     const bool confirmed =
         exact ||
         std::all_of(residuals.begin(), residuals.end(), [&](const OptimalRecordResidual* r) {
@@ -278,58 +399,11 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
   FitResult out;
   out.spec = spec;
   out.records = records;
-  if (records.records.size() < 2) {
-    throw InputError(InputKind::kRecords, records.path, 0,
-                     fmt::format("{} record{} found; the calibration needs a sprint record for "
-                                 "stage 1 and at least one longer record for stage 2",
-                                 records.records.size(), records.records.size() == 1 ? "" : "s"));
-  }
-  // One record set per fit: a file with several (a `set` column naming more
-  // than one) is a batch file, and mixing sets would fit nonsense.
-  for (const auto& r : records.records) {
-    if (r.set != records.records.front().set) {
-      throw InputError(InputKind::kRecords, records.path, r.line,
-                       fmt::format("the file holds more than one record set ('{}' and '{}' in "
-                                   "the set column); a fit takes one set",
-                                   records.records.front().set, r.set));
-    }
-  }
-  // Stage membership.
-  std::vector<double> stage1 = spec.stage1_distances;
-  if (stage1.empty()) stage1.push_back(records.records.front().distance_m);
-  std::vector<double> stage2 = spec.stage2_distances;
-  if (stage2.empty()) {
-    for (const auto& r : records.records) {
-      if (std::find(stage1.begin(), stage1.end(), r.distance_m) == stage1.end()) {
-        stage2.push_back(r.distance_m);
-      }
-    }
-  }
-  std::sort(stage2.begin(), stage2.end());
-  // Errors about the stages name the spec, or the records file when the fit
-  // was asked for without one (`swimfit fit --records`).
-  const std::string& stage_file = spec.path.empty() ? records.path : spec.path;
-  const std::vector<Record> sprint = Select(records, stage1, "[stage1]", stage_file);
-  const std::vector<Record> longer = Select(records, stage2, "[stage2]", stage_file);
-  if (longer.empty()) {
-    throw InputError(InputKind::kRecords, records.path, 0,
-                     "no record left for stage 2: it needs a record longer than the sprint");
-  }
-  double longest_sprint = 0.0;
-  for (const auto& r : sprint) longest_sprint = std::max(longest_sprint, r.distance_m);
-  for (const auto& r : longer) {
-    if (r.distance_m <= longest_sprint) {
-      throw InputError(
-          InputKind::kSpec, stage_file, 0,
-          fmt::format("the {:g} m record is in stage 2 but not longer than the {:g} m sprint "
-                      "record of stage 1",
-                      r.distance_m, longest_sprint));
-    }
-  }
-  out.stage2_distances = stage2;
+  const Stages stages = AssignStages(spec, records);
+  out.stage2_distances = stages.stage2;
 
   // Stage 1: b from the sprint under full thrust (eq. 30).
-  out.stage1 = FitSprint(spec.a, sprint, spec.residual, full);
+  out.stage1 = FitSprint(spec.a, stages.sprint, spec.residual, full);
   if (!out.stage1.status.usable) {
     throw InputError(InputKind::kSolver, records.path, 0,
                      "stage 1 (b from the sprint record) failed: " + out.stage1.status.message);
@@ -337,13 +411,9 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
   out.model.a = spec.a;
   out.model.b = out.stage1.b.value;
 
-  // The feasible E0 interval (section 3, after eq. 30).
-  double lo = 0.0;
-  for (const auto& r : sprint) {
-    lo = std::max(lo, out.model.b * FullThrustDistance(spec.a, out.model.b, r.time_s));
-  }
-  const Record& next = longer.front();
-  const double hi = out.model.b * FullThrustDistance(spec.a, out.model.b, next.time_s);
+  const Record& next = stages.longer.front();
+  out.E0_interval = FeasibleEnergyInterval(spec.a, out.model.b, stages.sprint, next);
+  const auto [lo, hi] = out.E0_interval;
   if (!(lo < hi)) {
     throw InputError(
         InputKind::kInfeasible, records.path, next.line,
@@ -351,60 +421,31 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
                     "{:.2f} s spends {:.2f} J/kg, no more than the {:.2f} J/kg the sprint needs",
                     next.distance_m, next.time_s, hi, lo));
   }
-  out.E0_interval = {lo, hi};
 
-  // Stage 2: E0 for every candidate; the lowest cost wins (the earliest on a
-  // tie, so a structure that collapses into an earlier one does not win).
-  const std::vector<Structure>& candidates =
-      spec.candidates.empty() ? PaperCandidates() : spec.candidates;
-  for (const auto& structure : candidates) {
-    out.candidates.push_back(
-        FitEnergy(structure, out.model, longer, spec.residual, out.E0_interval, options, full));
-    const CandidateFit& fit = out.candidates.back();
-    if (!fit.status.usable) {
-      // The time residual has no value where a record's distance is out of
-      // the structure's reach (T* is infinite), which is where Ceres stops.
-      const std::string why =
-          spec.residual == ResidualKind::kTime
-              ? " (with the time residual, an E0 at which the structure cannot reach a "
-                "record's distance leaves the residual undefined; try the relative residual)"
-              : "";
-      throw InputError(InputKind::kSolver, records.path, 0,
-                       fmt::format("stage 2 for {} failed: {}{}", structure.ToPaperString(),
-                                   fit.status.message, why));
-    }
-    if (fit.cost < out.candidates[out.best].cost * (1.0 - 1e-9)) {
-      out.best = out.candidates.size() - 1;
-    }
-  }
+  // Stage 2: E0 for every candidate; the lowest cost wins.
+  const std::vector<Structure>& candidates = CandidatesOf(spec);
+  FitCandidates(candidates, stages.longer, full, options, records.path, out);
   if (full && spec.grid_step) {
-    out.grid = FitEnergyOnGrid(candidates, out.model, longer, spec.residual, out.E0_interval,
-                               *spec.grid_step, options, stage_file);
+    out.grid = FitEnergyOnGrid(candidates, out.model, stages.longer, spec.residual,
+                               out.E0_interval, *spec.grid_step, options, stages.file);
   }
   out.model.E0 = out.winner().E0.value;
   out.critical_time = CriticalTime(out.model);
   out.critical_distance = CriticalDistance(out.model);
 
-  auto stage_of = [&](double d) {
-    if (std::find(stage1.begin(), stage1.end(), d) != stage1.end()) return 1;
-    if (std::find(stage2.begin(), stage2.end(), d) != stage2.end()) return 2;
-    return 0;
-  };
   const Structure& winner = out.winner().structure;
-  for (const auto& r : records.records) {
-    out.record_results.push_back(Evaluate(r, stage_of(r.distance_m), winner, out.model, options));
-    if (!full) out.record_results.back().plan.reset();
+  out.record_results = EvaluateRecords(records, stages, winner, out.model, options);
+  if (!full) {
+    for (auto& r : out.record_results) r.plan.reset();
+    return out;
   }
-  if (!full) return out;
   if (spec.reference_E0) {
-    const ModelParameters ref{out.model.a, out.model.b, *spec.reference_E0};
-    std::vector<RecordResult> results;
-    for (const auto& r : records.records) {
-      results.push_back(Evaluate(r, stage_of(r.distance_m), winner, ref, options));
-    }
-    out.reference_results = std::move(results);
+    const ModelParameters reference{out.model.a, out.model.b, *spec.reference_E0};
+    out.reference_results = EvaluateRecords(records, stages, winner, reference, options);
   }
-  for (double tf : spec.plan_times) out.plans.push_back(SolveOptimal(candidates, out.model, tf, options));
+  for (double tf : spec.plan_times) {
+    out.plans.push_back(SolveOptimal(candidates, out.model, tf, options));
+  }
   return out;
 }
 
@@ -412,16 +453,14 @@ std::vector<std::pair<std::string, double>> DerivedQuantities(const FitResult& r
                                                               const SolverOptions& options) {
   std::vector<std::pair<std::string, double>> q;
   const double a = r.model.a;
-  // The E0 interval at this b (section 3, after eq. 30).
-  double lo = 0.0;
-  for (double d : r.stage1.distances) {
-    lo = std::max(lo, b * FullThrustDistance(a, b, r.records.Find(d)->time_s));
-  }
-  const double hi = b * FullThrustDistance(a, b, r.records.Find(r.stage2_distances.front())->time_s);
+  // The E0 interval at this b.
+  std::vector<Record> sprint;
+  for (double d : r.stage1.distances) sprint.push_back(*r.records.Find(d));
+  const auto [lo, hi] =
+      FeasibleEnergyInterval(a, b, sprint, *r.records.Find(r.stage2_distances.front()));
   q.emplace_back("E0_lo", lo);
   q.emplace_back("E0_hi", hi);
-  const std::vector<Structure>& candidates =
-      r.spec.candidates.empty() ? PaperCandidates() : r.spec.candidates;
+  const std::vector<Structure>& candidates = CandidatesOf(r.spec);
   const Structure& winner = r.winner().structure;
   auto add = [&](const std::string& prefix, const ModelParameters& model) {
     q.emplace_back(prefix + "critical_time", CriticalTime(model));

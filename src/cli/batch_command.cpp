@@ -84,7 +84,7 @@ BatchOptions MakeOptions(const BatchCliOptions& o) {
     b.spec.candidates = ParseCandidates(o.candidates);
   } else if (b.spec.candidates.empty()) {
     // The batch default: the paper's winner only, ~10x faster than all ten.
-    b.spec.candidates = {Structure::Parse("1,uc,0")};
+    b.spec.candidates = {CruiseGlide()};
   }
   if (o.format == "csv") {
     b.format = BatchFormat::kCsv;

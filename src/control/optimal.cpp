@@ -261,12 +261,11 @@ double CandidateSolution::CruiseForce() const {
 }
 
 CandidateSolution SolveCruiseGlide(const ModelParameters& p, double tf) {
-  static const Structure kCruiseGlide = Structure::Parse("1,uc,0");
   const SolverOptions options;
   const double Tc = CriticalTime(p);
   if (tf <= Tc) {
     // Energy never binds: full thrust throughout, {1} (section 3, case 1).
-    return Finish(kCruiseGlide, {1.0}, p, tf, "pontryagin", options);
+    return Finish(CruiseGlide(), {1.0}, p, tf, "pontryagin", options);
   }
   // phi(t1) = glide duration implied by the energy constraint minus the
   // glide duration 1/(2*a*Vc) that Pontryagin's conditions demand. phi is
@@ -281,7 +280,7 @@ CandidateSolution SolveCruiseGlide(const ModelParameters& p, double tf) {
   const double phi_at_Tc = phi(Tc);
   if (!(phi_at_Tc > 0.0)) {
     // No singular solution: the family's best is t1 = Tc, i.e. {1,0}.
-    return Finish(kCruiseGlide, {1.0}, p, tf, "pontryagin", options);
+    return Finish(CruiseGlide(), {1.0}, p, tf, "pontryagin", options);
   }
   // Safeguarded Newton on phi, with phi' from V' = b - a*V^2 (eq. 5, u = 1)
   // and D1' = V: tau_c' = -b/(a*V^2) - 3*tau_c*V'/V, so
@@ -308,7 +307,7 @@ CandidateSolution SolveCruiseGlide(const ModelParameters& p, double tf) {
     throw std::runtime_error("SolveCruiseGlide: Newton did not converge");
   }
   // The free fraction of the full-thrust arc is t1 over its longest, Tc.
-  return Finish(kCruiseGlide, {t1 / Tc}, p, tf, "pontryagin", options);
+  return Finish(CruiseGlide(), {t1 / Tc}, p, tf, "pontryagin", options);
 }
 
 CandidateSolution SolveCandidate(const Structure& structure, const ModelParameters& p, double tf,
@@ -316,16 +315,14 @@ CandidateSolution SolveCandidate(const Structure& structure, const ModelParamete
   if (!(tf > 0.0) || !std::isfinite(tf)) {
     throw std::invalid_argument("SolveCandidate: tf must be positive and finite");
   }
-  static const Structure kCruiseGlide = Structure::Parse("1,uc,0");
-  if (structure == kCruiseGlide) return SolveCruiseGlide(p, tf);
+  if (structure == CruiseGlide()) return SolveCruiseGlide(p, tf);
   if (structure.free_arcs() == 0) return Finish(structure, {}, p, tf, "closed form", options);
   return PolishAndSnap(structure, p, tf, GridStarts(structure, p, tf, options), options);
 }
 
 CandidateSolution RefineCandidate(const Structure& structure, const ModelParameters& p, double tf,
                                   const std::vector<double>& start, const SolverOptions& options) {
-  static const Structure kCruiseGlide = Structure::Parse("1,uc,0");
-  if (start.size() != structure.free_arcs() || structure == kCruiseGlide ||
+  if (start.size() != structure.free_arcs() || structure == CruiseGlide() ||
       structure.free_arcs() == 0) {
     return SolveCandidate(structure, p, tf, options);
   }

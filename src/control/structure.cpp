@@ -104,4 +104,14 @@ const std::vector<Structure>& PaperCandidates() {
   return candidates;
 }
 
+const Structure& CruiseGlide() {
+  static const Structure s({ArcKind::kFull, ArcKind::kCruise, ArcKind::kGlide});
+  return s;
+}
+
+const Structure& FullGlide() {
+  static const Structure s({ArcKind::kFull, ArcKind::kGlide});
+  return s;
+}
+
 }  // namespace swimfit

@@ -38,13 +38,6 @@ constexpr double kMinSpeed = 0.2;  // m/s: slower than any race
 constexpr const char* kTimeHint = "(expected seconds such as 48.30 or m:ss.hh such as 1:45.35)";
 
 
-// Formats a number the way a person would write it: 50, 91.44, 105.35.
-std::string Num(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
-
 std::string Fixed2(double x) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.2f", x);
@@ -432,7 +425,7 @@ Record RecordRowParser::Parse(const CsvRow& row) const {
   if (dist <= 0.0) throw fail("distance '" + dist_text + "' is zero: it must be positive");
   rec.distance_m = dist * unit;
   if (rec.distance_m > kMaxDistanceM) {
-    throw fail("distance " + dist_text + " " + unit_name + " is above " + Num(kMaxDistanceM) +
+    throw fail("distance " + dist_text + " " + unit_name + " is above " + FormatNumber(kMaxDistanceM) +
                " m: not a pool race");
   }
 
@@ -447,10 +440,10 @@ Record RecordRowParser::Parse(const CsvRow& row) const {
     const std::string what = "mean speed " + Fixed2(speed) + " m/s (" + dist_text + " " +
                              unit_name + " in " + rec.time_text + ")";
     if (speed > kMaxSpeed) {
-      throw fail(what + " is faster than " + Num(kMaxSpeed) +
+      throw fail(what + " is faster than " + FormatNumber(kMaxSpeed) +
                  " m/s, beyond any swimmer: check the time and the distance unit");
     }
-    throw fail(what + " is slower than " + Num(kMinSpeed) +
+    throw fail(what + " is slower than " + FormatNumber(kMinSpeed) +
                " m/s: check the time and the distance unit");
   }
 
@@ -503,16 +496,16 @@ void ValidateRecordGroup(std::vector<Record>* group, const std::string& set,
     const int later = std::max(prev.line, cur.line);
     if (SameDistance(prev.distance_m, cur.distance_m)) {
       throw InputError(InputKind::kRecords, path, later,
-                       "duplicate distance " + Num(cur.distance_m) + " m" + in_set + " (lines " +
+                       "duplicate distance " + FormatNumber(cur.distance_m) + " m" + in_set + " (lines " +
                            std::to_string(std::min(prev.line, cur.line)) + " and " +
                            std::to_string(later) +
                            "); use a 'set' column to hold several record sets in one file");
     }
     if (cur.time_s <= prev.time_s) {
       throw InputError(InputKind::kRecords, path, cur.line,
-                       "time " + cur.time_text + " for " + Num(cur.distance_m) + " m" + in_set +
+                       "time " + cur.time_text + " for " + FormatNumber(cur.distance_m) + " m" + in_set +
                            " is not longer than " + prev.time_text + " for " +
-                           Num(prev.distance_m) + " m (line " + std::to_string(prev.line) +
+                           FormatNumber(prev.distance_m) + " m (line " + std::to_string(prev.line) +
                            "): times must grow with distance");
     }
   }

@@ -58,12 +58,6 @@ std::string TypeName(const toml::node& n) {
   return "nothing";
 }
 
-std::string Num(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
-
 // toml++ tables iterate in key order; users expect the order of the file.
 template <typename T>
 void SortByLine(std::vector<T>& v) {
@@ -259,7 +253,7 @@ class SpecReader {
     } else {
       Fail(LineOf(n), what + " must be a number, not " + TypeName(n));
     }
-    if (!std::isfinite(v)) Fail(LineOf(n), what + " must be finite, not " + Num(v));
+    if (!std::isfinite(v)) Fail(LineOf(n), what + " must be finite, not " + FormatNumber(v));
     return v;
   }
 
@@ -452,7 +446,7 @@ class SpecReader {
       if (!tol) Fail(LineOf(key), where + " has no 'tolerance'");
       e.tolerance = Number(*tol, where + ".tolerance");
       if (e.tolerance < 0.0) {
-        Fail(LineOf(*tol), where + ".tolerance must not be negative, not " + Num(e.tolerance));
+        Fail(LineOf(*tol), where + ".tolerance must not be negative, not " + FormatNumber(e.tolerance));
       }
       spec.expected.push_back(std::move(e));
     }

@@ -11,25 +11,10 @@
 
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/limits.hpp"
+#include "swimfit/core/text.hpp"
 
 namespace swimfit {
 namespace {
-
-
-const Structure& CruiseGlide() {
-  static const Structure s = Structure::Parse("1,uc,0");
-  return s;
-}
-
-std::string Lower(std::string_view text) {
-  std::string out;
-  for (char c : text) {
-    if (!std::isspace(static_cast<unsigned char>(c))) {
-      out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    }
-  }
-  return out;
-}
 
 
 bool Positive(const TrajectoryArc<double>& arc, double tolerance) {
@@ -43,7 +28,7 @@ void ValidateParameters(const ModelParameters& p) {
 }
 
 std::optional<Pool> ParsePool(std::string_view text) {
-  const std::string t = Lower(text);
+  const std::string t = AsciiLower(WithoutBlanks(text));
   const auto& pools = StandardPools();
   if (t == "25m" || t == "scm") return pools[0];
   if (t == "50m" || t == "lcm") return pools[1];

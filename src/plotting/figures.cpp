@@ -149,8 +149,7 @@ std::vector<SwitchTimePoint> SwitchTimesAgainstTf(const ModelParameters& p,
     point.effective = w.effective;
     point.t1 = switches.size() > 0 ? switches[0] : kNaN;
     point.t2 = switches.size() > 1 ? switches[1] : kNaN;
-    static const Structure kFullThenGlide = Structure::Parse("1,0");
-    if (w.effective == kFullThenGlide) point.t2 = point.t1;
+    if (w.effective == FullGlide()) point.t2 = point.t1;
     point.distance = w.distance;
     out.push_back(point);
   }
@@ -227,9 +226,8 @@ Figure SwitchTimesFigure(const FitResult& fit, const FigureOptions& options) {
   // {1,uc,0} part so that the shape the paper shows stays readable.
   double t1_top = 0.0;
   double band_lo = NAN, band_hi = NAN;
-  static const Structure kCruiseGlide = Structure::Parse("1,uc,0");
   for (const auto& p : points) {
-    if (p.effective == kCruiseGlide) {
+    if (p.effective == CruiseGlide()) {
       if (std::isfinite(p.t1)) t1_top = std::max(t1_top, p.t1);
     } else {
       if (!(p.tf >= band_lo)) band_lo = p.tf;

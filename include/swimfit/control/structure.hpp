@@ -59,6 +59,14 @@ class Structure {
 // The ten candidates of section 3, in the paper's order.
 const std::vector<Structure>& PaperCandidates();
 
+// {1,uc,0}: full thrust, cruise at constant speed, glide. The optimum of every
+// race from 50 to 200 m that the paper fits (section 4), and the only
+// structure with an exact closed-form optimum (eqs. 28-31).
+const Structure& CruiseGlide();
+// {1,0}: full thrust, then glide. The optimum while the race is shorter than
+// the cruise threshold.
+const Structure& FullGlide();
+
 }  // namespace swimfit
 
 #endif  // SWIMFIT_CONTROL_STRUCTURE_HPP_

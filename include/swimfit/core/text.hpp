@@ -37,6 +37,14 @@ std::string_view TrimBlanks(std::string_view text);
 std::string AsciiLower(std::string_view text);
 std::string AsciiUpper(std::string_view text);
 
+// `text` with every blank removed: "25 m" -> "25m", for keywords such as
+// pool names where users put spaces anywhere.
+std::string WithoutBlanks(std::string_view text);
+
+// A number the way a person writes it in a message: 50, 91.44, 105.35
+// (up to 10 significant digits, no trailing zeros).
+std::string FormatNumber(double x);
+
 // `text` as one printable line: valid UTF-8, each control character (C0,
 // DEL) replaced by a space. For comments and one-line labels.
 std::string ToPrintableLine(std::string_view text);
