@@ -162,16 +162,16 @@ TEST(DragSweep, BAndE0GrowWithDrag) {
     ASSERT_TRUE(points[i].ok) << points[i].reason;
     // b = a*Ve^2 with Ve = (D + ln2/a)/T roughly: b/a changes slowly.
     if (i > 0) {
-      EXPECT_GT(points[i].b, points[i - 1].b);
-      EXPECT_GT(points[i].E0, points[i - 1].E0);
-      EXPECT_LT(points[i].Ve, points[i - 1].Ve);
+      EXPECT_GT(points[i].fit.b, points[i - 1].fit.b);
+      EXPECT_GT(points[i].fit.E0, points[i - 1].fit.E0);
+      EXPECT_LT(points[i].fit.Ve, points[i - 1].fit.Ve);
     }
-    EXPECT_NEAR(points[i].Ve, std::sqrt(points[i].b / points[i].a), 1e-12);
+    EXPECT_NEAR(points[i].fit.Ve, std::sqrt(points[i].fit.b / points[i].a), 1e-12);
   }
   // At the paper's a the sweep is the plain fit.
   const auto at032 = SweepDrag(spec, records, {0.32});
-  EXPECT_NEAR(at032[0].b, 1.8024826, 1e-6);
-  EXPECT_NEAR(at032[0].E0, Calibrate(spec, records).model.E0, 1e-9);
+  EXPECT_NEAR(at032[0].fit.b, 1.8024826, 1e-6);
+  EXPECT_NEAR(at032[0].fit.E0, Calibrate(spec, records).model.E0, 1e-9);
   EXPECT_EQ(ParseDragGrid("0.25:0.5:0.01").size(), 26u);
   EXPECT_THROW(ParseDragGrid("0.25:0.5"), std::invalid_argument);
   EXPECT_THROW(ParseDragGrid("0.5:0.25:0.01"), std::invalid_argument);

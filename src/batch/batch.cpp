@@ -73,18 +73,7 @@ SetOutcome FitSet(const BatchItem& item, const BatchOptions& options) {
     return o;
   }
   try {
-    const FitResult fit = Calibrate(options.spec, item.records, options.solver, Detail::kLean);
-    o.b = fit.model.b;
-    o.Ve = fit.stage1.Ve;
-    o.r = fit.stage1.r;
-    o.E0 = fit.model.E0;
-    o.E0_lo = fit.E0_interval.first;
-    o.E0_hi = fit.E0_interval.second;
-    o.E0_on_bound = fit.winner().E0.on_lower_bound || fit.winner().E0.on_upper_bound;
-    o.structure = fit.winner().structure.ToString();
-    o.cost = fit.winner().cost;
-    o.critical_time = fit.critical_time;
-    for (const RecordResult& rr : fit.record_results) o.predicted_times.push_back(rr.predicted_time);
+    o.fit = SummarizeFit(Calibrate(options.spec, item.records, options.solver, Detail::kLean));
     if (options.monte_carlo) {
       MonteCarloOptions mc = *options.monte_carlo;
       mc.threads = 1;  // the batch is already parallel over sets
@@ -113,6 +102,7 @@ std::string BatchHeader(const BatchOptions& options) {
 }
 
 std::string FormatOutcome(const SetOutcome& o, const BatchOptions& options) {
+  const FitSummary& f = o.fit;
   if (options.format == BatchFormat::kJsonLines) {
     nlohmann::json j;
     j["set"] = o.id;
@@ -121,15 +111,15 @@ std::string FormatOutcome(const SetOutcome& o, const BatchOptions& options) {
     nlohmann::json recs = nlohmann::json::array();
     for (std::size_t i = 0; i < o.distances.size(); ++i) {
       nlohmann::json r = {{"distance_m", o.distances[i]}, {"time_s", o.times[i]}};
-      if (o.ok && i < o.predicted_times.size()) r["predicted_time_s"] = Number(o.predicted_times[i]);
+      if (o.ok && i < f.predicted_times.size()) r["predicted_time_s"] = Number(f.predicted_times[i]);
       recs.push_back(r);
     }
     j["records"] = recs;
     if (o.ok) {
-      j.update({{"b", o.b}, {"Ve", o.Ve}, {"r", o.r}, {"E0", o.E0},
-                {"E0_interval", {o.E0_lo, o.E0_hi}}, {"E0_on_bound", o.E0_on_bound},
-                {"structure", o.structure}, {"cost", o.cost},
-                {"critical_time", o.critical_time}});
+      j.update({{"b", f.b}, {"Ve", f.Ve}, {"r", f.r}, {"E0", f.E0},
+                {"E0_interval", {f.E0_lo, f.E0_hi}}, {"E0_on_bound", f.E0_on_bound},
+                {"structure", f.structure}, {"cost", f.cost},
+                {"critical_time", f.critical_time}});
       if (o.monte_carlo) j["monte_carlo"] = nlohmann::json::parse(MonteCarloJson(*o.monte_carlo));
     } else {
       j["reason"] = o.reason;
@@ -148,20 +138,20 @@ std::string FormatOutcome(const SetOutcome& o, const BatchOptions& options) {
   sep();
   AppendList(out, o.times);
   if (o.ok) {
-    for (double x : {o.b, o.Ve, o.r, o.E0, o.E0_lo, o.E0_hi}) {
+    for (double x : {f.b, f.Ve, f.r, f.E0, f.E0_lo, f.E0_hi}) {
       sep();
       AppendNumber(out, x);
     }
     sep();
-    out.append(std::string_view(o.E0_on_bound ? "true" : "false"));
+    out.append(std::string_view(f.E0_on_bound ? "true" : "false"));
     sep();
-    AppendCsvField(out, o.structure);
+    AppendCsvField(out, f.structure);
     sep();
-    AppendNumber(out, o.cost);
+    AppendNumber(out, f.cost);
     sep();
-    AppendNumber(out, o.critical_time);
+    AppendNumber(out, f.critical_time);
     sep();
-    AppendList(out, o.predicted_times);
+    AppendList(out, f.predicted_times);
   } else {
     out.append(std::string_view(",,,,,,,,,,,"));  // b .. predicted_times_s
   }
@@ -193,16 +183,9 @@ std::string FormatOutcome(const SetOutcome& o, const BatchOptions& options) {
   return fmt::to_string(out);
 }
 
-BatchSummary RunBatch(RecordSetStream& input, const BatchOptions& options_in, std::FILE* out,
+BatchSummary RunBatch(RecordSetStream& input, const BatchOptions& options, std::FILE* out,
                       const BatchProgress& progress) {
   const auto start = std::chrono::steady_clock::now();
-  BatchOptions options = options_in;
-  // The batch reports fitted values only.
-  options.spec.reference_E0.reset();
-  options.spec.plan_times.clear();
-  options.spec.grid_step.reset();
-  options.spec.expected.clear();
-  options.spec.published.clear();
   const std::size_t workers = static_cast<std::size_t>(ResolveThreads(options.threads));
   const std::size_t chunk = std::max<std::size_t>(1, options.chunk);
   const std::size_t window = 4 * workers;  // chunks in flight

@@ -449,6 +449,23 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
   return out;
 }
 
+FitSummary SummarizeFit(const FitResult& fit) {
+  FitSummary s;
+  s.a = fit.model.a;
+  s.b = fit.model.b;
+  s.Ve = fit.stage1.Ve;
+  s.r = fit.stage1.r;
+  s.E0 = fit.model.E0;
+  s.E0_lo = fit.E0_interval.first;
+  s.E0_hi = fit.E0_interval.second;
+  s.E0_on_bound = fit.winner().E0.on_lower_bound || fit.winner().E0.on_upper_bound;
+  s.structure = fit.winner().structure.ToString();
+  s.cost = fit.winner().cost;
+  s.critical_time = fit.critical_time;
+  for (const RecordResult& rr : fit.record_results) s.predicted_times.push_back(rr.predicted_time);
+  return s;
+}
+
 std::vector<std::pair<std::string, double>> DerivedQuantities(const FitResult& r, double b,
                                                               const SolverOptions& options) {
   std::vector<std::pair<std::string, double>> q;

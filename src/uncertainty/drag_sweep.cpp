@@ -48,10 +48,9 @@ std::vector<double> ParseDragGrid(const std::string& text) {
   return DragGrid(v[0], v[1], v[2]);
 }
 
-std::vector<DragSweepPoint> SweepDrag(const FitSpec& spec_in, const RecordSet& records,
+std::vector<DragSweepPoint> SweepDrag(const FitSpec& spec, const RecordSet& records,
                                       const std::vector<double>& drags,
                                       const SolverOptions& solver, int threads) {
-  FitSpec spec = spec_in;
   std::vector<DragSweepPoint> points(drags.size());
   ParallelFor(drags.size(), threads, [&](std::size_t i) {
     DragSweepPoint& p = points[i];
@@ -59,17 +58,7 @@ std::vector<DragSweepPoint> SweepDrag(const FitSpec& spec_in, const RecordSet& r
     try {
       FitSpec s = spec;
       s.a = drags[i];
-      const FitResult fit = Calibrate(s, records, solver, Detail::kLean);
-      p.b = fit.model.b;
-      p.Ve = fit.stage1.Ve;
-      p.r = fit.stage1.r;
-      p.E0 = fit.model.E0;
-      p.E0_lo = fit.E0_interval.first;
-      p.E0_hi = fit.E0_interval.second;
-      p.E0_on_bound = fit.winner().E0.on_lower_bound || fit.winner().E0.on_upper_bound;
-      p.structure = fit.winner().structure.ToString();
-      p.cost = fit.winner().cost;
-      p.critical_time = fit.critical_time;
+      p.fit = SummarizeFit(Calibrate(s, records, solver, Detail::kLean));
       p.ok = true;
     } catch (const std::exception& e) {
       p.reason = e.what();
@@ -89,8 +78,8 @@ std::string FormatDragSweepReport(const std::vector<DragSweepPoint>& points) {
       continue;
     }
     out += fmt::format("  {:>8.4f} {:>10.6f} {:>9.5f} {:>11.4f} {:>23} {:>12.5e} {:>9.3f}  {{{}}}{}\n",
-                       p.a, p.b, p.Ve, p.E0, fmt::format("({:.3f}, {:.3f})", p.E0_lo, p.E0_hi),
-                       p.cost, p.critical_time, p.structure, p.E0_on_bound ? " on a bound" : "");
+                       p.a, p.fit.b, p.fit.Ve, p.fit.E0, fmt::format("({:.3f}, {:.3f})", p.fit.E0_lo, p.fit.E0_hi),
+                       p.fit.cost, p.fit.critical_time, p.fit.structure, p.fit.E0_on_bound ? " on a bound" : "");
   }
   return out;
 }
@@ -102,9 +91,9 @@ std::string DragSweepJson(const std::vector<DragSweepPoint>& points) {
     if (!p.ok) {
       j["reason"] = p.reason;
     } else {
-      j.update({{"b", p.b}, {"Ve", p.Ve}, {"r", p.r}, {"E0", p.E0},
-                {"E0_interval", {p.E0_lo, p.E0_hi}}, {"E0_on_bound", p.E0_on_bound},
-                {"structure", p.structure}, {"cost", p.cost}, {"critical_time", p.critical_time}});
+      j.update({{"b", p.fit.b}, {"Ve", p.fit.Ve}, {"r", p.fit.r}, {"E0", p.fit.E0},
+                {"E0_interval", {p.fit.E0_lo, p.fit.E0_hi}}, {"E0_on_bound", p.fit.E0_on_bound},
+                {"structure", p.fit.structure}, {"cost", p.fit.cost}, {"critical_time", p.fit.critical_time}});
     }
     arr.push_back(j);
   }

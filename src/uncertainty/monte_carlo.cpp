@@ -21,9 +21,7 @@ namespace {
 struct Sample {
   bool ok = false;
   std::string failure;
-  double a = 0.0, b = 0.0, Ve = 0.0, r = 0.0, E0 = 0.0;
-  std::string winner;
-  std::vector<double> predicted_time;
+  FitSummary fit;  // when ok
 };
 
 double Percentile(const std::vector<double>& sorted, double q) {
@@ -59,16 +57,13 @@ Distribution Summarize(std::vector<double> values) {
   return d;
 }
 
-MonteCarloResult RunMonteCarlo(const FitSpec& spec_in, const RecordSet& records,
+MonteCarloResult RunMonteCarlo(const FitSpec& spec, const RecordSet& records,
                                const MonteCarloOptions& o, const SolverOptions& solver) {
   if (o.samples < 1) throw std::invalid_argument("Monte Carlo needs at least one sample");
   if (!(o.time_half_width >= 0.0) || !(o.time_sigma >= 0.0) || !(o.drag_rel_sigma >= 0.0) ||
       !std::isfinite(o.time_half_width + o.time_sigma + o.drag_rel_sigma)) {
     throw std::invalid_argument("Monte Carlo widths must be finite and non-negative");
   }
-  // The samples need the fitted values only: Calibrate(..., Detail::kLean)
-  // skips the grid, the reference E0 and the plans.
-  FitSpec spec = spec_in;
 
   const std::size_t n = static_cast<std::size_t>(o.samples);
   const std::size_t m = records.records.size();
@@ -98,14 +93,7 @@ MonteCarloResult RunMonteCarlo(const FitSpec& spec_in, const RecordSet& records,
       sspec.a = drag[s];
       RecordSet perturbed = records;
       for (std::size_t j = 0; j < m; ++j) perturbed.records[j].time_s += dt[s * m + j];
-      const FitResult fit = Calibrate(sspec, perturbed, solver, Detail::kLean);
-      out.a = fit.model.a;
-      out.b = fit.model.b;
-      out.Ve = fit.stage1.Ve;
-      out.r = fit.stage1.r;
-      out.E0 = fit.model.E0;
-      out.winner = fit.winner().structure.ToString();
-      for (const RecordResult& rr : fit.record_results) out.predicted_time.push_back(rr.predicted_time);
+      out.fit = SummarizeFit(Calibrate(sspec, perturbed, solver, Detail::kLean));
       out.ok = true;
     } catch (const std::exception& e) {
       out.failure = e.what();
@@ -123,14 +111,14 @@ MonteCarloResult RunMonteCarlo(const FitSpec& spec_in, const RecordSet& records,
       if (result.failed++ == 0) result.first_failure = s.failure;
       continue;
     }
-    a.push_back(s.a);
-    b.push_back(s.b);
-    Ve.push_back(s.Ve);
-    r.push_back(s.r);
-    E0.push_back(s.E0);
-    ++winners[s.winner];
-    for (std::size_t j = 0; j < m && j < s.predicted_time.size(); ++j) {
-      times[j].push_back(s.predicted_time[j]);
+    a.push_back(s.fit.a);
+    b.push_back(s.fit.b);
+    Ve.push_back(s.fit.Ve);
+    r.push_back(s.fit.r);
+    E0.push_back(s.fit.E0);
+    ++winners[s.fit.structure];
+    for (std::size_t j = 0; j < m && j < s.fit.predicted_times.size(); ++j) {
+      times[j].push_back(s.fit.predicted_times[j]);
     }
   }
   result.a = Summarize(std::move(a));

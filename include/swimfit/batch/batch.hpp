@@ -51,13 +51,7 @@ struct SetOutcome {
   bool ok = false;
   std::string reason;  // when !ok
   std::vector<double> distances, times;  // the records (m, s)
-  double b = 0.0, Ve = 0.0, r = 0.0, E0 = 0.0;
-  double E0_lo = 0.0, E0_hi = 0.0;
-  bool E0_on_bound = false;
-  std::string structure;
-  double cost = 0.0;
-  double critical_time = 0.0;
-  std::vector<double> predicted_times;  // T*(d) per record (s)
+  FitSummary fit;                         // when ok
   std::optional<MonteCarloResult> monte_carlo;
 };
 

@@ -103,6 +103,20 @@ struct FitResult {
   const CandidateFit& winner() const { return candidates[best]; }
 };
 
+// The values of a fit as one flat row: what batch output, the drag sweep and
+// the Monte Carlo samples keep of each calibration.
+struct FitSummary {
+  double a = 0.0, b = 0.0, Ve = 0.0, r = 0.0, E0 = 0.0;
+  double E0_lo = 0.0, E0_hi = 0.0;  // the feasible E0 interval (J/kg)
+  bool E0_on_bound = false;
+  std::string structure;  // the winner, "1,uc,0"
+  double cost = 0.0;
+  double critical_time = 0.0;
+  std::vector<double> predicted_times;  // T*(d) per record, in file order (s)
+};
+
+FitSummary SummarizeFit(const FitResult& fit);
+
 // How much a calibration computes beyond b, E0 and the predicted times.
 enum class Detail {
   kFull,  // standard errors, plans for every record, the grid, reference and plans of the spec

@@ -21,12 +21,7 @@ struct DragSweepPoint {
   double a = 0.0;
   bool ok = false;
   std::string reason;  // why the fit failed, when !ok
-  double b = 0.0, Ve = 0.0, r = 0.0;
-  double E0 = 0.0, E0_lo = 0.0, E0_hi = 0.0;
-  bool E0_on_bound = false;
-  std::string structure;
-  double cost = 0.0;
-  double critical_time = 0.0;
+  FitSummary fit;      // when ok
 };
 
 // from, from + step, ..., to (the end included within step/1000). Throws
