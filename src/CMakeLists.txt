@@ -46,6 +46,7 @@ endfunction()
 
 find_package(Threads REQUIRED)
 find_package(glog REQUIRED)
+find_package(TBB 2021 REQUIRED)
 
 # libcsv has no CMake package: a target of ours that links it by name, so
 # that no absolute path of this machine is exported to C++ users.
@@ -53,7 +54,7 @@ add_library(swimfit_libcsv INTERFACE)
 target_include_directories(swimfit_libcsv INTERFACE $<BUILD_INTERFACE:${CSV_INCLUDE_DIR}>)
 target_link_libraries(swimfit_libcsv INTERFACE csv)
 
-swimfit_add_layer(core PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE fmt::fmt)
+swimfit_add_layer(core PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE fmt::fmt TBB::tbb)
 swimfit_add_layer(model)
 swimfit_add_layer(control PUBLIC swimfit_core swimfit_model PRIVATE Ceres::ceres Boost::headers)
 swimfit_add_layer(io PUBLIC swimfit_control
@@ -63,7 +64,7 @@ swimfit_add_layer(check PUBLIC swimfit_core
 swimfit_add_layer(calibration PUBLIC swimfit_io Ceres::ceres Eigen3::Eigen PRIVATE fmt::fmt)
 swimfit_add_layer(planning PUBLIC swimfit_io swimfit_check PRIVATE fmt::fmt Boost::headers)
 swimfit_add_layer(uncertainty PUBLIC swimfit_calibration PRIVATE fmt::fmt)
-swimfit_add_layer(batch PUBLIC swimfit_uncertainty PRIVATE fmt::fmt)
+swimfit_add_layer(batch PUBLIC swimfit_uncertainty PRIVATE fmt::fmt TBB::tbb)
 swimfit_add_layer(report PUBLIC swimfit_calibration swimfit_planning PRIVATE fmt::fmt)
 swimfit_add_layer(plotting PUBLIC swimfit_calibration swimfit_planning PRIVATE fmt::fmt)
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/swimfit_version.hpp)

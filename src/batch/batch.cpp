@@ -2,17 +2,16 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
-#include <deque>
-#include <exception>
-#include <map>
-#include <mutex>
-#include <thread>
+#include <cstring>
+#include <memory>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <tbb/parallel_pipeline.h>
+#include <tbb/task_arena.h>
 
 #include "swimfit/core/json.hpp"
 #include "swimfit/core/error.hpp"
@@ -186,142 +185,76 @@ std::string FormatOutcome(const SetOutcome& o, const BatchOptions& options) {
 BatchSummary RunBatch(RecordSetStream& input, const BatchOptions& options, std::FILE* out,
                       const BatchProgress& progress) {
   const auto start = std::chrono::steady_clock::now();
-  const std::size_t workers = static_cast<std::size_t>(ResolveThreads(options.threads));
-  const std::size_t chunk = std::max<std::size_t>(1, options.chunk);
-  const std::size_t window = 4 * workers;  // chunks in flight
-
-  struct Chunk {
-    std::size_t seq = 0;
-    std::vector<BatchItem> items;
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  struct Done {
+  const int workers = ResolveThreads(options.threads);
+  const std::size_t chunk = std::max<std::size_t>(1, options.chunk);
+  const auto write_failed = [&] {
+    const int err = errno;
+    throw InputError(InputKind::kOutput, out == stdout ? "<stdout>" : "", 0,
+                     std::string("cannot write the batch output") +
+                         (err ? std::string(": ") + std::strerror(err) : ""));
+  };
+  const auto write = [&](const std::string& text) {
+    if (std::fwrite(text.data(), 1, text.size(), out) != text.size()) write_failed();
+  };
+
+  BatchSummary summary;  // fitted and failed: touched by the writing stage only
+  std::size_t read_sets = 0;  // touched by the reading stage only
+  std::atomic<double> fraction{0.0};  // of the input read, for progress
+  write(BatchHeader(options));
+  // An ordered pipeline: read a chunk of sets, fit its sets (in parallel
+  // over chunks), write the chunks' rows in input order. Up to 4 chunks per
+  // worker are in flight, so memory stays flat on any input size. An
+  // exception (unreadable input, a failed write) cancels the pipeline and
+  // is rethrown here.
+  using Chunk = std::shared_ptr<std::vector<BatchItem>>;
+  struct Rows {
     std::string text;
     std::size_t fitted = 0, failed = 0;
   };
-  std::mutex m;
-  std::condition_variable cv_work, cv_done, cv_space;
-  std::deque<Chunk> work;
-  std::map<std::size_t, Done> done;
-  std::size_t pushed = 0, written = 0;
-  bool input_done = false, abort = false;
-  std::string write_error;
-  std::atomic<double> fraction{0.0};
-  BatchSummary summary;
-
-  std::vector<std::thread> pool;
-  for (std::size_t w = 0; w < workers; ++w) {
-    pool.emplace_back([&] {
-      while (true) {
-        Chunk c;
-        {
-          std::unique_lock<std::mutex> lock(m);
-          cv_work.wait(lock, [&] { return !work.empty() || input_done || abort; });
-          if (abort || work.empty()) return;
-          c = std::move(work.front());
-          work.pop_front();
-        }
-        Done d;
-        for (const BatchItem& item : c.items) {
-          const SetOutcome o = FitSet(item, options);
-          (o.ok ? d.fitted : d.failed)++;
-          d.text += FormatOutcome(o, options);
-        }
-        {
-          std::lock_guard<std::mutex> lock(m);
-          done.emplace(c.seq, std::move(d));
-        }
-        cv_done.notify_one();
-      }
-    });
-  }
-  std::thread writer([&] {
-    const std::string header = BatchHeader(options);
-    if (!header.empty() && std::fwrite(header.data(), 1, header.size(), out) != header.size()) {
-      std::lock_guard<std::mutex> lock(m);
-      write_error = "cannot write the batch output";
-      abort = true;
-    }
-    while (true) {
-      Done d;
-      {
-        std::unique_lock<std::mutex> lock(m);
-        cv_done.wait(lock, [&] {
-          return abort || done.count(written) || (input_done && written == pushed);
-        });
-        if (abort || !done.count(written)) break;
-        d = std::move(done[written]);
-        done.erase(written);
-      }
-      if (std::fwrite(d.text.data(), 1, d.text.size(), out) != d.text.size()) {
-        std::lock_guard<std::mutex> lock(m);
-        write_error = "cannot write the batch output";
-        abort = true;
-        break;
-      }
-      summary.fitted += d.fitted;
-      summary.failed += d.failed;
-      {
-        std::lock_guard<std::mutex> lock(m);
-        ++written;
-      }
-      cv_space.notify_one();
-      if (progress) {
-        BatchSummary now = summary;
-        now.read = now.fitted + now.failed;
-        now.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        progress(now, fraction.load());
-      }
-    }
-    cv_space.notify_all();
-    cv_work.notify_all();
-  });
-
-  std::exception_ptr read_error;
-  try {
-    Chunk c;
+  const auto read = [&](tbb::flow_control& control) -> Chunk {
+    auto items = std::make_shared<std::vector<BatchItem>>();
     BatchItem item;
-    const auto push = [&] {
-      std::unique_lock<std::mutex> lock(m);
-      cv_space.wait(lock, [&] { return abort || pushed - written < window; });
-      if (abort) return false;
-      c.seq = pushed++;
-      work.push_back(std::move(c));
-      c = Chunk{};
-      lock.unlock();
-      cv_work.notify_one();
-      return true;
-    };
-    bool ok = true;
-    while (ok && input.Next(&item)) {
-      ++summary.read;
-      c.items.push_back(std::move(item));
-      if (c.items.size() >= chunk) {
-        fraction.store(input.fraction());
-        ok = push();
-      }
+    while (items->size() < chunk && input.Next(&item)) items->push_back(std::move(item));
+    fraction.store(items->size() < chunk ? 1.0 : input.fraction());
+    read_sets += items->size();
+    if (items->empty()) control.stop();
+    return items;
+  };
+  const auto fit = [&](const Chunk& items) {
+    Rows rows;
+    for (const BatchItem& item : *items) {
+      const SetOutcome o = FitSet(item, options);
+      (o.ok ? rows.fitted : rows.failed)++;
+      rows.text += FormatOutcome(o, options);
     }
-    fraction.store(1.0);
-    if (ok && !c.items.empty()) push();
-  } catch (...) {
-    read_error = std::current_exception();
-  }
-  {
-    std::lock_guard<std::mutex> lock(m);
-    input_done = true;
-    if (read_error) abort = true;
-  }
-  cv_work.notify_all();
-  cv_done.notify_all();
-  for (auto& t : pool) t.join();
-  writer.join();
-  if (std::fflush(out) != 0 && write_error.empty()) write_error = "cannot write the batch output";
-  if (read_error) std::rethrow_exception(read_error);
-  if (!write_error.empty()) {
-    const int err = errno;
-    throw InputError(InputKind::kOutput, out == stdout ? "<stdout>" : "", 0,
-                     write_error + (err ? std::string(": ") + std::strerror(err) : ""));
-  }
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return std::make_shared<Rows>(std::move(rows));
+  };
+  const auto emit = [&](const std::shared_ptr<Rows>& rows) {
+    write(rows->text);
+    summary.fitted += rows->fitted;
+    summary.failed += rows->failed;
+    if (progress) {
+      BatchSummary now = summary;
+      now.read = now.fitted + now.failed;
+      now.seconds = elapsed();
+      progress(now, fraction.load());
+    }
+  };
+  tbb::task_arena arena(workers);
+  arena.execute([&] {
+    tbb::parallel_pipeline(
+        4 * static_cast<std::size_t>(workers),
+        tbb::make_filter<void, Chunk>(tbb::filter_mode::serial_in_order, read) &
+            tbb::make_filter<Chunk, std::shared_ptr<Rows>>(tbb::filter_mode::parallel, fit) &
+            tbb::make_filter<std::shared_ptr<Rows>, void>(tbb::filter_mode::serial_in_order,
+                                                          emit));
+  });
+  if (std::fflush(out) != 0) write_failed();
+  summary.read = read_sets;
+  summary.seconds = elapsed();
   return summary;
 }
 

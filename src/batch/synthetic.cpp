@@ -3,11 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <random>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
@@ -15,6 +13,7 @@
 #include "swimfit/control/structure.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/limits.hpp"
+#include "swimfit/core/parallel.hpp"
 #include "swimfit/core/random.hpp"
 
 namespace swimfit {
@@ -74,36 +73,19 @@ SyntheticSet MakeSyntheticSet(const SyntheticOptions& o, std::size_t index) {
 void WriteSyntheticCsv(const SyntheticOptions& o, std::FILE* out) {
   ValidateSyntheticOptions(o);
   std::fputs("set,distance_m,time\n", out);
-  const int threads = o.threads > 0 ? o.threads
-                                    : std::max(1u, std::thread::hardware_concurrency());
   // Blocks keep memory flat however many sets are asked for.
   constexpr std::size_t kBlock = 8192;
   std::vector<std::string> text(kBlock);
   for (std::size_t first = 0; first < o.sets; first += kBlock) {
     const std::size_t n = std::min(kBlock, o.sets - first);
-    std::vector<std::thread> workers;
-    // A worker's exception is carried to this thread: none may escape one.
-    std::vector<std::exception_ptr> errors(threads);
-    for (int w = 0; w < threads; ++w) {
-      workers.emplace_back([&, w] {
-        try {
-          for (std::size_t i = w; i < n; i += threads) {
-            const SyntheticSet s = MakeSyntheticSet(o, first + i);
-            std::string& t = text[i];
-            t.clear();
-            for (const Record& r : s.records) {
-              t += fmt::format("{},{:g},{}\n", s.id, r.distance_m, r.time_text);
-            }
-          }
-        } catch (...) {
-          errors[w] = std::current_exception();
-        }
-      });
-    }
-    for (auto& w : workers) w.join();
-    for (const auto& e : errors) {
-      if (e) std::rethrow_exception(e);
-    }
+    ParallelFor(n, o.threads, [&](std::size_t i) {
+      const SyntheticSet s = MakeSyntheticSet(o, first + i);
+      std::string& t = text[i];
+      t.clear();
+      for (const Record& r : s.records) {
+        t += fmt::format("{},{:g},{}\n", s.id, r.distance_m, r.time_text);
+      }
+    });
     for (std::size_t i = 0; i < n; ++i) std::fwrite(text[i].data(), 1, text[i].size(), out);
   }
 }

@@ -1,39 +1,19 @@
-// A parallel for over [0, n) with std::thread: the one pattern the
-// uncertainty code needs (independent fits, results stored by index).
+// Parallel loops over independent work items, on oneTBB.
 #ifndef SWIMFIT_CORE_PARALLEL_HPP_
 #define SWIMFIT_CORE_PARALLEL_HPP_
 
-#include <algorithm>
-#include <atomic>
 #include <cstddef>
-#include <thread>
-#include <vector>
+#include <functional>
 
 namespace swimfit {
 
-inline int ResolveThreads(int threads) {
-  return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
+// `threads` itself when positive, else the number of cores (at least 1).
+int ResolveThreads(int threads);
 
-// Calls body(i) for every i, on up to `threads` threads (0: all cores),
-// handing out indices dynamically so uneven fits balance. `body` must not
-// throw.
-template <typename Body>
-void ParallelFor(std::size_t n, int threads, const Body& body) {
-  const std::size_t t = std::min<std::size_t>(n, static_cast<std::size_t>(ResolveThreads(threads)));
-  if (t <= 1) {
-    for (std::size_t i = 0; i < n; ++i) body(i);
-    return;
-  }
-  std::atomic<std::size_t> next{0};
-  std::vector<std::thread> workers;
-  for (std::size_t w = 0; w < t; ++w) {
-    workers.emplace_back([&] {
-      for (std::size_t i; (i = next.fetch_add(1)) < n;) body(i);
-    });
-  }
-  for (auto& w : workers) w.join();
-}
+// Calls body(i) for every i in [0, n), on up to `threads` threads (0: all
+// cores), one index per task so that uneven fits balance. The first
+// exception a body throws cancels the rest and is rethrown here.
+void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& body);
 
 }  // namespace swimfit
 
