@@ -2,7 +2,7 @@
 #include <benchmark/benchmark.h>
 
 #include "swimfit/calibration/calibrate.hpp"
-#include "swimfit/check/cvodes_integrator.hpp"
+#include "swimfit/ode/cvodes_integrator.hpp"
 #include "swimfit/control/optimal.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"

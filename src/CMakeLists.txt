@@ -1,6 +1,6 @@
 # One library per folder, each linking only the layers below it:
 #
-#   core -> model -> control -> io -> check -> calibration -> planning
+#   core -> model -> control -> io -> ode -> calibration -> planning
 #        -> uncertainty -> batch -> report -> plotting -> cli
 #
 # A folder that includes a header of a folder above it fails at configure time
@@ -59,10 +59,10 @@ swimfit_add_layer(model)
 swimfit_add_layer(control PUBLIC swimfit_core swimfit_model PRIVATE Ceres::ceres Boost::headers)
 swimfit_add_layer(io PUBLIC swimfit_control
                   PRIVATE fmt::fmt tomlplusplus::tomlplusplus swimfit_libcsv)
-swimfit_add_layer(check PUBLIC swimfit_core
+swimfit_add_layer(ode PUBLIC swimfit_core
                   PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared)
 swimfit_add_layer(calibration PUBLIC swimfit_io Ceres::ceres Eigen3::Eigen PRIVATE fmt::fmt)
-swimfit_add_layer(planning PUBLIC swimfit_io swimfit_check PRIVATE fmt::fmt Boost::headers)
+swimfit_add_layer(planning PUBLIC swimfit_io swimfit_ode PRIVATE fmt::fmt Boost::headers)
 swimfit_add_layer(uncertainty PUBLIC swimfit_calibration PRIVATE fmt::fmt)
 swimfit_add_layer(batch PUBLIC swimfit_uncertainty PRIVATE fmt::fmt TBB::tbb)
 swimfit_add_layer(report PUBLIC swimfit_calibration swimfit_planning PRIVATE fmt::fmt)

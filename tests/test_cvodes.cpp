@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "swimfit/check/cvodes_integrator.hpp"
+#include "swimfit/ode/cvodes_integrator.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/model/arcs.hpp"
 

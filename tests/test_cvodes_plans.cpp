@@ -9,7 +9,7 @@
 #include <cmath>
 #include <vector>
 
-#include "swimfit/check/cvodes_integrator.hpp"
+#include "swimfit/ode/cvodes_integrator.hpp"
 #include "swimfit/control/optimal.hpp"
 
 namespace swimfit {

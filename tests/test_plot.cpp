@@ -15,7 +15,7 @@
 
 #include "support.hpp"
 #include "swimfit/calibration/calibrate.hpp"
-#include "swimfit/check/cvodes_integrator.hpp"
+#include "swimfit/ode/cvodes_integrator.hpp"
 #include "swimfit/control/optimal.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/io/records.hpp"

@@ -400,9 +400,9 @@ SimulationResult Simulate(const ModelParameters& p, const Strategy& strategy,
                                 [](double x, double y) { return std::fabs(x - y) < 1e-9; }),
                     crossings.end());
   }
-  const CvodesIntegrator cvodes(options.cvodes);
+
   try {
-    r.run = cvodes.SimulatePacing(p.a, p.b, p.E0, law, stop_distance, horizon, {}, crossings);
+    r.run = SimulatePacing(p.a, p.b, p.E0, law, stop_distance, horizon, {}, crossings, options.cvodes);
   } catch (const std::invalid_argument& e) {
     Fail(src, 0, e.what());
   }
@@ -428,7 +428,7 @@ SimulationResult Simulate(const ModelParameters& p, const Strategy& strategy,
       times.push_back(static_cast<double>(i) * options.resolution);
     }
     const PacingRun sampled =
-        cvodes.SimulatePacing(p.a, p.b, p.E0, law, stop_distance, horizon, times, {});
+        SimulatePacing(p.a, p.b, p.E0, law, stop_distance, horizon, times, {}, options.cvodes);
     for (const auto& s : sampled.samples) {
       if (s.t >= end.t) break;
       r.trajectory.push_back({s.t, s.D, s.V, ControlAt(r.run, s.t), s.E});

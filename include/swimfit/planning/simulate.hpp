@@ -1,5 +1,5 @@
 // Simulated pacing: any strategy a user gives, integrated by CVODES
-// (CvodesIntegrator::SimulatePacing), against the optimal plan.
+// (SimulatePacing, planning/pacing.hpp), against the optimal plan.
 //
 // Strategies (what `swimfit simulate --strategy` accepts):
 //  * all-out: u = 1 until the energy runs out, then u = 0 (eq. 28, then the
@@ -27,7 +27,7 @@
 #include <string_view>
 #include <vector>
 
-#include "swimfit/check/cvodes_integrator.hpp"
+#include "swimfit/planning/pacing.hpp"
 #include "swimfit/planning/plan.hpp"
 
 namespace swimfit {

@@ -1,5 +1,5 @@
 // CVODES integration of the swimming model under a piecewise-constant
-// control; see include/swimfit/check/cvodes_integrator.hpp.
+// control; see include/swimfit/ode/cvodes_integrator.hpp.
 //
 // Design:
 //  * One Session per public call owns every SUNDIALS object through RAII
@@ -15,7 +15,7 @@
 //    discontinuity of u.
 //  * The C callbacks only read plain numbers from a CallbackData struct; they
 //    catch everything so that no exception can cross a C frame.
-#include "swimfit/check/cvodes_integrator.hpp"
+#include "swimfit/ode/cvodes_integrator.hpp"
 
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
@@ -55,7 +55,7 @@ struct CallbackData {
   double b = 0.0;
   double u = 0.0;
   double distance = 0.0;     // root function: g = D - distance
-  // Pacing roots (SimulatePacing): g0 = D - next_distance, g1 = E (when
+  // Event roots (EventIntegrator): g0 = D - next_distance, g1 = E (when
   // watch_energy), g2 = V - target_speed (when watch_speed); an unwatched
   // component is the constant 1 and never has a root.
   double next_distance = 0.0;
@@ -65,7 +65,7 @@ struct CallbackData {
   std::string last_message;  // the last error CVODES reported, if any
 };
 
-constexpr int kNumPacingRoots = 3;
+constexpr int kNumEventRoots = 3;
 
 // ---------------------------------------------------------------------------
 // C callbacks.
@@ -116,7 +116,7 @@ static int SwimfitCvodesDistanceRoot(sunrealtype /*t*/, N_Vector y, sunrealtype*
   }
 }
 
-static int SwimfitCvodesPacingRoots(sunrealtype /*t*/, N_Vector y, sunrealtype* gout,
+static int SwimfitCvodesEventRoots(sunrealtype /*t*/, N_Vector y, sunrealtype* gout,
                                     void* user_data) {
   try {
     const auto* data = static_cast<const CallbackData*>(user_data);
@@ -258,6 +258,18 @@ void ValidateTimes(const std::vector<ControlPiece>& pieces, const std::vector<do
   }
 }
 
+void ValidateOptions(const CvodesOptions& options) {
+  if (!(std::isfinite(options.relative_tolerance) && options.relative_tolerance > 0.0)) {
+    throw std::invalid_argument("CvodesOptions: relative_tolerance must be finite and > 0");
+  }
+  if (!(std::isfinite(options.absolute_tolerance) && options.absolute_tolerance > 0.0)) {
+    throw std::invalid_argument("CvodesOptions: absolute_tolerance must be finite and > 0");
+  }
+  if (options.max_steps <= 0) {
+    throw std::invalid_argument("CvodesOptions: max_steps must be > 0");
+  }
+}
+
 bool IsTiny(double duration, double t) {
   return duration <= kTinyDurationFraction * std::max(1.0, std::abs(t));
 }
@@ -268,7 +280,7 @@ bool IsTiny(double duration, double t) {
 class Session {
  public:
   Session(const CvodesOptions& options, double a, double b, double E0,
-          std::optional<double> root_distance, bool pacing_roots = false) {
+          std::optional<double> root_distance, bool event_roots = false) {
     data_.a = a;
     data_.b = b;
 
@@ -307,8 +319,8 @@ class Session {
       int direction = 1;
       Check(CVodeSetRootDirection(mem_.get(), &direction), "CVodeSetRootDirection");
       Check(CVodeSetNoInactiveRootWarn(mem_.get()), "CVodeSetNoInactiveRootWarn");
-    } else if (pacing_roots) {
-      Check(CVodeRootInit(mem_.get(), kNumPacingRoots, SwimfitCvodesPacingRoots),
+    } else if (event_roots) {
+      Check(CVodeRootInit(mem_.get(), kNumEventRoots, SwimfitCvodesEventRoots),
             "CVodeRootInit");
       Check(CVodeSetNoInactiveRootWarn(mem_.get()), "CVodeSetNoInactiveRootWarn");
     }
@@ -361,28 +373,26 @@ class Session {
     return last_;
   }
 
-  // Pacing: restarts at `start` with control u and the given root targets,
-  // never to step past t_stop. speed_direction is +1 (accelerating to the
-  // target), -1 (easing off to it) or 0 (not watched).
-  bool RestartPacing(const IntegratedState& start, double u, double t_stop,
-                     double next_distance, bool watch_energy, int speed_direction,
-                     double target_speed) {
+  // Restarts at `start` with control u and the given events, never to step
+  // past t_stop (a session made with event_roots).
+  bool StartSegment(const IntegratedState& start, double u, double t_stop,
+                    const SegmentEvents& events) {
     state_ = start;
-    data_.next_distance = next_distance;
-    data_.watch_energy = watch_energy;
-    data_.watch_speed = speed_direction != 0;
-    data_.target_speed = target_speed;
+    data_.next_distance = events.distance;
+    data_.watch_energy = events.energy;
+    data_.watch_speed = events.speed_direction != 0;
+    data_.target_speed = events.speed;
     const bool started = StartPiece(u, t_stop);
     if (started) {
       // D rises, E falls; V crosses its target in the direction it moves.
-      int directions[kNumPacingRoots] = {1, -1, speed_direction};
+      int directions[kNumEventRoots] = {1, -1, events.speed_direction};
       Check(CVodeSetRootDirection(mem_.get(), directions), "CVodeSetRootDirection");
     }
     return started;
   }
 
-  // Which pacing roots were found by the last Advance() that hit a root.
-  void PacingRootsFound(int found[kNumPacingRoots]) {
+  // Which event roots were found by the last Advance() that hit a root.
+  void EventRootsFound(int found[kNumEventRoots]) {
     Check(CVodeGetRootInfo(mem_.get(), found), "CVodeGetRootInfo");
   }
 
@@ -445,15 +455,7 @@ class Session {
 }  // namespace
 
 CvodesIntegrator::CvodesIntegrator(CvodesOptions options) : options_(options) {
-  if (!(std::isfinite(options_.relative_tolerance) && options_.relative_tolerance > 0.0)) {
-    throw std::invalid_argument("CvodesOptions: relative_tolerance must be finite and > 0");
-  }
-  if (!(std::isfinite(options_.absolute_tolerance) && options_.absolute_tolerance > 0.0)) {
-    throw std::invalid_argument("CvodesOptions: absolute_tolerance must be finite and > 0");
-  }
-  if (options_.max_steps <= 0) {
-    throw std::invalid_argument("CvodesOptions: max_steps must be > 0");
-  }
+  ValidateOptions(options_);
 }
 
 IntegratedState CvodesIntegrator::Integrate(double a, double b, double E0,
@@ -513,209 +515,36 @@ std::optional<double> CvodesIntegrator::TimeToDistance(double a, double b, doubl
 }
 
 
-namespace {
+struct EventIntegrator::Impl {
+  Impl(const CvodesOptions& options, double a, double b, double E0)
+      : session(options, a, b, E0, std::nullopt, /*event_roots=*/true) {}
+  Session session;
+};
 
-void ValidatePacingLaw(double a, double b, const PacingLaw& law) {
-  const bool by_time = !law.time_pieces.empty();
-  const bool by_speed = !law.speed_targets.empty();
-  if (by_time == by_speed) {
-    throw std::invalid_argument(
-        "CvodesIntegrator: a pacing law needs either time pieces or speed targets (not both)");
-  }
-  double previous = 0.0;
-  for (std::size_t i = 0; i < law.time_pieces.size(); ++i) {
-    const ControlPiece& piece = law.time_pieces[i];
-    const bool last = i + 1 == law.time_pieces.size();
-    if (std::isnan(piece.t_end) || !(piece.t_end > previous) ||
-        (!last && !std::isfinite(piece.t_end))) {
-      throw std::invalid_argument("CvodesIntegrator: pacing piece " + std::to_string(i) +
-                                  " ends at t = " + FormatTime(piece.t_end) +
-                                  " (t_end must be > 0 and strictly increasing)");
-    }
-    if (!(piece.u >= 0.0 && piece.u <= 1.0)) {
-      throw std::invalid_argument("CvodesIntegrator: pacing piece " + std::to_string(i) +
-                                  " has u = " + FormatTime(piece.u) + ", outside [0, 1]");
-    }
-    previous = piece.t_end;
-  }
-  const double Ve = std::sqrt(b / a);
-  for (std::size_t i = 0; i < law.speed_targets.size(); ++i) {
-    const SpeedTarget& target = law.speed_targets[i];
-    const double from = target.from_distance;
-    if (i == 0 ? from != 0.0 : !(from > law.speed_targets[i - 1].from_distance)) {
-      throw std::invalid_argument("CvodesIntegrator: speed target " + std::to_string(i) +
-                                  " starts at " + FormatTime(from) +
-                                  " m (the first at 0, then strictly increasing)");
-    }
-    if (!std::isfinite(from)) {
-      throw std::invalid_argument("CvodesIntegrator: speed target " + std::to_string(i) +
-                                  " starts at a non-finite distance");
-    }
-    if (!(target.speed >= 0.0 && target.speed < Ve)) {
-      throw std::invalid_argument("CvodesIntegrator: speed target " + std::to_string(i) + " is " +
-                                  FormatTime(target.speed) + " m/s, outside [0, Ve = " +
-                                  FormatTime(Ve) + ")");
-    }
-  }
-}
-
-void ValidateSorted(const std::vector<double>& values, const char* what) {
-  double previous = 0.0;
-  for (const double v : values) {
-    if (!(v >= previous) || !std::isfinite(v)) {
-      throw std::invalid_argument(std::string("CvodesIntegrator: ") + what +
-                                  " must be finite, >= 0 and sorted (" + FormatTime(v) + ")");
-    }
-    previous = v;
-  }
-}
-
-// Within rounding of the event: a root is located to ~1e-13 s, so D and t
-// land that close to their targets, never exactly on them.
-bool Reached(double value, double target) {
-  return value >= target - 1e-9 * std::max(1.0, std::abs(target));
-}
-
-}  // namespace
-
-PacingRun CvodesIntegrator::SimulatePacing(double a, double b, double E0, const PacingLaw& law,
-                                           double stop_distance, double stop_time,
-                                           const std::vector<double>& sample_times,
-                                           const std::vector<double>& crossing_distances) const {
+EventIntegrator::EventIntegrator(const CvodesOptions& options, double a, double b, double E0) {
+  ValidateOptions(options);
   ValidateModel(a, b, E0);
-  ValidatePacingLaw(a, b, law);
-  ValidateSorted(sample_times, "sample times");
-  ValidateSorted(crossing_distances, "crossing distances");
-  if (!(std::isfinite(stop_time) && stop_time > 0.0)) {
-    throw std::invalid_argument("CvodesIntegrator: stop_time must be finite and > 0, got " +
-                                FormatTime(stop_time));
+  impl_ = std::make_unique<Impl>(options, a, b, E0);
+}
+
+EventIntegrator::~EventIntegrator() = default;
+
+void EventIntegrator::Start(const IntegratedState& start, double u, double t_stop,
+                            const SegmentEvents& events) {
+  impl_->session.StartSegment(start, u, t_stop, events);
+}
+
+SegmentStop EventIntegrator::Advance(double t_out) {
+  SegmentStop stop;
+  stop.state = impl_->session.Advance(t_out, &stop.at_event);
+  if (stop.at_event) {
+    int found[kNumEventRoots] = {0, 0, 0};
+    impl_->session.EventRootsFound(found);
+    stop.distance = found[0] != 0;
+    stop.energy = found[1] != 0;
+    stop.speed = found[2] != 0;
   }
-  if (!(stop_distance > 0.0)) {
-    throw std::invalid_argument("CvodesIntegrator: stop_distance must be > 0, got " +
-                                FormatTime(stop_distance));
-  }
-
-  const bool by_time = !law.time_pieces.empty();
-  PacingRun run;
-  Session session(options_, a, b, E0, std::nullopt, /*pacing_roots=*/true);
-  IntegratedState state{0.0, 0.0, E0, 0.0};
-  bool exhausted = !(E0 > 0.0);
-  if (exhausted) run.exhausted = state;
-  std::size_t piece = 0;     // time law: the current piece
-  std::size_t target = 0;    // speed law: the current target
-  bool at_target = false;    // speed law: V has reached the current target
-  std::size_t next_sample = 0;
-  std::size_t next_crossing = 0;
-  double u_previous = -1.0;
-
-  for (;;) {
-    // Record what the current state has reached.
-    while (next_sample < sample_times.size() && Reached(state.t, sample_times[next_sample])) {
-      IntegratedState s = state;
-      s.t = sample_times[next_sample++];
-      run.samples.push_back(s);
-    }
-    while (next_crossing < crossing_distances.size() &&
-           Reached(state.D, crossing_distances[next_crossing])) {
-      run.crossings.push_back(state);
-      ++next_crossing;
-    }
-    if (Reached(state.D, stop_distance)) {
-      run.reached_distance = true;
-      break;
-    }
-    if (Reached(state.t, stop_time)) break;
-
-    // The control from here on, and the state events that would change it.
-    std::string why;
-    if (by_time) {
-      while (piece + 1 < law.time_pieces.size() && Reached(state.t, law.time_pieces[piece].t_end)) {
-        ++piece;
-      }
-    } else {
-      while (target + 1 < law.speed_targets.size() &&
-             Reached(state.D, law.speed_targets[target + 1].from_distance)) {
-        ++target;
-        at_target = false;
-        why = "new target speed";
-      }
-    }
-    double u = 0.0;
-    int speed_direction = 0;
-    double target_speed = 0.0;
-    if (exhausted) {
-      why = "energy exhausted, u = 0 from here on";
-    } else if (by_time) {
-      u = law.time_pieces[piece].u;
-      if (why.empty()) why = "profile";
-    } else {
-      target_speed = law.speed_targets[target].speed;
-      if (at_target || std::abs(state.V - target_speed) <= 1e-12 * std::max(1.0, target_speed)) {
-        at_target = true;
-        u = a * target_speed * target_speed / b;  // the cruise force, eq. 34
-        why = "holding the target speed";
-      } else if (state.V < target_speed) {
-        u = 1.0;
-        speed_direction = 1;
-        if (why.empty()) why = "full thrust to the target speed";
-      } else {
-        u = 0.0;
-        speed_direction = -1;
-        if (why.empty()) why = "easing off to the target speed";
-      }
-    }
-    if (u != u_previous || run.events.empty()) {
-      run.events.push_back(PacingEvent{state, u, why});
-      u_previous = u;
-    }
-
-    double t_stop = stop_time;
-    if (by_time && piece + 1 < law.time_pieces.size()) {
-      t_stop = std::min(t_stop, law.time_pieces[piece].t_end);
-    }
-    double next_distance = stop_distance;
-    if (next_crossing < crossing_distances.size()) {
-      next_distance = std::min(next_distance, crossing_distances[next_crossing]);
-    }
-    if (!by_time && target + 1 < law.speed_targets.size()) {
-      next_distance = std::min(next_distance, law.speed_targets[target + 1].from_distance);
-    }
-    if (!std::isfinite(next_distance)) next_distance = std::numeric_limits<double>::max();
-
-    session.RestartPacing(state, u, t_stop, next_distance, !exhausted, speed_direction,
-                          target_speed);
-    // Integrate through the sample times (dense output, no restart) until a
-    // root or t_stop.
-    for (;;) {
-      const double t_out =
-          next_sample < sample_times.size() && sample_times[next_sample] < t_stop
-              ? sample_times[next_sample]
-              : t_stop;
-      bool root = false;
-      IntegratedState s = session.Advance(t_out, &root);
-      if (root) {
-        int found[kNumPacingRoots] = {0, 0, 0};
-        session.PacingRootsFound(found);
-        state = s;
-        if (found[1] != 0) {
-          exhausted = true;
-          run.exhausted = s;
-        }
-        if (found[2] != 0) at_target = true;
-        break;
-      }
-      if (t_out == t_stop) {
-        state = s;
-        state.t = t_stop;
-        break;
-      }
-      s.t = t_out;
-      run.samples.push_back(s);
-      ++next_sample;
-    }
-  }
-  run.final_state = state;
-  return run;
+  return stop;
 }
 
 }  // namespace swimfit
