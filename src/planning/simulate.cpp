@@ -281,6 +281,163 @@ Strategy OptimalControlProfile(const RacePlan& plan) {
   return s;
 }
 
+namespace {
+
+// A pacing law and how the result describes it.
+struct StrategyLaw {
+  PacingLaw law;
+  std::string description;
+};
+
+// Even pace and the split shapes: the first half's target speed V1 for the
+// target time, or without one the fastest whose energy lasts to the finish.
+StrategyLaw ShapedLaw(const ModelParameters& p, const Strategy& strategy, double D,
+                      double optimal_time) {
+  const std::string& src = strategy.source;
+  const double Ve = p.Ve();
+  if (!(strategy.split_percent >= 0.0 && strategy.split_percent < 100.0)) {
+    Fail(src, 0, fmt::format("split percentage {} is outside [0, 100)", strategy.split_percent));
+  }
+  const double ratio = ShapeRatio(strategy);
+  const double hi = Ve * (1.0 - 1e-9) / std::max(1.0, ratio);
+  double V1 = 0.0;
+  std::string aim;
+  if (strategy.target_time) {
+    const double T = *strategy.target_time;
+    if (!(std::isfinite(T) && T > 0.0)) {
+      Fail(src, 0, fmt::format("target time {} s is not positive and finite", T));
+    }
+    if (T < optimal_time) {
+      Fail(src, 0,
+           fmt::format("target time {:.2f} s for {:.6g} m cannot be reached: the optimal "
+                       "plan needs {:.2f} s and no pacing is faster",
+                       T, D, optimal_time));
+    }
+    auto f = [&](double V) { return T - SwimSpeedTargets(p, ShapeTargets(V, ratio, D), D).time; };
+    const double lo = D / (T * std::max(1.0, ratio));
+    if (!(lo < hi) || f(hi) < 0.0) {
+      Fail(src, 0,
+           fmt::format("target time {:.2f} s cannot be reached with this pacing: "
+                       "it would need a speed at or above Ve = {:.4f} m/s",
+                       T, Ve));
+    }
+    V1 = SolveSpeed(f, lo, hi);
+    aim = fmt::format("target {:.2f} s", T);
+  } else {
+    // The fastest pace of this shape whose energy lasts to the finish.
+    auto g = [&](double V) {
+      return SwimSpeedTargets(p, ShapeTargets(V, ratio, D), D).energy - p.E0;
+    };
+    if (g(hi) <= 0.0) {
+      V1 = hi;  // the energy lasts even at full thrust: a sprint
+    } else {
+      V1 = SolveSpeed(g, 1e-6 * hi, hi);
+    }
+    aim = "fastest pace whose energy lasts to the finish";
+  }
+  StrategyLaw out;
+  out.law.speed_targets = ShapeTargets(V1, ratio, D);
+  if (ratio == 1.0) {
+    out.description = fmt::format("even pace at {:.4f} m/s ({})", V1, aim);
+  } else {
+    out.description = fmt::format("{} {:g}%: {:.4f} m/s, then {:.4f} m/s from {:g} m ({})",
+                                  StrategyName(strategy.kind), strategy.split_percent, V1,
+                                  ratio * V1, 0.5 * D, aim);
+  }
+  return out;
+}
+
+StrategyLaw LawOf(const ModelParameters& p, const Strategy& strategy, double D,
+                  double optimal_time) {
+  const std::string& src = strategy.source;
+  StrategyLaw out;
+  switch (strategy.kind) {
+    case StrategyKind::kAllOut:
+      // u = 1 throughout; the pacing sets u = 0 once E = 0.
+      out.law.time_pieces = {{kInf, 1.0}};
+      out.description = "all-out: full thrust until the energy runs out, then glide";
+      break;
+    case StrategyKind::kTimeProfile:
+      out.law.time_pieces = strategy.time_profile;
+      out.description =
+          fmt::format("profile {} (t -> u, {} rows)", src, out.law.time_pieces.size());
+      break;
+    case StrategyKind::kSpeedProfile:
+      for (const auto& t : strategy.speed_profile) {
+        if (!(t.speed < p.Ve())) {
+          Fail(src, 0,
+               fmt::format("target speed {} m/s from {} m cannot be reached: it is not below the "
+                           "terminal speed Ve = {:.4f} m/s",
+                           t.speed, t.from_distance, p.Ve()));
+        }
+      }
+      out.law.speed_targets = strategy.speed_profile;
+      out.description = fmt::format("profile {} (distance -> target speed, {} rows)", src,
+                                    out.law.speed_targets.size());
+      break;
+    case StrategyKind::kEvenPace:
+    case StrategyKind::kNegativeSplit:
+    case StrategyKind::kPositiveSplit:
+      out = ShapedLaw(p, strategy, D, optimal_time);
+      break;
+  }
+  return out;
+}
+
+// Every lap and every 50 (in the pool's unit), once each, in order.
+std::vector<double> CrossingDistances(double D, const Pool& pool) {
+  std::vector<double> crossings = SplitDistances(D, pool.length_m);
+  const std::vector<double> fifties = SplitDistances(D, 50.0 * pool.unit_m);
+  crossings.insert(crossings.end(), fifties.begin(), fifties.end());
+  std::sort(crossings.begin(), crossings.end());
+  crossings.erase(std::unique(crossings.begin(), crossings.end(),
+                              [](double x, double y) { return std::fabs(x - y) < 1e-9; }),
+                  crossings.end());
+  return crossings;
+}
+
+// The splits every `every` metres, from the run's crossings.
+std::vector<Split> SplitsOf(const PacingRun& run, double D, double every, double unit_m) {
+  std::vector<Split> out;
+  double previous = 0.0;
+  for (const double d : SplitDistances(D, every)) {
+    for (const auto& c : run.crossings) {
+      if (std::fabs(c.D - d) <= 1e-9 * std::max(1.0, d)) {
+        out.push_back({d, d / unit_m, c.t, c.t - previous, c.V});
+        previous = c.t;
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+// The trajectory every `resolution` seconds: a second run, now that its
+// length is known, with the samples (CVODES dense output, no restarts at the
+// samples).
+std::vector<TrajectorySample> SampleTrajectory(const ModelParameters& p, const PacingLaw& law,
+                                               const PacingRun& run, double stop_distance,
+                                               double horizon, double resolution,
+                                               const CvodesOptions& cvodes) {
+  const IntegratedState& end = run.final_state;
+  CheckTrajectorySamples(end.t, resolution);
+  std::vector<double> times;
+  for (std::size_t i = 0; static_cast<double>(i) * resolution < end.t; ++i) {
+    times.push_back(static_cast<double>(i) * resolution);
+  }
+  const PacingRun sampled =
+      SimulatePacing(p.a, p.b, p.E0, law, stop_distance, horizon, times, {}, cvodes);
+  std::vector<TrajectorySample> out;
+  for (const auto& s : sampled.samples) {
+    if (s.t >= end.t) break;
+    out.push_back({s.t, s.D, s.V, ControlAt(run, s.t), s.E});
+  }
+  out.push_back({end.t, end.D, end.V, ControlAt(run, end.t), end.E});
+  return out;
+}
+
+}  // namespace
+
 SimulationResult Simulate(const ModelParameters& p, const Strategy& strategy,
                           const SimulationOptions& options) {
   ValidateParameters(p);
@@ -298,91 +455,10 @@ SimulationResult Simulate(const ModelParameters& p, const Strategy& strategy,
   r.strategy = strategy;
   r.optimal_time = MinimumRaceTime(p, D);
   const std::string& src = strategy.source;
-  const double Ve = p.Ve();
-
-  PacingLaw law;
-  switch (strategy.kind) {
-    case StrategyKind::kAllOut:
-      // u = 1 throughout; the integrator sets u = 0 once E = 0.
-      law.time_pieces = {{kInf, 1.0}};
-      r.description = "all-out: full thrust until the energy runs out, then glide";
-      break;
-    case StrategyKind::kTimeProfile:
-      law.time_pieces = strategy.time_profile;
-      r.description = fmt::format("profile {} (t -> u, {} rows)", src, law.time_pieces.size());
-      break;
-    case StrategyKind::kSpeedProfile:
-      for (const auto& t : strategy.speed_profile) {
-        if (!(t.speed < Ve)) {
-          Fail(src, 0,
-               fmt::format("target speed {} m/s from {} m cannot be reached: it is not below the "
-                           "terminal speed Ve = {:.4f} m/s",
-                           t.speed, t.from_distance, Ve));
-        }
-      }
-      law.speed_targets = strategy.speed_profile;
-      r.targets = law.speed_targets;
-      r.description =
-          fmt::format("profile {} (distance -> target speed, {} rows)", src, r.targets.size());
-      break;
-    case StrategyKind::kEvenPace:
-    case StrategyKind::kNegativeSplit:
-    case StrategyKind::kPositiveSplit: {
-      if (!(strategy.split_percent >= 0.0 && strategy.split_percent < 100.0)) {
-        Fail(src, 0,
-             fmt::format("split percentage {} is outside [0, 100)", strategy.split_percent));
-      }
-      const double ratio = ShapeRatio(strategy);
-      const double hi = Ve * (1.0 - 1e-9) / std::max(1.0, ratio);
-      double V1 = 0.0;
-      std::string aim;
-      if (strategy.target_time) {
-        const double T = *strategy.target_time;
-        if (!(std::isfinite(T) && T > 0.0)) {
-          Fail(src, 0, fmt::format("target time {} s is not positive and finite", T));
-        }
-        if (T < r.optimal_time) {
-          Fail(src, 0,
-               fmt::format("target time {:.2f} s for {:.6g} m cannot be reached: the optimal "
-                           "plan needs {:.2f} s and no pacing is faster",
-                           T, D, r.optimal_time));
-        }
-        auto f = [&](double V) {
-          return T - SwimSpeedTargets(p, ShapeTargets(V, ratio, D), D).time;
-        };
-        const double lo = D / (T * std::max(1.0, ratio));
-        if (!(lo < hi) || f(hi) < 0.0) {
-          Fail(src, 0,
-               fmt::format("target time {:.2f} s cannot be reached with this pacing: "
-                           "it would need a speed at or above Ve = {:.4f} m/s",
-                           T, Ve));
-        }
-        V1 = SolveSpeed(f, lo, hi);
-        aim = fmt::format("target {:.2f} s", T);
-      } else {
-        // The fastest pace of this shape whose energy lasts to the finish.
-        auto g = [&](double V) {
-          return SwimSpeedTargets(p, ShapeTargets(V, ratio, D), D).energy - p.E0;
-        };
-        if (g(hi) <= 0.0) {
-          V1 = hi;  // the energy lasts even at full thrust: a sprint
-        } else {
-          V1 = SolveSpeed(g, 1e-6 * hi, hi);
-        }
-        aim = "fastest pace whose energy lasts to the finish";
-      }
-      law.speed_targets = ShapeTargets(V1, ratio, D);
-      r.targets = law.speed_targets;
-      if (ratio == 1.0) {
-        r.description = fmt::format("even pace at {:.4f} m/s ({})", V1, aim);
-      } else {
-        r.description = fmt::format("{} {:g}%: {:.4f} m/s, then {:.4f} m/s from {:g} m ({})",
-                                    StrategyName(strategy.kind), strategy.split_percent, V1,
-                                    ratio * V1, 0.5 * D, aim);
-      }
-      break;
-    }
-  }
+  const StrategyLaw strategy_law = LawOf(p, strategy, D, r.optimal_time);
+  const PacingLaw& law = strategy_law.law;
+  r.description = strategy_law.description;
+  r.targets = law.speed_targets;
 
   const bool time_mode = options.time_limit.has_value();
   // A target time far beyond the optimum is still a finish to wait for.
@@ -390,19 +466,11 @@ SimulationResult Simulate(const ModelParameters& p, const Strategy& strategy,
       time_mode ? *options.time_limit
                 : std::max(kHorizonFactor * r.optimal_time, 2.0 * strategy.target_time.value_or(0.0));
   const double stop_distance = time_mode ? kInf : D;
-  std::vector<double> crossings;
-  if (!time_mode) {
-    crossings = SplitDistances(D, options.pool.length_m);
-    const std::vector<double> fifties = SplitDistances(D, 50.0 * options.pool.unit_m);
-    crossings.insert(crossings.end(), fifties.begin(), fifties.end());
-    std::sort(crossings.begin(), crossings.end());
-    crossings.erase(std::unique(crossings.begin(), crossings.end(),
-                                [](double x, double y) { return std::fabs(x - y) < 1e-9; }),
-                    crossings.end());
-  }
-
+  const std::vector<double> crossings =
+      time_mode ? std::vector<double>{} : CrossingDistances(D, options.pool);
   try {
-    r.run = SimulatePacing(p.a, p.b, p.E0, law, stop_distance, horizon, {}, crossings, options.cvodes);
+    r.run = SimulatePacing(p.a, p.b, p.E0, law, stop_distance, horizon, {}, crossings,
+                           options.cvodes);
   } catch (const std::invalid_argument& e) {
     Fail(src, 0, e.what());
   }
@@ -419,21 +487,9 @@ SimulationResult Simulate(const ModelParameters& p, const Strategy& strategy,
                          ? fmt::format(" (energy ran out at {:.2f} m)", r.run.exhausted->D)
                          : std::string()));
   }
-  // The trajectory: a second run, now that its length is known, with the
-  // samples (CVODES dense output, no restarts at the samples).
   if (options.resolution > 0.0 && std::isfinite(options.resolution)) {
-    CheckTrajectorySamples(end.t, options.resolution);
-    std::vector<double> times;
-    for (std::size_t i = 0; static_cast<double>(i) * options.resolution < end.t; ++i) {
-      times.push_back(static_cast<double>(i) * options.resolution);
-    }
-    const PacingRun sampled =
-        SimulatePacing(p.a, p.b, p.E0, law, stop_distance, horizon, times, {}, options.cvodes);
-    for (const auto& s : sampled.samples) {
-      if (s.t >= end.t) break;
-      r.trajectory.push_back({s.t, s.D, s.V, ControlAt(r.run, s.t), s.E});
-    }
-    r.trajectory.push_back({end.t, end.D, end.V, ControlAt(r.run, end.t), end.E});
+    r.trajectory = SampleTrajectory(p, law, r.run, stop_distance, horizon, options.resolution,
+                                    options.cvodes);
   }
 
   r.finished = r.run.reached_distance;
@@ -450,22 +506,8 @@ SimulationResult Simulate(const ModelParameters& p, const Strategy& strategy,
   } else {
     r.finish_time = end.t;
     r.seconds_lost = r.finish_time - r.optimal_time;
-    auto split_list = [&](double every) {
-      std::vector<Split> out;
-      double previous = 0.0;
-      for (const double d : SplitDistances(D, every)) {
-        for (const auto& c : r.run.crossings) {
-          if (std::fabs(c.D - d) <= 1e-9 * std::max(1.0, d)) {
-            out.push_back({d, d / options.pool.unit_m, c.t, c.t - previous, c.V});
-            previous = c.t;
-            break;
-          }
-        }
-      }
-      return out;
-    };
-    r.lap_splits = split_list(options.pool.length_m);
-    r.fifty_splits = split_list(50.0 * options.pool.unit_m);
+    r.lap_splits = SplitsOf(r.run, D, options.pool.length_m, options.pool.unit_m);
+    r.fifty_splits = SplitsOf(r.run, D, 50.0 * options.pool.unit_m, options.pool.unit_m);
   }
   return r;
 }
