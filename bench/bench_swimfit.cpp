@@ -18,7 +18,7 @@ void BM_FullThrust(benchmark::State& state) {
   double tau = 21.98;
   for (auto _ : state) {
     benchmark::DoNotOptimize(tau);  // opaque input: no constant folding
-    benchmark::DoNotOptimize(full_thrust(kA, kB, 0.3, tau));
+    benchmark::DoNotOptimize(FullThrust(kA, kB, 0.3, tau));
   }
 }
 BENCHMARK(BM_FullThrust);
@@ -27,7 +27,7 @@ void BM_FullThrustDurationToDistance(benchmark::State& state) {
   double d = 50.0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(d);
-    benchmark::DoNotOptimize(full_thrust_duration_to_distance(kA, kB, 0.0, d));
+    benchmark::DoNotOptimize(FullThrustDurationToDistance(kA, kB, 0.0, d));
   }
 }
 BENCHMARK(BM_FullThrustDurationToDistance);
@@ -36,7 +36,7 @@ void BM_Glide(benchmark::State& state) {
   double tau = 0.7;
   for (auto _ : state) {
     benchmark::DoNotOptimize(tau);
-    benchmark::DoNotOptimize(glide(kA, 2.27, tau));
+    benchmark::DoNotOptimize(Glide(kA, 2.27, tau));
   }
 }
 BENCHMARK(BM_Glide);

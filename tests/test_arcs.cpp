@@ -68,12 +68,12 @@ std::vector<double> LogSpace(double lo, double hi, int n) {
 
 TEST(ArcsFullThrust, FromRestMatchesTanhAndLogCosh) {
   const double ve = Ve();
-  const double r = rate_constant(kA, kB);
+  const double r = RateConstant(kA, kB);
   EXPECT_NEAR(ve, 2.3733, 1e-4);  // printed Ve = 2.37
   EXPECT_NEAR(r, 1.5190, 1e-4);   // printed r = 1.52
-  EXPECT_DOUBLE_EQ(terminal_speed(kA, kB), std::sqrt(kB / kA));
+  EXPECT_DOUBLE_EQ(TerminalSpeed(kA, kB), std::sqrt(kB / kA));
   for (double t : LogSpace(0.05, 2000.0, 200)) {
-    const ArcEnd<double> end = full_thrust(kA, kB, 0.0, t);
+    const ArcEnd<double> end = FullThrust(kA, kB, 0.0, t);
     const long double v_ref = ve * std::tanh(0.5L * r * t);
     const long double d_ref = std::log(std::cosh(0.5L * r * t)) / kA;
     EXPECT_TRUE(RelNear(end.V, v_ref, 1e-14)) << "t = " << t;
@@ -81,14 +81,14 @@ TEST(ArcsFullThrust, FromRestMatchesTanhAndLogCosh) {
     EXPECT_TRUE(RelNear(end.E, kB * d_ref, 1e-14)) << "t = " << t;
   }
   // The 50 m record: b was fitted so that full thrust covers 50 m in 21.98 s.
-  EXPECT_NEAR(full_thrust(kA, kB, 0.0, 21.98).D, 50.0, 1e-9);
+  EXPECT_NEAR(FullThrust(kA, kB, 0.0, 21.98).D, 50.0, 1e-9);
 }
 
 TEST(ArcsFullThrust, FromMovingStartMatchesReference) {
   for (double z : {0.1, 0.5, 0.9, 0.999}) {
     for (double t : LogSpace(0.05, 2000.0, 60)) {
       const double v0 = z * Ve();
-      const ArcEnd<double> end = full_thrust(kA, kB, v0, t);
+      const ArcEnd<double> end = FullThrust(kA, kB, v0, t);
       const LongArc ref = ReferenceFullThrust(kA, kB, v0, t);
       EXPECT_TRUE(RelNear(end.V, ref.V, 1e-14)) << "z = " << z << ", t = " << t;
       EXPECT_TRUE(RelNear(end.D, ref.D, 1e-13)) << "z = " << z << ", t = " << t;
@@ -97,17 +97,17 @@ TEST(ArcsFullThrust, FromMovingStartMatchesReference) {
 }
 
 TEST(ArcsFullThrust, SemigroupProperty) {
-  // full_thrust(V0, t1 + t2) is full_thrust(V0, t1) followed by
-  // full_thrust(V(t1), t2). Durations cover both branches of the formula
+  // FullThrust(V0, t1 + t2) is FullThrust(V0, t1) followed by
+  // FullThrust(V(t1), t2). Durations cover both branches of the formula
   // (k*t below and above 20) and arcs that cross the switch point.
   const std::vector<double> durations = {1e-3, 0.3, 2.5, 13.0, 26.0, 27.0, 40.0, 300.0, 1500.0};
   for (double z : kVelocityFractions) {
     const double v0 = z * Ve();
     for (double t1 : durations) {
       for (double t2 : durations) {
-        const ArcEnd<double> whole = full_thrust(kA, kB, v0, t1 + t2);
-        const ArcEnd<double> first = full_thrust(kA, kB, v0, t1);
-        const ArcEnd<double> second = full_thrust(kA, kB, first.V, t2);
+        const ArcEnd<double> whole = FullThrust(kA, kB, v0, t1 + t2);
+        const ArcEnd<double> first = FullThrust(kA, kB, v0, t1);
+        const ArcEnd<double> second = FullThrust(kA, kB, first.V, t2);
         EXPECT_TRUE(RelNear(second.V, whole.V, 1e-13))
             << "z = " << z << ", t1 = " << t1 << ", t2 = " << t2;
         EXPECT_TRUE(RelNear(first.D + second.D, whole.D, 1e-13))
@@ -123,7 +123,7 @@ TEST(ArcsFullThrust, SpeedIsMonotoneAndBelowTerminal) {
   for (double z : kVelocityFractions) {
     double previous = z * Ve();
     for (double t : LogSpace(1e-6, 2000.0, 300)) {
-      const double v = full_thrust(kA, kB, z * Ve(), t).V;
+      const double v = FullThrust(kA, kB, z * Ve(), t).V;
       // Non-decreasing up to one rounding of V near Ve.
       EXPECT_GE(v, previous * (1.0 - 2e-16)) << "z = " << z << ", t = " << t;
       EXPECT_LE(v, Ve() * (1.0 + 1e-15)) << "z = " << z << ", t = " << t;
@@ -147,11 +147,11 @@ TEST(ArcsFullThrust, EnergyIsBTimesDistanceBySimpsonQuadrature) {
         sum += weight * kB * v;
       }
       const long double energy = sum * h / 3.0L;
-      const ArcEnd<double> end = full_thrust(kA, kB, v0, tau);
+      const ArcEnd<double> end = FullThrust(kA, kB, v0, tau);
       EXPECT_TRUE(RelNear(end.E, energy, 1e-10)) << "z = " << z << ", tau = " << tau;
       EXPECT_TRUE(RelNear(end.E, kB * end.D, 1e-15)) << "z = " << z << ", tau = " << tau;
       // And the energy inverse gives the duration back.
-      EXPECT_TRUE(RelNear(full_thrust_duration_to_energy(kA, kB, v0, end.E), tau, 1e-12))
+      EXPECT_TRUE(RelNear(FullThrustDurationToEnergy(kA, kB, v0, end.E), tau, 1e-12))
           << "z = " << z << ", tau = " << tau;
     }
   }
@@ -161,7 +161,7 @@ TEST(ArcsFullThrust, NoOverflowAtLongArcs) {
   // tf = 2000 s is k*t ~ 1500: cosh(k*t) overflows a double; the arcs must not.
   for (double z : kVelocityFractions) {
     for (double tau : {700.0, 1000.0, 2000.0, 1e5}) {
-      const ArcEnd<double> end = full_thrust(kA, kB, z * Ve(), tau);
+      const ArcEnd<double> end = FullThrust(kA, kB, z * Ve(), tau);
       ASSERT_TRUE(std::isfinite(end.V) && std::isfinite(end.D) && std::isfinite(end.E))
           << "z = " << z << ", tau = " << tau;
       EXPECT_TRUE(RelNear(end.V, Ve(), 1e-15));
@@ -172,13 +172,13 @@ TEST(ArcsFullThrust, NoOverflowAtLongArcs) {
   }
   // From rest: D = (k*t - ln 2)/a once exp(-2kt) is negligible.
   const double tau = 2000.0;
-  EXPECT_TRUE(RelNear(full_thrust(kA, kB, 0.0, tau).D, (K() * tau - std::log(2.0)) / kA, 1e-15));
+  EXPECT_TRUE(RelNear(FullThrust(kA, kB, 0.0, tau).D, (K() * tau - std::log(2.0)) / kA, 1e-15));
   // The inverses at long distances.
   for (double z : kVelocityFractions) {
-    const double t = full_thrust_duration_to_distance(kA, kB, z * Ve(), 3000.0);
+    const double t = FullThrustDurationToDistance(kA, kB, z * Ve(), 3000.0);
     ASSERT_TRUE(std::isfinite(t));
     EXPECT_GT(t, 3000.0 / Ve());
-    EXPECT_TRUE(RelNear(full_thrust(kA, kB, z * Ve(), t).D, 3000.0, 1e-13));
+    EXPECT_TRUE(RelNear(FullThrust(kA, kB, z * Ve(), t).D, 3000.0, 1e-13));
   }
 }
 
@@ -198,8 +198,8 @@ TEST(ArcsFullThrust, ContinuousAcrossBranchSwitch) {
     }
     ASSERT_LT(k * tau_below, kFullThrustLargeArgument);
     ASSERT_GE(k * tau_above, kFullThrustLargeArgument);
-    const ArcEnd<double> below = full_thrust(kA, kB, v0, tau_below);
-    const ArcEnd<double> above = full_thrust(kA, kB, v0, tau_above);
+    const ArcEnd<double> below = FullThrust(kA, kB, v0, tau_below);
+    const ArcEnd<double> above = FullThrust(kA, kB, v0, tau_above);
     ASSERT_TRUE(std::isfinite(below.D) && std::isfinite(above.D));
     EXPECT_TRUE(RelNear(above.D, below.D, 1e-14)) << "z = " << z;
     EXPECT_TRUE(RelNear(above.V, below.V, 1e-14)) << "z = " << z;
@@ -208,8 +208,8 @@ TEST(ArcsFullThrust, ContinuousAcrossBranchSwitch) {
     // A little further on either side as well (k*tau = 20 -/+ 1e-6).
     const double lo = (kFullThrustLargeArgument - 1e-6) / k;
     const double hi = (kFullThrustLargeArgument + 1e-6) / k;
-    const double slope = full_thrust(kA, kB, v0, tau_below).V;  // dD/dtau
-    const double jump = full_thrust(kA, kB, v0, hi).D - full_thrust(kA, kB, v0, lo).D;
+    const double slope = FullThrust(kA, kB, v0, tau_below).V;  // dD/dtau
+    const double jump = FullThrust(kA, kB, v0, hi).D - FullThrust(kA, kB, v0, lo).D;
     EXPECT_TRUE(RelNear(jump, slope * (hi - lo), 1e-6)) << "z = " << z;
   }
 }
@@ -220,7 +220,7 @@ TEST(ArcsFullThrust, VeryShortArcsMatchTaylorExpansion) {
   for (double z : {0.0, 0.1, 0.5, 0.999, 1.0 - 1e-9}) {
     const double v0 = z * Ve();
     const double accel = kB - kA * v0 * v0;
-    const ArcEnd<double> end = full_thrust(kA, kB, v0, tau);
+    const ArcEnd<double> end = FullThrust(kA, kB, v0, tau);
     const double d_taylor = v0 * tau + accel * tau * tau / 2.0;
     EXPECT_TRUE(RelNear(end.D, d_taylor, 1e-9)) << "z = " << z;
     EXPECT_TRUE(RelNear(end.E, kB * d_taylor, 1e-9)) << "z = " << z;
@@ -231,7 +231,7 @@ TEST(ArcsFullThrust, VeryShortArcsMatchTaylorExpansion) {
     }
   }
   // Zero duration is the identity.
-  const ArcEnd<double> none = full_thrust(kA, kB, 1.0, 0.0);
+  const ArcEnd<double> none = FullThrust(kA, kB, 1.0, 0.0);
   EXPECT_EQ(none.V, 1.0);
   EXPECT_EQ(none.D, 0.0);
   EXPECT_EQ(none.E, 0.0);
@@ -247,9 +247,9 @@ constexpr double kShortFromRest = 1e-3;
 
 void CheckDistanceRoundTrip(double z, double d) {
   const double v0 = z * Ve();
-  const double tau = full_thrust_duration_to_distance(kA, kB, v0, d);
+  const double tau = FullThrustDurationToDistance(kA, kB, v0, d);
   ASSERT_TRUE(std::isfinite(tau) && tau > 0.0) << "z = " << z << ", d = " << d;
-  EXPECT_TRUE(RelNear(full_thrust(kA, kB, v0, tau).D, d, 1e-12)) << "z = " << z << ", d = " << d;
+  EXPECT_TRUE(RelNear(FullThrust(kA, kB, v0, tau).D, d, 1e-12)) << "z = " << z << ", d = " << d;
   // Independent: tau = (acosh(cosh(phi0) e^{ad}) - phi0)/k in long double,
   // accurate where the argument of acosh is not close to 1.
   if (z == 0.0 && kA * d > 1e-3) {
@@ -267,7 +267,7 @@ TEST(ArcsInverse, DurationToDistanceRoundTrip) {
       CheckDistanceRoundTrip(z, d);
     }
   }
-  EXPECT_EQ(full_thrust_duration_to_distance(kA, kB, 1.0, 0.0), 0.0);
+  EXPECT_EQ(FullThrustDurationToDistance(kA, kB, 1.0, 0.0), 0.0);
 }
 
 TEST(ArcsInverse, DurationToDistanceShortFromRest) {
@@ -277,8 +277,8 @@ TEST(ArcsInverse, DurationToDistanceShortFromRest) {
   // the round trip is off by ~6e-11. This test records that.
   for (double d : LogSpace(1e-6, kShortFromRest, 13)) CheckDistanceRoundTrip(0.0, d);
   for (double tau : LogSpace(1e-3, 0.1, 13)) {
-    const double d = full_thrust(kA, kB, 0.0, tau).D;
-    EXPECT_TRUE(RelNear(full_thrust_duration_to_distance(kA, kB, 0.0, d), tau, 1e-12))
+    const double d = FullThrust(kA, kB, 0.0, tau).D;
+    EXPECT_TRUE(RelNear(FullThrustDurationToDistance(kA, kB, 0.0, d), tau, 1e-12))
         << "tau = " << tau;
   }
 }
@@ -288,9 +288,9 @@ TEST(ArcsInverse, DurationToDistanceRecoversDuration) {
   for (double z : kVelocityFractions) {
     for (double tau : LogSpace(1e-3, 2000.0, 60)) {
       const double v0 = z * Ve();
-      const double d = full_thrust(kA, kB, v0, tau).D;
+      const double d = FullThrust(kA, kB, v0, tau).D;
       if (z == 0.0 && d < kShortFromRest) continue;  // see the test above
-      EXPECT_TRUE(RelNear(full_thrust_duration_to_distance(kA, kB, v0, d), tau, 1e-12))
+      EXPECT_TRUE(RelNear(FullThrustDurationToDistance(kA, kB, v0, d), tau, 1e-12))
           << "z = " << z << ", tau = " << tau;
     }
   }
@@ -304,20 +304,20 @@ TEST(ArcsInverse, DurationToSpeed) {
       if (z1 <= z0) continue;
       const double v0 = z0 * Ve();
       const double v1 = z1 * Ve();
-      const double tau = full_thrust_duration_to_speed(kA, kB, v0, v1);
+      const double tau = FullThrustDurationToSpeed(kA, kB, v0, v1);
       const long double ref = (std::atanh(v1 / ve) - std::atanh(v0 / ve)) / k;
       // atanh(z1) has condition number z1/((1 - z1^2) atanh(z1)): the one
       // rounding of V1/Ve is amplified by it, whichever way tau is computed.
       const double amplification = 1.0 / ((1.0 - z1 * z1) * static_cast<double>(k * ref));
       EXPECT_TRUE(RelNear(tau, ref, 1e-13 + 4e-16 * amplification))
           << "z0 = " << z0 << ", z1 = " << z1;
-      EXPECT_TRUE(RelNear(full_thrust(kA, kB, v0, tau).V, v1, 1e-13))
+      EXPECT_TRUE(RelNear(FullThrust(kA, kB, v0, tau).V, v1, 1e-13))
           << "z0 = " << z0 << ", z1 = " << z1;
     }
   }
-  EXPECT_EQ(full_thrust_duration_to_speed(kA, kB, 1.0, 1.0), 0.0);
+  EXPECT_EQ(FullThrustDurationToSpeed(kA, kB, 1.0, 1.0), 0.0);
   // The paper's plan: from rest to Vc = 2.27 m/s takes about 2.5 s.
-  EXPECT_NEAR(full_thrust_duration_to_speed(kA, kB, 0.0, 2.271), 2.51, 0.01);
+  EXPECT_NEAR(FullThrustDurationToSpeed(kA, kB, 0.0, 2.271), 2.51, 0.01);
 }
 
 // ---------------------------------------------------------------------------
@@ -327,7 +327,7 @@ TEST(ArcsInverse, DurationToSpeed) {
 TEST(ArcsGlide, MatchesClosedFormAndOde) {
   for (double v0 : {0.1, 1.0, 2.27, 2.37}) {
     for (double tau : {1e-9, 1e-3, 0.5, 0.69, 10.0, 2000.0}) {
-      const ArcEnd<double> end = glide(kA, v0, tau);
+      const ArcEnd<double> end = Glide(kA, v0, tau);
       const long double g = static_cast<long double>(kA) * v0 * tau;
       EXPECT_TRUE(RelNear(end.V, v0 / (1.0L + g), 1e-15)) << "v0 = " << v0 << ", tau = " << tau;
       EXPECT_TRUE(RelNear(end.D, std::log1p(g) / kA, 1e-14)) << "v0 = " << v0;
@@ -335,9 +335,9 @@ TEST(ArcsGlide, MatchesClosedFormAndOde) {
       // dV/dt = -a V^2 (u = 0) by a central difference.
       if (tau > 1e-2) {
         const double h = 1e-5 * tau;
-        const double dvdt = (glide(kA, v0, tau + h).V - glide(kA, v0, tau - h).V) / (2 * h);
+        const double dvdt = (Glide(kA, v0, tau + h).V - Glide(kA, v0, tau - h).V) / (2 * h);
         EXPECT_TRUE(RelNear(dvdt, -kA * end.V * end.V, 1e-6));
-        const double dddt = (glide(kA, v0, tau + h).D - glide(kA, v0, tau - h).D) / (2 * h);
+        const double dddt = (Glide(kA, v0, tau + h).D - Glide(kA, v0, tau - h).D) / (2 * h);
         EXPECT_TRUE(RelNear(dddt, end.V, 1e-6));
       }
     }
@@ -345,7 +345,7 @@ TEST(ArcsGlide, MatchesClosedFormAndOde) {
   // The Pontryagin glide of {1,uc,0} lasts 1/(2 a Vc), ends at 2Vc/3 after
   // ln(3/2)/a metres.
   const double vc = 2.27;
-  const ArcEnd<double> closing = glide(kA, vc, 1.0 / (2.0 * kA * vc));
+  const ArcEnd<double> closing = Glide(kA, vc, 1.0 / (2.0 * kA * vc));
   EXPECT_TRUE(RelNear(closing.V, 2.0 * vc / 3.0, 1e-15));
   EXPECT_TRUE(RelNear(closing.D, std::log(1.5) / kA, 1e-15));
   EXPECT_NEAR(closing.D, 1.267, 5e-4);
@@ -354,9 +354,9 @@ TEST(ArcsGlide, MatchesClosedFormAndOde) {
 TEST(ArcsGlide, InverseRoundTrip) {
   for (double v0 : {0.1, 1.0, 2.27}) {
     for (double d : LogSpace(1e-9, 50.0, 40)) {
-      const double tau = glide_duration_to_distance(kA, v0, d);
+      const double tau = GlideDurationToDistance(kA, v0, d);
       ASSERT_TRUE(std::isfinite(tau) && tau > 0.0);
-      EXPECT_TRUE(RelNear(glide(kA, v0, tau).D, d, 1e-13)) << "v0 = " << v0 << ", d = " << d;
+      EXPECT_TRUE(RelNear(Glide(kA, v0, tau).D, d, 1e-13)) << "v0 = " << v0 << ", d = " << d;
       const long double ref = std::expm1(static_cast<long double>(kA) * d) / (kA * v0);
       EXPECT_TRUE(RelNear(tau, ref, 1e-14));
     }
@@ -366,21 +366,21 @@ TEST(ArcsGlide, InverseRoundTrip) {
 TEST(ArcsCruise, EnergyAndForce) {
   for (double vc : {0.5, 1.5, 2.27, 2.37}) {
     for (double tau : {1e-9, 1.0, 45.1, 2000.0}) {
-      const ArcEnd<double> end = cruise(kA, vc, tau);
+      const ArcEnd<double> end = Cruise(kA, vc, tau);
       EXPECT_EQ(end.V, vc);
       EXPECT_TRUE(RelNear(end.D, vc * tau, 1e-15));
       EXPECT_TRUE(RelNear(end.E, kA * vc * vc * vc * tau, 1e-15));
-      EXPECT_TRUE(RelNear(cruise_duration_to_energy(kA, vc, end.E), tau, 1e-15));
+      EXPECT_TRUE(RelNear(CruiseDurationToEnergy(kA, vc, end.E), tau, 1e-15));
     }
-    const double uc = cruise_force(kA, kB, vc);
+    const double uc = CruiseForce(kA, kB, vc);
     EXPECT_TRUE(RelNear(uc, kA * vc * vc / kB, 1e-15));
     // The cruise force holds the speed: dV/dt = b*uc - a*Vc^2 = 0.
     EXPECT_NEAR(kB * uc - kA * vc * vc, 0.0, 1e-14);
     // Power = b*uc*Vc.
-    EXPECT_TRUE(RelNear(cruise_power(kA, vc), kB * uc * vc, 1e-15));
+    EXPECT_TRUE(RelNear(CruisePower(kA, vc), kB * uc * vc, 1e-15));
   }
   // The paper's uc = 0.92 at Vc = 2.27 (eq. 34 with a/b = 0.18).
-  EXPECT_NEAR(cruise_force(kA, kB, 2.271), 0.92, 0.005);
+  EXPECT_NEAR(CruiseForce(kA, kB, 2.271), 0.92, 0.005);
 }
 
 // ---------------------------------------------------------------------------
@@ -395,19 +395,19 @@ TEST(ArcsJets, FullThrustDerivativesMatchFiniteDifferences) {
       const double v0 = z * Ve();
       const Jet2 b(kB, 0);
       const Jet2 t(tau, 1);
-      const ArcEnd<Jet2> end = full_thrust(kA, b, Jet2(v0), t);
+      const ArcEnd<Jet2> end = FullThrust(kA, b, Jet2(v0), t);
       ASSERT_TRUE(std::isfinite(end.D.a) && std::isfinite(end.D.v[0]) &&
                   std::isfinite(end.D.v[1]));
-      EXPECT_TRUE(RelNear(end.D.a, full_thrust(kA, kB, v0, tau).D, 1e-15));
+      EXPECT_TRUE(RelNear(end.D.a, FullThrust(kA, kB, v0, tau).D, 1e-15));
       // dD/dtau = V (exactly, analytically).
       EXPECT_TRUE(RelNear(end.D.v[1], end.V.a, 1e-12)) << "z = " << z << ", tau = " << tau;
       const double ht = 1e-5 * tau;
       const double dd_dtau =
-          (full_thrust(kA, kB, v0, tau + ht).D - full_thrust(kA, kB, v0, tau - ht).D) / (2 * ht);
+          (FullThrust(kA, kB, v0, tau + ht).D - FullThrust(kA, kB, v0, tau - ht).D) / (2 * ht);
       EXPECT_TRUE(RelNear(end.D.v[1], dd_dtau, 1e-6)) << "z = " << z << ", tau = " << tau;
       const double hb = 1e-5 * kB;
       const double dd_db =
-          (full_thrust(kA, kB + hb, v0, tau).D - full_thrust(kA, kB - hb, v0, tau).D) / (2 * hb);
+          (FullThrust(kA, kB + hb, v0, tau).D - FullThrust(kA, kB - hb, v0, tau).D) / (2 * hb);
       EXPECT_TRUE(RelNear(end.D.v[0], dd_db, 1e-6)) << "z = " << z << ", tau = " << tau;
       // Energy = b*D, so dE/db = D + b dD/db.
       EXPECT_TRUE(RelNear(end.E.v[0], end.D.a + kB * end.D.v[0], 1e-12));
@@ -418,7 +418,7 @@ TEST(ArcsJets, FullThrustDerivativesMatchFiniteDifferences) {
 TEST(ArcsJets, FromRestDerivativeInBIsAnalytic) {
   // D = ln cosh(sqrt(ab) t)/a: dD/db = tanh(k t) * t * sqrt(a/b) / (2a).
   for (double tau : {0.5, 5.0, 50.0, 2000.0}) {
-    const ArcEnd<Jet2> end = full_thrust(kA, Jet2(kB, 0), Jet2(0.0), Jet2(tau, 1));
+    const ArcEnd<Jet2> end = FullThrust(kA, Jet2(kB, 0), Jet2(0.0), Jet2(tau, 1));
     const double expected = std::tanh(K() * tau) * tau * std::sqrt(kA / kB) / (2.0 * kA);
     EXPECT_TRUE(RelNear(end.D.v[0], expected, 1e-13)) << "tau = " << tau;
     // dV/dtau = b - a V^2.
@@ -431,11 +431,11 @@ TEST(ArcsJets, InversesDifferentiate) {
   for (double z : {0.0, 0.5, 0.999}) {
     const double v0 = z * Ve();
     for (double d : {0.5, 10.0, 100.0}) {
-      const Jet2 tau = full_thrust_duration_to_distance(kA, Jet2(kB), Jet2(v0), Jet2(d, 0));
-      const double v_end = full_thrust(kA, kB, v0, tau.a).V;
+      const Jet2 tau = FullThrustDurationToDistance(kA, Jet2(kB), Jet2(v0), Jet2(d, 0));
+      const double v_end = FullThrust(kA, kB, v0, tau.a).V;
       EXPECT_TRUE(RelNear(tau.v[0], 1.0 / v_end, 1e-12)) << "z = " << z << ", d = " << d;
-      const Jet2 g = glide_duration_to_distance(kA, Jet2(2.0), Jet2(d, 0));
-      EXPECT_TRUE(RelNear(g.v[0], 1.0 / glide(kA, 2.0, g.a).V, 1e-12));
+      const Jet2 g = GlideDurationToDistance(kA, Jet2(2.0), Jet2(d, 0));
+      EXPECT_TRUE(RelNear(g.v[0], 1.0 / Glide(kA, 2.0, g.a).V, 1e-12));
     }
   }
 }

@@ -150,12 +150,12 @@ TEST(RecordStream, SetThatReappearsFailsTheSecondTime) {
 
 TEST(RecordStream, WholeInputProblemsThrow) {
   TempDir dir;
-  EXPECT_THROW(RecordSetStream(dir.Write("h.csv", "set,distance,time\na,50,21.98\n")), InputError);
-  EXPECT_THROW(RecordSetStream(dir.Write("e.csv", "")), InputError);
-  EXPECT_THROW(RecordSetStream((dir.path() / "missing.csv").string()), InputError);
+  EXPECT_THROW(RecordSetStream(dir.Write("h.csv", "set,distance,time\na,50,21.98\n")), Error);
+  EXPECT_THROW(RecordSetStream(dir.Write("e.csv", "")), Error);
+  EXPECT_THROW(RecordSetStream((dir.path() / "missing.csv").string()), Error);
   RecordSetStream header_only(dir.Write("n.csv", "set,distance_m,time\n"));
   BatchItem item;
-  EXPECT_THROW(header_only.Next(&item), InputError);
+  EXPECT_THROW(header_only.Next(&item), Error);
 }
 
 TEST(RecordStream, FileWithoutSetColumnIsOneSet) {

@@ -128,7 +128,7 @@ TEST(CalibrationStage1, SydneySprintGivesTheExactB) {
     EXPECT_NEAR(s.Ve, std::sqrt(s.b.value / kA), 1e-14);
     EXPECT_NEAR(s.r, 2.0 * std::sqrt(kA * s.b.value), 1e-14);
     // Full thrust with this b swims the record exactly.
-    EXPECT_NEAR(full_thrust(kA, s.b.value, 0.0, 21.98).D, 50.0, 1e-9);
+    EXPECT_NEAR(FullThrust(kA, s.b.value, 0.0, 21.98).D, 50.0, 1e-9);
     // One record, one parameter: no standard error, and the note says why.
     EXPECT_FALSE(s.b.standard_error.has_value());
     EXPECT_NE(s.b.uncertainty_note.find("exactly determined"), std::string::npos)
@@ -224,7 +224,7 @@ TEST_F(CalibrationWang2006, FeasibleInterval) {
   const double b = result_->model.b;
   const auto [lo, hi] = result_->E0_interval;
   EXPECT_NEAR(lo, 50.0 * b, 1e-9 * lo);
-  EXPECT_NEAR(hi, b * full_thrust(kA, b, 0.0, 48.30).D, 1e-12 * hi);
+  EXPECT_NEAR(hi, b * FullThrust(kA, b, 0.0, 48.30).D, 1e-12 * hi);
   EXPECT_LT(lo, result_->model.E0);
   EXPECT_GT(hi, result_->model.E0);
 }
@@ -316,8 +316,8 @@ TEST(CalibrationInfeasible, EmptyE0Interval) {
   try {
     Calibrate(spec, SydneyWith(20.0));
     ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.kind(), InputKind::kInfeasible) << e.what();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInfeasible) << e.what();
     EXPECT_EQ(e.exit_code(), kExitInfeasible);
     EXPECT_EQ(e.file(), "mem.csv");
     EXPECT_EQ(e.line(), 3);
@@ -331,8 +331,8 @@ TEST(CalibrationInfeasible, Stage1DistanceMissing) {
   try {
     Calibrate(spec, SydneyWith(48.30));
     ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.kind(), InputKind::kSpec) << e.what();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kSpec) << e.what();
     EXPECT_EQ(e.exit_code(), kExitBadSpec);
     EXPECT_EQ(e.file(), spec.path);
     EXPECT_NE(e.reason().find("25 m"), std::string::npos) << e.reason();

@@ -111,7 +111,7 @@ TEST(CvodesTest, FullThrustFromRestMatchesClosedForm) {
         const double r = 2.0 * std::sqrt(a * b);
         const double d = LogCosh(0.5 * r * t) / a;
         ExpectState(s, kPaperE0, ve * std::tanh(0.5 * r * t), d, b * d, where + " (eq. 28)");
-        const ArcEnd<double> arc = full_thrust(a, b, 0.0, t);
+        const ArcEnd<double> arc = FullThrust(a, b, 0.0, t);
         ExpectState(s, kPaperE0, arc.V, arc.D, arc.E, where + " (full_thrust)");
       }
     }
@@ -133,7 +133,7 @@ TEST(CvodesTest, PaperFiftyMetres) {
       integrator.Integrate(kPaperA, b_fit, kPaperE0, {{21.98, 1.0}}, 21.98);
   EXPECT_NEAR(fitted_b.D, 50.0, 1e-9);
   EXPECT_NEAR(fitted_b.V, 2.37, 0.005);
-  EXPECT_NEAR(rate_constant(kPaperA, b_fit), 1.52, 0.005);
+  EXPECT_NEAR(RateConstant(kPaperA, b_fit), 1.52, 0.005);
   const std::optional<double> t50 =
       integrator.TimeToDistance(kPaperA, b_fit, kPaperE0, {{100.0, 1.0}}, 50.0);
   ASSERT_TRUE(t50.has_value());
@@ -145,7 +145,7 @@ TEST(CvodesTest, EnergyMayGoNegative) {
   const double E0 = 10.0;
   const IntegratedState s =
       CvodesIntegrator().Integrate(kPaperA, kPaperB, E0, {{21.98, 1.0}}, 21.98);
-  const ArcEnd<double> arc = full_thrust(kPaperA, kPaperB, 0.0, 21.98);
+  const ArcEnd<double> arc = FullThrust(kPaperA, kPaperB, 0.0, 21.98);
   EXPECT_LT(s.E, 0.0);
   EXPECT_LE(RelErr(s.E, E0 - arc.E), kRelTol) << s.E << " vs " << E0 - arc.E;
 }
@@ -154,9 +154,9 @@ TEST(CvodesTest, EnergyMayGoNegative) {
 TEST(CvodesTest, IntegrateStopsInsideAPiece) {
   const CvodesIntegrator integrator;
   const double v1 = 2.0;
-  const double tau = full_thrust_duration_to_speed(kPaperA, kPaperB, 0.0, v1);
+  const double tau = FullThrustDurationToSpeed(kPaperA, kPaperB, 0.0, v1);
   const IntegratedState s = integrator.Integrate(kPaperA, kPaperB, kPaperE0, {{50.0, 1.0}}, tau);
-  const ArcEnd<double> arc = full_thrust(kPaperA, kPaperB, 0.0, tau);
+  const ArcEnd<double> arc = FullThrust(kPaperA, kPaperB, 0.0, tau);
   ExpectState(s, kPaperE0, v1, arc.D, arc.E, "full_thrust_duration_to_speed");
   // t_final = 0 is the initial state.
   const IntegratedState s0 = integrator.Integrate(kPaperA, kPaperB, kPaperE0, {{50.0, 1.0}}, 0.0);
@@ -169,16 +169,16 @@ TEST(CvodesTest, IntegrateStopsInsideAPiece) {
 // The closed form of a {1, uc, 0} plan at time t.
 struct Plan {
   double a, b, t1, t2;
-  double Vc() const { return full_thrust(a, b, 0.0, t1).V; }
-  double uc() const { return cruise_force(a, b, Vc()); }
+  double Vc() const { return FullThrust(a, b, 0.0, t1).V; }
+  double uc() const { return CruiseForce(a, b, Vc()); }
   std::vector<ControlPiece> Pieces(double tf) const { return {{t1, 1.0}, {t2, uc()}, {tf, 0.0}}; }
   ArcEnd<double> At(double t) const {
-    if (t <= t1) return full_thrust(a, b, 0.0, t);
-    const ArcEnd<double> ft = full_thrust(a, b, 0.0, t1);
-    const ArcEnd<double> cr = cruise(a, ft.V, std::min(t, t2) - t1);
+    if (t <= t1) return FullThrust(a, b, 0.0, t);
+    const ArcEnd<double> ft = FullThrust(a, b, 0.0, t1);
+    const ArcEnd<double> cr = Cruise(a, ft.V, std::min(t, t2) - t1);
     ArcEnd<double> end{ft.V, ft.D + cr.D, ft.E + cr.E};
     if (t <= t2) return end;
-    const ArcEnd<double> gl = glide(a, ft.V, t - t2);
+    const ArcEnd<double> gl = Glide(a, ft.V, t - t2);
     return ArcEnd<double>{gl.V, end.D + gl.D, end.E + gl.E};
   }
 };
@@ -244,11 +244,11 @@ TEST(CvodesTest, SampleMatchesComposedArcs) {
 TEST(CvodesTest, FullThrustFromMovingStart) {
   const double a = kPaperA, b = kPaperB, t1 = 3.0, t2 = 8.0;
   const std::vector<ControlPiece> pieces = {{t1, 1.0}, {t2, 0.0}, {200.0, 1.0}};
-  const ArcEnd<double> ft = full_thrust(a, b, 0.0, t1);
-  const ArcEnd<double> gl = glide(a, ft.V, t2 - t1);
+  const ArcEnd<double> ft = FullThrust(a, b, 0.0, t1);
+  const ArcEnd<double> gl = Glide(a, ft.V, t2 - t1);
   const CvodesIntegrator integrator;
   for (double t : {8.5, 20.0, 200.0}) {
-    const ArcEnd<double> second = full_thrust(a, b, gl.V, t - t2);
+    const ArcEnd<double> second = FullThrust(a, b, gl.V, t - t2);
     const IntegratedState s = integrator.Integrate(a, b, kPaperE0, pieces, t);
     ExpectState(s, kPaperE0, second.V, ft.D + gl.D + second.D, ft.E + second.E,
                 "{1,0,1} at t = " + std::to_string(t));
@@ -263,13 +263,13 @@ TEST(CvodesTest, FullThrustAcrossFormulaSwitch) {
   const CvodesIntegrator integrator;
   for (double x : {19.999, 20.001}) {
     const double tau = x / k;
-    const ArcEnd<double> from_rest = full_thrust(a, b, 0.0, tau);
+    const ArcEnd<double> from_rest = FullThrust(a, b, 0.0, tau);
     ExpectState(integrator.Integrate(a, b, kPaperE0, {{tau, 1.0}}, tau), kPaperE0, from_rest.V,
                 from_rest.D, from_rest.E, "from rest, k tau = " + std::to_string(x));
     const double t1 = 2.0, t2 = 4.0;
-    const ArcEnd<double> ft = full_thrust(a, b, 0.0, t1);
-    const ArcEnd<double> gl = glide(a, ft.V, t2 - t1);
-    const ArcEnd<double> second = full_thrust(a, b, gl.V, tau);
+    const ArcEnd<double> ft = FullThrust(a, b, 0.0, t1);
+    const ArcEnd<double> gl = Glide(a, ft.V, t2 - t1);
+    const ArcEnd<double> second = FullThrust(a, b, gl.V, tau);
     ExpectState(
         integrator.Integrate(a, b, kPaperE0, {{t1, 1.0}, {t2, 0.0}, {t2 + tau, 1.0}}, t2 + tau),
         kPaperE0, second.V, ft.D + gl.D + second.D, ft.E + second.E,
@@ -286,7 +286,7 @@ TEST(CvodesTest, TimeToDistanceUnderFullThrust) {
         const std::optional<double> t =
             integrator.TimeToDistance(a, b, kPaperE0, {{2000.0, 1.0}}, d);
         ASSERT_TRUE(t.has_value()) << Describe(a, b, 0.0) << ", d = " << d;
-        ExpectTime(*t, full_thrust_duration_to_distance(a, b, 0.0, d),
+        ExpectTime(*t, FullThrustDurationToDistance(a, b, 0.0, d),
                    Describe(a, b, *t) + ", d = " + std::to_string(d));
       }
     }
@@ -296,7 +296,7 @@ TEST(CvodesTest, TimeToDistanceUnderFullThrust) {
   const std::optional<double> te =
       integrator.TimeToDistance(kPaperA, kPaperB, kPaperE0, {{100.0, 1.0}}, dE / kPaperB);
   ASSERT_TRUE(te.has_value());
-  ExpectTime(*te, full_thrust_duration_to_energy(kPaperA, kPaperB, 0.0, dE), "energy 90 J/kg");
+  ExpectTime(*te, FullThrustDurationToEnergy(kPaperA, kPaperB, 0.0, dE), "energy 90 J/kg");
 }
 
 TEST(CvodesTest, TimeToDistanceInCruiseAndGlide) {
@@ -317,7 +317,7 @@ TEST(CvodesTest, TimeToDistanceInCruiseAndGlide) {
       const double d = at_t2.D + extra;
       const std::optional<double> tg = integrator.TimeToDistance(p.a, p.b, kPaperE0, pieces, d);
       ASSERT_TRUE(tg.has_value()) << "glide extra " << extra;
-      ExpectTime(*tg, p.t2 + glide_duration_to_distance(p.a, p.Vc(), extra),
+      ExpectTime(*tg, p.t2 + GlideDurationToDistance(p.a, p.Vc(), extra),
                  "glide root, extra " + std::to_string(extra));
     }
     // A distance reached exactly at a switch.
@@ -327,13 +327,13 @@ TEST(CvodesTest, TimeToDistanceInCruiseAndGlide) {
   }
   // In a second full-thrust arc, from V0 > 0.
   const double t1 = 3.0, t2 = 8.0;
-  const ArcEnd<double> ft = full_thrust(kPaperA, kPaperB, 0.0, t1);
-  const ArcEnd<double> gl = glide(kPaperA, ft.V, t2 - t1);
+  const ArcEnd<double> ft = FullThrust(kPaperA, kPaperB, 0.0, t1);
+  const ArcEnd<double> gl = Glide(kPaperA, ft.V, t2 - t1);
   const double d = 100.0;
   const std::optional<double> t = integrator.TimeToDistance(
       kPaperA, kPaperB, kPaperE0, {{t1, 1.0}, {t2, 0.0}, {200.0, 1.0}}, d);
   ASSERT_TRUE(t.has_value());
-  ExpectTime(*t, t2 + full_thrust_duration_to_distance(kPaperA, kPaperB, gl.V, d - ft.D - gl.D),
+  ExpectTime(*t, t2 + FullThrustDurationToDistance(kPaperA, kPaperB, gl.V, d - ft.D - gl.D),
              "second full thrust root");
   // D = 0 is reached at the start.
   EXPECT_EQ(integrator.TimeToDistance(kPaperA, kPaperB, kPaperE0, {{1.0, 1.0}}, 0.0), 0.0);
@@ -388,8 +388,8 @@ TEST(CvodesTest, SolverFailureIsInputErrorWithFlagName) {
   try {
     integrator.Integrate(kPaperA, kPaperB, kPaperE0, {{2000.0, 1.0}}, 2000.0);
     ADD_FAILURE() << "no exception with max_steps = 5";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.kind(), InputKind::kSolver);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kSolver);
     EXPECT_EQ(e.exit_code(), kExitSolverFailure);
     EXPECT_NE(e.reason().find("CVODES failed at t = "), std::string::npos) << e.reason();
     EXPECT_NE(e.reason().find("CV_TOO_MUCH_WORK"), std::string::npos) << e.reason();

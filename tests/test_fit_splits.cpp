@@ -27,7 +27,7 @@ constexpr char kRecords[] =
 TEST(FitSplits, ReportAndJsonCompareRealSplits) {
   const RecordSet records = ParseRecords(kRecords, "mem.csv");
   const FitResult fit = Calibrate(DefaultSpec("mem.csv"), records);
-  const Comparisons c = Compare(fit);
+  const Comparisons c = CompareWithSpec(fit);
   const std::string report = FormatReport(fit, c);
   const nlohmann::json j = nlohmann::json::parse(FormatJson(fit, c));
 

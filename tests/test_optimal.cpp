@@ -314,7 +314,7 @@ void CheckPontryagin(const ModelParameters& p, double tf) {
   // Full thrust ends when V reaches Vc, and the cruise holds Vc.
   EXPECT_NEAR(full.V_end, vc, 1e-14 * vc);
   EXPECT_NEAR(cruise_arc.V_end, vc, 1e-14 * vc);
-  EXPECT_NEAR(full.t_end, full_thrust_duration_to_speed(p.a, p.b, 0.0, vc), 1e-10);
+  EXPECT_NEAR(full.t_end, FullThrustDurationToSpeed(p.a, p.b, 0.0, vc), 1e-10);
   EXPECT_NEAR(sol.CruiseForce(), p.a * vc * vc / p.b, 1e-14);
   // The glide lasts 1/(2 a Vc) and ends at 2 Vc / 3.
   EXPECT_NEAR(glide_arc.t_end - glide_arc.t_start, 1.0 / (2.0 * p.a * vc), 1e-9);
@@ -411,7 +411,7 @@ TEST(OptimalPontryagin, PaperPlanAtPrintedPrecision) {
 TEST(OptimalCriticalTime, ClosedForms) {
   for (const ModelParameters& p : {kPaper, kSecond, kThird}) {
     const double tc = CriticalTime(p);
-    const ArcEnd<double> end = full_thrust(p.a, p.b, 0.0, tc);
+    const ArcEnd<double> end = FullThrust(p.a, p.b, 0.0, tc);
     EXPECT_NEAR(end.E, p.E0, 1e-12 * p.E0);
     EXPECT_NEAR(CriticalDistance(p), end.D, 1e-12 * end.D);
     EXPECT_NEAR(CriticalDistance(p), p.E0 / p.b, 1e-12 * end.D);
@@ -431,7 +431,7 @@ TEST(OptimalCriticalTime, FullThrustBelowCriticalTime) {
     const double tc = CriticalTime(p);
     for (double tf : {0.5, 10.0, 0.5 * tc, 0.99 * tc, tc}) {
       SCOPED_TRACE("b = " + std::to_string(p.b) + ", tf = " + std::to_string(tf));
-      const double full = full_thrust(p.a, p.b, 0.0, tf).D;
+      const double full = FullThrust(p.a, p.b, 0.0, tf).D;
       const OptimalSolution opt = SolveOptimal(PaperCandidates(), p, tf);
       for (const CandidateSolution& c : opt.candidates) {
         EXPECT_NEAR(c.distance, full, 1e-9) << c.structure.ToPaperString();
@@ -461,9 +461,9 @@ TEST(OptimalCriticalTime, CruiseGlideCollapsesJustAboveCriticalTime) {
   const Structure cg = S("1,uc,0");
   for (const ModelParameters& p : {kPaper, kSecond}) {
     const double tc = CriticalTime(p);
-    const ArcEnd<double> at_tc = full_thrust(p.a, p.b, 0.0, tc);
+    const ArcEnd<double> at_tc = FullThrust(p.a, p.b, 0.0, tc);
     const double t_singular = tc + 1.0 / (2.0 * p.a * at_tc.V);
-    auto collapsed = [&](double tf) { return at_tc.D + glide(p.a, at_tc.V, tf - tc).D; };
+    auto collapsed = [&](double tf) { return at_tc.D + Glide(p.a, at_tc.V, tf - tc).D; };
     for (double w : {0.01, 0.5, 0.99}) {
       const double tf = tc + w * (t_singular - tc);
       const CandidateSolution sol = SolveCandidate(cg, p, tf);

@@ -111,7 +111,7 @@ TEST(PlanSplits, PoolLengths) {
   try {
     MinimumTimePlan(kPaper, 60.0, P("25m"));
     ADD_FAILURE() << "no error for 60 m in a 25 m pool";
-  } catch (const InputError& e) {
+  } catch (const Error& e) {
     EXPECT_EQ(e.exit_code(), kExitUsage);
   }
 }

@@ -142,7 +142,7 @@ TEST(PlotData, Figure1SwitchTimesAreSolveOptimalsOverAllTenCandidates) {
   }
   // Pontryagin's glide (optimal.hpp): tf - t2 = 1/(2*a*Vc), Vc the speed at t1.
   for (std::size_t i = 0; i < tf.size(); i += 40) {
-    const double Vc = full_thrust(fit.model.a, fit.model.b, 0.0, t1[i]).V;
+    const double Vc = FullThrust(fit.model.a, fit.model.b, 0.0, t1[i]).V;
     EXPECT_NEAR(tf[i] - t2[i], 1.0 / (2.0 * fit.model.a * Vc), 1e-8);
   }
 }
@@ -194,10 +194,10 @@ TEST(PlotData, Figures2And3AreTheArcsClosedForms) {
       const std::string at = "t = " + std::to_string(t[i]);
       if (u[i] == 1.0) {
         EXPECT_LE(t[i], t1) << at;
-        ExpectClose(V[i], full_thrust(a, b, 0.0, t[i]).V, "V, " + at);
+        ExpectClose(V[i], FullThrust(a, b, 0.0, t[i]).V, "V, " + at);
       } else if (u[i] == 0.0) {
         EXPECT_GE(t[i], t2) << at;
-        ExpectClose(V[i], glide(a, Vc, t[i] - t2).V, "V, " + at);
+        ExpectClose(V[i], Glide(a, Vc, t[i] - t2).V, "V, " + at);
       } else {
         EXPECT_GE(t[i], t1) << at;
         EXPECT_LE(t[i], t2) << at;
@@ -390,7 +390,7 @@ TEST(PlotRender, AGnuplotErrorIsAnOutputErrorAndLeavesOldFiguresAlone) {
   try {
     RenderFigures({bad}, dir.path().string());
     FAIL() << "no error";
-  } catch (const InputError& e) {
+  } catch (const Error& e) {
     EXPECT_EQ(e.exit_code(), kExitOutput);
     EXPECT_NE(std::string(e.what()).find("gnuplot failed"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("fig2_force.gp"), std::string::npos) << e.what();
@@ -406,7 +406,7 @@ TEST(PlotRender, MissingGnuplotIsAnOutputError) {
   try {
     RenderFigures({ForceFigure(WangFit())}, (dir.path() / "out").string(), options);
     FAIL() << "no error";
-  } catch (const InputError& e) {
+  } catch (const Error& e) {
     EXPECT_EQ(e.exit_code(), kExitOutput);
     EXPECT_NE(std::string(e.what()).find("gnuplot-nox"), std::string::npos) << e.what();
   }

@@ -18,14 +18,14 @@ using namespace testing_support;
 
 const std::string kSource = SWIMFIT_SOURCE_DIR;
 
-// Parses `text` expecting an InputError of kind kRecords on `line` whose
+// Parses `text` expecting an Error of kind kRecords on `line` whose
 // reason contains `phrase`.
 void ExpectRecordsError(const std::string& text, int line, const std::string& phrase) {
   try {
     ParseRecords(text, "mem.csv");
     ADD_FAILURE() << "no error for:\n" << text;
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.kind(), InputKind::kRecords) << e.what();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kRecords) << e.what();
     EXPECT_EQ(e.exit_code(), kExitBadRecords);
     EXPECT_EQ(e.file(), "mem.csv");
     EXPECT_EQ(e.line(), line) << e.what();
@@ -272,8 +272,8 @@ TEST(RecordsErrors, UnreadableFile) {
   try {
     ReadRecords(missing);
     ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.kind(), InputKind::kRecords);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kRecords);
     EXPECT_EQ(e.file(), missing);
     EXPECT_EQ(e.line(), 0);
     EXPECT_NE(e.reason().find("does not exist"), std::string::npos) << e.reason();
@@ -281,8 +281,8 @@ TEST(RecordsErrors, UnreadableFile) {
   try {
     ReadRecords(dir.path().string());
     ADD_FAILURE() << "no error for a directory";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.kind(), InputKind::kRecords);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kRecords);
     EXPECT_EQ(e.line(), 0);
     EXPECT_NE(e.reason().find("directory"), std::string::npos) << e.reason();
   }
@@ -294,8 +294,8 @@ TEST(RecordsErrors, EmptyFile) {
   try {
     ReadRecords(path);
     ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.kind(), InputKind::kRecords);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kRecords);
     EXPECT_EQ(e.file(), path);
     EXPECT_EQ(e.line(), 0);
     EXPECT_NE(e.reason().find("empty"), std::string::npos) << e.reason();
@@ -311,7 +311,7 @@ TEST(RecordsErrors, ReadRecordsReportsLinesOfTheFile) {
   try {
     ReadRecords(path);
     ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
+  } catch (const Error& e) {
     EXPECT_EQ(e.file(), path);
     EXPECT_EQ(e.line(), 4);
     EXPECT_NE(e.reason().find("'4x.30' is not a time"), std::string::npos) << e.reason();

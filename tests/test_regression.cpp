@@ -35,7 +35,7 @@ std::vector<std::string> FitSpecs() {
 
 Comparisons FitAndCompare(const std::string& spec_path) {
   const FitSpec spec = ReadSpec(spec_path);
-  return Compare(Calibrate(spec, ReadRecords(spec.records_path)));
+  return CompareWithSpec(Calibrate(spec, ReadRecords(spec.records_path)));
 }
 
 TEST(Regression, EveryFitSpecKeepsItsExpectedValues) {

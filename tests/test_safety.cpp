@@ -618,7 +618,7 @@ TEST(ReaderSafety, AFailedOpenLeaksNoDescriptor) {
   const std::string bad = dir.Write("bad.csv", "no,header,here\n1,2,3\n");
   const auto before = open_fds();
   for (int i = 0; i < 100; ++i) {
-    EXPECT_THROW(RecordSetStream stream(bad), InputError);
+    EXPECT_THROW(RecordSetStream stream(bad), Error);
   }
   EXPECT_EQ(open_fds(), before);
 }
@@ -801,8 +801,8 @@ TEST_F(OutputTest, WriteFileAtomicallyErrors) {
   try {
     WriteOne(bad, "x");
     ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.kind(), InputKind::kOutput);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kOutput);
     EXPECT_EQ(e.exit_code(), kExitOutput);
     EXPECT_EQ(e.file(), bad);
     EXPECT_EQ(e.line(), 0);
@@ -811,8 +811,8 @@ TEST_F(OutputTest, WriteFileAtomicallyErrors) {
   try {
     WriteOne(dir_.string(), "x");
     ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.kind(), InputKind::kOutput);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kOutput);
     EXPECT_NE(e.reason().find("is a directory"), std::string::npos) << e.reason();
   }
 }
@@ -827,16 +827,16 @@ TEST_F(OutputTest, EnsureDirectory) {
   try {
     EnsureDirectory(file.string());
     ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.kind(), InputKind::kOutput);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kOutput);
     EXPECT_EQ(e.file(), file.string());
     EXPECT_NE(e.reason().find("not a directory"), std::string::npos) << e.reason();
   }
   try {
     EnsureDirectory((file / "sub").string());
     ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.kind(), InputKind::kOutput);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kOutput);
     EXPECT_NE(e.reason().find("cannot create the directory"), std::string::npos) << e.reason();
   }
 }
@@ -846,14 +846,14 @@ TEST_F(OutputTest, AnInputIsNeverOverwrittenWhateverItsName) {
   WriteFile(records, "distance_m,time\n50,21.98\n");
   fs::create_symlink(records, dir_ / "link.csv");
   fs::create_hard_link(records, dir_ / "hard.csv");
-  (void)ReadInputFile(records, InputKind::kRecords);
+  (void)ReadInputFile(records, ErrorKind::kRecords);
   for (const std::string& target :
        {records, (dir_ / "link.csv").string(), (dir_ / "hard.csv").string(),
         (dir_ / "." / "records.csv").string()}) {
     try {
       WriteOne(target, "x");
       ADD_FAILURE() << "overwrote " << target;
-    } catch (const InputError& e) {
+    } catch (const Error& e) {
       EXPECT_EQ(e.exit_code(), kExitOutput);
       EXPECT_NE(e.reason().find("input"), std::string::npos) << e.reason();
     }
@@ -867,7 +867,7 @@ TEST_F(OutputTest, ASetChangesTogetherOrNotAtAll) {
   {
     OutputSet set;
     set.Add((dir_ / "report.txt").string(), "new report");
-    EXPECT_THROW(set.Add((dir_ / "missing_dir" / "fit.json").string(), "new json"), InputError);
+    EXPECT_THROW(set.Add((dir_ / "missing_dir" / "fit.json").string(), "new json"), Error);
     // The set is abandoned: nothing of it is renamed.
   }
   EXPECT_EQ(ReadFile(dir_ / "report.txt"), "old report");
@@ -880,7 +880,7 @@ TEST_F(OutputTest, ASetChangesTogetherOrNotAtAll) {
   set.Add((dir_ / "zz").string(), "new zz");
   fs::create_directory(dir_ / "zz");
   fs::create_directory(dir_ / "zz" / "occupied");
-  EXPECT_THROW(set.Commit(), InputError);
+  EXPECT_THROW(set.Commit(), Error);
   EXPECT_EQ(ReadFile(dir_ / "report.txt"), "old report");
   EXPECT_EQ(Files().size(), 4u) << "temporaries or backups left: " << ::testing::PrintToString(Files());
 }

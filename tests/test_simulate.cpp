@@ -61,15 +61,15 @@ TEST(SimulateAllOut, ClosedFormThenGlide) {
     ASSERT_TRUE(r.energy_ran_out);
     EXPECT_NEAR(r.exhaustion_time, Tc, 1e-8 * Tc);
     EXPECT_NEAR(r.exhaustion_distance, CriticalDistance(p), 1e-8 * D);
-    const double Vc = full_thrust(p.a, p.b, 0.0, Tc).V;
-    const double expected = Tc + glide_duration_to_distance(p.a, Vc, D - CriticalDistance(p));
+    const double Vc = FullThrust(p.a, p.b, 0.0, Tc).V;
+    const double expected = Tc + GlideDurationToDistance(p.a, Vc, D - CriticalDistance(p));
     EXPECT_NEAR(r.finish_time, expected, 1e-8 * expected);
     for (const auto& s : r.trajectory) {
       if (s.t < Tc) {
-        EXPECT_NEAR(s.V, full_thrust(p.a, p.b, 0.0, s.t).V, 1e-8) << s.t;
+        EXPECT_NEAR(s.V, FullThrust(p.a, p.b, 0.0, s.t).V, 1e-8) << s.t;
         EXPECT_EQ(s.u, 1.0);
       } else if (s.t > Tc) {
-        EXPECT_NEAR(s.V, glide(p.a, Vc, s.t - Tc).V, 1e-8) << s.t;
+        EXPECT_NEAR(s.V, Glide(p.a, Vc, s.t - Tc).V, 1e-8) << s.t;
         EXPECT_EQ(s.u, 0.0);
       }
     }
@@ -140,7 +140,7 @@ TEST(SimulateTimeMode, AllOutBelowCriticalTime) {
   SimulationOptions o = Race(100.0);
   o.time_limit = 30.0;
   const SimulationResult r = Simulate(kPaper, Named(StrategyKind::kAllOut), o);
-  EXPECT_NEAR(r.distance_reached, full_thrust(kPaper.a, kPaper.b, 0.0, 30.0).D, 1e-8);
+  EXPECT_NEAR(r.distance_reached, FullThrust(kPaper.a, kPaper.b, 0.0, 30.0).D, 1e-8);
   EXPECT_NEAR(r.seconds_lost, 0.0, 1e-7);
   EXPECT_NEAR(r.metres_short, 0.0, 1e-7);
 }
@@ -150,7 +150,7 @@ TEST(SimulateProfiles, ParseErrors) {
     try {
       ParseProfile(text, "p.csv");
       ADD_FAILURE() << "no error for\n" << text;
-    } catch (const InputError& e) {
+    } catch (const Error& e) {
       EXPECT_EQ(e.exit_code(), kExitBadProfile);
       EXPECT_EQ(e.line(), line) << e.what();
       EXPECT_TRUE(Contains(e.reason(), reason)) << e.what();

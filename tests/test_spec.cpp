@@ -31,14 +31,14 @@ class SpecTest : public ::testing::Test {
     return p.string();
   }
 
-  // Reads a spec expecting InputError(kSpec) at `line` with `phrase`.
+  // Reads a spec expecting Error(kSpec) at `line` with `phrase`.
   void ExpectSpecError(const std::string& text, int line, const std::string& phrase) {
     const std::string path = Write(text);
     try {
       ReadSpec(path);
       ADD_FAILURE() << "no error for:\n" << text;
-    } catch (const InputError& e) {
-      EXPECT_EQ(e.kind(), InputKind::kSpec) << e.what();
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::kSpec) << e.what();
       EXPECT_EQ(e.exit_code(), kExitBadSpec);
       EXPECT_EQ(e.file(), path);
       EXPECT_EQ(e.line(), line) << e.what();
@@ -210,8 +210,8 @@ TEST_F(SpecTest, MissingFile) {
   try {
     ReadSpec(path);
     ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.kind(), InputKind::kSpec);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kSpec);
     EXPECT_EQ(e.file(), path);
     EXPECT_EQ(e.line(), 0);
     EXPECT_NE(e.reason().find("does not exist"), std::string::npos) << e.reason();

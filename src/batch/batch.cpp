@@ -192,7 +192,7 @@ BatchSummary RunBatch(RecordSetStream& input, const BatchOptions& options, std::
   const std::size_t chunk = std::max<std::size_t>(1, options.chunk);
   const auto write_failed = [&] {
     const int err = errno;
-    throw InputError(InputKind::kOutput, out == stdout ? "<stdout>" : "", 0,
+    throw Error(ErrorKind::kOutput, out == stdout ? "<stdout>" : "", 0,
                      std::string("cannot write the batch output") +
                          (err ? std::string(": ") + std::strerror(err) : ""));
   };

@@ -82,7 +82,7 @@ class FileSource final : public RecordSetStream::Source {
   // `id_prefix` goes before every set id ("FILE/" in a directory).
   explicit FileSource(std::string path, std::string id_prefix = "")
       : path_(std::move(path)), id_prefix_(std::move(id_prefix)), splitter_(path_) {
-    file_ = OpenInputStream(path_, InputKind::kRecords);
+    file_ = OpenInputStream(path_, ErrorKind::kRecords);
     struct stat st;
     if (fstat(fileno(file_.get()), &st) == 0) total_ = st.st_size;
     // Read up to the header now, so a bad header stops the batch before it
@@ -122,8 +122,8 @@ class FileSource final : public RecordSetStream::Source {
   }
 
  private:
-  InputError Fail(int line, const std::string& reason) const {
-    return InputError(InputKind::kRecords, path_, line, reason);
+  Error Fail(int line, const std::string& reason) const {
+    return Error(ErrorKind::kRecords, path_, line, reason);
   }
 
   // Reads one physical line, splits it, and keeps the rows it completes.
@@ -135,7 +135,7 @@ class FileSource final : public RecordSetStream::Source {
       done_ = true;
       try {
         splitter_.Finish(&rows_);
-      } catch (const InputError& e) {
+      } catch (const Error& e) {
         CsvError(e);
       }
       if (!parser_ && !rows_.empty()) MakeParser();
@@ -146,7 +146,7 @@ class FileSource final : public RecordSetStream::Source {
     }
     try {
       splitter_.FeedLine(line, &rows_);
-    } catch (const InputError& e) {
+    } catch (const Error& e) {
       CsvError(e);
     }
     if (!parser_ && !rows_.empty()) MakeParser();
@@ -160,7 +160,7 @@ class FileSource final : public RecordSetStream::Source {
 
   // Malformed CSV: the row's set is unknown. Before the header it is fatal;
   // otherwise it fails the set being read, or the next one.
-  void CsvError(const InputError& e) {
+  void CsvError(const Error& e) {
     if (!parser_ && rows_.empty()) throw e;
     if (open_) {
       if (error_.empty()) error_ = e.what();
@@ -180,7 +180,7 @@ class FileSource final : public RecordSetStream::Source {
     try {
       Record r = parser_->Parse(row);
       if (error_.empty()) records_.push_back(std::move(r));
-    } catch (const InputError& e) {
+    } catch (const Error& e) {
       if (error_.empty()) error_ = e.what();
       records_.clear();
     }
@@ -209,7 +209,7 @@ class FileSource final : public RecordSetStream::Source {
     if (error_.empty()) {
       try {
         ValidateRecordGroup(&records_, parser_->has_set_column() ? id_ : std::string(), path_);
-      } catch (const InputError& e) {
+      } catch (const Error& e) {
         error_ = e.what();
       }
     }
@@ -322,10 +322,10 @@ class DirectorySource final : public RecordSetStream::Source {
       }
     }
     if (ec) {
-      throw InputError(InputKind::kRecords, dir, 0, "cannot list the directory: " + ec.message());
+      throw Error(ErrorKind::kRecords, dir, 0, "cannot list the directory: " + ec.message());
     }
     if (files_.empty()) {
-      throw InputError(InputKind::kRecords, dir, 0, "the directory holds no *.csv record files");
+      throw Error(ErrorKind::kRecords, dir, 0, "the directory holds no *.csv record files");
     }
     std::sort(files_.begin(), files_.end());
     std::sort(skipped->begin(), skipped->end(),
@@ -337,7 +337,7 @@ class DirectorySource final : public RecordSetStream::Source {
       if (current_) {
         try {
           if (current_->Fill(ready)) return true;
-        } catch (const InputError& e) {
+        } catch (const Error& e) {
           // The rest of this file cannot be read: one failed row for it.
           Fail(e, ready);
         }
@@ -347,7 +347,7 @@ class DirectorySource final : public RecordSetStream::Source {
       const std::string& path = files_[next_++];
       try {
         current_ = std::make_unique<FileSource>(path, FileName(path) + "/");
-      } catch (const InputError& e) {
+      } catch (const Error& e) {
         Fail(e, ready);
         return true;
       }
@@ -359,7 +359,7 @@ class DirectorySource final : public RecordSetStream::Source {
   }
 
  private:
-  void Fail(const InputError& e, std::deque<BatchItem>* ready) const {
+  void Fail(const Error& e, std::deque<BatchItem>* ready) const {
     BatchItem item;
     item.id = FileName(files_[next_ - 1]);
     item.error = e.what();

@@ -20,7 +20,7 @@ namespace swimfit {
 
 void ValidateSyntheticOptions(const SyntheticOptions& o) {
   const auto fail = [](const std::string& reason) {
-    throw InputError(InputKind::kUsage, "", 0, reason);
+    throw Error(ErrorKind::kUsage, "", 0, reason);
   };
   if (o.sets < 1 || o.sets > kMaxSyntheticSets) {
     fail(fmt::format("the number of sets must be between 1 and {}", kMaxSyntheticSets));
@@ -54,7 +54,7 @@ SyntheticSet MakeSyntheticSet(const SyntheticOptions& o, std::size_t index) {
   for (double d : distances) {
     const double t = MinimumTime(CruiseGlide(), s.truth, d);
     if (!std::isfinite(t)) {
-      throw InputError(InputKind::kUsage, "", 0,
+      throw Error(ErrorKind::kUsage, "", 0,
                        fmt::format("--distances: {:g} m is out of the model's reach", d));
     }
     s.exact_times.push_back(t);

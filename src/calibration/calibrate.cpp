@@ -84,7 +84,7 @@ void MarkBounds(double lo, double hi, FittedValue& fitted) {
 }
 
 double FullThrustDistance(double a, double b, double t) {
-  return full_thrust(a, b, 0.0, t).D;
+  return FullThrust(a, b, 0.0, t).D;
 }
 
 std::vector<Record> Select(const RecordSet& records, const std::vector<double>& distances,
@@ -93,7 +93,7 @@ std::vector<Record> Select(const RecordSet& records, const std::vector<double>& 
   for (double d : distances) {
     const Record* r = records.Find(d);
     if (!r) {
-      throw InputError(InputKind::kSpec, spec_path, 0,
+      throw Error(ErrorKind::kSpec, spec_path, 0,
                        fmt::format("{} asks for a {:g} m record, but {} has none", stage, d,
                                    records.path));
     }
@@ -147,10 +147,10 @@ struct Stages {
 
 // One record set, the stages of the spec (or by default the first record
 // for stage 1 and all others for stage 2), each stage-2 record longer than
-// every sprint record. Throws InputError naming the file at fault.
+// every sprint record. Throws Error naming the file at fault.
 Stages AssignStages(const FitSpec& spec, const RecordSet& records) {
   if (records.records.size() < 2) {
-    throw InputError(InputKind::kRecords, records.path, 0,
+    throw Error(ErrorKind::kRecords, records.path, 0,
                      fmt::format("{} record{} found; the calibration needs a sprint record for "
                                  "stage 1 and at least one longer record for stage 2",
                                  records.records.size(), records.records.size() == 1 ? "" : "s"));
@@ -159,7 +159,7 @@ Stages AssignStages(const FitSpec& spec, const RecordSet& records) {
   // than one) is a batch file, and mixing sets would fit nonsense.
   for (const auto& r : records.records) {
     if (r.set != records.records.front().set) {
-      throw InputError(InputKind::kRecords, records.path, r.line,
+      throw Error(ErrorKind::kRecords, records.path, r.line,
                        fmt::format("the file holds more than one record set ('{}' and '{}' in "
                                    "the set column); a fit takes one set",
                                    records.records.front().set, r.set));
@@ -183,15 +183,15 @@ Stages AssignStages(const FitSpec& spec, const RecordSet& records) {
   s.sprint = Select(records, s.stage1, "[stage1]", s.file);
   s.longer = Select(records, s.stage2, "[stage2]", s.file);
   if (s.longer.empty()) {
-    throw InputError(InputKind::kRecords, records.path, 0,
+    throw Error(ErrorKind::kRecords, records.path, 0,
                      "no record left for stage 2: it needs a record longer than the sprint");
   }
   double longest_sprint = 0.0;
   for (const auto& r : s.sprint) longest_sprint = std::max(longest_sprint, r.distance_m);
   for (const auto& r : s.longer) {
     if (r.distance_m <= longest_sprint) {
-      throw InputError(
-          InputKind::kSpec, s.file, 0,
+      throw Error(
+          ErrorKind::kSpec, s.file, 0,
           fmt::format("the {:g} m record is in stage 2 but not longer than the {:g} m sprint "
                       "record of stage 1",
                       r.distance_m, longest_sprint));
@@ -202,7 +202,7 @@ Stages AssignStages(const FitSpec& spec, const RecordSet& records) {
 
 // Stage 2 for every candidate into out.candidates, out.best the lowest cost
 // (the earliest on a tie, so that a structure collapsing into an earlier one
-// does not win). Throws InputError(kSolver) when a solve fails.
+// does not win). Throws Error(kSolver) when a solve fails.
 void FitCandidates(const std::vector<Structure>& candidates, const std::vector<Record>& longer,
                    bool standard_errors, const SolverOptions& options,
                    const std::string& records_path, FitResult& out) {
@@ -219,7 +219,7 @@ void FitCandidates(const std::vector<Structure>& candidates, const std::vector<R
               ? " (with the time residual, an E0 at which the structure cannot reach a "
                 "record's distance leaves the residual undefined; try the relative residual)"
               : "";
-      throw InputError(InputKind::kSolver, records_path, 0,
+      throw Error(ErrorKind::kSolver, records_path, 0,
                        fmt::format("stage 2 for {} failed: {}{}", structure.ToPaperString(),
                                    fit.status.message, why));
     }
@@ -261,8 +261,8 @@ Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind
   ceres::Solve(LeastSquaresOptions(), &problem, &summary);
   out.status = StatusOf(summary);
   out.b.value = b;
-  out.Ve = terminal_speed(a, b);
-  out.r = rate_constant(a, b);
+  out.Ve = TerminalSpeed(a, b);
+  out.r = RateConstant(a, b);
   if (standard_errors && out.status.usable) {
     AddUncertainty(problem, &b, static_cast<int>(sprint.size()), summary.final_cost, out.b);
   }
@@ -334,13 +334,13 @@ GridFit FitEnergyOnGrid(const std::vector<Structure>& candidates, const ModelPar
   const double last_d = std::floor(interval.second / step + 1e-12);
   const double points = last_d - first_d + 1.0;
   if (!(step > 0.0) || !(points >= 1.0)) {
-    throw InputError(InputKind::kSpec, spec_path, 0,
+    throw Error(ErrorKind::kSpec, spec_path, 0,
                      fmt::format("stage2.grid_step = {:g} J/kg leaves no grid point in the "
                                  "feasible E0 interval ({:.4f}, {:.4f}): use a smaller step",
                                  step, interval.first, interval.second));
   }
   if (points > static_cast<double>(kMaxGridPoints)) {
-    throw InputError(InputKind::kSpec, spec_path, 0,
+    throw Error(ErrorKind::kSpec, spec_path, 0,
                      fmt::format("stage2.grid_step = {:g} J/kg makes {:.3g} grid points over the "
                                  "feasible E0 interval ({:.4f}, {:.4f}); the limit is {}",
                                  step, points, interval.first, interval.second, kMaxGridPoints));
@@ -405,7 +405,7 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
   // Stage 1: b from the sprint under full thrust (eq. 30).
   out.stage1 = FitSprint(spec.a, stages.sprint, spec.residual, full);
   if (!out.stage1.status.usable) {
-    throw InputError(InputKind::kSolver, records.path, 0,
+    throw Error(ErrorKind::kSolver, records.path, 0,
                      "stage 1 (b from the sprint record) failed: " + out.stage1.status.message);
   }
   out.model.a = spec.a;
@@ -415,8 +415,8 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
   out.E0_interval = FeasibleEnergyInterval(spec.a, out.model.b, stages.sprint, next);
   const auto [lo, hi] = out.E0_interval;
   if (!(lo < hi)) {
-    throw InputError(
-        InputKind::kInfeasible, records.path, next.line,
+    throw Error(
+        ErrorKind::kInfeasible, records.path, next.line,
         fmt::format("the feasible E0 interval is empty: full thrust for the {:g} m record's "
                     "{:.2f} s spends {:.2f} J/kg, no more than the {:.2f} J/kg the sprint needs",
                     next.distance_m, next.time_s, hi, lo));

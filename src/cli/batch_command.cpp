@@ -45,7 +45,7 @@ struct BatchCliOptions {
   UncertaintyCliOptions uncertainty;
 };
 
-InputError Usage(const std::string& reason) { return InputError(InputKind::kUsage, "", 0, reason); }
+Error Usage(const std::string& reason) { return Error(ErrorKind::kUsage, "", 0, reason); }
 
 std::vector<Structure> ParseCandidates(const std::string& text) {
   if (text == "all") return PaperCandidates();

@@ -39,10 +39,10 @@ struct FitOptions {
 
 FitSpec LoadSpec(const FitOptions& o) {
   if (!o.spec_path.empty() && !o.records_path.empty()) {
-    throw InputError(InputKind::kUsage, "", 0, "give either SPEC.toml or --records, not both");
+    throw Error(ErrorKind::kUsage, "", 0, "give either SPEC.toml or --records, not both");
   }
   if (o.spec_path.empty() && o.records_path.empty()) {
-    throw InputError(InputKind::kUsage, "", 0, "give a SPEC.toml or --records FILE.csv");
+    throw Error(ErrorKind::kUsage, "", 0, "give a SPEC.toml or --records FILE.csv");
   }
   FitSpec spec = o.spec_path.empty() ? DefaultSpec(o.records_path) : ReadSpec(o.spec_path);
   if (o.drag) {
@@ -55,7 +55,7 @@ FitSpec LoadSpec(const FitOptions& o) {
   if (!o.residual.empty()) {
     const auto kind = ParseResidualKind(o.residual);
     if (!kind) {
-      throw InputError(InputKind::kUsage, "", 0,
+      throw Error(ErrorKind::kUsage, "", 0,
                        "--residual must be relative, absolute or time, not '" + o.residual + "'");
     }
     if (*kind != spec.residual) {
@@ -71,7 +71,7 @@ int RunFit(const FitOptions& o) {
   const FitSpec spec = LoadSpec(o);
   const RecordSet records = ReadRecords(spec.records_path);
   const FitResult result = Calibrate(spec, records);
-  const Comparisons comparisons = Compare(result);
+  const Comparisons comparisons = CompareWithSpec(result);
   // Everything is computed before anything is written: no partial output.
   std::string report = FormatReport(result, comparisons);
   std::string json = FormatJson(result, comparisons);
@@ -90,18 +90,18 @@ int RunFit(const FitOptions& o) {
 }
 
 // One spec of `swimfit check`: its rows on stdout; true when every value is
-// within tolerance. Throws InputError for a spec that cannot be checked.
+// within tolerance. Throws Error for a spec that cannot be checked.
 bool CheckOneSpec(const std::string& path) {
   const FitSpec spec = ReadSpec(path);
   if (spec.expected.empty() && !spec.expected_structure) {
-    throw InputError(InputKind::kSpec, path, 0,
+    throw Error(ErrorKind::kSpec, path, 0,
                      "has no [expected] values: `check` would compare nothing");
   }
   const FitResult result = Calibrate(spec, ReadRecords(spec.records_path));
-  const Comparisons c = Compare(result);
+  const Comparisons c = CompareWithSpec(result);
   for (const auto& row : c.regression) {
     if (!row.known) {
-      throw InputError(InputKind::kSpec, path, row.line,
+      throw Error(ErrorKind::kSpec, path, row.line,
                        "[expected] names '" + row.name +
                            "', which is not a quantity this fit produces (see the quantity "
                            "names in the README)");
@@ -125,7 +125,7 @@ int RunCheck(const std::vector<std::string>& specs) {
   for (const auto& path : specs) {
     try {
       all = CheckOneSpec(path) && all;
-    } catch (const InputError& e) {
+    } catch (const Error& e) {
       std::fprintf(stderr, "swimfit: error: %s\n", ToPrintableText(e.what()).c_str());
       WriteStdout(path + ": not checked (see the error above)\n");
       if (first_error == kExitOk) first_error = e.exit_code();

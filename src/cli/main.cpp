@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
   if (verbose) FLAGS_minloglevel = 0;
   try {
     return Run(commands);
-  } catch (const InputError& e) {
+  } catch (const Error& e) {
     std::fprintf(stderr, "swimfit: error: %s\n", ToPrintableText(e.what()).c_str());
     return e.exit_code();
   } catch (const std::exception& e) {

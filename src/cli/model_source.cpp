@@ -30,7 +30,7 @@ LoadedModel LoadModel(const ModelSource& s) {
   const bool explicit_values = s.a || s.b || s.E0;
   const int sources = !s.spec_path.empty() + !s.fit_path.empty() + explicit_values;
   if (sources != 1) {
-    throw InputError(InputKind::kUsage, "", 0,
+    throw Error(ErrorKind::kUsage, "", 0,
                      sources == 0 ? "give the model: --spec FILE.toml, --fit FILE.json, or --a "
                                     "--b --E0"
                                   : "give the model one way only: --spec, --fit, or --a --b --E0");
@@ -53,11 +53,11 @@ LoadedModel LoadModel(const ModelSource& s) {
     out.inputs = {s.fit_path};
   } else {
     if (!s.b || !s.E0) {
-      throw InputError(InputKind::kUsage, "", 0,
+      throw Error(ErrorKind::kUsage, "", 0,
                        "--b and --E0 are both needed (--a defaults to 0.32)");
     }
     out.model = ModelParameters{s.a.value_or(0.32), *s.b, *s.E0};
-    CheckModelParameters(out.model, InputKind::kUsage, "", "--");
+    CheckModelParameters(out.model, ErrorKind::kUsage, "", "--");
     out.description = "given on the command line";
   }
   return out;
@@ -65,14 +65,14 @@ LoadedModel LoadModel(const ModelSource& s) {
 
 void RequireInRange(const Range& range, double value, std::string_view option) {
   const std::string reason = OutOfRange(range, value, option);
-  if (!reason.empty()) throw InputError(InputKind::kUsage, "", 0, reason);
+  if (!reason.empty()) throw Error(ErrorKind::kUsage, "", 0, reason);
 }
 
 double ParseTimeOption(const std::string& text, const std::string& option) {
   try {
     return ParseTime(text);
   } catch (const std::invalid_argument& e) {
-    throw InputError(InputKind::kUsage, "", 0, option + ": " + e.what());
+    throw Error(ErrorKind::kUsage, "", 0, option + ": " + e.what());
   }
 }
 

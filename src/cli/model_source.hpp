@@ -29,13 +29,13 @@ struct LoadedModel {
 // Adds --spec, --fit, --a, --b, --E0 to `cmd`.
 void AddModelOptions(CLI::App* cmd, ModelSource& source);
 
-// Throws InputError: kUsage when the options do not say one source (or --a
+// Throws Error: kUsage when the options do not say one source (or --a
 // is given with a spec or fit, or a value is not positive and finite); kSpec
 // for a fit JSON that cannot be read or lacks model.a, model.b, model.E0;
 // whatever ReadSpec/ReadRecords/Calibrate throw for a spec.
 LoadedModel LoadModel(const ModelSource& source);
 
-// Throws InputError(kUsage) naming `option` unless `value` lies in `range`.
+// Throws Error(kUsage) naming `option` unless `value` lies in `range`.
 void RequireInRange(const Range& range, double value, std::string_view option);
 
 // Parses a time given on the command line ("48.30", "1:45.35"); kUsage on error.

@@ -37,7 +37,7 @@ struct PlanCommandOptions {
 Pool ParsePoolOption(const std::string& text) {
   const auto pool = ParsePool(text);
   if (!pool) {
-    throw InputError(InputKind::kUsage, "", 0,
+    throw Error(ErrorKind::kUsage, "", 0,
                      "--pool must be 25m, 50m or 25yd, not '" + text + "'");
   }
   return *pool;
@@ -69,7 +69,7 @@ int RunPlan(const PlanCommandOptions& o) {
       comparisons.push_back(CompareSplits(loaded.model, r, o.compare_path, pool, options));
     }
     if (comparisons.empty()) {
-      throw InputError(InputKind::kRecords, o.compare_path, 0,
+      throw Error(ErrorKind::kRecords, o.compare_path, 0,
                        o.distance ? fmt::format("no record of {:g} with splits", *o.distance)
                                   : std::string("no record has splits (column `splits`)"));
     }
@@ -87,14 +87,14 @@ int RunPlan(const PlanCommandOptions& o) {
     plot_race = std::make_pair(comparisons.front().plan.distance_m, comparisons.front().pool);
   } else {
     if (!o.distance) {
-      throw InputError(InputKind::kUsage, "", 0,
+      throw Error(ErrorKind::kUsage, "", 0,
                        "give --distance (in the pool's unit), or --compare-splits RECORDS.csv");
     }
     const Pool pool = ParsePoolOption(o.pool);
     RequireInRange(kDistanceRange, *o.distance * pool.unit_m, "--distance (in metres)");
     const RacePlan plan = MinimumTimePlan(loaded.model, *o.distance * pool.unit_m, pool, options);
     text = FormatModelHeader(loaded.model, loaded.description) + "\n" + FormatPlan(plan);
-    doc = PlanJson(plan);
+    doc = RacePlanJson(plan);
     doc["model"]["source"] = loaded.description;
     if (o.csv_path) csv = TrajectoryCsv(plan.trajectory);
     plot_race = std::make_pair(plan.distance_m, pool);

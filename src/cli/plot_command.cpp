@@ -36,15 +36,15 @@ FigureOptions ToFigureOptions(const PlotOptions& o) {
   FigureOptions f;
   const auto pool = ParsePool(o.pool);
   if (!pool) {
-    throw InputError(InputKind::kUsage, "", 0,
+    throw Error(ErrorKind::kUsage, "", 0,
                      "--pool must be 25m, 50m or 25yd, not '" + o.pool + "'");
   }
   if (!(o.distance > 0.0) || !std::isfinite(o.distance)) {
-    throw InputError(InputKind::kUsage, "", 0,
+    throw Error(ErrorKind::kUsage, "", 0,
                      fmt::format("--distance {} is not a positive race distance", o.distance));
   }
   if (!(o.profile_tf > 0.0) || !std::isfinite(o.profile_tf)) {
-    throw InputError(InputKind::kUsage, "", 0,
+    throw Error(ErrorKind::kUsage, "", 0,
                      fmt::format("--tf {} is not a positive race time", o.profile_tf));
   }
   f.pool = *pool;

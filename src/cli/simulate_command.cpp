@@ -37,25 +37,25 @@ int RunSimulate(const SimulateCommandOptions& o) {
   std::string name = o.strategy;
   if (name.empty()) name = o.profile_path.empty() ? "" : "profile";
   if (name.empty()) {
-    throw InputError(InputKind::kUsage, "", 0,
+    throw Error(ErrorKind::kUsage, "", 0,
                      "give --strategy all-out|even|negative-split|positive-split, or --profile "
                      "FILE.csv");
   }
   const auto kind = ParseStrategyKind(name);
   if (!kind) {
-    throw InputError(InputKind::kProfile, "", 0,
+    throw Error(ErrorKind::kProfile, "", 0,
                      "unknown strategy '" + name +
                          "': want all-out, even, negative-split, positive-split or profile");
   }
   Strategy strategy;
   if (*kind == StrategyKind::kTimeProfile) {
     if (o.profile_path.empty()) {
-      throw InputError(InputKind::kUsage, "", 0, "--strategy profile needs --profile FILE.csv");
+      throw Error(ErrorKind::kUsage, "", 0, "--strategy profile needs --profile FILE.csv");
     }
     strategy = ReadProfile(o.profile_path);
   } else {
     if (!o.profile_path.empty()) {
-      throw InputError(InputKind::kUsage, "", 0,
+      throw Error(ErrorKind::kUsage, "", 0,
                        "--profile goes with --strategy profile, not " + name);
     }
     strategy.kind = *kind;
@@ -63,25 +63,25 @@ int RunSimulate(const SimulateCommandOptions& o) {
   }
   const bool split = *kind == StrategyKind::kNegativeSplit || *kind == StrategyKind::kPositiveSplit;
   if (split && !o.percent) {
-    throw InputError(InputKind::kUsage, "", 0, "--strategy " + name + " needs --percent P");
+    throw Error(ErrorKind::kUsage, "", 0, "--strategy " + name + " needs --percent P");
   }
   if (!split && o.percent) {
-    throw InputError(InputKind::kUsage, "", 0,
+    throw Error(ErrorKind::kUsage, "", 0,
                      "--percent goes with negative-split or positive-split");
   }
   if (o.percent) strategy.split_percent = *o.percent;
   const bool paced = *kind == StrategyKind::kEvenPace || split;
   if (!o.target_time.empty()) {
     if (!paced) {
-      throw InputError(InputKind::kUsage, "", 0,
+      throw Error(ErrorKind::kUsage, "", 0,
                        "--target-time goes with even, negative-split or positive-split");
     }
     strategy.target_time = ParseTimeOption(o.target_time, "--target-time");
   }
-  if (!o.distance) throw InputError(InputKind::kUsage, "", 0, "give --distance");
+  if (!o.distance) throw Error(ErrorKind::kUsage, "", 0, "give --distance");
   const auto pool = ParsePool(o.pool);
   if (!pool) {
-    throw InputError(InputKind::kUsage, "", 0,
+    throw Error(ErrorKind::kUsage, "", 0,
                      "--pool must be 25m, 50m or 25yd, not '" + o.pool + "'");
   }
   RequireInRange(kResolutionRange, o.resolution, "--resolution");

@@ -36,7 +36,7 @@ void AddUncertaintyOptions(CLI::App* cmd, UncertaintyCliOptions* o, bool sweep) 
 
 std::optional<MonteCarloOptions> MonteCarloFromCli(const UncertaintyCliOptions& o) {
   const auto usage = [](const std::string& reason) {
-    return InputError(InputKind::kUsage, "", 0, reason);
+    return Error(ErrorKind::kUsage, "", 0, reason);
   };
   if (o.monte_carlo < 0 || o.monte_carlo > static_cast<long long>(kMaxMonteCarloDraws)) {
     throw usage(fmt::format("--monte-carlo must be a number of samples between 1 and {}",
@@ -78,7 +78,7 @@ void AppendUncertainty(const UncertaintyCliOptions& o, const FitSpec& spec,
     try {
       drags = ParseDragGrid(o.sweep_drag);
     } catch (const std::invalid_argument& e) {
-      throw InputError(InputKind::kUsage, "", 0, std::string("--sweep-drag: ") + e.what());
+      throw Error(ErrorKind::kUsage, "", 0, std::string("--sweep-drag: ") + e.what());
     }
   }
   if (!mc && drags.empty()) return;

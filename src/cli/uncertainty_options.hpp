@@ -27,7 +27,7 @@ struct UncertaintyCliOptions {
 // --drag-rel-sigma, and with `sweep` also --sweep-drag.
 void AddUncertaintyOptions(CLI::App* cmd, UncertaintyCliOptions* o, bool sweep);
 
-// The Monte Carlo options asked for, if any; InputError(kUsage) when they
+// The Monte Carlo options asked for, if any; Error(kUsage) when they
 // are inconsistent (e.g. --seed without --monte-carlo, a negative sigma).
 std::optional<MonteCarloOptions> MonteCarloFromCli(const UncertaintyCliOptions& o);
 

@@ -210,19 +210,19 @@ CandidateSolution PolishAndSnap(const Structure& structure, const ModelParameter
 
 }  // namespace
 
-void CheckModelParameters(const ModelParameters& p, InputKind kind, const std::string& file,
+void CheckModelParameters(const ModelParameters& p, ErrorKind kind, const std::string& file,
                           std::string_view prefix) {
   const std::string pre(prefix);
   for (const auto& [range, value, name] :
        {std::tuple{kDragRange, p.a, "a"}, std::tuple{kForceRange, p.b, "b"},
         std::tuple{kEnergyRange, p.E0, "E0"}}) {
     const std::string reason = OutOfRange(range, value, pre + name);
-    if (!reason.empty()) throw InputError(kind, file, 0, reason);
+    if (!reason.empty()) throw Error(kind, file, 0, reason);
   }
 }
 
 double CriticalTime(const ModelParameters& p) {
-  return full_thrust_duration_to_energy(p.a, p.b, 0.0, p.E0);
+  return FullThrustDurationToEnergy(p.a, p.b, 0.0, p.E0);
 }
 
 double CriticalDistance(const ModelParameters& p) { return p.E0 / p.b; }
@@ -272,9 +272,9 @@ CandidateSolution SolveCruiseGlide(const ModelParameters& p, double tf) {
   // strictly increasing in t1 (the cruise gets shorter faster than t1 grows,
   // since Vc < Ve), so it has at most one root.
   auto phi = [&](double t1) {
-    const ArcEnd<double> accel = full_thrust(p.a, p.b, 0.0, t1);
+    const ArcEnd<double> accel = FullThrust(p.a, p.b, 0.0, t1);
     const double Vc = accel.V;
-    const double cruise_time = (p.E0 - accel.E) / cruise_power(p.a, Vc);
+    const double cruise_time = (p.E0 - accel.E) / CruisePower(p.a, Vc);
     return tf - t1 - cruise_time - 1.0 / (2.0 * p.a * Vc);
   };
   const double phi_at_Tc = phi(Tc);
@@ -287,10 +287,10 @@ CandidateSolution SolveCruiseGlide(const ModelParameters& p, double tf) {
   // phi' = -1 - tau_c' + V'/(2*a*V^2) > 0. Start from the cruise speed that
   // would spend E0 in tf, Vc ~ (E0/(a*tf))^(1/3) (eq. 27 power a*Vc^3).
   auto phi_and_slope = [&](double t1) {
-    const ArcEnd<double> accel = full_thrust(p.a, p.b, 0.0, t1);
+    const ArcEnd<double> accel = FullThrust(p.a, p.b, 0.0, t1);
     const double V = accel.V;
     const double dV = p.b - p.a * V * V;
-    const double cruise_time = (p.E0 - accel.E) / cruise_power(p.a, V);
+    const double cruise_time = (p.E0 - accel.E) / CruisePower(p.a, V);
     const double dcruise = -p.b / (p.a * V * V) - 3.0 * cruise_time * dV / V;
     return std::make_pair(tf - t1 - cruise_time - 1.0 / (2.0 * p.a * V),
                           -1.0 - dcruise + dV / (2.0 * p.a * V * V));
@@ -299,7 +299,7 @@ CandidateSolution SolveCruiseGlide(const ModelParameters& p, double tf) {
   const double Vc_guess = std::min(std::cbrt(p.E0 / (p.a * tf)), 0.99 * Ve);
   const double lo = 1e-12 * Tc;
   const double guess =
-      std::clamp(full_thrust_duration_to_speed(p.a, p.b, 0.0, Vc_guess), 2.0 * lo, Tc);
+      std::clamp(FullThrustDurationToSpeed(p.a, p.b, 0.0, Vc_guess), 2.0 * lo, Tc);
   std::uintmax_t max_iter = 100;
   const double t1 = boost::math::tools::newton_raphson_iterate(phi_and_slope, guess, lo, Tc, 50,
                                                                max_iter);
@@ -350,7 +350,7 @@ double MinimumTime(const Structure& structure, const ModelParameters& p, double 
   double t;
   if (distance <= Dmax) {
     // Full thrust reaches `distance` before the energy runs out.
-    t = full_thrust_duration_to_distance(p.a, p.b, 0.0, distance);
+    t = FullThrustDurationToDistance(p.a, p.b, 0.0, distance);
   } else {
     const double Tc = CriticalTime(p);
     auto excess = [&](double tf) {

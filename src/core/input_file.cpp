@@ -34,9 +34,9 @@ void Remember(const struct stat& st) {
 
 // Opens `path` read-only and checks that it is a regular file. O_NONBLOCK so
 // that opening a FIFO with no writer does not hang; it is cleared again.
-int OpenRegular(const std::string& path, InputKind kind, struct stat* st) {
+int OpenRegular(const std::string& path, ErrorKind kind, struct stat* st) {
   const auto fail = [&](const std::string& reason) -> int {
-    throw InputError(kind, path, 0, reason);
+    throw Error(kind, path, 0, reason);
   };
   if (path.empty()) fail("the file name is empty");
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
@@ -88,12 +88,12 @@ int LineOfOffset(std::string_view text, std::size_t offset) {
   return 1 + static_cast<int>(std::count(text.begin(), text.begin() + offset, '\n'));
 }
 
-std::string ReadInputFile(const std::string& path, InputKind kind, std::uintmax_t max_bytes) {
+std::string ReadInputFile(const std::string& path, ErrorKind kind, std::uintmax_t max_bytes) {
   struct stat st;
   const int fd = OpenRegular(path, kind, &st);
   const auto too_large = [&] {
     ::close(fd);
-    throw InputError(kind, path, 0,
+    throw Error(kind, path, 0,
                      fmt::format("is larger than the limit of {} for one input file",
                                  Bytes(max_bytes)));
   };
@@ -107,7 +107,7 @@ std::string ReadInputFile(const std::string& path, InputKind kind, std::uintmax_
       if (errno == EINTR) continue;
       const int err = errno;
       ::close(fd);
-      throw InputError(kind, path, 0, std::string("cannot be read: ") + std::strerror(err));
+      throw Error(kind, path, 0, std::string("cannot be read: ") + std::strerror(err));
     }
     if (n == 0) break;
     text.append(buffer, static_cast<std::size_t>(n));
@@ -116,20 +116,20 @@ std::string ReadInputFile(const std::string& path, InputKind kind, std::uintmax_
   ::close(fd);
   const std::size_t nul = text.find('\0');
   if (nul != std::string::npos) {
-    throw InputError(kind, path, LineOfOffset(text, nul),
+    throw Error(kind, path, LineOfOffset(text, nul),
                      "holds a NUL byte: not a text file");
   }
   return text;
 }
 
-InputStream OpenInputStream(const std::string& path, InputKind kind) {
+InputStream OpenInputStream(const std::string& path, ErrorKind kind) {
   struct stat st;
   const int fd = OpenRegular(path, kind, &st);
   std::FILE* f = ::fdopen(fd, "rb");
   if (!f) {
     const int err = errno;
     ::close(fd);
-    throw InputError(kind, path, 0, std::string("cannot be read: ") + std::strerror(err));
+    throw Error(kind, path, 0, std::string("cannot be read: ") + std::strerror(err));
   }
   return InputStream(f);
 }

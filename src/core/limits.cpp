@@ -18,7 +18,7 @@ std::string OutOfRange(const Range& range, double v, std::string_view where) {
 void CheckTrajectorySamples(double duration_s, double resolution_s) {
   const double n = std::floor(duration_s / resolution_s);
   if (n > static_cast<double>(kMaxTrajectorySamples)) {
-    throw InputError(InputKind::kUsage, "", 0,
+    throw Error(ErrorKind::kUsage, "", 0,
                      fmt::format("--resolution {} s gives {:.0f} samples over {:.2f} s; at most "
                                  "{} are written",
                                  resolution_s, n, duration_s, kMaxTrajectorySamples));

@@ -24,7 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 
 [[noreturn]] void Fail(const std::string& path, const std::string& reason) {
-  throw InputError(InputKind::kOutput, path, 0, reason);
+  throw Error(ErrorKind::kOutput, path, 0, reason);
 }
 
 std::string ErrnoText(int err) { return std::strerror(err); }

@@ -14,21 +14,21 @@ ModelParameters ParseFitModel(std::string_view text, const std::string& path) {
   try {
     doc = nlohmann::json::parse(text.begin(), text.end());
   } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(InputKind::kSpec, path, LineOfOffset(text, e.byte > 0 ? e.byte - 1 : 0),
+    throw Error(ErrorKind::kSpec, path, LineOfOffset(text, e.byte > 0 ? e.byte - 1 : 0),
                      std::string("not JSON (as written by swimfit fit --json): ") + e.what());
   } catch (const nlohmann::json::exception& e) {
     // out_of_range 406: a number such as 1e400 that no double holds.
-    throw InputError(InputKind::kSpec, path, 0, std::string("unreadable JSON: ") + e.what());
+    throw Error(ErrorKind::kSpec, path, 0, std::string("unreadable JSON: ") + e.what());
   }
   const auto model = doc.is_object() ? doc.find("model") : doc.end();
   if (!doc.is_object() || model == doc.end() || !model->is_object()) {
-    throw InputError(InputKind::kSpec, path, 0,
+    throw Error(ErrorKind::kSpec, path, 0,
                      "no \"model\" object: give the JSON that `swimfit fit --json` writes");
   }
   const auto get = [&](const char* key) {
     const auto it = model->find(key);
     if (it == model->end() || !it->is_number()) {
-      throw InputError(InputKind::kSpec, path, 0,
+      throw Error(ErrorKind::kSpec, path, 0,
                        fmt::format("model.{} is missing or not a number", key));
     }
     return it->get<double>();
@@ -37,12 +37,12 @@ ModelParameters ParseFitModel(std::string_view text, const std::string& path) {
   p.a = get("a");
   p.b = get("b");
   p.E0 = get("E0");
-  CheckModelParameters(p, InputKind::kSpec, path, "model.");
+  CheckModelParameters(p, ErrorKind::kSpec, path, "model.");
   return p;
 }
 
 ModelParameters ReadFitModel(const std::string& path) {
-  return ParseFitModel(ReadInputFile(path, InputKind::kSpec), path);
+  return ParseFitModel(ReadInputFile(path, ErrorKind::kSpec), path);
 }
 
 }  // namespace swimfit

@@ -277,7 +277,7 @@ void CsvRowSplitter::FeedLine(std::string_view phys, std::vector<CsvRow>* out) {
   ++line_;
   if (phys.size() > kMaxLineBytes) {
     Reset();
-    throw InputError(InputKind::kRecords, path_, line_,
+    throw Error(ErrorKind::kRecords, path_, line_,
                      fmt::format("the line is longer than the limit of {} bytes", kMaxLineBytes));
   }
   if (!row_open_) {
@@ -295,7 +295,7 @@ void CsvRowSplitter::FeedLine(std::string_view phys, std::vector<CsvRow>* out) {
         " (a quote inside a field must be doubled, and a quoted field must start and end with a "
         "quote)";
     Reset();
-    throw InputError(InputKind::kRecords, path_, line_, reason);
+    throw Error(ErrorKind::kRecords, path_, line_, reason);
   }
   // A row is one line: a quoted field may hold commas and doubled quotes but
   // not a line break, so that a missing closing quote is caught on its own
@@ -305,7 +305,7 @@ void CsvRowSplitter::FeedLine(std::string_view phys, std::vector<CsvRow>* out) {
   const bool terminated = !phys.empty() && (phys.back() == '\n' || phys.back() == '\r');
   if (row_open_ && terminated) {
     Reset();
-    throw InputError(InputKind::kRecords, path_, line_,
+    throw Error(ErrorKind::kRecords, path_, line_,
                      "malformed CSV: a quoted field is not closed on this line (a quote inside a "
                      "field must be doubled; a field may not hold a line break)");
   }
@@ -318,8 +318,8 @@ void CsvRowSplitter::Finish(std::vector<CsvRow>* out) {
   st.row_ended = false;
   if (csv_fini(&state_->parser, OnField, OnRowEnd, &st) != 0) {
     Reset();
-    throw InputError(
-        InputKind::kRecords, path_, open_line,
+    throw Error(
+        ErrorKind::kRecords, path_, open_line,
         "malformed CSV: a quoted field in the row starting on this line is never closed");
   }
   row_open_ = false;
@@ -349,7 +349,7 @@ std::string_view StripByteOrderMark(std::string_view text) {
 RecordRowParser::RecordRowParser(const CsvRow& header, std::string path)
     : path_(std::move(path)), header_line_(header.line), columns_(header.fields.size()) {
   const auto fail = [&](const std::string& reason) {
-    return InputError(InputKind::kRecords, path_, header.line, reason);
+    return Error(ErrorKind::kRecords, path_, header.line, reason);
   };
   for (std::size_t i = 0; i < header.fields.size(); ++i) {
     const std::string name = AsciiLower(TrimBlanks(header.fields[i]));
@@ -392,7 +392,7 @@ std::string RecordRowParser::SetOf(const CsvRow& row) const {
 
 Record RecordRowParser::Parse(const CsvRow& row) const {
   const auto fail = [&](const std::string& reason) {
-    return InputError(InputKind::kRecords, path_, row.line, reason);
+    return Error(ErrorKind::kRecords, path_, row.line, reason);
   };
   if (row.fields.size() != columns_) {
     throw fail("row has " + std::to_string(row.fields.size()) + " fields but the header (line " +
@@ -481,7 +481,7 @@ Record RecordRowParser::Parse(const CsvRow& row) const {
 void ValidateRecordGroup(std::vector<Record>* group, const std::string& set,
                          const std::string& path) {
   if (group->size() > kMaxRecordsPerSet) {
-    throw InputError(InputKind::kRecords, path, (*group)[kMaxRecordsPerSet].line,
+    throw Error(ErrorKind::kRecords, path, (*group)[kMaxRecordsPerSet].line,
                      fmt::format("{} has more than {} records: a record set is one swimmer's "
                                  "races, one per distance",
                                  set.empty() ? std::string("the file") : "set '" + set + "'",
@@ -495,14 +495,14 @@ void ValidateRecordGroup(std::vector<Record>* group, const std::string& set,
     const Record& cur = (*group)[i];
     const int later = std::max(prev.line, cur.line);
     if (SameDistance(prev.distance_m, cur.distance_m)) {
-      throw InputError(InputKind::kRecords, path, later,
+      throw Error(ErrorKind::kRecords, path, later,
                        "duplicate distance " + FormatNumber(cur.distance_m) + " m" + in_set + " (lines " +
                            std::to_string(std::min(prev.line, cur.line)) + " and " +
                            std::to_string(later) +
                            "); use a 'set' column to hold several record sets in one file");
     }
     if (cur.time_s <= prev.time_s) {
-      throw InputError(InputKind::kRecords, path, cur.line,
+      throw Error(ErrorKind::kRecords, path, cur.line,
                        "time " + cur.time_text + " for " + FormatNumber(cur.distance_m) + " m" + in_set +
                            " is not longer than " + prev.time_text + " for " +
                            FormatNumber(prev.distance_m) + " m (line " + std::to_string(prev.line) +
@@ -516,7 +516,7 @@ void ValidateRecordGroup(std::vector<Record>* group, const std::string& set,
 
 RecordSet ParseRecords(std::string_view text, const std::string& path) {
   const auto fail = [&path](int line, const std::string& reason) {
-    return InputError(InputKind::kRecords, path, line, reason);
+    return Error(ErrorKind::kRecords, path, line, reason);
   };
   text = StripByteOrderMark(text);
   if (TrimBlanks(text).empty()) throw fail(0, "the record file is empty");
@@ -557,8 +557,8 @@ RecordSet ParseRecords(std::string_view text, const std::string& path) {
 }
 
 RecordSet ReadRecords(const std::string& path) {
-  const std::string text = ReadInputFile(path, InputKind::kRecords);
-  if (text.empty()) throw InputError(InputKind::kRecords, path, 0, "the record file is empty");
+  const std::string text = ReadInputFile(path, ErrorKind::kRecords);
+  if (text.empty()) throw Error(ErrorKind::kRecords, path, 0, "the record file is empty");
   return ParseRecords(text, path);
 }
 

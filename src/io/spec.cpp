@@ -64,7 +64,7 @@ void SortByLine(std::vector<T>& v) {
   std::stable_sort(v.begin(), v.end(), [](const T& a, const T& b) { return a.line < b.line; });
 }
 
-// Reads one spec, turning every problem into an InputError at its line.
+// Reads one spec, turning every problem into an Error at its line.
 // What toml++ is given: ASCII only. Debian's toml++ 3.3.0 has undefined
 // behaviour on ill-formed UTF-8 and on many non-ASCII characters wherever it
 // asks whether a character is whitespace (is_non_ascii_horizontal_whitespace
@@ -206,7 +206,7 @@ class SpecReader {
       : path_(std::move(path)), check_records_(check_records) {}
 
   [[noreturn]] void Fail(int line, const std::string& reason) const {
-    throw InputError(InputKind::kSpec, path_, line, reason);
+    throw Error(ErrorKind::kSpec, path_, line, reason);
   }
 
   // Rejects keys of `table` not in `allowed`; `where` names the table.
@@ -302,7 +302,7 @@ class SpecReader {
   }
 
   FitSpec Read() {
-    const std::string text = AsciiSpecText(ReadInputFile(path_, InputKind::kSpec));
+    const std::string text = AsciiSpecText(ReadInputFile(path_, ErrorKind::kSpec));
 
     toml::table root;
     try {
@@ -356,8 +356,8 @@ class SpecReader {
     spec.records_path = p.string();
     if (!check_records_) return;
     try {
-      (void)OpenInputStream(spec.records_path, InputKind::kSpec);
-    } catch (const InputError& e) {
+      (void)OpenInputStream(spec.records_path, ErrorKind::kSpec);
+    } catch (const Error& e) {
       std::string reason = "records file '" + spec.records_path + "' " + e.reason();
       if (e.reason() == "does not exist") {
         reason += " ('" + rel + "' is taken relative to the spec's directory)";

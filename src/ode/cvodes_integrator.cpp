@@ -193,7 +193,7 @@ std::string FormatTime(double t) {
 }
 
 [[noreturn]] void ThrowSetupFailure(const std::string& what) {
-  throw InputError(InputKind::kSolver, "", 0, "CVODES setup failed: " + what);
+  throw Error(ErrorKind::kSolver, "", 0, "CVODES setup failed: " + what);
 }
 
 // ---------------------------------------------------------------------------
@@ -360,10 +360,10 @@ class Session {
     if (flag < 0) {
       std::string reason = "CVODES failed at t = " + FormatTime(t_returned) + ": " + FlagName(flag);
       if (!data_.last_message.empty()) reason += " (" + data_.last_message + ")";
-      throw InputError(InputKind::kSolver, "", 0, reason);
+      throw Error(ErrorKind::kSolver, "", 0, reason);
     }
     if (flag != CV_SUCCESS && flag != CV_TSTOP_RETURN && flag != CV_ROOT_RETURN) {
-      throw InputError(InputKind::kSolver, "", 0,
+      throw Error(ErrorKind::kSolver, "", 0,
                        "CVODES failed at t = " + FormatTime(t_returned) + ": unexpected return " +
                            FlagName(flag));
     }

@@ -18,7 +18,7 @@ RaceSplitComparison CompareSplits(const ModelParameters& p, const Record& record
                                   const std::string& file, const std::optional<Pool>& pool,
                                   const PlanOptions& options) {
   if (record.splits_s.empty()) {
-    throw InputError(InputKind::kRecords, file, record.line,
+    throw Error(ErrorKind::kRecords, file, record.line,
                      fmt::format("the {:g} m record has no splits to compare", record.distance_m));
   }
   RaceSplitComparison out;
@@ -42,7 +42,7 @@ RaceSplitComparison CompareSplits(const ModelParameters& p, const Record& record
   const std::vector<Split> model = SplitsAt(out.plan.solution.arcs, p.a, p.b,
                                             SplitDistances(D, out.split_every_m), out.pool.unit_m);
   if (model.size() != real.size()) {
-    throw InputError(InputKind::kRecords, file, record.line,
+    throw Error(ErrorKind::kRecords, file, record.line,
                      fmt::format("{} splits cannot be placed evenly on the {:g} m race",
                                  record.splits_s.size(), D));
   }

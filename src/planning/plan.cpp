@@ -24,7 +24,7 @@ bool Positive(const TrajectoryArc<double>& arc, double tolerance) {
 }  // namespace
 
 void ValidateParameters(const ModelParameters& p) {
-  CheckModelParameters(p, InputKind::kUsage, "", "");
+  CheckModelParameters(p, ErrorKind::kUsage, "", "");
 }
 
 std::optional<Pool> ParsePool(std::string_view text) {
@@ -71,13 +71,13 @@ TrajectorySample StateAt(const std::vector<TrajectoryArc<double>>& arcs, double 
   ArcEnd<double> end;
   switch (arc->kind) {
     case ArcKind::kFull:
-      end = full_thrust(a, b, arc->V_start, tau);
+      end = FullThrust(a, b, arc->V_start, tau);
       break;
     case ArcKind::kCruise:
-      end = cruise(a, arc->V_start, tau);
+      end = Cruise(a, arc->V_start, tau);
       break;
     case ArcKind::kGlide:
-      end = glide(a, arc->V_start, tau);
+      end = Glide(a, arc->V_start, tau);
       break;
   }
   return TrajectorySample{arc->t_start + tau, arc->D_start + end.D, end.V, arc->u,
@@ -143,12 +143,12 @@ RacePlan MinimumTimePlan(const ModelParameters& p, double distance_m, const Pool
                          const PlanOptions& options) {
   ValidateParameters(p);
   if (!(std::isfinite(distance_m) && distance_m > 0.0)) {
-    throw InputError(InputKind::kUsage, "", 0,
+    throw Error(ErrorKind::kUsage, "", 0,
                      fmt::format("race distance {} m is not positive and finite", distance_m));
   }
   const double laps = distance_m / pool.length_m;
   if (std::fabs(laps - std::round(laps)) > 1e-9 * std::max(1.0, laps) || std::round(laps) < 1) {
-    throw InputError(InputKind::kUsage, "", 0,
+    throw Error(ErrorKind::kUsage, "", 0,
                      fmt::format("a {:.6g} {} race is not a whole number of lengths of a {} pool",
                                  distance_m / pool.unit_m, pool.unit, pool.name));
   }

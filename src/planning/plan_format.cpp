@@ -123,7 +123,7 @@ std::string FormatPlan(const RacePlan& plan) {
   return out;
 }
 
-json PlanJson(const RacePlan& plan) {
+json RacePlanJson(const RacePlan& plan) {
   const Pool& pool = plan.pool;
   json j;
   j["model"] = {{"a", plan.model.a},

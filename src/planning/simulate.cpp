@@ -30,7 +30,7 @@ constexpr double kHorizonFactor = 100.0;
 
 
 [[noreturn]] void Fail(const std::string& file, int line, const std::string& reason) {
-  throw InputError(InputKind::kProfile, file, line, reason);
+  throw Error(ErrorKind::kProfile, file, line, reason);
 }
 
 // A number, all of the field (blanks around it allowed), finite.
@@ -126,7 +126,7 @@ Strategy ParseProfile(std::string_view text, const std::string& path) {
       splitter.FeedLine(l, &csv);
     }
     splitter.Finish(&csv);
-  } catch (const InputError& e) {
+  } catch (const Error& e) {
     Fail(path, e.line(), e.reason());
   }
   for (const CsvRow& row : csv) {
@@ -201,7 +201,7 @@ Strategy ParseProfile(std::string_view text, const std::string& path) {
 }
 
 Strategy ReadProfile(const std::string& path) {
-  return ParseProfile(ReadInputFile(path, InputKind::kProfile), path);
+  return ParseProfile(ReadInputFile(path, ErrorKind::kProfile), path);
 }
 
 IdealPace SwimSpeedTargets(const ModelParameters& p, const std::vector<SpeedTarget>& targets,
@@ -216,11 +216,11 @@ IdealPace SwimSpeedTargets(const ModelParameters& p, const std::vector<SpeedTarg
     double remaining = to - x;
     if (remaining <= 0.0) continue;
     if (V < Vt) {  // full thrust up to Vt (eq. 28 from V)
-      const double tau = full_thrust_duration_to_speed(a, b, V, Vt);
-      const ArcEnd<double> up = full_thrust(a, b, V, tau);
+      const double tau = FullThrustDurationToSpeed(a, b, V, Vt);
+      const ArcEnd<double> up = FullThrust(a, b, V, tau);
       if (up.D >= remaining) {
-        const double tau_d = full_thrust_duration_to_distance(a, b, V, remaining);
-        const ArcEnd<double> part = full_thrust(a, b, V, tau_d);
+        const double tau_d = FullThrustDurationToDistance(a, b, V, remaining);
+        const ArcEnd<double> part = FullThrust(a, b, V, tau_d);
         out.time += tau_d;
         out.energy += part.E;
         V = part.V;
@@ -232,12 +232,12 @@ IdealPace SwimSpeedTargets(const ModelParameters& p, const std::vector<SpeedTarg
       x += up.D;
       V = Vt;
     } else if (V > Vt) {  // glide down to Vt (eq. 32, u = 0)
-      const double tau = Vt > 0.0 ? glide_duration_to_speed(a, V, Vt) : kInf;
-      const ArcEnd<double> down = glide(a, V, tau);
+      const double tau = Vt > 0.0 ? GlideDurationToSpeed(a, V, Vt) : kInf;
+      const ArcEnd<double> down = Glide(a, V, tau);
       if (!(Vt > 0.0) || down.D >= remaining) {
-        const double tau_d = glide_duration_to_distance(a, V, remaining);
+        const double tau_d = GlideDurationToDistance(a, V, remaining);
         out.time += tau_d;
-        V = glide(a, V, tau_d).V;
+        V = Glide(a, V, tau_d).V;
         x = to;
         continue;
       }
@@ -253,7 +253,7 @@ IdealPace SwimSpeedTargets(const ModelParameters& p, const std::vector<SpeedTarg
       }
       const double tau = remaining / Vt;
       out.time += tau;
-      out.energy += cruise(a, Vt, tau).E;
+      out.energy += Cruise(a, Vt, tau).E;
       x = to;
     }
   }
@@ -443,12 +443,12 @@ SimulationResult Simulate(const ModelParameters& p, const Strategy& strategy,
   ValidateParameters(p);
   const double D = options.distance_m;
   if (!(std::isfinite(D) && D > 0.0)) {
-    throw InputError(InputKind::kUsage, "", 0,
+    throw Error(ErrorKind::kUsage, "", 0,
                      fmt::format("race distance {} m is not positive and finite", D));
   }
   if (options.time_limit && !(std::isfinite(*options.time_limit) && *options.time_limit > 0.0)) {
-    throw InputError(
-        InputKind::kUsage, "", 0,
+    throw Error(
+        ErrorKind::kUsage, "", 0,
         fmt::format("time limit {} s is not positive and finite", *options.time_limit));
   }
   SimulationResult r;

@@ -80,7 +80,7 @@ std::string FindGnuplot(const RenderOptions& options) {
       "SWIMFIT_GNUPLOT to its path";
   if (name.find('/') != std::string::npos) {
     if (::access(name.c_str(), X_OK) == 0) return name;
-    throw InputError(InputKind::kOutput, name, 0,
+    throw Error(ErrorKind::kOutput, name, 0,
                      "cannot render figures: gnuplot is not executable here; " + advice);
   }
   const char* path = std::getenv("PATH");
@@ -90,7 +90,7 @@ std::string FindGnuplot(const RenderOptions& options) {
     const fs::path candidate = fs::path(dir.empty() ? "." : dir) / name;
     if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
   }
-  throw InputError(InputKind::kOutput, "", 0,
+  throw Error(ErrorKind::kOutput, "", 0,
                    "cannot render figures: '" + name + "' was not found on PATH; " + advice);
 }
 
@@ -150,7 +150,7 @@ void Spawn(const std::string& gnuplot, const fs::path& dir, Batch& batch) {
   argv.push_back(nullptr);
   try {
     batch.log_path = MakeTemporary(dir_text, "gnuplot.log");
-  } catch (const InputError& e) {
+  } catch (const Error& e) {
     batch.spawn_error = e.reason();
     return;
   }
@@ -465,7 +465,7 @@ void StageFigures(const std::vector<Figure>& figures, const std::string& dir, Ou
       }
     }
   }
-  if (!first_error.empty()) throw InputError(InputKind::kOutput, first_path, 0, first_error);
+  if (!first_error.empty()) throw Error(ErrorKind::kOutput, first_path, 0, first_error);
 }
 
 void RenderFigures(const std::vector<Figure>& figures, const std::string& dir,

@@ -90,7 +90,7 @@ void AppendRecords(std::string& out, const std::vector<RecordResult>& results) {
   }
 }
 
-nlohmann::json PlanJson(const CandidateSolution& plan) {
+nlohmann::json CandidatePlanJson(const CandidateSolution& plan) {
   const std::vector<double> sw = plan.SwitchTimes();
   nlohmann::json arcs = nlohmann::json::array();
   for (const auto& arc : plan.arcs) {
@@ -153,7 +153,7 @@ nlohmann::json RecordsJson(const std::vector<RecordResult>& results) {
                         {"predicted_distance", rr.predicted_distance},
                         {"relative_error", rr.relative_error},
                         {"predicted_time", rr.predicted_time}};
-    if (rr.plan && rr.stage != 1) j["plan"] = PlanJson(*rr.plan);
+    if (rr.plan && rr.stage != 1) j["plan"] = CandidatePlanJson(*rr.plan);
     out.push_back(j);
   }
   return out;
@@ -167,7 +167,7 @@ bool Comparisons::regression_passed() const {
                      [](const RegressionRow& r) { return r.pass; });
 }
 
-Comparisons Compare(const FitResult& result) {
+Comparisons CompareWithSpec(const FitResult& result) {
   Comparisons c;
   const Quantities q = ToMap(FitQuantities(result));
   const FitSpec& spec = result.spec;
@@ -397,7 +397,7 @@ std::string FormatJson(const FitResult& r, const Comparisons& c) {
     j["reference"] = {{"E0", *r.spec.reference_E0}, {"records", RecordsJson(*r.reference_results)}};
   }
   nlohmann::json plans = nlohmann::json::array();
-  for (const auto& p : r.plans) plans.push_back(PlanJson(p.winner()));
+  for (const auto& p : r.plans) plans.push_back(CandidatePlanJson(p.winner()));
   j["plans"] = plans;
   nlohmann::json quantities = nlohmann::json::object();
   for (const auto& [name, value] : FitQuantities(r)) quantities[name] = value;

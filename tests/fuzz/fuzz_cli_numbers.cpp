@@ -7,7 +7,7 @@
 //    and equals the oracle's; the grammar holds, every part reads without
 //    ERANGE, seconds < 60 with minutes, minutes < 60 with hours, and the
 //    total is finite and > 0 => accepted. ParseTimeOption agrees with
-//    ParseTime, rejecting with InputError(kUsage) named after the option.
+//    ParseTime, rejecting with Error(kUsage) named after the option.
 //  * ParseDragGrid (--sweep-drag FROM:TO:STEP, std::stod inside): accepted
 //    => 1..10^5 finite positive points, non-decreasing, the first at FROM,
 //    none past TO + STEP/1000.
@@ -24,7 +24,7 @@
 //    finite and > 0), MonteCarloFromCli (accepted => samples > 0, sigmas in
 //    range) and, for --sweep-drag, ParseDragGrid as above.
 // std::invalid_argument is the documented rejection of ParseTime,
-// ParseDragGrid and Structure::Parse; InputError(kUsage) that of the CLI
+// ParseDragGrid and Structure::Parse; Error(kUsage) that of the CLI
 // helpers.
 #include <CLI/CLI.hpp>
 #include <cerrno>
@@ -51,8 +51,8 @@
 
 namespace {
 
-using swimfit::InputError;
-using swimfit::InputKind;
+using swimfit::Error;
+using swimfit::ErrorKind;
 using swimfit::fuzz::Finding;
 
 std::string_view TrimBlanks(std::string_view s) {
@@ -153,8 +153,8 @@ void CheckTime(const std::string& text) {
   try {
     const double v = swimfit::cli::ParseTimeOption(text, "--time");
     if (!t || v != *t) Finding("ParseTimeOption accepted %.17g, ParseTime did not agree", v);
-  } catch (const InputError& e) {
-    swimfit::fuzz::CheckInputError(e, InputKind::kUsage, "", 0, "ParseTimeOption");
+  } catch (const Error& e) {
+    swimfit::fuzz::CheckInputError(e, ErrorKind::kUsage, "", 0, "ParseTimeOption");
     if (t) Finding("ParseTimeOption rejected what ParseTime accepted: %s", e.what());
     if (e.reason().rfind("--time: ", 0) != 0) {
       Finding("ParseTimeOption's reason does not name the option: %s", e.what());
@@ -285,8 +285,8 @@ void CheckCommandLine(const std::string& text) {
           std::isfinite(m.E0) && m.E0 > 0.0)) {
       Finding("LoadModel accepted a=%g b=%g E0=%g", m.a, m.b, m.E0);
     }
-  } catch (const InputError& e) {
-    swimfit::fuzz::CheckInputError(e, InputKind::kUsage, "", 0, "LoadModel(--a --b --E0)");
+  } catch (const Error& e) {
+    swimfit::fuzz::CheckInputError(e, ErrorKind::kUsage, "", 0, "LoadModel(--a --b --E0)");
   } catch (const std::exception& e) {
     swimfit::fuzz::UnexpectedException("LoadModel(--a --b --E0)", e);
   }
@@ -299,8 +299,8 @@ void CheckCommandLine(const std::string& text) {
                 mc->samples, mc->time_half_width, mc->time_sigma, mc->drag_rel_sigma);
       }
     }
-  } catch (const InputError& e) {
-    swimfit::fuzz::CheckInputError(e, InputKind::kUsage, "", 0, "MonteCarloFromCli");
+  } catch (const Error& e) {
+    swimfit::fuzz::CheckInputError(e, ErrorKind::kUsage, "", 0, "MonteCarloFromCli");
   } catch (const std::exception& e) {
     swimfit::fuzz::UnexpectedException("MonteCarloFromCli", e);
   }

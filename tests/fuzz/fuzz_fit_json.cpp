@@ -1,7 +1,7 @@
 // Fuzzes the fit-JSON reader of `swimfit plan/simulate --fit FILE`:
 // ParseFitModel (io/fit_json.hpp) on the bytes as they are.
 //
-// Expected rejection: InputError(kSpec, path, line) with a line in the text.
+// Expected rejection: Error(kSpec, path, line) with a line in the text.
 // Oracle: the reader accepts exactly when the text is JSON with a "model"
 // object whose a, b and E0 are numbers within their documented ranges
 // (core/limits.hpp), and then returns those three values (checked with a
@@ -61,8 +61,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::optional<swimfit::ModelParameters> loaded;
   try {
     loaded = swimfit::ParseFitModel(text, path);
-  } catch (const swimfit::InputError& e) {
-    swimfit::fuzz::CheckInputError(e, swimfit::InputKind::kSpec, path,
+  } catch (const swimfit::Error& e) {
+    swimfit::fuzz::CheckInputError(e, swimfit::ErrorKind::kSpec, path,
                                    swimfit::fuzz::LineBound(text), "ParseFitModel");
   } catch (const std::exception& e) {
     swimfit::fuzz::UnexpectedException("ParseFitModel", e);

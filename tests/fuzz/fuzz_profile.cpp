@@ -1,7 +1,7 @@
 // Fuzzes the pacing-profile reader of `swimfit simulate --profile`:
 // ParseProfile(text, path) (planning/simulate.hpp).
 //
-// Expected rejection: InputError(kProfile, path, line) with a line in the
+// Expected rejection: Error(kProfile, path, line) with a line in the
 // text. On acceptance the strategy must be what the header promises: a
 // t -> u profile (pieces with strictly increasing finite ends but the last,
 // which is +inf; u in [0, 1]) or a distance -> speed profile (the first at
@@ -69,8 +69,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string path = "profile.csv";
   try {
     CheckStrategy(swimfit::ParseProfile(text, path), path);
-  } catch (const swimfit::InputError& e) {
-    swimfit::fuzz::CheckInputError(e, swimfit::InputKind::kProfile, path,
+  } catch (const swimfit::Error& e) {
+    swimfit::fuzz::CheckInputError(e, swimfit::ErrorKind::kProfile, path,
                                    swimfit::fuzz::LineBound(text), "ParseProfile");
   } catch (const std::exception& e) {
     swimfit::fuzz::UnexpectedException("ParseProfile", e);

@@ -4,7 +4,7 @@
 //
 // What must agree follows from the two contracts (io/records.hpp,
 // batch/record_stream.hpp):
-//  * The stream throws InputError only for whole-input problems (empty file,
+//  * The stream throws Error only for whole-input problems (empty file,
 //    no header, bad header, malformed CSV before the header is complete, no
 //    data rows); each of these also makes ParseRecords throw. Row problems,
 //    later malformed CSV and group checks fail a delivered set instead.
@@ -45,8 +45,8 @@
 namespace {
 
 using swimfit::BatchItem;
-using swimfit::InputError;
-using swimfit::InputKind;
+using swimfit::Error;
+using swimfit::ErrorKind;
 using swimfit::Record;
 using swimfit::RecordSet;
 using swimfit::fuzz::Finding;
@@ -85,7 +85,7 @@ Header ReadHeader(std::string_view text, const std::string& path) {
     if (rows.empty()) return Header::kNone;
     const swimfit::RecordRowParser parser(rows.front(), path);
     return parser.has_set_column() ? Header::kSetColumn : Header::kNoSetColumn;
-  } catch (const InputError&) {
+  } catch (const Error&) {
     return Header::kNone;
   }
 }
@@ -139,8 +139,8 @@ WholeResult ReadWhole(const std::string& text, const std::string& path, int line
   try {
     r.set = swimfit::ParseRecords(text, path);
     r.ok = true;
-  } catch (const InputError& e) {
-    swimfit::fuzz::CheckInputError(e, InputKind::kRecords, path, lines, "ParseRecords");
+  } catch (const Error& e) {
+    swimfit::fuzz::CheckInputError(e, ErrorKind::kRecords, path, lines, "ParseRecords");
     r.error = e.what();
   } catch (const std::exception& e) {
     swimfit::fuzz::UnexpectedException("ParseRecords", e);
@@ -173,8 +173,8 @@ StreamResult ReadStream(const std::string& path, int lines) {
     if (stream.fraction() != 1.0) {
       Finding("stream fraction() = %.17g at the end of the input", stream.fraction());
     }
-  } catch (const InputError& e) {
-    swimfit::fuzz::CheckInputError(e, InputKind::kRecords, path, lines, "RecordSetStream");
+  } catch (const Error& e) {
+    swimfit::fuzz::CheckInputError(e, ErrorKind::kRecords, path, lines, "RecordSetStream");
     r.threw = true;
     r.error = e.what();
   } catch (const std::exception& e) {

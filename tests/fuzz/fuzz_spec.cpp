@@ -7,7 +7,7 @@
 // records.csv, so the seeds' "../records/X.csv" and a bare "records.csv"
 // resolve.
 //
-// Expected rejection: InputError(kSpec, path, line) with a line in the file.
+// Expected rejection: Error(kSpec, path, line) with a line in the file.
 // On acceptance the spec must hold what the reader validates: positive finite
 // numbers, non-negative tolerances, decimals in 0..10, canonical structures,
 // a records file that exists, [expected]/[published] in file order.
@@ -26,8 +26,8 @@
 namespace {
 
 namespace fs = std::filesystem;
-using swimfit::InputError;
-using swimfit::InputKind;
+using swimfit::Error;
+using swimfit::ErrorKind;
 using swimfit::fuzz::Finding;
 
 bool PositiveFinite(double v) { return std::isfinite(v) && v > 0.0; }
@@ -125,8 +125,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const swimfit::FitSpec spec = swimfit::ReadSpec(path);
     CheckSpec(spec, path);
-  } catch (const InputError& e) {
-    swimfit::fuzz::CheckInputError(e, InputKind::kSpec, path, swimfit::fuzz::LineBound(text),
+  } catch (const Error& e) {
+    swimfit::fuzz::CheckInputError(e, ErrorKind::kSpec, path, swimfit::fuzz::LineBound(text),
                                    "ReadSpec");
   } catch (const std::exception& e) {
     swimfit::fuzz::UnexpectedException("ReadSpec", e);

@@ -2,7 +2,7 @@
 // (under /dev/shm when it exists) for readers that take a path, and one way
 // to report a finding.
 //
-// A target treats the rejections its API documents (swimfit::InputError, and
+// A target treats the rejections its API documents (swimfit::Error, and
 // std::invalid_argument where the header says so) as expected. Anything else
 // (another exception, a broken property) is a finding: Finding() prints it
 // and aborts, so that libFuzzer saves the input as crash-<sha1>.
@@ -96,22 +96,22 @@ inline int LowestFreeFd() {
   return fd;
 }
 
-// Checks what every InputError promises: the expected kind and file, a line
+// Checks what every Error promises: the expected kind and file, a line
 // that is 0 or within the input (`max_line`), and a reason.
-inline void CheckInputError(const InputError& e, InputKind kind, const std::string& file,
+inline void CheckInputError(const Error& e, ErrorKind kind, const std::string& file,
                             int max_line, const char* where) {
   if (e.kind() != kind) {
-    Finding("%s: InputError of kind %d, expected %d: %s", where, static_cast<int>(e.kind()),
+    Finding("%s: Error of kind %d, expected %d: %s", where, static_cast<int>(e.kind()),
             static_cast<int>(kind), e.what());
   }
   if (e.file() != file) {
-    Finding("%s: InputError names file '%s', expected '%s': %s", where, e.file().c_str(),
+    Finding("%s: Error names file '%s', expected '%s': %s", where, e.file().c_str(),
             file.c_str(), e.what());
   }
   if (e.line() < 0 || e.line() > max_line) {
-    Finding("%s: InputError at line %d, outside 0..%d: %s", where, e.line(), max_line, e.what());
+    Finding("%s: Error at line %d, outside 0..%d: %s", where, e.line(), max_line, e.what());
   }
-  if (e.reason().empty()) Finding("%s: InputError without a reason: %s", where, e.what());
+  if (e.reason().empty()) Finding("%s: Error without a reason: %s", where, e.what());
 }
 
 // 1 + the number of line breaks in `text`: the highest line a parser can

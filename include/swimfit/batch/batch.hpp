@@ -72,7 +72,7 @@ std::string FormatOutcome(const SetOutcome& outcome, const BatchOptions& options
 // the fraction of the input read (0..1).
 using BatchProgress = std::function<void(const BatchSummary&, double fraction)>;
 
-// Runs the batch, writing to `out` (flushed at the end). Throws InputError
+// Runs the batch, writing to `out` (flushed at the end). Throws Error
 // when the input cannot be read at all (e.g. a bad header: nothing is then
 // written) or kOutput when writing fails; set failures are in the summary.
 BatchSummary RunBatch(RecordSetStream& input, const BatchOptions& options, std::FILE* out,

@@ -18,7 +18,7 @@
 //
 // What fails where:
 //  * whole-input problems (unreadable file or directory, bad header) throw
-//    InputError from the constructor or Next(): the batch cannot start;
+//    Error from the constructor or Next(): the batch cannot start;
 //  * a bad row (any record-file error: field count, time, speed, pool,
 //    splits) fails its set, which is still delivered, with the reason;
 //  * malformed CSV (e.g. a stray quote), where the row's set cannot be read,
@@ -58,7 +58,7 @@ struct BatchItem {
 
 class RecordSetStream {
  public:
-  // Opens a file or a directory; throws InputError(kRecords) if it cannot.
+  // Opens a file or a directory; throws Error(kRecords) if it cannot.
   explicit RecordSetStream(const std::string& path);
   ~RecordSetStream();
   RecordSetStream(const RecordSetStream&) = delete;

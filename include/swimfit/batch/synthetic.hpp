@@ -40,7 +40,7 @@ struct SyntheticSet {
   std::vector<Record> records;    // with noise, set = id
 };
 
-// Throws InputError(kUsage) unless sets, distances (2 to
+// Throws Error(kUsage) unless sets, distances (2 to
 // kMaxSyntheticDistances, distinct, each in kDistanceRange), a (kDragRange)
 // and the noise (0 to 10 s) are valid. WriteSyntheticCsv checks first.
 void ValidateSyntheticOptions(const SyntheticOptions& options);

@@ -123,7 +123,7 @@ enum class Detail {
   kLean,  // none of those: for batch runs and Monte Carlo, where only the values matter
 };
 
-// Runs both stages. Throws InputError: kRecords when the records do not fit
+// Runs both stages. Throws Error: kRecords when the records do not fit
 // the spec's stages (missing distance, too few records), kSpec for a grid
 // with no point or too many, kInfeasible for an empty E0 interval, kSolver
 // when Ceres fails.
@@ -141,7 +141,7 @@ CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
                        bool standard_errors = true);
 
 // The paper's grid method: every E0 = k*step in [lo, hi], every candidate.
-// Throws InputError(kSpec, spec_path) when the grid has no point or more
+// Throws Error(kSpec, spec_path) when the grid has no point or more
 // than kMaxGridPoints (core/limits.hpp).
 GridFit FitEnergyOnGrid(const std::vector<Structure>& candidates, const ModelParameters& model,
                         const std::vector<Record>& records, ResidualKind kind,

@@ -33,10 +33,10 @@ struct SprintResidual {
   template <typename T>
   bool operator()(const T* const b, T* residual) const {
     if (kind == ResidualKind::kTime) {
-      residual[0] = full_thrust_duration_to_distance(a, b[0], T(0.0), T(distance)) - time;
+      residual[0] = FullThrustDurationToDistance(a, b[0], T(0.0), T(distance)) - time;
       return true;
     }
-    const T D = full_thrust(a, b[0], T(0.0), T(time)).D;
+    const T D = FullThrust(a, b[0], T(0.0), T(time)).D;
     residual[0] = kind == ResidualKind::kRelative ? (D - distance) / distance : D - distance;
     return true;
   }

@@ -39,15 +39,15 @@ struct ModelParameters {
   double a = 0.32;  // drag coefficient (1/m), eq. 3
   double b = 0.0;   // maximal propulsive force per kg (N/kg = m/s^2), eq. 4
   double E0 = 0.0;  // usable anaerobic energy store (J/kg), eq. 10
-  double Ve() const { return terminal_speed(a, b); }
-  double r() const { return rate_constant(a, b); }
+  double Ve() const { return TerminalSpeed(a, b); }
+  double r() const { return RateConstant(a, b); }
 };
 
-// Throws InputError(kind, file, 0, reason) unless a, b and E0 lie in their
+// Throws Error(kind, file, 0, reason) unless a, b and E0 lie in their
 // valid ranges (kDragRange, kForceRange, kEnergyRange in core/limits.hpp).
 // `prefix` names the fields in the message: "--" for options (--a), "model."
 // for a fit file (model.a).
-void CheckModelParameters(const ModelParameters& p, InputKind kind, const std::string& file,
+void CheckModelParameters(const ModelParameters& p, ErrorKind kind, const std::string& file,
                           std::string_view prefix);
 
 // Critical time Tc: when full thrust from rest has spent E0 (eq. 29 with

@@ -40,16 +40,18 @@ struct TrajectoryArc {
 template <typename T>
 T DurationToExhaust(ArcKind kind, double a, const T& b, const T& V, const T& E) {
   if (!(E > 0.0)) return T(0.0);
-  if (kind == ArcKind::kFull) return full_thrust_duration_to_energy(a, b, V, E);
+  if (kind == ArcKind::kFull) return FullThrustDurationToEnergy(a, b, V, E);
   if (kind == ArcKind::kCruise) {
     if (!(V > 0.0)) return T(std::numeric_limits<double>::infinity());
-    return cruise_duration_to_energy(a, V, E);
+    return CruiseDurationToEnergy(a, V, E);
   }
   return T(std::numeric_limits<double>::infinity());
 }
 
+// The smaller of x and y, by value, for T = double and ceres::Jet alike
+// (std::min returns a reference and needs one type).
 template <typename T>
-T Min(const T& x, const T& y) {
+T LesserOf(const T& x, const T& y) {
   return x < y ? x : y;
 }
 
@@ -75,15 +77,15 @@ T EvaluateStructure(const Structure& structure, const T* s, double a, const T& b
     ArcEnd<T> end;
     switch (kind) {
       case ArcKind::kFull:
-        end = full_thrust(a, b, V, tau);
+        end = FullThrust(a, b, V, tau);
         arc.u = T(1.0);
         break;
       case ArcKind::kCruise:
-        end = cruise(a, V, tau);
-        arc.u = cruise_force(a, b, V);
+        end = Cruise(a, V, tau);
+        arc.u = CruiseForce(a, b, V);
         break;
       case ArcKind::kGlide:
-        end = glide(a, V, tau);
+        end = Glide(a, V, tau);
         arc.u = T(0.0);
         break;
     }
@@ -104,12 +106,12 @@ T EvaluateStructure(const Structure& structure, const T* s, double a, const T& b
     const T time_left = tf - t;
     T tau;
     if (i == energy_arc) {
-      tau = Min(time_left, DurationToExhaust(kind, a, b, V, E));
+      tau = LesserOf(time_left, DurationToExhaust(kind, a, b, V, E));
     } else if (i == n - 1) {  // the closing glide
       tau = time_left;
     } else {
       T longest = time_left;
-      if (kind != ArcKind::kGlide) longest = Min(longest, DurationToExhaust(kind, a, b, V, E));
+      if (kind != ArcKind::kGlide) longest = LesserOf(longest, DurationToExhaust(kind, a, b, V, E));
       tau = s[next_free++] * longest;
     }
     advance(kind, tau);
@@ -128,11 +130,11 @@ T TimeAtDistance(const std::vector<TrajectoryArc<T>>& arcs, double a, const T& b
     const T along = d - arc.D_start;
     switch (arc.kind) {
       case ArcKind::kFull:
-        return arc.t_start + full_thrust_duration_to_distance(a, b, arc.V_start, along);
+        return arc.t_start + FullThrustDurationToDistance(a, b, arc.V_start, along);
       case ArcKind::kCruise:
         return arc.t_start + along / arc.V_start;
       case ArcKind::kGlide:
-        return arc.t_start + glide_duration_to_distance(a, arc.V_start, along);
+        return arc.t_start + GlideDurationToDistance(a, arc.V_start, along);
     }
   }
   return T(std::numeric_limits<double>::infinity());

@@ -1,7 +1,9 @@
 // Errors the user can cause, and the exit codes the CLI maps them to.
 //
-// Bad user input is an InputError carrying the file, the line (0 when the
-// problem is not tied to one line) and the reason. The CLI turns it into one
+// Every error a user can cause (bad input, an infeasible record, a solver
+// that fails on the user's data, an output that cannot be written) is an
+// Error carrying its kind, the file, the line (0 when the problem is not
+// tied to one line) and the reason. The CLI turns it into one
 // message and one exit code in one place (src/cli/main.cpp); library code
 // never prints or exits.
 #ifndef SWIMFIT_CORE_ERROR_HPP_
@@ -29,31 +31,31 @@ enum ExitCode : int {
   kExitBatchFailures = 10,  // `swimfit batch`: at least one record set failed
 };
 
-// What kind of input an InputError is about; selects the exit code.
-enum class InputKind { kRecords, kSpec, kInfeasible, kSolver, kOutput, kUsage, kProfile };
+// What an Error is about; selects the exit code.
+enum class ErrorKind { kRecords, kSpec, kInfeasible, kSolver, kOutput, kUsage, kProfile };
 
-class InputError : public std::runtime_error {
+class Error : public std::runtime_error {
  public:
-  InputError(InputKind kind, std::string file, int line, std::string reason)
+  Error(ErrorKind kind, std::string file, int line, std::string reason)
       : std::runtime_error(Format(file, line, reason)),
         kind_(kind),
         file_(std::move(file)),
         line_(line),
         reason_(std::move(reason)) {}
 
-  InputKind kind() const { return kind_; }
+  ErrorKind kind() const { return kind_; }
   const std::string& file() const { return file_; }
   int line() const { return line_; }
   const std::string& reason() const { return reason_; }
   int exit_code() const {
     switch (kind_) {
-      case InputKind::kRecords: return kExitBadRecords;
-      case InputKind::kSpec: return kExitBadSpec;
-      case InputKind::kInfeasible: return kExitInfeasible;
-      case InputKind::kSolver: return kExitSolverFailure;
-      case InputKind::kOutput: return kExitOutput;
-      case InputKind::kUsage: return kExitUsage;
-      case InputKind::kProfile: return kExitBadProfile;
+      case ErrorKind::kRecords: return kExitBadRecords;
+      case ErrorKind::kSpec: return kExitBadSpec;
+      case ErrorKind::kInfeasible: return kExitInfeasible;
+      case ErrorKind::kSolver: return kExitSolverFailure;
+      case ErrorKind::kOutput: return kExitOutput;
+      case ErrorKind::kUsage: return kExitUsage;
+      case ErrorKind::kProfile: return kExitBadProfile;
     }
     return kExitInternal;
   }
@@ -66,7 +68,7 @@ class InputError : public std::runtime_error {
     return where + ": " + reason;
   }
 
-  InputKind kind_;
+  ErrorKind kind_;
   std::string file_;
   int line_;
   std::string reason_;

@@ -18,12 +18,12 @@
 
 namespace swimfit {
 
-// Reads the regular file `path` whole. Throws InputError(kind, path, line,
+// Reads the regular file `path` whole. Throws Error(kind, path, line,
 // reason) when it does not exist, is a directory or not a regular file (a
 // FIFO, device or socket), is a symbolic-link loop, cannot be read, is larger
 // than `max_bytes`, or holds a NUL byte (`line` is then the NUL's line: a
 // text file never holds one).
-std::string ReadInputFile(const std::string& path, InputKind kind,
+std::string ReadInputFile(const std::string& path, ErrorKind kind,
                           std::uintmax_t max_bytes = kMaxInputFileBytes);
 
 struct FileCloser {
@@ -36,7 +36,7 @@ using InputStream = std::unique_ptr<std::FILE, FileCloser>;
 // Opens the regular file `path` for streaming (no size limit), with the
 // same checks and messages as ReadInputFile but the NUL check, which the
 // streaming reader makes line by line.
-InputStream OpenInputStream(const std::string& path, InputKind kind);
+InputStream OpenInputStream(const std::string& path, ErrorKind kind);
 
 // The file identity (device, inode) of every input opened so far in this
 // process. True when `path` exists and is one of them.

@@ -39,7 +39,7 @@ inline constexpr Range kRaceTimeRange{"race time", "s", 0.01, 36000.0};
 inline constexpr Range kResolutionRange{"trajectory resolution", "s", 0.0, 3600.0};
 inline constexpr std::size_t kMaxTrajectorySamples = 1000000;
 
-// Throws InputError(kUsage) when sampling `duration_s` every `resolution_s`
+// Throws Error(kUsage) when sampling `duration_s` every `resolution_s`
 // seconds would give more than kMaxTrajectorySamples samples.
 void CheckTrajectorySamples(double duration_s, double resolution_s);
 

@@ -23,7 +23,7 @@
 
 namespace swimfit {
 
-// Creates `dir` and its missing parents. Throws InputError(kOutput, dir, 0,
+// Creates `dir` and its missing parents. Throws Error(kOutput, dir, 0,
 // reason) when that fails, when `dir` is empty, or when it exists but is not
 // a directory.
 void EnsureDirectory(const std::string& dir);
@@ -35,7 +35,7 @@ class OutputSet {
   OutputSet(const OutputSet&) = delete;
   OutputSet& operator=(const OutputSet&) = delete;
 
-  // Stages `contents` as the new `path`. Throws InputError(kOutput, path, 0,
+  // Stages `contents` as the new `path`. Throws Error(kOutput, path, 0,
   // reason) when the path is empty, is a directory, is an input, or its
   // directory does not exist, or when the temporary cannot be written.
   void Add(const std::string& path, std::string_view contents);
@@ -49,7 +49,7 @@ class OutputSet {
   std::string TemporaryName(const std::string& path) const;
 
   // Renames every temporary over its target, all or nothing. Throws
-  // InputError(kOutput) on failure, with the old files restored.
+  // Error(kOutput) on failure, with the old files restored.
   void Commit();
 
   bool empty() const { return staged_.empty(); }
@@ -75,7 +75,7 @@ class StreamedOutput {
   StreamedOutput& operator=(const StreamedOutput&) = delete;
 
   std::FILE* file() const { return file_; }
-  // Flushes, closes and renames; throws InputError(kOutput) on any error.
+  // Flushes, closes and renames; throws Error(kOutput) on any error.
   void Commit();
 
  private:
@@ -83,7 +83,7 @@ class StreamedOutput {
   std::FILE* file_ = nullptr;
 };
 
-// Writes `text` to stdout; throws InputError(kOutput, "<stdout>", 0, reason)
+// Writes `text` to stdout; throws Error(kOutput, "<stdout>", 0, reason)
 // on a write error (a full disk, a closed pipe).
 void WriteStdout(std::string_view text);
 
@@ -110,7 +110,7 @@ void TrackTemporary(const std::string& path);
 void UntrackTemporary(const std::string& path);
 
 // A unique empty file in `dir` named ".<stem>.XXXXXX" (mkstemp), tracked;
-// returns its full path. Throws InputError(kOutput, dir, 0, reason).
+// returns its full path. Throws Error(kOutput, dir, 0, reason).
 std::string MakeTemporary(const std::string& dir, const std::string& stem);
 
 }  // namespace swimfit

@@ -11,7 +11,7 @@
 namespace swimfit {
 
 // model.a, model.b and model.E0 of the document `text` (`path` names it in
-// errors). Throws InputError(kSpec, path, line, reason) when the text is not
+// errors). Throws Error(kSpec, path, line, reason) when the text is not
 // JSON (line of the byte where parsing stopped), a number overflows, there is
 // no "model" object, a value is missing or not a number, or a value lies
 // outside its valid range (CheckModelParameters).

@@ -5,7 +5,7 @@
 //   physical lines -> CsvRowSplitter -> CsvRow -> RecordRowParser -> Record
 //   one set's records -> ValidateRecordGroup (sort, duplicates, growth)
 //
-// Every error is an InputError(kRecords, path, line, reason), as for
+// Every error is an Error(kRecords, path, line, reason), as for
 // ParseRecords().
 #ifndef SWIMFIT_IO_RECORD_ROWS_HPP_
 #define SWIMFIT_IO_RECORD_ROWS_HPP_

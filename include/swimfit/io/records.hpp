@@ -51,7 +51,7 @@ struct RecordSet {
 // trailing text are rejected).
 double ParseTime(std::string_view text);
 
-// Reads and validates a record file. Throws InputError(kRecords, path, line,
+// Reads and validates a record file. Throws Error(kRecords, path, line,
 // reason) for: unreadable or empty file, missing header or required column,
 // unknown or duplicate column, a row with the wrong number of fields,
 // malformed quoting, unparsable or non-positive distance or time, duplicate

@@ -79,7 +79,7 @@ struct FitSpec {
   std::vector<PublishedValue> published;
 };
 
-// Reads and validates a spec. Throws InputError(kSpec, path, line, reason) for
+// Reads and validates a spec. Throws Error(kSpec, path, line, reason) for
 // a file that cannot be read (core/input_file.hpp), invalid UTF-8, TOML
 // syntax errors, wrong types, unknown keys, a value outside its valid range
 // (core/limits.hpp), an unknown residual kind, a malformed structure, a

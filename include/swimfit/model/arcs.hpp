@@ -47,7 +47,7 @@ struct ArcEnd {
 
 // Terminal speed Ve = sqrt(b/a): the speed full thrust approaches (eq. 28).
 template <typename T, typename U>
-T terminal_speed(const U& a, const T& b) {
+T TerminalSpeed(const U& a, const T& b) {
   using std::sqrt;
   return sqrt(b / a);
 }
@@ -55,7 +55,7 @@ T terminal_speed(const U& a, const T& b) {
 // Rate constant r = 2*sqrt(a*b) of eq. (28); full thrust from rest gives
 // V(t) = Ve*tanh(r*t/2).
 template <typename T, typename U>
-T rate_constant(const U& a, const T& b) {
+T RateConstant(const U& a, const T& b) {
   using std::sqrt;
   return 2.0 * sqrt(a * b);
 }
@@ -66,13 +66,13 @@ T rate_constant(const U& a, const T& b) {
 
 // Full thrust for a duration tau starting at speed V0.
 template <typename T, typename U>
-ArcEnd<T> full_thrust(const U& a, const T& b, const T& V0, const T& tau) {
+ArcEnd<T> FullThrust(const U& a, const T& b, const T& V0, const T& tau) {
   using std::exp;
   using std::expm1;
   using std::log1p;
   using std::sqrt;
   using std::tanh;
-  const T Ve = terminal_speed(a, b);
+  const T Ve = TerminalSpeed(a, b);
   const T k = sqrt(a * b);  // r/2
   const T z = V0 / Ve;
   const T x = k * tau;
@@ -104,18 +104,18 @@ ArcEnd<T> full_thrust(const U& a, const T& b, const T& V0, const T& tau) {
 }
 
 // Duration of full thrust from V0 needed to swim the distance d >= 0.
-// Inverts full_thrust(): cosh(phi0 + x)/cosh(phi0) = exp(a*d), solved for
+// Inverts FullThrust(): cosh(phi0 + x)/cosh(phi0) = exp(a*d), solved for
 // x = k*tau as x = a*d + log1p((1-z)*(-expm1(-2ad)) / (sqrt(1-(1-z^2)e^-2ad) + z)),
 // with 1-(1-z^2)e^-2ad = -expm1(-2ad) + z^2 e^-2ad: no cancellation for short
 // arcs (from rest or not) or for z close to 1.
 template <typename T, typename U>
-T full_thrust_duration_to_distance(const U& a, const T& b, const T& V0,
+T FullThrustDurationToDistance(const U& a, const T& b, const T& V0,
                                    const T& d) {
   using std::exp;
   using std::expm1;
   using std::log1p;
   using std::sqrt;
-  const T Ve = terminal_speed(a, b);
+  const T Ve = TerminalSpeed(a, b);
   const T k = sqrt(a * b);
   const T z = V0 / Ve;
   const T ad = a * d;
@@ -129,19 +129,19 @@ T full_thrust_duration_to_distance(const U& a, const T& b, const T& V0,
 
 // Duration of full thrust from V0 that spends the energy dE >= 0.
 template <typename T, typename U>
-T full_thrust_duration_to_energy(const U& a, const T& b, const T& V0,
+T FullThrustDurationToEnergy(const U& a, const T& b, const T& V0,
                                  const T& dE) {
-  return full_thrust_duration_to_distance(a, b, V0, T(dE / b));
+  return FullThrustDurationToDistance(a, b, V0, T(dE / b));
 }
 
 // Duration of full thrust from V0 to reach the speed V1 in [V0, Ve):
 // tau = (atanh(V1/Ve) - atanh(V0/Ve))/k, with atanh written through log1p.
 template <typename T, typename U>
-T full_thrust_duration_to_speed(const U& a, const T& b, const T& V0,
+T FullThrustDurationToSpeed(const U& a, const T& b, const T& V0,
                                 const T& V1) {
   using std::log1p;
   using std::sqrt;
-  const T Ve = terminal_speed(a, b);
+  const T Ve = TerminalSpeed(a, b);
   const T k = sqrt(a * b);
   // atanh(z1) - atanh(z0) = atanh(w), w = (z1 - z0)/(1 - z0*z1), and
   // atanh(w) = log1p(2w/(1 - w))/2 with 2w/(1 - w) = 2(z1 - z0)/((1 - z1)(1 + z0)),
@@ -158,25 +158,25 @@ T full_thrust_duration_to_speed(const U& a, const T& b, const T& V0,
 // Normalised force that holds the speed Vc: uc = a*Vc^2/b (eq. 34 with the
 // paper's a/b = 0.18).
 template <typename T, typename U>
-T cruise_force(const U& a, const T& b, const T& Vc) {
+T CruiseForce(const U& a, const T& b, const T& Vc) {
   return a * Vc * Vc / b;
 }
 
 // Power spent while cruising at Vc: b*uc*Vc = a*Vc^3 (J/kg/s).
 template <typename T, typename U>
-T cruise_power(const U& a, const T& Vc) {
+T CruisePower(const U& a, const T& Vc) {
   return a * Vc * Vc * Vc;
 }
 
 template <typename T, typename U>
-ArcEnd<T> cruise(const U& a, const T& Vc, const T& tau) {
-  return ArcEnd<T>{Vc, Vc * tau, cruise_power(a, Vc) * tau};
+ArcEnd<T> Cruise(const U& a, const T& Vc, const T& tau) {
+  return ArcEnd<T>{Vc, Vc * tau, CruisePower(a, Vc) * tau};
 }
 
 // Duration of a cruise at Vc that spends the energy dE.
 template <typename T, typename U>
-T cruise_duration_to_energy(const U& a, const T& Vc, const T& dE) {
-  return dE / cruise_power(a, Vc);
+T CruiseDurationToEnergy(const U& a, const T& Vc, const T& dE) {
+  return dE / CruisePower(a, Vc);
 }
 
 // ---------------------------------------------------------------------------
@@ -184,7 +184,7 @@ T cruise_duration_to_energy(const U& a, const T& Vc, const T& dE) {
 // ---------------------------------------------------------------------------
 
 template <typename T, typename U>
-ArcEnd<T> glide(const U& a, const T& V0, const T& tau) {
+ArcEnd<T> Glide(const U& a, const T& V0, const T& tau) {
   using std::log1p;
   const T g = a * V0 * tau;
   return ArcEnd<T>{V0 / (1.0 + g), log1p(g) / a, T(0.0)};
@@ -193,7 +193,7 @@ ArcEnd<T> glide(const U& a, const T& V0, const T& tau) {
 // Duration of a glide from V0 needed to cover the distance d:
 // tau = expm1(a*d)/(a*V0).
 template <typename T, typename U>
-T glide_duration_to_distance(const U& a, const T& V0, const T& d) {
+T GlideDurationToDistance(const U& a, const T& V0, const T& d) {
   using std::expm1;
   return expm1(a * d) / (a * V0);
 }
@@ -202,7 +202,7 @@ T glide_duration_to_distance(const U& a, const T& V0, const T& d) {
 // V1 = V0/(1 + a*V0*tau), tau = (V0 - V1)/(a*V0*V1) (the difference written
 // first so that a short glide keeps its digits).
 template <typename T, typename U>
-T glide_duration_to_speed(const U& a, const T& V0, const T& V1) {
+T GlideDurationToSpeed(const U& a, const T& V0, const T& V1) {
   return (V0 - V1) / (a * V0 * V1);
 }
 

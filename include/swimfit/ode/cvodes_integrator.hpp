@@ -39,7 +39,7 @@ struct CvodesOptions {
 };
 
 // Integrates a control given in advance. Every method throws
-// InputError(kSolver, "", 0, "CVODES failed at t = ...: <flag name>") when
+// Error(kSolver, "", 0, "CVODES failed at t = ...: <flag name>") when
 // CVODES fails, and std::invalid_argument, with the reason, for bad input: no
 // pieces; t_end not finite, not > 0 or not strictly increasing; u outside
 // [0, 1]; a or b not finite and > 0; E0 not finite; a time outside

@@ -57,7 +57,7 @@ struct RaceSplitComparison {
 std::optional<Pool> PoolOfRecord(const Record& record);
 
 // Compares one record that has splits. `pool` overrides the record's own.
-// Throws InputError(kRecords, file, record.line, reason) when the record has
+// Throws Error(kRecords, file, record.line, reason) when the record has
 // no splits or they cannot be placed (see the convention above).
 RaceSplitComparison CompareSplits(const ModelParameters& p, const Record& record,
                                   const std::string& file, const std::optional<Pool>& pool,

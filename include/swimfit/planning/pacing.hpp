@@ -53,7 +53,7 @@ struct PacingRun {
 // integrator restarts there, so no step straddles a discontinuity of u.
 // Sample times and crossing distances must be sorted. Throws
 // std::invalid_argument for a bad law (u outside [0, 1], times or distances
-// not increasing, a target speed outside [0, Ve)) and InputError(kSolver)
+// not increasing, a target speed outside [0, Ve)) and Error(kSolver)
 // when CVODES fails.
 PacingRun SimulatePacing(double a, double b, double E0, const PacingLaw& law,
                          double stop_distance, double stop_time,

@@ -114,7 +114,7 @@ double MinimumRaceTime(const ModelParameters& p, double distance_m);
 // D*(T): the farthest distance in `tf` (> 0) s.
 double MaximumDistance(const ModelParameters& p, double tf);
 
-// The plan. Throws InputError(kUsage, "", 0, reason) when the parameters are
+// The plan. Throws Error(kUsage, "", 0, reason) when the parameters are
 // not positive and finite or the distance is not positive, finite and a
 // whole number of pool lengths.
 RacePlan MinimumTimePlan(const ModelParameters& p, double distance_m, const Pool& pool,
@@ -135,7 +135,7 @@ std::vector<Split> SplitsAt(const std::vector<TrajectoryArc<double>>& arcs, doub
 // metres, the finish last.
 std::vector<double> SplitDistances(double distance_m, double every_m);
 
-// Throws InputError(kUsage) unless a, b and E0 lie in their valid ranges
+// Throws Error(kUsage) unless a, b and E0 lie in their valid ranges
 // (core/limits.hpp): the check every planning entry point makes before it
 // solves anything.
 void ValidateParameters(const ModelParameters& p);

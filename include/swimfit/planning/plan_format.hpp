@@ -19,7 +19,7 @@ std::string FormatModelHeader(const ModelParameters& p, const std::string& sourc
 std::string FormatPlan(const RacePlan& plan);
 // model, race, time, structure, full_thrust, cruise, energy, glide,
 // critical_time, splits.laps, splits.fifties, trajectory.
-nlohmann::json PlanJson(const RacePlan& plan);
+nlohmann::json RacePlanJson(const RacePlan& plan);
 
 std::string FormatSplitComparison(const RaceSplitComparison& c, const std::string& file);
 nlohmann::json SplitComparisonJson(const RaceSplitComparison& c, const std::string& file);

@@ -58,7 +58,7 @@ struct Strategy {
 };
 
 // Reads a profile CSV (`t,u` or `distance_m,speed`, header required, '#'
-// comments and blank lines allowed). Throws InputError(kProfile, path, line,
+// comments and blank lines allowed). Throws Error(kProfile, path, line,
 // reason) for an unreadable or empty file, an unknown header, a row with the
 // wrong number of fields or a non-number, u outside [0, 1], a negative
 // speed, a first row not at 0, and times or distances that are not strictly
@@ -101,11 +101,11 @@ struct SimulationResult {
   std::vector<TrajectorySample> trajectory;
 };
 
-// Simulates `strategy`. Throws InputError(kProfile, strategy.source, 0,
+// Simulates `strategy`. Throws Error(kProfile, strategy.source, 0,
 // reason) for a strategy that cannot be swum: a target time below T*(D) (no
 // pacing reaches it), a target speed at or above Ve, a split percentage
 // outside [0, 100), a profile that does not reach the distance in 100 T*(D);
-// InputError(kUsage) for a bad distance, time limit or parameters.
+// Error(kUsage) for a bad distance, time limit or parameters.
 SimulationResult Simulate(const ModelParameters& p, const Strategy& strategy,
                           const SimulationOptions& options);
 

@@ -66,7 +66,7 @@ std::string GnuplotScript(const Figure& figure, const RenderOptions& options = {
 // every figure change together when `outputs` is committed, or not at all.
 // One gnuplot process per core renders its share of the figures in turn;
 // one that runs past the timeout (kGnuplotTimeoutSeconds, or
-// SWIMFIT_GNUPLOT_TIMEOUT seconds) is killed. Throws InputError(kOutput, path, 0, reason) when `dir`
+// SWIMFIT_GNUPLOT_TIMEOUT seconds) is killed. Throws Error(kOutput, path, 0, reason) when `dir`
 // cannot be created or written, when gnuplot is not installed (the message
 // says how to install it), when gnuplot fails (its own error message is
 // included) or when it leaves an empty file.

@@ -47,7 +47,7 @@ struct Comparisons {
   bool regression_passed() const;
 };
 
-Comparisons Compare(const FitResult& result);
+Comparisons CompareWithSpec(const FitResult& result);
 
 // The readable report (stdout by default).
 std::string FormatReport(const FitResult& result, const Comparisons& comparisons);
