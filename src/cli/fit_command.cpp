@@ -104,7 +104,7 @@ bool CheckOneSpec(const std::string& path) {
       throw Error(ErrorKind::kSpec, path, row.line,
                        "[expected] names '" + row.name +
                            "', which is not a quantity this fit produces (see the quantity "
-                           "names in the README)");
+                           "names in docs/specs.md)");
     }
   }
   std::string out = fmt::format("{}: {} expected values\n", path, c.regression.size());

@@ -1,5 +1,5 @@
 // swimfit: the command-line tool. Every user error becomes one message on
-// stderr and one exit code here (see README.md, "Exit codes").
+// stderr and one exit code here (see docs/exit-codes.md).
 #include <cstdio>
 #include <exception>
 #include <string>

@@ -15,7 +15,7 @@
 
 namespace swimfit {
 
-// Exit codes of the swimfit CLI (documented in README.md). CLI11 uses
+// Exit codes of the swimfit CLI (documented in docs/exit-codes.md). CLI11 uses
 // 100-127 for its own parse errors; ours stay below.
 enum ExitCode : int {
   kExitOk = 0,

@@ -1,6 +1,6 @@
 // The documented valid ranges of every number a user gives swimfit, and the
 // limits that bound its work, so that no input makes it hang, exhaust memory
-// or leave the range where its solvers are tested. README.md ("Limits")
+// or leave the range where its solvers are tested. docs/limits.md
 // lists the same table.
 #ifndef SWIMFIT_CORE_LIMITS_HPP_
 #define SWIMFIT_CORE_LIMITS_HPP_

@@ -1,5 +1,5 @@
 // Reading back the model of a fit: the JSON that `swimfit fit --json` writes
-// (README, "JSON"), for `plan --fit` and `simulate --fit`.
+// (docs/json.md), for `plan --fit` and `simulate --fit`.
 #ifndef SWIMFIT_IO_FIT_JSON_HPP_
 #define SWIMFIT_IO_FIT_JSON_HPP_
 
