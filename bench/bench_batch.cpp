@@ -59,7 +59,8 @@ void RunOnce(benchmark::State& state, const std::string& path, const BatchOption
     sets += s.read;
   }
   std::fclose(null);
-  state.counters["sets/s"] = benchmark::Counter(static_cast<double>(sets), benchmark::Counter::kIsRate);
+  state.counters["sets/s"] =
+      benchmark::Counter(static_cast<double>(sets), benchmark::Counter::kIsRate);
 }
 
 // The target: >= 50,000 sets/s on 2 cores with {1,uc,0} only.
@@ -111,7 +112,8 @@ void BM_BatchReadOnly(benchmark::State& state) {
     BatchItem item;
     while (input.Next(&item)) ++sets;
   }
-  state.counters["sets/s"] = benchmark::Counter(static_cast<double>(sets), benchmark::Counter::kIsRate);
+  state.counters["sets/s"] =
+      benchmark::Counter(static_cast<double>(sets), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_BatchReadOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
 

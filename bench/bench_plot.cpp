@@ -73,8 +73,8 @@ void BM_AllFiguresOfAFit(benchmark::State& state) {
   // gnuplot's CPU time, which the wall time hides when the machine is busy:
   // on an idle machine with n cores the wall time is about this over n, plus
   // the data.
-  state.counters["gnuplot_cpu_ms"] = benchmark::Counter(
-      1e3 * (ChildCpuSeconds() - before) / static_cast<double>(state.iterations()));
+  state.counters["gnuplot_cpu_ms"] = benchmark::Counter(1e3 * (ChildCpuSeconds() - before) /
+                                                        static_cast<double>(state.iterations()));
   std::error_code ec;
   fs::remove_all(dir, ec);
 }

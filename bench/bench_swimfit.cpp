@@ -2,11 +2,11 @@
 #include <benchmark/benchmark.h>
 
 #include "swimfit/calibration/calibrate.hpp"
-#include "swimfit/ode/cvodes_integrator.hpp"
 #include "swimfit/control/optimal.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"
 #include "swimfit/model/arcs.hpp"
+#include "swimfit/ode/cvodes_integrator.hpp"
 
 namespace swimfit {
 namespace {
@@ -57,9 +57,7 @@ void BM_OptimalDistanceGeneric(benchmark::State& state) {
 }
 BENCHMARK(BM_OptimalDistanceGeneric)->DenseRange(2, 9);
 
-FitSpec WangSpec() {
-  return ReadSpec(std::string(SWIMFIT_SOURCE_DIR) + "/fits/wang2006.toml");
-}
+FitSpec WangSpec() { return ReadSpec(std::string(SWIMFIT_SOURCE_DIR) + "/fits/wang2006.toml"); }
 
 // Both stages; range(0) = 1: all ten candidates, 0: {1,uc,0} only. No grid,
 // no reference evaluations, no plans: the calibration itself.
@@ -93,9 +91,9 @@ void BM_ContinuousFit(benchmark::State& state) {
   const std::vector<Record> longer(records.begin() + 1, records.end());
   const ModelParameters model{kA, kB, 0.0};
   for (auto _ : state) {
-    benchmark::DoNotOptimize(FitEnergy(CruiseGlide(), model, longer,
-                                       ResidualKind::kRelative, {90.124, 202.719})
-                                 .E0.value);
+    benchmark::DoNotOptimize(
+        FitEnergy(CruiseGlide(), model, longer, ResidualKind::kRelative, {90.124, 202.719})
+            .E0.value);
   }
 }
 BENCHMARK(BM_ContinuousFit)->Unit(benchmark::kMicrosecond);

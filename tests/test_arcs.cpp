@@ -8,9 +8,8 @@
 // to ~1e4932, so cosh(k*t) does not overflow even for a 2000 s arc). Their
 // rounding error is ~1e-19 relative, far below the 1e-14 asserted, except
 // where ln(cosh(x)) cancels for tiny x; those tests start at x ~ 0.04.
-#include <gtest/gtest.h>
-
 #include <ceres/jet.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
@@ -21,8 +20,8 @@
 namespace swimfit {
 namespace {
 
-constexpr double kA = 0.32;                 // drag, 1/m (paper)
-constexpr double kB = 1.8024826393679267;   // b fitted to 50 m in 21.98 s
+constexpr double kA = 0.32;                // drag, 1/m (paper)
+constexpr double kB = 1.8024826393679267;  // b fitted to 50 m in 21.98 s
 constexpr double kVelocityFractions[] = {0.0, 0.5, 0.999, 1.0 - 1e-9};
 
 double Ve(double b = kB) { return std::sqrt(b / kA); }
@@ -396,8 +395,7 @@ TEST(ArcsJets, FullThrustDerivativesMatchFiniteDifferences) {
       const Jet2 b(kB, 0);
       const Jet2 t(tau, 1);
       const ArcEnd<Jet2> end = FullThrust(kA, b, Jet2(v0), t);
-      ASSERT_TRUE(std::isfinite(end.D.a) && std::isfinite(end.D.v[0]) &&
-                  std::isfinite(end.D.v[1]));
+      ASSERT_TRUE(std::isfinite(end.D.a) && std::isfinite(end.D.v[0]) && std::isfinite(end.D.v[1]));
       EXPECT_TRUE(RelNear(end.D.a, FullThrust(kA, kB, v0, tau).D, 1e-15));
       // dD/dtau = V (exactly, analytically).
       EXPECT_TRUE(RelNear(end.D.v[1], end.V.a, 1e-12)) << "z = " << z << ", tau = " << tau;

@@ -9,11 +9,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "support.hpp"
 #include "swimfit/batch/batch.hpp"
@@ -70,10 +69,10 @@ std::vector<std::string> Lines(const std::string& text) {
 
 TEST(RecordStream, ContiguousSetsInOrderEachSorted) {
   TempDir dir;
-  const std::string path = dir.Write(
-      "b.csv",
-      "# a comment\nset,distance_m,time\nx,100,48.30\nx,50,21.98\nx,200,1:45.35\n\n"
-      "y,50,24.05\ny,100,53.00\n\"z, quoted\",50,22.00\n\"z, quoted\",100,49.00\n");
+  const std::string path =
+      dir.Write("b.csv",
+                "# a comment\nset,distance_m,time\nx,100,48.30\nx,50,21.98\nx,200,1:45.35\n\n"
+                "y,50,24.05\ny,100,53.00\n\"z, quoted\",50,22.00\n\"z, quoted\",100,49.00\n");
   const auto items = ReadAll(path);
   ASSERT_EQ(items.size(), 3u);
   EXPECT_EQ(items[0].id, "x");
@@ -140,8 +139,8 @@ TEST(RecordStream, MalformedCsvFailsTheSetBeingRead) {
 
 TEST(RecordStream, SetThatReappearsFailsTheSecondTime) {
   TempDir dir;
-  const std::string path = dir.Write(
-      "b.csv", "set,distance_m,time\na,50,21.98\nb,50,21.98\nb,100,48.3\na,100,48.30\n");
+  const std::string path =
+      dir.Write("b.csv", "set,distance_m,time\na,50,21.98\nb,50,21.98\nb,100,48.3\na,100,48.30\n");
   const auto items = ReadAll(path);
   ASSERT_EQ(items.size(), 3u);  // a, b, a again: none dropped
   EXPECT_EQ(items[2].id, "a");
@@ -277,7 +276,8 @@ TEST(BatchRecovery, ExactTimesGiveTheParameters) {
 std::pair<double, double> LinearBound(const SyntheticSet& set, const FitSpec& spec, double h) {
   RecordSet exact;
   exact.records = set.records;
-  for (std::size_t j = 0; j < exact.records.size(); ++j) exact.records[j].time_s = set.exact_times[j];
+  for (std::size_t j = 0; j < exact.records.size(); ++j)
+    exact.records[j].time_s = set.exact_times[j];
   double bound_b = 0.0, bound_E0 = 0.0;
   constexpr double kStep = 1e-3;
   for (std::size_t j = 0; j < exact.records.size(); ++j) {
@@ -329,7 +329,7 @@ TEST(Batch, FailedSetsGetARowAndTheRunGoesOn) {
   const std::string path = dir.Write("b.csv",
                                      "set,distance_m,time\n"
                                      "good1,50,21.98\ngood1,100,48.30\ngood1,200,105.35\n"
-                                     "lonely,50,21.98\n"                   // one record
+                                     "lonely,50,21.98\n"  // one record
                                      "dup,50,21.98\ndup,50,22.10\n"
                                      "bad,50,21.98\nbad,100,abc\n"
                                      "good2,50,24.05\ngood2,100,53.00\ngood2,200,1:53.61\n");
@@ -408,8 +408,8 @@ TEST(BatchCli, ExitCodeTenWhenASetFailsAndSummaryOnStderr) {
   EXPECT_EQ(r.err.find('\r'), std::string::npos) << "progress bar when stderr is not a terminal";
   EXPECT_EQ(Lines(r.out).size(), 3u) << r.out;
 
-  const std::string good = dir.Write(
-      "g.csv", "set,distance_m,time\ns,50,21.98\ns,100,48.30\ns,200,105.35\n");
+  const std::string good =
+      dir.Write("g.csv", "set,distance_m,time\ns,50,21.98\ns,100,48.30\ns,200,105.35\n");
   const std::string out_file = (dir.path() / "results.jsonl").string();
   const RunResult ok = RunCliLine("batch " + good + " --format jsonl --out " + out_file +
                                   " --candidates '1,uc,0;1,0'");

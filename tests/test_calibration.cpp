@@ -181,8 +181,7 @@ FitResult* CalibrationWang2006::result_ = nullptr;
 
 TEST_F(CalibrationWang2006, WinnerIsCruiseThenGlide) {
   const FitResult& r = *result_;
-  EXPECT_EQ(r.winner().structure, CruiseGlide())
-      << r.winner().structure.ToPaperString();
+  EXPECT_EQ(r.winner().structure, CruiseGlide()) << r.winner().structure.ToPaperString();
   EXPECT_EQ(r.stage1.distances, std::vector<double>{50.0});
   EXPECT_EQ(r.stage2_distances, (std::vector<double>{100.0, 200.0}));
   EXPECT_NEAR(r.model.b, kB, 1e-12);

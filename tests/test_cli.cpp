@@ -44,8 +44,8 @@ TEST(CliBasics, Version) {
   // "swimfit X.Y.Z\n": three dot-separated numbers.
   const std::string prefix = "swimfit ";
   ASSERT_EQ(r.out.rfind(prefix, 0), 0u) << Describe(r);
-  const std::string version = r.out.substr(prefix.size(), r.out.find_last_not_of(" \n") + 1 -
-                                                              prefix.size());
+  const std::string version =
+      r.out.substr(prefix.size(), r.out.find_last_not_of(" \n") + 1 - prefix.size());
   ASSERT_EQ(std::count(version.begin(), version.end(), '.'), 2) << version;
   ASSERT_EQ(version.find_first_not_of("0123456789."), std::string::npos) << version;
   // The same version as the JSON document carries.

@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "swimfit/ode/cvodes_integrator.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/model/arcs.hpp"
+#include "swimfit/ode/cvodes_integrator.hpp"
 
 namespace swimfit {
 namespace {

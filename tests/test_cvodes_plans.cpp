@@ -9,8 +9,8 @@
 #include <cmath>
 #include <vector>
 
-#include "swimfit/ode/cvodes_integrator.hpp"
 #include "swimfit/control/optimal.hpp"
+#include "swimfit/ode/cvodes_integrator.hpp"
 
 namespace swimfit {
 namespace {
@@ -39,8 +39,8 @@ struct Case {
 
 TEST(CvodesPlans, EveryCandidateAgreesWithTheClosedForms) {
   const CvodesIntegrator cvodes;
-  const std::vector<Case> cases{{0.32, 1.8024826393679267, 176.0}, {0.47, 1.5, 120.0},
-                                {0.25, 2.2, 250.0}};
+  const std::vector<Case> cases{
+      {0.32, 1.8024826393679267, 176.0}, {0.47, 1.5, 120.0}, {0.25, 2.2, 250.0}};
   double worst = 0.0;
   for (const Case& c : cases) {
     const ModelParameters p{c.a, c.b, c.E0};

@@ -7,10 +7,10 @@
 
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/io/records.hpp"
-#include "swimfit/report/report.hpp"
 #include "swimfit/io/spec.hpp"
 #include "swimfit/planning/compare_splits.hpp"
 #include "swimfit/planning/plan_format.hpp"
+#include "swimfit/report/report.hpp"
 
 namespace swimfit {
 namespace {
@@ -40,8 +40,7 @@ TEST(FitSplits, ReportAndJsonCompareRealSplits) {
   const RaceSplitComparison direct =
       CompareSplits(fit.model, records.records[2], "mem.csv", std::nullopt, no_trajectory);
   ASSERT_EQ(direct.rows.size(), 4u);
-  EXPECT_EQ(rec200["splits_comparison"].dump(),
-            SplitComparisonJson(direct, "mem.csv").dump());
+  EXPECT_EQ(rec200["splits_comparison"].dump(), SplitComparisonJson(direct, "mem.csv").dump());
   // The last split is the final time, and the model's final split is T*(200).
   EXPECT_DOUBLE_EQ(direct.rows.back().real_time, 102.0);
   EXPECT_NEAR(direct.rows.back().model_time, fit.record_results[2].predicted_time, 1e-6);

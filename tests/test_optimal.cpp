@@ -7,9 +7,8 @@
 //    long double (one scalar equation in Vc, bisection);
 //  * critical time, collapses of the richer candidates into {1,uc,0}, the
 //    inverse problem (minimum time) and long-race numerics.
-#include <gtest/gtest.h>
-
 #include <ceres/jet.h>
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <chrono>
@@ -34,8 +33,8 @@ const ModelParameters kThird{0.4, 2.2, 250.0};
 
 Structure S(const char* text) { return Structure::Parse(text); }
 
-double Evaluate(const Structure& structure, const std::vector<double>& s,
-                const ModelParameters& p, double tf) {
+double Evaluate(const Structure& structure, const std::vector<double>& s, const ModelParameters& p,
+                double tf) {
   return EvaluateStructure<double>(structure, s.data(), p.a, p.b, p.E0, tf);
 }
 
@@ -441,13 +440,13 @@ TEST(OptimalCriticalTime, FullThrustBelowCriticalTime) {
         for (const auto& arc : c.arcs) {
           if (arc.t_end - arc.t_start < c.collapse_tolerance) continue;
           if (arc.t_start < tf) {
-            EXPECT_GE(arc.u, 1.0 - 1e-9) << c.structure.ToPaperString() << " is "
-                                         << c.effective.ToPaperString();
+            EXPECT_GE(arc.u, 1.0 - 1e-9)
+                << c.structure.ToPaperString() << " is " << c.effective.ToPaperString();
           }
         }
         if (tf <= 0.5 * tc) {
-          EXPECT_EQ(c.effective, one) << c.structure.ToPaperString() << " is "
-                                      << c.effective.ToPaperString();
+          EXPECT_EQ(c.effective, one)
+              << c.structure.ToPaperString() << " is " << c.effective.ToPaperString();
         }
       }
       EXPECT_EQ(opt.best, 0u);
@@ -510,8 +509,7 @@ TEST(OptimalCollapses, RicherCandidatesCollapseIntoCruiseGlide) {
   const Structure cg = S("1,uc,0");
   for (double tf : {48.30, 105.35}) {
     const CandidateSolution reference = SolveCandidate(cg, kPaper, tf);
-    for (const char* text :
-         {"1,uc,1,0", "1,0,uc,0", "1,0,uc,1,0", "1,0,1,uc,0", "1,uc,0,1,uc,0"}) {
+    for (const char* text : {"1,uc,1,0", "1,0,uc,0", "1,0,uc,1,0", "1,0,1,uc,0", "1,uc,0,1,uc,0"}) {
       SCOPED_TRACE(std::string(text) + " at tf = " + std::to_string(tf));
       const CandidateSolution sol = SolveCandidate(S(text), kPaper, tf);
       EXPECT_TRUE(sol.collapsed());

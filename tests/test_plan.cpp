@@ -223,7 +223,8 @@ TEST(PlanCli, Errors) {
                   "<command line>", "--pool must be");
   ExpectUserError(RunCli({"plan", "--fit", fit, "--distance", "110", "--pool", "25m"}), kExitUsage,
                   "<command line>", "whole number of lengths");
-  ExpectUserError(RunCli({"plan", "--distance", "100"}), kExitUsage, "<command line>", "give the model");
+  ExpectUserError(RunCli({"plan", "--distance", "100"}), kExitUsage, "<command line>",
+                  "give the model");
   const std::string bad = WriteTemp("bad.json", "{\n  \"model\": {\n    \"a\": 0.32,\n  oops\n}");
   ExpectUserError(RunCli({"plan", "--fit", bad, "--distance", "100"}), kExitBadSpec, bad + ":4",
                   "not JSON");

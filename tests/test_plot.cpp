@@ -15,12 +15,12 @@
 
 #include "support.hpp"
 #include "swimfit/calibration/calibrate.hpp"
-#include "swimfit/ode/cvodes_integrator.hpp"
 #include "swimfit/control/optimal.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"
 #include "swimfit/model/arcs.hpp"
+#include "swimfit/ode/cvodes_integrator.hpp"
 #include "swimfit/planning/plan.hpp"
 #include "swimfit/planning/simulate.hpp"
 #include "swimfit/plotting/figures.hpp"
@@ -229,8 +229,8 @@ TEST(PlotData, Figure3AgreesWithCvodes) {
     times.push_back(t[i]);
     want.push_back(V[i]);
   }
-  const auto states = CvodesIntegrator().Sample(fit.model.a, fit.model.b, fit.model.E0, pieces,
-                                                times);
+  const auto states =
+      CvodesIntegrator().Sample(fit.model.a, fit.model.b, fit.model.E0, pieces, times);
   ASSERT_EQ(states.size(), times.size());
   for (std::size_t i = 0; i < times.size(); ++i) {
     EXPECT_NEAR(states[i].V, want[i], 1e-8) << "t = " << times[i];
@@ -260,8 +260,7 @@ TEST(PlotData, FitFigureIsTheRecordsAndTheFittedCurve) {
   ASSERT_EQ(ct.size(), 300u);
   ExpectClose(ct.back(), 1.1 * 105.35, "curve end");
   for (std::size_t i = 0; i < ct.size(); i += 23) {
-    ExpectClose(cD[i], SolveCandidate(fit.winner().structure, fit.model, ct[i]).distance,
-                "D*(t)");
+    ExpectClose(cD[i], SolveCandidate(fit.winner().structure, fit.model, ct[i]).distance, "D*(t)");
   }
   for (std::size_t i = 1; i < cD.size(); ++i) EXPECT_GT(cD[i], cD[i - 1]) << "D* increases";
 }

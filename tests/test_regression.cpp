@@ -14,8 +14,8 @@
 
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/io/records.hpp"
-#include "swimfit/report/report.hpp"
 #include "swimfit/io/spec.hpp"
+#include "swimfit/report/report.hpp"
 
 namespace swimfit {
 namespace {

@@ -1,33 +1,32 @@
 // Hostile and careless input, end to end: no input may run a command, crash
 // the tool, or cost the user a file. Each test is one class of defect; the
 // cases inside it are the instances a user or an attacker would try.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/stat.h>
 
-#include <filesystem>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <functional>
-#include <sstream>
-#include <utility>
+#include <filesystem>
 #include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
-
 #include "support.hpp"
-#include "swimfit/core/limits.hpp"
-#include "swimfit/io/spec.hpp"
-#include "swimfit/core/text.hpp"
+#include "swimfit/batch/record_stream.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/input_file.hpp"
+#include "swimfit/core/limits.hpp"
 #include "swimfit/core/output.hpp"
-#include "swimfit/batch/record_stream.hpp"
+#include "swimfit/core/text.hpp"
+#include "swimfit/io/spec.hpp"
 #include "swimfit/plotting/gnuplot.hpp"
 
 namespace swimfit {
@@ -42,8 +41,8 @@ const std::string kRepo = SWIMFIT_SOURCE_DIR;
 std::vector<std::string> Tree(const fs::path& dir) {
   std::vector<std::string> out;
   std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(dir, ec); it != fs::recursive_directory_iterator();
-       it.increment(ec)) {
+  for (auto it = fs::recursive_directory_iterator(dir, ec);
+       it != fs::recursive_directory_iterator(); it.increment(ec)) {
     out.push_back(fs::relative(it->path(), dir).string());
   }
   return out;
@@ -54,12 +53,12 @@ std::vector<std::string> Tree(const fs::path& dir) {
 
 TEST(Utf8, FindsTheFirstIllFormedByte) {
   EXPECT_TRUE(IsValidUtf8("M\xc3\xbcller \xf0\x9d\x84\x9e"));  // ü, U+1D11E
-  EXPECT_EQ(FindInvalidUtf8("M\xfcller"), 1u);                  // Latin-1 ü
-  EXPECT_EQ(FindInvalidUtf8("ab\xc0\xaf"), 2u);                 // overlong '/'
-  EXPECT_EQ(FindInvalidUtf8("\xed\xa0\x80"), 0u);               // a surrogate
-  EXPECT_EQ(FindInvalidUtf8("\xf4\x90\x80\x80"), 0u);           // above U+10FFFF
-  EXPECT_EQ(FindInvalidUtf8("x\xe2\x82"), 1u);                  // truncated
-  EXPECT_EQ(FindInvalidUtf8("\xc4\xbf"), std::string::npos);    // U+013F is valid
+  EXPECT_EQ(FindInvalidUtf8("M\xfcller"), 1u);                 // Latin-1 ü
+  EXPECT_EQ(FindInvalidUtf8("ab\xc0\xaf"), 2u);                // overlong '/'
+  EXPECT_EQ(FindInvalidUtf8("\xed\xa0\x80"), 0u);              // a surrogate
+  EXPECT_EQ(FindInvalidUtf8("\xf4\x90\x80\x80"), 0u);          // above U+10FFFF
+  EXPECT_EQ(FindInvalidUtf8("x\xe2\x82"), 1u);                 // truncated
+  EXPECT_EQ(FindInvalidUtf8("\xc4\xbf"), std::string::npos);   // U+013F is valid
 }
 
 TEST(Utf8, ReplacesEachBadByteAndSaysSo) {
@@ -104,8 +103,8 @@ TEST(GnuplotSafety, StringsAreInertLiterals) {
 }
 
 TEST(GnuplotSafety, TheCheckRejectsEveryWayToRunACommand) {
-  for (const char* bad : {"set title \"`id`\"\n", "print `id`\n", "x = system('id')\n",
-                          "!id\n", "set xrange [0:1]; !id\n", "eval 'print 1'\n", "load 'a.gp'\n",
+  for (const char* bad : {"set title \"`id`\"\n", "print `id`\n", "x = system('id')\n", "!id\n",
+                          "set xrange [0:1]; !id\n", "eval 'print 1'\n", "load 'a.gp'\n",
                           "@macro\n", "set title 'open\n", "set title \"open\n",
                           "# comment \\\nprint 1\n", "call 'x'\n", "shell\n"}) {
     EXPECT_THROW(CheckScriptInert(bad), std::logic_error) << bad;
@@ -161,7 +160,7 @@ TEST(GnuplotSafety, HostileFileNamesRunNothing) {
   int i = 0;
   for (const std::string& name : std::vector<std::string>{
            "fit `touch PWNED`.json", "fit $(touch PWNED).json", "fit system('touch PWNED').json",
-        "fit '\" quotes.json", "fit\nnewline.json", "caf\xc3\xa9 \xfc.json"}) {
+           "fit '\" quotes.json", "fit\nnewline.json", "caf\xc3\xa9 \xfc.json"}) {
     const std::string path = dir.Write(name, fit.out);
     const fs::path figs = dir.path() / ("figs" + std::to_string(i++));
     const RunResult plan =
@@ -180,8 +179,7 @@ TEST(GnuplotSafety, HostileFileNamesRunNothing) {
 const std::string kSydney = "records/sydney2000_men_freestyle_lcm.csv";
 
 TEST(CrashSafety, AFailedCeresSolveIsASolverError) {
-  const RunResult r =
-      RunCli({"fit", "--records", kSydney, "--drag", "0.47", "--residual", "time"});
+  const RunResult r = RunCli({"fit", "--records", kSydney, "--drag", "0.47", "--residual", "time"});
   ExpectUserError(r, kExitSolverFailure, kSydney, "stage 2 for");
   // Ceres' own log lines stay silent: the one message is swimfit's.
   EXPECT_EQ(r.err.find("trust_region"), std::string::npos) << r.err;
@@ -211,9 +209,10 @@ TEST(CrashSafety, GridStepsOutsideTheIntervalAreSpecErrors) {
 
 TEST(CrashSafety, InvalidUtf8BecomesValidJsonAndSaysSo) {
   TempDir dir;
-  const std::string records = dir.Write(
-      "latin1.csv", "distance_m,time,athlete\n50,21.98,M\xfcller\n100,48.30,M\xfcller\n"
-                    "200,1:45.35,M\xfcller\n");
+  const std::string records =
+      dir.Write("latin1.csv",
+                "distance_m,time,athlete\n50,21.98,M\xfcller\n100,48.30,M\xfcller\n"
+                "200,1:45.35,M\xfcller\n");
   const RunResult text = RunCli({"fit", "--records", records});
   EXPECT_EQ(text.exit_code, 0) << Describe(text);
   const RunResult json = RunCli({"fit", "--records", records, "--json"});
@@ -222,9 +221,10 @@ TEST(CrashSafety, InvalidUtf8BecomesValidJsonAndSaysSo) {
   EXPECT_NE(json.out.find("\"invalid_utf8_replaced\": true"), std::string::npos);
   EXPECT_NE(json.out.find("M\xef\xbf\xbdller"), std::string::npos);
   // A batch set id and a failing set's reason, in JSON lines.
-  const std::string batch = dir.Write(
-      "batch.csv", "set,distance_m,time\nM\xfcller,50,21.98\nM\xfcller,100,48.30\n"
-                   "M\xfcller,200,1:45.35\nbad\xff,50,21.98\nbad\xff,100,x\n");
+  const std::string batch =
+      dir.Write("batch.csv",
+                "set,distance_m,time\nM\xfcller,50,21.98\nM\xfcller,100,48.30\n"
+                "M\xfcller,200,1:45.35\nbad\xff,50,21.98\nbad\xff,100,x\n");
   const fs::path out = dir.path() / "out.jsonl";
   const RunResult r = RunCli({"batch", batch, "--format", "jsonl", "--out", out.string()});
   EXPECT_EQ(r.exit_code, kExitBatchFailures) << Describe(r);
@@ -258,8 +258,7 @@ TEST(RangeSafety, ModelParametersOutOfRange) {
            {"plan", "--a", "1e12", "--b", "1.8", "--E0", "100", "--distance", "100"},
            {"simulate", "--a", "1e12", "--b", "1.8", "--E0", "100", "--distance", "100",
             "--strategy", "even"},
-           {"simulate", "--b", "1.8", "--E0", "1e-300", "--distance", "100", "--strategy",
-            "even"},
+           {"simulate", "--b", "1.8", "--E0", "1e-300", "--distance", "100", "--strategy", "even"},
            {"plan", "--b", "1e9", "--E0", "100", "--distance", "100"},
            {"plan", "--b", "1.8", "--E0", "100", "--distance", "1e8"},
            {"simulate", "--b", "1.8", "--E0", "100", "--distance", "1e9", "--strategy", "even"},
@@ -303,9 +302,9 @@ TEST(RangeSafety, LongRacesAreBoundedWork) {
 
 TEST(RangeSafety, StructuresHaveAtMostEightArcs) {
   TempDir dir;
-  const std::string spec = dir.Write(
-      "s.toml", "records = \"" + kRepo + "/" + kSydney +
-                    "\"\n[stage2]\ncandidates = [\"1,0,1,0,1,0,1,0,1,0,1,0,1,0,1,0\"]\n");
+  const std::string spec =
+      dir.Write("s.toml", "records = \"" + kRepo + "/" + kSydney +
+                              "\"\n[stage2]\ncandidates = [\"1,0,1,0,1,0,1,0,1,0,1,0,1,0,1,0\"]\n");
   ExpectUserError(RunCli({"fit", spec}), kExitBadSpec, spec + ":3", "at most 8");
 }
 
@@ -338,8 +337,8 @@ TEST(OutputSafety, NoCommandOverwritesAnInput) {
   ExpectUserError(r, kExitOutput, plan_csv, "input");
   EXPECT_EQ(ReadFile(plan_csv), json.out);
   const std::string profile = dir.Write("profile.csv", "t,u\n0,1\n");
-  r = RunCli({"simulate", "--b", "1.8", "--E0", "100", "--distance", "50", "--strategy",
-              "profile", "--profile", profile, "--csv", profile});
+  r = RunCli({"simulate", "--b", "1.8", "--E0", "100", "--distance", "50", "--strategy", "profile",
+              "--profile", profile, "--csv", profile});
   ExpectUserError(r, kExitOutput, profile, "input");
   EXPECT_EQ(ReadFile(profile), "t,u\n0,1\n");
   // Nothing else was created.
@@ -374,12 +373,12 @@ TEST(OutputSafety, WriteErrorsOnStdoutAreOutputErrors) {
   if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full here";
   for (const std::string& args : std::vector<std::string>{
            "fit fits/wang2006.toml", "fit fits/wang2006.toml --json",
-        "plan --b 1.8 --E0 100 --distance 100", "plan --b 1.8 --E0 100 --distance 100 --json",
-        "simulate --b 1.8 --E0 100 --distance 100 --strategy even", "check fits/wang2006.toml",
-        "synthesize 10", "batch " + kSydney}) {
+           "plan --b 1.8 --E0 100 --distance 100", "plan --b 1.8 --E0 100 --distance 100 --json",
+           "simulate --b 1.8 --E0 100 --distance 100 --strategy even", "check fits/wang2006.toml",
+           "synthesize 10", "batch " + kSydney}) {
     // The inner redirection wins over RunShell's capture of stdout.
-    const RunResult r =
-        RunShell("cd " + Quote(kRepo) + " && { " + Quote(SWIMFIT_CLI) + " " + args + " > /dev/full; }");
+    const RunResult r = RunShell("cd " + Quote(kRepo) + " && { " + Quote(SWIMFIT_CLI) + " " + args +
+                                 " > /dev/full; }");
     EXPECT_EQ(r.exit_code, kExitOutput) << args << "\n" << Describe(r);
     EXPECT_NE(r.err.find("<stdout>"), std::string::npos) << r.err;
   }
@@ -448,13 +447,12 @@ TEST(OutputSafety, AnInterruptLeavesNoTemporaryAndNoChild) {
   // fit before it): SIGTERM kills the child and removes every temporary.
   const std::string gnuplot = WriteSlowGnuplot(dir);
   const fs::path figs = dir.path() / "figs";
-  const RunResult r = RunShell("cd " + Quote(kRepo) + " && (SWIMFIT_GNUPLOT=" + Quote(gnuplot) +
-                               " " + Quote(SWIMFIT_CLI) + " plot fits/wang2006.toml --out " +
-                               Quote(figs.string()) +
-                               " & p=$!; for i in $(seq 1200); do [ -s " +
-                               Quote((dir.path() / "pids").string()) +
-                               " ] && break; sleep 0.05; done; sleep 0.2; kill -TERM $p; wait $p; "
-                               "echo $?)");
+  const RunResult r =
+      RunShell("cd " + Quote(kRepo) + " && (SWIMFIT_GNUPLOT=" + Quote(gnuplot) + " " +
+               Quote(SWIMFIT_CLI) + " plot fits/wang2006.toml --out " + Quote(figs.string()) +
+               " & p=$!; for i in $(seq 1200); do [ -s " + Quote((dir.path() / "pids").string()) +
+               " ] && break; sleep 0.05; done; sleep 0.2; kill -TERM $p; wait $p; "
+               "echo $?)");
   EXPECT_EQ(r.out, "143\n") << Describe(r);  // 128 + SIGTERM: died by the signal
   EXPECT_TRUE(Tree(figs).empty()) << ::testing::PrintToString(Tree(figs));
   std::istringstream pids(ReadFile(dir.path() / "pids"));
@@ -472,7 +470,8 @@ TEST(OutputSafety, AnInterruptLeavesNoTemporaryAndNoChild) {
                                " 2>/dev/null & p=$!; sleep 0.5; kill -INT $p; wait $p; echo $?)");
   EXPECT_EQ(b.out, "130\n") << Describe(b);
   EXPECT_EQ(ReadFile(out), "old result\n");
-  EXPECT_EQ(Tree(out.parent_path()).size(), 1u) << ::testing::PrintToString(Tree(out.parent_path()));
+  EXPECT_EQ(Tree(out.parent_path()).size(), 1u)
+      << ::testing::PrintToString(Tree(out.parent_path()));
 }
 
 TEST(OutputSafety, SynthesizeWritesAtomically) {
@@ -530,15 +529,17 @@ TEST(ReaderSafety, RecordFileDefects) {
   const auto file = [&](const std::string& name, const std::string& text) {
     return dir.Write(name, text);
   };
-  const std::string empty_split = file(
-      "splits.csv", "distance_m,time,splits\n50,21.98,\n100,48.30,\n200,1:42.00,24.23;;1:16.30;1:42.00\n");
+  const std::string empty_split =
+      file("splits.csv",
+           "distance_m,time,splits\n50,21.98,\n100,48.30,\n200,1:42.00,24.23;;1:16.30;1:42.00\n");
   ExpectUserError(RunCli({"fit", "--records", empty_split}), kExitBadRecords, empty_split + ":4",
                   "split 2 is empty");
   const std::string quote =
       file("quote.csv", "distance_m,time,athlete\n50,21.98,\"Hall\n100,48.30,x\n200,1:45.35,x\n");
   ExpectUserError(RunCli({"fit", "--records", quote}), kExitBadRecords, quote + ":2",
                   "not closed on this line");
-  const std::string yd = file("yd.csv", "distance_yd,time,pool,splits\n200,1:42.00,LCM,50.0;1:42.00\n");
+  const std::string yd =
+      file("yd.csv", "distance_yd,time,pool,splits\n200,1:42.00,LCM,50.0;1:42.00\n");
   ExpectUserError(RunCli({"fit", "--records", yd}), kExitBadRecords, yd + ":2",
                   "measured in metres");
   ExpectUserError(RunCli({"plan", "--b", "1.8", "--E0", "100", "--compare-splits", yd}),
@@ -549,28 +550,31 @@ TEST(ReaderSafety, RecordFileDefects) {
   ExpectUserError(RunCli({"fit", toml}), kExitBadSpec, toml + ":1",
                   "non-ASCII character outside a string or comment");
   // Inside strings (all four kinds) and comments they are text.
-  const std::string fine = file(
-      "fine.toml", "# Gr\xc3\xbc\xc3\x9f" "e \xe2\x80\x94 comment\nrecords = \"" + kRepo + "/" +
-                       kSydney + "\"\ndescription = \"caf\xc3\xa9 \\\" \xc4\xbf\"\nname = 'M\xc3\xbcller'\n"
-                       "[model]\na_source = \"\"\"\xe2\x80\x94\"\"\"\"\n");
+  const std::string fine =
+      file("fine.toml",
+           "# Gr\xc3\xbc\xc3\x9f"
+           "e \xe2\x80\x94 comment\nrecords = \"" +
+               kRepo + "/" + kSydney +
+               "\"\ndescription = \"caf\xc3\xa9 \\\" \xc4\xbf\"\nname = 'M\xc3\xbcller'\n"
+               "[model]\na_source = \"\"\"\xe2\x80\x94\"\"\"\"\n");
   const RunResult ok = RunCli({"fit", fine});
   EXPECT_EQ(ok.exit_code, 0) << Describe(ok);
   const std::string after = file("after.toml", "name = \"a\" \xe2\x80\x83\n");  // an em space
   ExpectUserError(RunCli({"fit", after}), kExitBadSpec, after + ":1", "non-ASCII character");
   // What libFuzzer found reaching toml++'s undefined behaviour: a quote in a
   // bare value, a backslash before a non-ASCII character, blanks between.
-  for (const std::string& text : {std::string("a=1\"\xc2\xa7\n"), std::string("a=1'\xc2\xa7\n"),
-                                  std::string("s = \"\"\"\\\xc3\xa9\"\"\"\n"),
-                                  std::string("s = \"\"\"\\ \xc3\xa9\"\"\"\n"),
-                                  std::string("s = \"\xc3\xa9\\")}) {
+  for (const std::string& text :
+       {std::string("a=1\"\xc2\xa7\n"), std::string("a=1'\xc2\xa7\n"),
+        std::string("s = \"\"\"\\\xc3\xa9\"\"\"\n"), std::string("s = \"\"\"\\ \xc3\xa9\"\"\"\n"),
+        std::string("s = \"\xc3\xa9\\")}) {
     const std::string path = file("ub.toml", text);
     const RunResult r = RunCli({"fit", path});
     EXPECT_EQ(r.exit_code, kExitBadSpec) << ::testing::PrintToString(text) << Describe(r);
   }
   // A line-ending backslash before a non-ASCII character is a TOML string.
-  const std::string trimmed = file(
-      "trim.toml", "records = \"" + kRepo + "/" + kSydney +
-                       "\"\ndescription = \"\"\"Gro\\\n  \xc3\x9f\"\"\"\n");
+  const std::string trimmed =
+      file("trim.toml", "records = \"" + kRepo + "/" + kSydney +
+                            "\"\ndescription = \"\"\"Gro\\\n  \xc3\x9f\"\"\"\n");
   const RunResult t = RunCli({"fit", trimmed});
   EXPECT_EQ(t.exit_code, 0) << Describe(t);
   EXPECT_NE(t.out.find("Gro\xc3\x9f"), std::string::npos) << t.out.substr(0, 400);
@@ -580,11 +584,11 @@ TEST(ReaderSafety, RecordFileDefects) {
 
 TEST(ReaderSafety, NonAsciiSpecTextKeepsItsMeaning) {
   TempDir dir;
-  const std::string spec = dir.Write(
-      "s.toml", "# \xc3\xa9t\xc3\xa9 'not a string\nrecords = '" + kRepo + "/" + kSydney +
-                    "'\nname = 'M\xc3\xbcller \\ \"x\" \xf0\x9f\x8f\x8a'\n"
-                    "description = '''line \xc2\xa7\nC:\\path''''\n"
-                    "[model]\na_source = \"caf\xc3\xa9 \\t \\u00e9\"\n");
+  const std::string spec =
+      dir.Write("s.toml", "# \xc3\xa9t\xc3\xa9 'not a string\nrecords = '" + kRepo + "/" + kSydney +
+                              "'\nname = 'M\xc3\xbcller \\ \"x\" \xf0\x9f\x8f\x8a'\n"
+                              "description = '''line \xc2\xa7\nC:\\path''''\n"
+                              "[model]\na_source = \"caf\xc3\xa9 \\t \\u00e9\"\n");
   const FitSpec s = ReadSpec(spec);
   EXPECT_EQ(s.name, "M\xc3\xbcller \\ \"x\" \xf0\x9f\x8f\x8a");
   EXPECT_EQ(s.description, "line \xc2\xa7\nC:\\path'");
@@ -599,12 +603,12 @@ TEST(ReaderSafety, ProfilesReadLikeRecordFiles) {
   };
   for (const std::string& good : std::vector<std::string>{
            std::string("\xEF\xBB\xBFt,u\n0,1\n"), std::string("t,u\r0,1\r"),
-        std::string("\"t\",\"u\"\n0,1\n"), std::string("# pacing\nt,u\r\n0,1\r\n10,0.9\r\n")}) {
+           std::string("\"t\",\"u\"\n0,1\n"), std::string("# pacing\nt,u\r\n0,1\r\n10,0.9\r\n")}) {
     const RunResult r = simulate(good);
     EXPECT_EQ(r.exit_code, 0) << ::testing::PrintToString(good) << Describe(r);
   }
-  for (const std::string bad : {"t,u\n0x0,1\n", "t,u\n0,inf\n", "t,u\n0,1\n10,nan\n",
-                                 "t,u\n0,+1\n", "t,u\n0,\"1\n"}) {
+  for (const std::string bad :
+       {"t,u\n0x0,1\n", "t,u\n0,inf\n", "t,u\n0,1\n10,nan\n", "t,u\n0,+1\n", "t,u\n0,\"1\n"}) {
     const RunResult r = simulate(bad);
     EXPECT_EQ(r.exit_code, kExitBadProfile) << ::testing::PrintToString(bad) << Describe(r);
   }
@@ -672,7 +676,8 @@ TEST(BatchSafety, BatchSpecNeedsNoRecordsFile) {
 TEST(CheckSafety, BadSpecsAreSpecErrorsAndTheRestIsChecked) {
   TempDir dir;
   const std::string records = "records = \"" + kRepo + "/" + kSydney + "\"\n";
-  const std::string typo = dir.Write("typo.toml", records + "[expected]\nEO = { value = 176, tolerance = 1 }\n");
+  const std::string typo =
+      dir.Write("typo.toml", records + "[expected]\nEO = { value = 176, tolerance = 1 }\n");
   const std::string none = dir.Write("none.toml", records);
   RunResult r = RunCli({"check", typo});
   EXPECT_EQ(r.exit_code, kExitBadSpec) << Describe(r);
@@ -733,7 +738,8 @@ TEST_P(PropertySafety, EveryCommandEndsWellOverTheRaceDistances) {
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       EXPECT_TRUE(r.exit_code == 0 || r.exit_code == kExitUsage || r.exit_code == kExitBadProfile)
-          << args << "\n" << Describe(r);
+          << args << "\n"
+          << Describe(r);
       EXPECT_LT(seconds, 30.0) << args;  // a hang, not a speed target
       if (r.exit_code != 0) continue;
       if (command.find("--json") != std::string::npos) {
@@ -755,7 +761,8 @@ TEST(PropertySafetyFit, FitOverTheDragRange) {
           RunCli({"fit", "--records", kSydney, "--drag", a, "--residual", residual, "--json"});
       EXPECT_TRUE(r.exit_code == 0 || r.exit_code == kExitSolverFailure ||
                   r.exit_code == kExitInfeasible)
-          << a << " " << residual << "\n" << Describe(r);
+          << a << " " << residual << "\n"
+          << Describe(r);
       if (r.exit_code == 0) {
         EXPECT_TRUE(nlohmann::json::accept(r.out));
       }
@@ -882,7 +889,8 @@ TEST_F(OutputTest, ASetChangesTogetherOrNotAtAll) {
   fs::create_directory(dir_ / "zz" / "occupied");
   EXPECT_THROW(set.Commit(), Error);
   EXPECT_EQ(ReadFile(dir_ / "report.txt"), "old report");
-  EXPECT_EQ(Files().size(), 4u) << "temporaries or backups left: " << ::testing::PrintToString(Files());
+  EXPECT_EQ(Files().size(), 4u) << "temporaries or backups left: "
+                                << ::testing::PrintToString(Files());
 }
 
 TEST_F(OutputTest, TemporariesAreUniquePerWriter) {

@@ -256,12 +256,15 @@ TEST_F(SpecTest, WrongTypes) {
 }
 
 TEST_F(SpecTest, BadValues) {
-  ExpectSpecError(std::string(kRecords) + "[model]\na = 0\n", 3, "model.a = 0 is outside the valid range of the drag coefficient a, [0.01, 2] 1/m");
+  ExpectSpecError(
+      std::string(kRecords) + "[model]\na = 0\n", 3,
+      "model.a = 0 is outside the valid range of the drag coefficient a, [0.01, 2] 1/m");
   ExpectSpecError(std::string(kRecords) + "[model]\na = -0.32\n", 3, "is outside the valid range");
   ExpectSpecError(std::string(kRecords) + "[model]\na = nan\n", 3, "must be finite");
   ExpectSpecError(std::string(kRecords) + "[model]\na = inf\n", 3, "must be finite");
-  ExpectSpecError(std::string(kRecords) + "[stage1]\ndistances = [-50]\n", 3,
-                  "stage1.distances element 1 = -50 is outside the valid range of the race distance");
+  ExpectSpecError(
+      std::string(kRecords) + "[stage1]\ndistances = [-50]\n", 3,
+      "stage1.distances element 1 = -50 is outside the valid range of the race distance");
   ExpectSpecError(std::string(kRecords) + "[stage2]\ngrid_step = 0\n", 3,
                   "stage2.grid_step = 0 is outside the valid range");
   ExpectSpecError(std::string(kRecords) + "[report]\nplan_times = [48.3, -1]\n", 3,
@@ -305,7 +308,6 @@ TEST_F(SpecTest, RecordsFile) {
   ExpectSpecError("records = \"\"\n", 1, "'records' is empty");
   ExpectSpecError("records = 5\n", 1, "'records' must be a string");
 }
-
 
 }  // namespace
 }  // namespace swimfit

@@ -6,20 +6,19 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "support.hpp"
 #include "swimfit/control/structure.hpp"
 #include "swimfit/core/error.hpp"
+#include "swimfit/core/random.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"
 #include "swimfit/uncertainty/drag_sweep.hpp"
 #include "swimfit/uncertainty/monte_carlo.hpp"
-#include "swimfit/core/random.hpp"
 
 namespace swimfit {
 namespace {
@@ -70,7 +69,7 @@ TEST(Summarize, PercentilesByLinearInterpolation) {
   EXPECT_EQ(d.n, 101u);
   EXPECT_DOUBLE_EQ(d.mean, 51.0);
   EXPECT_DOUBLE_EQ(d.p50, 51.0);
-  EXPECT_DOUBLE_EQ(d.p2_5, 3.5);    // 0.025*100 = 2.5 -> between 3 and 4
+  EXPECT_DOUBLE_EQ(d.p2_5, 3.5);  // 0.025*100 = 2.5 -> between 3 and 4
   EXPECT_DOUBLE_EQ(d.p97_5, 98.5);
   EXPECT_NEAR(d.std, std::sqrt(101.0 * 102.0 / 12.0), 1e-9);  // n(n+1)/12 for 1..n
   EXPECT_TRUE(std::isnan(Summarize({}).p50));

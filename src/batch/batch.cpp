@@ -1,5 +1,9 @@
 #include "swimfit/batch/batch.hpp"
 
+#include <fmt/format.h>
+#include <tbb/parallel_pipeline.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
@@ -7,14 +11,10 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
-#include <tbb/parallel_pipeline.h>
-#include <tbb/task_arena.h>
 
-#include "swimfit/core/json.hpp"
 #include "swimfit/core/error.hpp"
+#include "swimfit/core/json.hpp"
 #include "swimfit/core/parallel.hpp"
 
 namespace swimfit {
@@ -55,7 +55,9 @@ std::vector<double> Map(const std::vector<Distribution>& ds, F f) {
   return out;
 }
 
-nlohmann::json Number(double x) { return std::isnan(x) ? nlohmann::json(nullptr) : nlohmann::json(x); }
+nlohmann::json Number(double x) {
+  return std::isnan(x) ? nlohmann::json(nullptr) : nlohmann::json(x);
+}
 
 }  // namespace
 
@@ -110,14 +112,20 @@ std::string FormatOutcome(const SetOutcome& o, const BatchOptions& options) {
     nlohmann::json recs = nlohmann::json::array();
     for (std::size_t i = 0; i < o.distances.size(); ++i) {
       nlohmann::json r = {{"distance_m", o.distances[i]}, {"time_s", o.times[i]}};
-      if (o.ok && i < f.predicted_times.size()) r["predicted_time_s"] = Number(f.predicted_times[i]);
+      if (o.ok && i < f.predicted_times.size())
+        r["predicted_time_s"] = Number(f.predicted_times[i]);
       recs.push_back(r);
     }
     j["records"] = recs;
     if (o.ok) {
-      j.update({{"b", f.b}, {"Ve", f.Ve}, {"r", f.r}, {"E0", f.E0},
-                {"E0_interval", {f.E0_lo, f.E0_hi}}, {"E0_on_bound", f.E0_on_bound},
-                {"structure", f.structure}, {"cost", f.cost},
+      j.update({{"b", f.b},
+                {"Ve", f.Ve},
+                {"r", f.r},
+                {"E0", f.E0},
+                {"E0_interval", {f.E0_lo, f.E0_hi}},
+                {"E0_on_bound", f.E0_on_bound},
+                {"structure", f.structure},
+                {"cost", f.cost},
                 {"critical_time", f.critical_time}});
       if (o.monte_carlo) j["monte_carlo"] = nlohmann::json::parse(MonteCarloJson(*o.monte_carlo));
     } else {
@@ -193,15 +201,15 @@ BatchSummary RunBatch(RecordSetStream& input, const BatchOptions& options, std::
   const auto write_failed = [&] {
     const int err = errno;
     throw Error(ErrorKind::kOutput, out == stdout ? "<stdout>" : "", 0,
-                     std::string("cannot write the batch output") +
-                         (err ? std::string(": ") + std::strerror(err) : ""));
+                std::string("cannot write the batch output") +
+                    (err ? std::string(": ") + std::strerror(err) : ""));
   };
   const auto write = [&](const std::string& text) {
     if (std::fwrite(text.data(), 1, text.size(), out) != text.size()) write_failed();
   };
 
-  BatchSummary summary;  // fitted and failed: touched by the writing stage only
-  std::size_t read_sets = 0;  // touched by the reading stage only
+  BatchSummary summary;               // fitted and failed: touched by the writing stage only
+  std::size_t read_sets = 0;          // touched by the reading stage only
   std::atomic<double> fraction{0.0};  // of the input read, for progress
   write(BatchHeader(options));
   // An ordered pipeline: read a chunk of sets, fit its sets (in parallel
@@ -249,8 +257,7 @@ BatchSummary RunBatch(RecordSetStream& input, const BatchOptions& options, std::
         4 * static_cast<std::size_t>(workers),
         tbb::make_filter<void, Chunk>(tbb::filter_mode::serial_in_order, read) &
             tbb::make_filter<Chunk, std::shared_ptr<Rows>>(tbb::filter_mode::parallel, fit) &
-            tbb::make_filter<std::shared_ptr<Rows>, void>(tbb::filter_mode::serial_in_order,
-                                                          emit));
+            tbb::make_filter<std::shared_ptr<Rows>, void>(tbb::filter_mode::serial_in_order, emit));
   });
   if (std::fflush(out) != 0) write_failed();
   summary.read = read_sets;

@@ -1,5 +1,6 @@
 #include "swimfit/batch/record_stream.hpp"
 
+#include <fmt/format.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -11,8 +12,6 @@
 #include <optional>
 #include <string_view>
 #include <utility>
-
-#include <fmt/format.h>
 
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/input_file.hpp"
@@ -171,8 +170,7 @@ class FileSource final : public RecordSetStream::Source {
 
   void AddRow(const CsvRow& row, std::deque<BatchItem>* ready) {
     ++data_rows_;
-    const std::string set =
-        parser_->has_set_column() ? parser_->SetOf(row) : FileName(path_);
+    const std::string set = parser_->has_set_column() ? parser_->SetOf(row) : FileName(path_);
     if (!open_ || set != id_) {
       if (open_) Close(ready);
       Open(set, row.line);

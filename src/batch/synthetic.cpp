@@ -1,5 +1,7 @@
 #include "swimfit/batch/synthetic.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -7,8 +9,6 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "swimfit/control/structure.hpp"
 #include "swimfit/core/error.hpp"
@@ -55,7 +55,7 @@ SyntheticSet MakeSyntheticSet(const SyntheticOptions& o, std::size_t index) {
     const double t = MinimumTime(CruiseGlide(), s.truth, d);
     if (!std::isfinite(t)) {
       throw Error(ErrorKind::kUsage, "", 0,
-                       fmt::format("--distances: {:g} m is out of the model's reach", d));
+                  fmt::format("--distances: {:g} m is out of the model's reach", d));
     }
     s.exact_times.push_back(t);
     Record r;

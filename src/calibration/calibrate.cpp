@@ -1,11 +1,11 @@
 #include "swimfit/calibration/calibrate.hpp"
 
+#include <ceres/ceres.h>
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
-
-#include <ceres/ceres.h>
-#include <fmt/format.h>
 
 #include "swimfit/calibration/residuals.hpp"
 #include "swimfit/core/error.hpp"
@@ -73,8 +73,8 @@ void AddUncertainty(ceres::Problem& problem, double* x, int residual_count, doub
   covariance.GetCovarianceBlock(x, x, &c);
   const double sigma2 = 2.0 * cost / dof;
   fitted.standard_error = std::sqrt(c * sigma2);
-  fitted.uncertainty_note = fmt::format("from the residual scatter, {} degree{} of freedom", dof,
-                                        dof == 1 ? "" : "s");
+  fitted.uncertainty_note =
+      fmt::format("from the residual scatter, {} degree{} of freedom", dof, dof == 1 ? "" : "s");
 }
 
 void MarkBounds(double lo, double hi, FittedValue& fitted) {
@@ -83,9 +83,7 @@ void MarkBounds(double lo, double hi, FittedValue& fitted) {
   fitted.on_upper_bound = hi - fitted.value <= tol;
 }
 
-double FullThrustDistance(double a, double b, double t) {
-  return FullThrust(a, b, 0.0, t).D;
-}
+double FullThrustDistance(double a, double b, double t) { return FullThrust(a, b, 0.0, t).D; }
 
 std::vector<Record> Select(const RecordSet& records, const std::vector<double>& distances,
                            const std::string& stage, const std::string& spec_path) {
@@ -93,9 +91,9 @@ std::vector<Record> Select(const RecordSet& records, const std::vector<double>& 
   for (double d : distances) {
     const Record* r = records.Find(d);
     if (!r) {
-      throw Error(ErrorKind::kSpec, spec_path, 0,
-                       fmt::format("{} asks for a {:g} m record, but {} has none", stage, d,
-                                   records.path));
+      throw Error(
+          ErrorKind::kSpec, spec_path, 0,
+          fmt::format("{} asks for a {:g} m record, but {} has none", stage, d, records.path));
     }
     out.push_back(*r);
   }
@@ -137,7 +135,7 @@ std::pair<double, double> FeasibleEnergyInterval(double a, double b,
 struct Stages {
   std::vector<double> stage1, stage2;  // distances (m), stage 2 in ascending order
   std::vector<Record> sprint, longer;  // their records
-  std::string file;  // the file that errors about the stages name
+  std::string file;                    // the file that errors about the stages name
   int StageOf(double d) const {
     if (std::find(stage1.begin(), stage1.end(), d) != stage1.end()) return 1;
     if (std::find(stage2.begin(), stage2.end(), d) != stage2.end()) return 2;
@@ -151,18 +149,18 @@ struct Stages {
 Stages AssignStages(const FitSpec& spec, const RecordSet& records) {
   if (records.records.size() < 2) {
     throw Error(ErrorKind::kRecords, records.path, 0,
-                     fmt::format("{} record{} found; the calibration needs a sprint record for "
-                                 "stage 1 and at least one longer record for stage 2",
-                                 records.records.size(), records.records.size() == 1 ? "" : "s"));
+                fmt::format("{} record{} found; the calibration needs a sprint record for "
+                            "stage 1 and at least one longer record for stage 2",
+                            records.records.size(), records.records.size() == 1 ? "" : "s"));
   }
   // One record set per fit: a file with several (a `set` column naming more
   // than one) is a batch file, and mixing sets would fit nonsense.
   for (const auto& r : records.records) {
     if (r.set != records.records.front().set) {
       throw Error(ErrorKind::kRecords, records.path, r.line,
-                       fmt::format("the file holds more than one record set ('{}' and '{}' in "
-                                   "the set column); a fit takes one set",
-                                   records.records.front().set, r.set));
+                  fmt::format("the file holds more than one record set ('{}' and '{}' in "
+                              "the set column); a fit takes one set",
+                              records.records.front().set, r.set));
     }
   }
   Stages s;
@@ -184,7 +182,7 @@ Stages AssignStages(const FitSpec& spec, const RecordSet& records) {
   s.longer = Select(records, s.stage2, "[stage2]", s.file);
   if (s.longer.empty()) {
     throw Error(ErrorKind::kRecords, records.path, 0,
-                     "no record left for stage 2: it needs a record longer than the sprint");
+                "no record left for stage 2: it needs a record longer than the sprint");
   }
   double longest_sprint = 0.0;
   for (const auto& r : s.sprint) longest_sprint = std::max(longest_sprint, r.distance_m);
@@ -208,8 +206,8 @@ void FitCandidates(const std::vector<Structure>& candidates, const std::vector<R
                    const std::string& records_path, FitResult& out) {
   const ResidualKind kind = out.spec.residual;
   for (const auto& structure : candidates) {
-    out.candidates.push_back(FitEnergy(structure, out.model, longer, kind, out.E0_interval,
-                                       options, standard_errors));
+    out.candidates.push_back(
+        FitEnergy(structure, out.model, longer, kind, out.E0_interval, options, standard_errors));
     const CandidateFit& fit = out.candidates.back();
     if (!fit.status.usable) {
       // The time residual has no value where a record's distance is out of
@@ -220,8 +218,8 @@ void FitCandidates(const std::vector<Structure>& candidates, const std::vector<R
                 "record's distance leaves the residual undefined; try the relative residual)"
               : "";
       throw Error(ErrorKind::kSolver, records_path, 0,
-                       fmt::format("stage 2 for {} failed: {}{}", structure.ToPaperString(),
-                                   fit.status.message, why));
+                  fmt::format("stage 2 for {} failed: {}{}", structure.ToPaperString(),
+                              fit.status.message, why));
     }
     if (fit.cost < out.candidates[out.best].cost * (1.0 - 1e-9)) {
       out.best = out.candidates.size() - 1;
@@ -253,8 +251,7 @@ Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind
   ceres::Problem problem;
   for (const auto& r : sprint) {
     out.distances.push_back(r.distance_m);
-    problem.AddResidualBlock(SprintResidual::Create(a, r.distance_m, r.time_s, kind), nullptr,
-                             &b);
+    problem.AddResidualBlock(SprintResidual::Create(a, r.distance_m, r.time_s, kind), nullptr, &b);
   }
   problem.SetParameterLowerBound(&b, 0, 1e-9);
   ceres::Solver::Summary summary;
@@ -335,15 +332,15 @@ GridFit FitEnergyOnGrid(const std::vector<Structure>& candidates, const ModelPar
   const double points = last_d - first_d + 1.0;
   if (!(step > 0.0) || !(points >= 1.0)) {
     throw Error(ErrorKind::kSpec, spec_path, 0,
-                     fmt::format("stage2.grid_step = {:g} J/kg leaves no grid point in the "
-                                 "feasible E0 interval ({:.4f}, {:.4f}): use a smaller step",
-                                 step, interval.first, interval.second));
+                fmt::format("stage2.grid_step = {:g} J/kg leaves no grid point in the "
+                            "feasible E0 interval ({:.4f}, {:.4f}): use a smaller step",
+                            step, interval.first, interval.second));
   }
   if (points > static_cast<double>(kMaxGridPoints)) {
     throw Error(ErrorKind::kSpec, spec_path, 0,
-                     fmt::format("stage2.grid_step = {:g} J/kg makes {:.3g} grid points over the "
-                                 "feasible E0 interval ({:.4f}, {:.4f}); the limit is {}",
-                                 step, points, interval.first, interval.second, kMaxGridPoints));
+                fmt::format("stage2.grid_step = {:g} J/kg makes {:.3g} grid points over the "
+                            "feasible E0 interval ({:.4f}, {:.4f}); the limit is {}",
+                            step, points, interval.first, interval.second, kMaxGridPoints));
   }
   const long first = static_cast<long>(first_d);
   const long last = static_cast<long>(last_d);
@@ -377,8 +374,9 @@ GridFit FitEnergyOnGrid(const std::vector<Structure>& candidates, const ModelPar
       }
       bool confirmed = true;
       for (std::size_t i = 0; i < residuals.size(); ++i) {
-        confirmed = confirmed && std::abs(best_residuals[i] - residuals[i]->GlobalResidual(
-                                                                 best_E0)) <= kConfirmTolerance;
+        confirmed =
+            confirmed && std::abs(best_residuals[i] - residuals[i]->GlobalResidual(best_E0)) <=
+                             kConfirmTolerance;
       }
       if (confirmed || !continuation) break;
     }
@@ -406,7 +404,7 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
   out.stage1 = FitSprint(spec.a, stages.sprint, spec.residual, full);
   if (!out.stage1.status.usable) {
     throw Error(ErrorKind::kSolver, records.path, 0,
-                     "stage 1 (b from the sprint record) failed: " + out.stage1.status.message);
+                "stage 1 (b from the sprint record) failed: " + out.stage1.status.message);
   }
   out.model.a = spec.a;
   out.model.b = out.stage1.b.value;
@@ -426,8 +424,8 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
   const std::vector<Structure>& candidates = CandidatesOf(spec);
   FitCandidates(candidates, stages.longer, full, options, records.path, out);
   if (full && spec.grid_step) {
-    out.grid = FitEnergyOnGrid(candidates, out.model, stages.longer, spec.residual,
-                               out.E0_interval, *spec.grid_step, options, stages.file);
+    out.grid = FitEnergyOnGrid(candidates, out.model, stages.longer, spec.residual, out.E0_interval,
+                               *spec.grid_step, options, stages.file);
   }
   out.model.E0 = out.winner().E0.value;
   out.critical_time = CriticalTime(out.model);

@@ -1,5 +1,6 @@
 // `swimfit batch`: calibrate every record set of a batch file or directory,
 // and `swimfit synthesize`: write a batch file generated from the model.
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -11,18 +12,16 @@
 #include <thread>
 #include <vector>
 
-#include <fmt/format.h>
-
 #include "commands.hpp"
 #include "model_source.hpp"
 #include "swimfit/batch/batch.hpp"
 #include "swimfit/batch/record_stream.hpp"
 #include "swimfit/batch/synthetic.hpp"
-#include "swimfit/io/residual_kind.hpp"
 #include "swimfit/control/structure.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/output.hpp"
 #include "swimfit/core/text.hpp"
+#include "swimfit/io/residual_kind.hpp"
 #include "swimfit/io/spec.hpp"
 #include "uncertainty_options.hpp"
 
@@ -69,15 +68,16 @@ std::vector<Structure> ParseCandidates(const std::string& text) {
 
 BatchOptions MakeOptions(const BatchCliOptions& o) {
   BatchOptions b;
-  b.spec = o.spec_path.empty() ? DefaultSpec(o.input)
-                               : ReadSpec(o.spec_path, /*check_records=*/false);
+  b.spec =
+      o.spec_path.empty() ? DefaultSpec(o.input) : ReadSpec(o.spec_path, /*check_records=*/false);
   if (o.drag) {
     RequireInRange(kDragRange, *o.drag, "--drag");
     b.spec.a = *o.drag;
   }
   if (!o.residual.empty()) {
     const auto kind = ParseResidualKind(o.residual);
-    if (!kind) throw Usage("--residual must be relative, absolute or time, not '" + o.residual + "'");
+    if (!kind)
+      throw Usage("--residual must be relative, absolute or time, not '" + o.residual + "'");
     b.spec.residual = *kind;
   }
   if (!o.candidates.empty()) {
@@ -231,8 +231,7 @@ Command AddSynthesizeCommand(CLI::App& app) {
   cmd->add_option("sets", o->sets, "number of record sets")->required();
   cmd->add_option("--seed", o->seed, "seed of the parameter draws, default 1");
   cmd->add_option("--noise", o->noise, "uniform time noise +-this (s), default 0");
-  cmd->add_option("--distances", o->distances, "distances (m), default 50 100 200")
-      ->delimiter(',');
+  cmd->add_option("--distances", o->distances, "distances (m), default 50 100 200")->delimiter(',');
   cmd->add_option("--drag", o->a, "drag coefficient a (1/m), default 0.32");
   cmd->add_option("--out", o->out, "write to this file instead of stdout");
   return {cmd, [o] { return RunSynthesize(*o); }};

@@ -5,12 +5,11 @@
 #ifndef SWIMFIT_CLI_COMMANDS_HPP_
 #define SWIMFIT_CLI_COMMANDS_HPP_
 
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 namespace swimfit {
 struct FitResult;
@@ -22,17 +21,17 @@ class OutputSet;
 namespace swimfit::cli {
 
 struct Command {
-  CLI::App* app = nullptr;    // the subcommand
-  std::function<int()> run;   // its action; returns the exit code
+  CLI::App* app = nullptr;   // the subcommand
+  std::function<int()> run;  // its action; returns the exit code
 };
 
 // Each Add* registers one subcommand on `app`. Options are bound to state the
 // returned Command's `run` owns.
 Command AddFitCommand(CLI::App& app);
 Command AddCheckCommand(CLI::App& app);
-Command AddPlotCommand(CLI::App& app);  // plot_command.cpp
-Command AddPlanCommand(CLI::App& app);      // plan_command.cpp
-Command AddSimulateCommand(CLI::App& app);  // simulate_command.cpp
+Command AddPlotCommand(CLI::App& app);        // plot_command.cpp
+Command AddPlanCommand(CLI::App& app);        // plan_command.cpp
+Command AddSimulateCommand(CLI::App& app);    // simulate_command.cpp
 Command AddBatchCommand(CLI::App& app);       // batch_command.cpp
 Command AddSynthesizeCommand(CLI::App& app);  // batch_command.cpp
 

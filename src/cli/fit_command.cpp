@@ -1,5 +1,7 @@
 // `swimfit fit` and `swimfit check`: calibrate a record set, and the CI
 // regression of fitted values.
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -7,19 +9,17 @@
 #include <string>
 #include <vector>
 
-#include <fmt/format.h>
-
 #include "commands.hpp"
 #include "model_source.hpp"
-#include "uncertainty_options.hpp"
 #include "swimfit/calibration/calibrate.hpp"
-#include "swimfit/io/residual_kind.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/output.hpp"
 #include "swimfit/core/text.hpp"
 #include "swimfit/io/records.hpp"
-#include "swimfit/report/report.hpp"
+#include "swimfit/io/residual_kind.hpp"
 #include "swimfit/io/spec.hpp"
+#include "swimfit/report/report.hpp"
+#include "uncertainty_options.hpp"
 
 namespace fs = std::filesystem;
 
@@ -56,7 +56,7 @@ FitSpec LoadSpec(const FitOptions& o) {
     const auto kind = ParseResidualKind(o.residual);
     if (!kind) {
       throw Error(ErrorKind::kUsage, "", 0,
-                       "--residual must be relative, absolute or time, not '" + o.residual + "'");
+                  "--residual must be relative, absolute or time, not '" + o.residual + "'");
     }
     if (*kind != spec.residual) {
       spec.expected.clear();
@@ -95,16 +95,16 @@ bool CheckOneSpec(const std::string& path) {
   const FitSpec spec = ReadSpec(path);
   if (spec.expected.empty() && !spec.expected_structure) {
     throw Error(ErrorKind::kSpec, path, 0,
-                     "has no [expected] values: `check` would compare nothing");
+                "has no [expected] values: `check` would compare nothing");
   }
   const FitResult result = Calibrate(spec, ReadRecords(spec.records_path));
   const Comparisons c = CompareWithSpec(result);
   for (const auto& row : c.regression) {
     if (!row.known) {
       throw Error(ErrorKind::kSpec, path, row.line,
-                       "[expected] names '" + row.name +
-                           "', which is not a quantity this fit produces (see the quantity "
-                           "names in docs/specs.md)");
+                  "[expected] names '" + row.name +
+                      "', which is not a quantity this fit produces (see the quantity "
+                      "names in docs/specs.md)");
     }
   }
   std::string out = fmt::format("{}: {} expected values\n", path, c.regression.size());
@@ -157,11 +157,10 @@ Command AddFitCommand(CLI::App& app) {
 
 Command AddCheckCommand(CLI::App& app) {
   auto specs = std::make_shared<std::vector<std::string>>();
-  CLI::App* cmd =
-      app.add_subcommand("check", "fit specs and compare with their expected values (CI regression)");
+  CLI::App* cmd = app.add_subcommand(
+      "check", "fit specs and compare with their expected values (CI regression)");
   cmd->add_option("specs", *specs, "fit specs")->required();
   return {cmd, [specs] { return RunCheck(*specs); }};
 }
 
 }  // namespace swimfit::cli
-

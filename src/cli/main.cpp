@@ -1,12 +1,12 @@
 // swimfit: the command-line tool. Every user error becomes one message on
 // stderr and one exit code here (see docs/exit-codes.md).
+#include <glog/logging.h>
+
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <glog/logging.h>
 
 #include "commands.hpp"
 #include "swimfit/core/error.hpp"
@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
   InstallInterruptCleanup();
   google::InitGoogleLogging(argv[0]);
   FLAGS_logtostderr = true;
-  FLAGS_minloglevel = 3;  // Ceres is silent (even its errors, which swimfit reports) unless --verbose
+  FLAGS_minloglevel =
+      3;  // Ceres is silent (even its errors, which swimfit reports) unless --verbose
 
   CLI::App app{"swimfit: calibrate the Wang & Wang (2006) optimal-pacing model of sprint swimming"};
   app.set_version_flag("--version", std::string("swimfit ") + SWIMFIT_VERSION);
@@ -45,9 +46,9 @@ int main(int argc, char** argv) {
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "let Ceres log to stderr");
 
-  const std::vector<cli::Command> commands{cli::AddFitCommand(app), cli::AddCheckCommand(app),
-                                           cli::AddPlotCommand(app), cli::AddPlanCommand(app),
-                                           cli::AddSimulateCommand(app), cli::AddBatchCommand(app),
+  const std::vector<cli::Command> commands{cli::AddFitCommand(app),       cli::AddCheckCommand(app),
+                                           cli::AddPlotCommand(app),      cli::AddPlanCommand(app),
+                                           cli::AddSimulateCommand(app),  cli::AddBatchCommand(app),
                                            cli::AddSynthesizeCommand(app)};
   try {
     app.parse(argc, argv);

@@ -31,9 +31,9 @@ LoadedModel LoadModel(const ModelSource& s) {
   const int sources = !s.spec_path.empty() + !s.fit_path.empty() + explicit_values;
   if (sources != 1) {
     throw Error(ErrorKind::kUsage, "", 0,
-                     sources == 0 ? "give the model: --spec FILE.toml, --fit FILE.json, or --a "
-                                    "--b --E0"
-                                  : "give the model one way only: --spec, --fit, or --a --b --E0");
+                sources == 0 ? "give the model: --spec FILE.toml, --fit FILE.json, or --a "
+                               "--b --E0"
+                             : "give the model one way only: --spec, --fit, or --a --b --E0");
   }
   LoadedModel out;
   if (!s.spec_path.empty()) {
@@ -53,8 +53,7 @@ LoadedModel LoadModel(const ModelSource& s) {
     out.inputs = {s.fit_path};
   } else {
     if (!s.b || !s.E0) {
-      throw Error(ErrorKind::kUsage, "", 0,
-                       "--b and --E0 are both needed (--a defaults to 0.32)");
+      throw Error(ErrorKind::kUsage, "", 0, "--b and --E0 are both needed (--a defaults to 0.32)");
     }
     out.model = ModelParameters{s.a.value_or(0.32), *s.b, *s.E0};
     CheckModelParameters(out.model, ErrorKind::kUsage, "", "--");

@@ -37,8 +37,7 @@ struct PlanCommandOptions {
 Pool ParsePoolOption(const std::string& text) {
   const auto pool = ParsePool(text);
   if (!pool) {
-    throw Error(ErrorKind::kUsage, "", 0,
-                     "--pool must be 25m, 50m or 25yd, not '" + text + "'");
+    throw Error(ErrorKind::kUsage, "", 0, "--pool must be 25m, 50m or 25yd, not '" + text + "'");
   }
   return *pool;
 }
@@ -70,8 +69,8 @@ int RunPlan(const PlanCommandOptions& o) {
     }
     if (comparisons.empty()) {
       throw Error(ErrorKind::kRecords, o.compare_path, 0,
-                       o.distance ? fmt::format("no record of {:g} with splits", *o.distance)
-                                  : std::string("no record has splits (column `splits`)"));
+                  o.distance ? fmt::format("no record of {:g} with splits", *o.distance)
+                             : std::string("no record has splits (column `splits`)"));
     }
     text = FormatModelHeader(loaded.model, loaded.description);
     doc["model"] = {{"a", loaded.model.a},
@@ -88,7 +87,7 @@ int RunPlan(const PlanCommandOptions& o) {
   } else {
     if (!o.distance) {
       throw Error(ErrorKind::kUsage, "", 0,
-                       "give --distance (in the pool's unit), or --compare-splits RECORDS.csv");
+                  "give --distance (in the pool's unit), or --compare-splits RECORDS.csv");
     }
     const Pool pool = ParsePoolOption(o.pool);
     RequireInRange(kDistanceRange, *o.distance * pool.unit_m, "--distance (in metres)");

@@ -1,14 +1,14 @@
 // `swimfit plot SPEC.toml --out DIR`: every figure of a fit (the paper's
 // Figures 1-3, the fit, a race plan and a pacing comparison), rendered by
 // gnuplot as SVG and PNG with the data beside them as CSV.
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "commands.hpp"
 #include "swimfit/calibration/calibrate.hpp"
@@ -36,16 +36,15 @@ FigureOptions ToFigureOptions(const PlotOptions& o) {
   FigureOptions f;
   const auto pool = ParsePool(o.pool);
   if (!pool) {
-    throw Error(ErrorKind::kUsage, "", 0,
-                     "--pool must be 25m, 50m or 25yd, not '" + o.pool + "'");
+    throw Error(ErrorKind::kUsage, "", 0, "--pool must be 25m, 50m or 25yd, not '" + o.pool + "'");
   }
   if (!(o.distance > 0.0) || !std::isfinite(o.distance)) {
     throw Error(ErrorKind::kUsage, "", 0,
-                     fmt::format("--distance {} is not a positive race distance", o.distance));
+                fmt::format("--distance {} is not a positive race distance", o.distance));
   }
   if (!(o.profile_tf > 0.0) || !std::isfinite(o.profile_tf)) {
     throw Error(ErrorKind::kUsage, "", 0,
-                     fmt::format("--tf {} is not a positive race time", o.profile_tf));
+                fmt::format("--tf {} is not a positive race time", o.profile_tf));
   }
   f.pool = *pool;
   f.race_distance_m = o.distance * pool->unit_m;  // given in the pool's unit

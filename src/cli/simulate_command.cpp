@@ -38,14 +38,14 @@ int RunSimulate(const SimulateCommandOptions& o) {
   if (name.empty()) name = o.profile_path.empty() ? "" : "profile";
   if (name.empty()) {
     throw Error(ErrorKind::kUsage, "", 0,
-                     "give --strategy all-out|even|negative-split|positive-split, or --profile "
-                     "FILE.csv");
+                "give --strategy all-out|even|negative-split|positive-split, or --profile "
+                "FILE.csv");
   }
   const auto kind = ParseStrategyKind(name);
   if (!kind) {
     throw Error(ErrorKind::kProfile, "", 0,
-                     "unknown strategy '" + name +
-                         "': want all-out, even, negative-split, positive-split or profile");
+                "unknown strategy '" + name +
+                    "': want all-out, even, negative-split, positive-split or profile");
   }
   Strategy strategy;
   if (*kind == StrategyKind::kTimeProfile) {
@@ -55,8 +55,7 @@ int RunSimulate(const SimulateCommandOptions& o) {
     strategy = ReadProfile(o.profile_path);
   } else {
     if (!o.profile_path.empty()) {
-      throw Error(ErrorKind::kUsage, "", 0,
-                       "--profile goes with --strategy profile, not " + name);
+      throw Error(ErrorKind::kUsage, "", 0, "--profile goes with --strategy profile, not " + name);
     }
     strategy.kind = *kind;
     strategy.source = "--strategy " + name;
@@ -66,23 +65,21 @@ int RunSimulate(const SimulateCommandOptions& o) {
     throw Error(ErrorKind::kUsage, "", 0, "--strategy " + name + " needs --percent P");
   }
   if (!split && o.percent) {
-    throw Error(ErrorKind::kUsage, "", 0,
-                     "--percent goes with negative-split or positive-split");
+    throw Error(ErrorKind::kUsage, "", 0, "--percent goes with negative-split or positive-split");
   }
   if (o.percent) strategy.split_percent = *o.percent;
   const bool paced = *kind == StrategyKind::kEvenPace || split;
   if (!o.target_time.empty()) {
     if (!paced) {
       throw Error(ErrorKind::kUsage, "", 0,
-                       "--target-time goes with even, negative-split or positive-split");
+                  "--target-time goes with even, negative-split or positive-split");
     }
     strategy.target_time = ParseTimeOption(o.target_time, "--target-time");
   }
   if (!o.distance) throw Error(ErrorKind::kUsage, "", 0, "give --distance");
   const auto pool = ParsePool(o.pool);
   if (!pool) {
-    throw Error(ErrorKind::kUsage, "", 0,
-                     "--pool must be 25m, 50m or 25yd, not '" + o.pool + "'");
+    throw Error(ErrorKind::kUsage, "", 0, "--pool must be 25m, 50m or 25yd, not '" + o.pool + "'");
   }
   RequireInRange(kResolutionRange, o.resolution, "--resolution");
   RequireInRange(kDistanceRange, *o.distance * pool->unit_m, "--distance (in metres)");

@@ -1,10 +1,10 @@
 #include "uncertainty_options.hpp"
 
-#include <cmath>
-#include <stdexcept>
-
 #include <fmt/format.h>
+
+#include <cmath>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/json.hpp"
@@ -45,8 +45,9 @@ std::optional<MonteCarloOptions> MonteCarloFromCli(const UncertaintyCliOptions& 
   if (o.monte_carlo == 0) {
     if (o.time_sigma || o.drag_rel_sigma != 0.0 || o.time_resolution != 0.005 ||
         o.seed != kDefaultMonteCarloSeed) {
-      throw usage("--seed, --time-sigma, --time-resolution and --drag-rel-sigma need "
-                  "--monte-carlo N");
+      throw usage(
+          "--seed, --time-sigma, --time-resolution and --drag-rel-sigma need "
+          "--monte-carlo N");
     }
     return std::nullopt;
   }
@@ -54,8 +55,8 @@ std::optional<MonteCarloOptions> MonteCarloFromCli(const UncertaintyCliOptions& 
     throw usage(fmt::format("--time-sigma {} is not a positive time (s)", *o.time_sigma));
   }
   if (!(o.time_resolution >= 0.0 && std::isfinite(o.time_resolution))) {
-    throw usage(fmt::format("--time-resolution {} is not a non-negative time (s)",
-                            o.time_resolution));
+    throw usage(
+        fmt::format("--time-resolution {} is not a non-negative time (s)", o.time_resolution));
   }
   if (!(o.drag_rel_sigma >= 0.0 && o.drag_rel_sigma < 1.0)) {
     throw usage(fmt::format("--drag-rel-sigma {} must be in [0, 1)", o.drag_rel_sigma));

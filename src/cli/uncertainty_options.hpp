@@ -3,11 +3,10 @@
 #ifndef SWIMFIT_CLI_UNCERTAINTY_OPTIONS_HPP_
 #define SWIMFIT_CLI_UNCERTAINTY_OPTIONS_HPP_
 
+#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <optional>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/uncertainty/monte_carlo.hpp"

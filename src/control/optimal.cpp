@@ -1,14 +1,14 @@
 #include "swimfit/control/optimal.hpp"
 
+#include <ceres/ceres.h>
+
 #include <algorithm>
+#include <boost/math/tools/roots.hpp>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <tuple>
 #include <utility>
-
-#include <boost/math/tools/roots.hpp>
-#include <ceres/ceres.h>
 
 #include "swimfit/core/limits.hpp"
 
@@ -70,9 +70,8 @@ std::vector<double> Polish(const Structure& structure, const ModelParameters& p,
                            const std::vector<double>& s0) {
   std::vector<double> x(K);
   for (int i = 0; i < K; ++i) x[i] = std::asin(std::sqrt(std::clamp(s0[i], 0.0, 1.0)));
-  ceres::GradientProblem problem(
-      new ceres::AutoDiffFirstOrderFunction<NegativeDistance<K>, K>(
-          new NegativeDistance<K>{&structure, p.a, p.b, p.E0, tf}));
+  ceres::GradientProblem problem(new ceres::AutoDiffFirstOrderFunction<NegativeDistance<K>, K>(
+      new NegativeDistance<K>{&structure, p.a, p.b, p.E0, tf}));
   // Dense BFGS: with at most six variables it is cheaper than L-BFGS's
   // rank-20 update and converges superlinearly.
   ceres::GradientProblemSolver::Options options;
@@ -95,23 +94,35 @@ std::vector<double> Polish(const Structure& structure, const ModelParameters& p,
 std::vector<double> PolishAny(const Structure& structure, const ModelParameters& p, double tf,
                               const std::vector<double>& s0) {
   switch (s0.size()) {
-    case 1: return Polish<1>(structure, p, tf, s0);
-    case 2: return Polish<2>(structure, p, tf, s0);
-    case 3: return Polish<3>(structure, p, tf, s0);
-    case 4: return Polish<4>(structure, p, tf, s0);
-    case 5: return Polish<5>(structure, p, tf, s0);
-    case 6: return Polish<6>(structure, p, tf, s0);
-    default: return s0;  // more than six free arcs: grid only
+    case 1:
+      return Polish<1>(structure, p, tf, s0);
+    case 2:
+      return Polish<2>(structure, p, tf, s0);
+    case 3:
+      return Polish<3>(structure, p, tf, s0);
+    case 4:
+      return Polish<4>(structure, p, tf, s0);
+    case 5:
+      return Polish<5>(structure, p, tf, s0);
+    case 6:
+      return Polish<6>(structure, p, tf, s0);
+    default:
+      return s0;  // more than six free arcs: grid only
   }
 }
 
 int DefaultGridPoints(std::size_t free_arcs) {
   switch (free_arcs) {
-    case 1: return 65;
-    case 2: return 17;
-    case 3: return 8;
-    case 4: return 6;
-    default: return 4;
+    case 1:
+      return 65;
+    case 2:
+      return 17;
+    case 3:
+      return 8;
+    case 4:
+      return 6;
+    default:
+      return 4;
   }
 }
 
@@ -149,12 +160,10 @@ CandidateSolution PolishAndSnap(const Structure& structure, const ModelParameter
                                 const std::vector<std::vector<double>>& starts,
                                 const SolverOptions& options) {
   std::vector<double> winner = starts.front();
-  double winner_distance =
-      EvaluateStructure<double>(structure, winner.data(), p.a, p.b, p.E0, tf);
+  double winner_distance = EvaluateStructure<double>(structure, winner.data(), p.a, p.b, p.E0, tf);
   for (const auto& s0 : starts) {
     std::vector<double> polished = PolishAny(structure, p, tf, s0);
-    const double d =
-        EvaluateStructure<double>(structure, polished.data(), p.a, p.b, p.E0, tf);
+    const double d = EvaluateStructure<double>(structure, polished.data(), p.a, p.b, p.E0, tf);
     if (d > winner_distance) {
       winner_distance = d;
       winner = std::move(polished);
@@ -298,11 +307,10 @@ CandidateSolution SolveCruiseGlide(const ModelParameters& p, double tf) {
   const double Ve = p.Ve();
   const double Vc_guess = std::min(std::cbrt(p.E0 / (p.a * tf)), 0.99 * Ve);
   const double lo = 1e-12 * Tc;
-  const double guess =
-      std::clamp(FullThrustDurationToSpeed(p.a, p.b, 0.0, Vc_guess), 2.0 * lo, Tc);
+  const double guess = std::clamp(FullThrustDurationToSpeed(p.a, p.b, 0.0, Vc_guess), 2.0 * lo, Tc);
   std::uintmax_t max_iter = 100;
-  const double t1 = boost::math::tools::newton_raphson_iterate(phi_and_slope, guess, lo, Tc, 50,
-                                                               max_iter);
+  const double t1 =
+      boost::math::tools::newton_raphson_iterate(phi_and_slope, guess, lo, Tc, 50, max_iter);
   if (max_iter >= 100 || !(std::abs(phi(t1)) <= 1e-9 * tf)) {
     throw std::runtime_error("SolveCruiseGlide: Newton did not converge");
   }

@@ -30,14 +30,13 @@ void Validate(const std::vector<ArcKind>& arcs) {
 
 }  // namespace
 
-Structure::Structure(std::vector<ArcKind> arcs) : arcs_(std::move(arcs)) {
-  Validate(arcs_);
-}
+Structure::Structure(std::vector<ArcKind> arcs) : arcs_(std::move(arcs)) { Validate(arcs_); }
 
 Structure Structure::Parse(std::string_view text) {
   std::string_view s = TrimBlanks(text);
   if (!s.empty() && s.front() == '{') {
-    if (s.back() != '}') throw std::invalid_argument("unbalanced braces in '" + std::string(text) + "'");
+    if (s.back() != '}')
+      throw std::invalid_argument("unbalanced braces in '" + std::string(text) + "'");
     s = TrimBlanks(s.substr(1, s.size() - 2));
   }
   std::vector<ArcKind> arcs;
@@ -69,9 +68,15 @@ std::string Structure::ToString() const {
   for (std::size_t i = 0; i < arcs_.size(); ++i) {
     if (i) out += ',';
     switch (arcs_[i]) {
-      case ArcKind::kFull: out += "1"; break;
-      case ArcKind::kCruise: out += "uc"; break;
-      case ArcKind::kGlide: out += "0"; break;
+      case ArcKind::kFull:
+        out += "1";
+        break;
+      case ArcKind::kCruise:
+        out += "uc";
+        break;
+      case ArcKind::kGlide:
+        out += "0";
+        break;
     }
   }
   return out;

@@ -1,6 +1,7 @@
 #include "swimfit/core/input_file.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -10,8 +11,6 @@
 #include <mutex>
 #include <set>
 #include <utility>
-
-#include <fmt/format.h>
 
 namespace swimfit {
 namespace {
@@ -35,9 +34,7 @@ void Remember(const struct stat& st) {
 // Opens `path` read-only and checks that it is a regular file. O_NONBLOCK so
 // that opening a FIFO with no writer does not hang; it is cleared again.
 int OpenRegular(const std::string& path, ErrorKind kind, struct stat* st) {
-  const auto fail = [&](const std::string& reason) -> int {
-    throw Error(kind, path, 0, reason);
-  };
+  const auto fail = [&](const std::string& reason) -> int { throw Error(kind, path, 0, reason); };
   if (path.empty()) fail("the file name is empty");
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
   if (fd < 0) {
@@ -50,11 +47,16 @@ int OpenRegular(const std::string& path, ErrorKind kind, struct stat* st) {
         }
         return fail("does not exist");
       }
-      case ELOOP: return fail("is a symbolic link loop");
-      case EACCES: return fail("cannot be read: permission denied");
-      case ENOTDIR: return fail("does not exist (a part of its path is not a directory)");
-      case ENAMETOOLONG: return fail("the file name is too long");
-      default: return fail(std::string("cannot be opened: ") + std::strerror(err));
+      case ELOOP:
+        return fail("is a symbolic link loop");
+      case EACCES:
+        return fail("cannot be read: permission denied");
+      case ENOTDIR:
+        return fail("does not exist (a part of its path is not a directory)");
+      case ENAMETOOLONG:
+        return fail("the file name is too long");
+      default:
+        return fail(std::string("cannot be opened: ") + std::strerror(err));
     }
   }
   if (::fstat(fd, st) != 0) {
@@ -94,8 +96,7 @@ std::string ReadInputFile(const std::string& path, ErrorKind kind, std::uintmax_
   const auto too_large = [&] {
     ::close(fd);
     throw Error(kind, path, 0,
-                     fmt::format("is larger than the limit of {} for one input file",
-                                 Bytes(max_bytes)));
+                fmt::format("is larger than the limit of {} for one input file", Bytes(max_bytes)));
   };
   if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) too_large();
   std::string text;
@@ -116,8 +117,7 @@ std::string ReadInputFile(const std::string& path, ErrorKind kind, std::uintmax_
   ::close(fd);
   const std::size_t nul = text.find('\0');
   if (nul != std::string::npos) {
-    throw Error(kind, path, LineOfOffset(text, nul),
-                     "holds a NUL byte: not a text file");
+    throw Error(kind, path, LineOfOffset(text, nul), "holds a NUL byte: not a text file");
   }
   return text;
 }

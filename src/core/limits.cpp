@@ -19,9 +19,9 @@ void CheckTrajectorySamples(double duration_s, double resolution_s) {
   const double n = std::floor(duration_s / resolution_s);
   if (n > static_cast<double>(kMaxTrajectorySamples)) {
     throw Error(ErrorKind::kUsage, "", 0,
-                     fmt::format("--resolution {} s gives {:.0f} samples over {:.2f} s; at most "
-                                 "{} are written",
-                                 resolution_s, n, duration_s, kMaxTrajectorySamples));
+                fmt::format("--resolution {} s gives {:.0f} samples over {:.2f} s; at most "
+                            "{} are written",
+                            resolution_s, n, duration_s, kMaxTrajectorySamples));
   }
 }
 

@@ -136,7 +136,8 @@ OutputSet::Staged& OutputSet::Stage(const std::string& path) {
   // so the name can be quoted anywhere (gnuplot's command line).
   std::string stem;
   for (char c : fs::path(path).filename().string()) {
-    stem += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' ? c : '_';
+    stem +=
+        std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' ? c : '_';
   }
   staged_.push_back(Staged{path, MakeTemporary(DirectoryOf(path), stem.substr(0, 64))});
   return staged_.back();

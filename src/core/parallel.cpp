@@ -1,20 +1,22 @@
 #include "swimfit/core/parallel.hpp"
 
-#include <algorithm>
-#include <thread>
-
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
+#include <thread>
+
 namespace swimfit {
 
 int ResolveThreads(int threads) {
-  return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return threads > 0 ? threads
+                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& body) {
-  const int t = static_cast<int>(std::min<std::size_t>(n, static_cast<std::size_t>(ResolveThreads(threads))));
+  const int t =
+      static_cast<int>(std::min<std::size_t>(n, static_cast<std::size_t>(ResolveThreads(threads))));
   if (t <= 1) {
     for (std::size_t i = 0; i < n; ++i) body(i);
     return;

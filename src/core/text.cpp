@@ -74,8 +74,8 @@ std::optional<double> ParseFiniteNumber(std::string_view text) {
   const char c = text.front() == '-' && text.size() > 1 ? text[1] : text.front();
   if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.')) return std::nullopt;
   double v = 0.0;
-  const auto r = std::from_chars(text.data(), text.data() + text.size(), v,
-                                 std::chars_format::general);
+  const auto r =
+      std::from_chars(text.data(), text.data() + text.size(), v, std::chars_format::general);
   if (r.ec != std::errc() || r.ptr != text.data() + text.size() || !std::isfinite(v)) {
     return std::nullopt;
   }

@@ -15,7 +15,7 @@ ModelParameters ParseFitModel(std::string_view text, const std::string& path) {
     doc = nlohmann::json::parse(text.begin(), text.end());
   } catch (const nlohmann::json::parse_error& e) {
     throw Error(ErrorKind::kSpec, path, LineOfOffset(text, e.byte > 0 ? e.byte - 1 : 0),
-                     std::string("not JSON (as written by swimfit fit --json): ") + e.what());
+                std::string("not JSON (as written by swimfit fit --json): ") + e.what());
   } catch (const nlohmann::json::exception& e) {
     // out_of_range 406: a number such as 1e400 that no double holds.
     throw Error(ErrorKind::kSpec, path, 0, std::string("unreadable JSON: ") + e.what());
@@ -23,13 +23,13 @@ ModelParameters ParseFitModel(std::string_view text, const std::string& path) {
   const auto model = doc.is_object() ? doc.find("model") : doc.end();
   if (!doc.is_object() || model == doc.end() || !model->is_object()) {
     throw Error(ErrorKind::kSpec, path, 0,
-                     "no \"model\" object: give the JSON that `swimfit fit --json` writes");
+                "no \"model\" object: give the JSON that `swimfit fit --json` writes");
   }
   const auto get = [&](const char* key) {
     const auto it = model->find(key);
     if (it == model->end() || !it->is_number()) {
       throw Error(ErrorKind::kSpec, path, 0,
-                       fmt::format("model.{} is missing or not a number", key));
+                  fmt::format("model.{} is missing or not a number", key));
     }
     return it->get<double>();
   };

@@ -1,6 +1,7 @@
 #include "swimfit/io/records.hpp"
 
 #include <csv.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -11,20 +12,18 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <unordered_map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
-#include <fmt/format.h>
-
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/input_file.hpp"
-#include "swimfit/core/text.hpp"
 #include "swimfit/core/limits.hpp"
+#include "swimfit/core/text.hpp"
 #include "swimfit/io/record_rows.hpp"
 
 namespace swimfit {
@@ -36,7 +35,6 @@ constexpr double kMaxSpeed = 3.0;  // m/s: faster than any human swimmer
 constexpr double kMinSpeed = 0.2;  // m/s: slower than any race
 
 constexpr const char* kTimeHint = "(expected seconds such as 48.30 or m:ss.hh such as 1:45.35)";
-
 
 std::string Fixed2(double x) {
   char buf[64];
@@ -278,7 +276,7 @@ void CsvRowSplitter::FeedLine(std::string_view phys, std::vector<CsvRow>* out) {
   if (phys.size() > kMaxLineBytes) {
     Reset();
     throw Error(ErrorKind::kRecords, path_, line_,
-                     fmt::format("the line is longer than the limit of {} bytes", kMaxLineBytes));
+                fmt::format("the line is longer than the limit of {} bytes", kMaxLineBytes));
   }
   if (!row_open_) {
     const std::string_view t = TrimBlanks(phys);
@@ -288,7 +286,8 @@ void CsvRowSplitter::FeedLine(std::string_view phys, std::vector<CsvRow>* out) {
   CsvState& st = state_->st;
   st.out = out;
   st.row_ended = false;
-  const std::size_t n = csv_parse(&state_->parser, phys.data(), phys.size(), OnField, OnRowEnd, &st);
+  const std::size_t n =
+      csv_parse(&state_->parser, phys.data(), phys.size(), OnField, OnRowEnd, &st);
   if (n != phys.size()) {
     const std::string reason =
         std::string("malformed CSV: ") + csv_strerror(csv_error(&state_->parser)) +
@@ -306,8 +305,8 @@ void CsvRowSplitter::FeedLine(std::string_view phys, std::vector<CsvRow>* out) {
   if (row_open_ && terminated) {
     Reset();
     throw Error(ErrorKind::kRecords, path_, line_,
-                     "malformed CSV: a quoted field is not closed on this line (a quote inside a "
-                     "field must be doubled; a field may not hold a line break)");
+                "malformed CSV: a quoted field is not closed on this line (a quote inside a "
+                "field must be doubled; a field may not hold a line break)");
   }
 }
 
@@ -318,9 +317,8 @@ void CsvRowSplitter::Finish(std::vector<CsvRow>* out) {
   st.row_ended = false;
   if (csv_fini(&state_->parser, OnField, OnRowEnd, &st) != 0) {
     Reset();
-    throw Error(
-        ErrorKind::kRecords, path_, open_line,
-        "malformed CSV: a quoted field in the row starting on this line is never closed");
+    throw Error(ErrorKind::kRecords, path_, open_line,
+                "malformed CSV: a quoted field in the row starting on this line is never closed");
   }
   row_open_ = false;
 }
@@ -425,8 +423,8 @@ Record RecordRowParser::Parse(const CsvRow& row) const {
   if (dist <= 0.0) throw fail("distance '" + dist_text + "' is zero: it must be positive");
   rec.distance_m = dist * unit;
   if (rec.distance_m > kMaxDistanceM) {
-    throw fail("distance " + dist_text + " " + unit_name + " is above " + FormatNumber(kMaxDistanceM) +
-               " m: not a pool race");
+    throw fail("distance " + dist_text + " " + unit_name + " is above " +
+               FormatNumber(kMaxDistanceM) + " m: not a pool race");
   }
 
   rec.time_text = field(Column::kTime);
@@ -482,10 +480,10 @@ void ValidateRecordGroup(std::vector<Record>* group, const std::string& set,
                          const std::string& path) {
   if (group->size() > kMaxRecordsPerSet) {
     throw Error(ErrorKind::kRecords, path, (*group)[kMaxRecordsPerSet].line,
-                     fmt::format("{} has more than {} records: a record set is one swimmer's "
-                                 "races, one per distance",
-                                 set.empty() ? std::string("the file") : "set '" + set + "'",
-                                 kMaxRecordsPerSet));
+                fmt::format("{} has more than {} records: a record set is one swimmer's "
+                            "races, one per distance",
+                            set.empty() ? std::string("the file") : "set '" + set + "'",
+                            kMaxRecordsPerSet));
   }
   std::stable_sort(group->begin(), group->end(),
                    [](const Record& a, const Record& b) { return a.distance_m < b.distance_m; });
@@ -496,17 +494,17 @@ void ValidateRecordGroup(std::vector<Record>* group, const std::string& set,
     const int later = std::max(prev.line, cur.line);
     if (SameDistance(prev.distance_m, cur.distance_m)) {
       throw Error(ErrorKind::kRecords, path, later,
-                       "duplicate distance " + FormatNumber(cur.distance_m) + " m" + in_set + " (lines " +
-                           std::to_string(std::min(prev.line, cur.line)) + " and " +
-                           std::to_string(later) +
-                           "); use a 'set' column to hold several record sets in one file");
+                  "duplicate distance " + FormatNumber(cur.distance_m) + " m" + in_set +
+                      " (lines " + std::to_string(std::min(prev.line, cur.line)) + " and " +
+                      std::to_string(later) +
+                      "); use a 'set' column to hold several record sets in one file");
     }
     if (cur.time_s <= prev.time_s) {
       throw Error(ErrorKind::kRecords, path, cur.line,
-                       "time " + cur.time_text + " for " + FormatNumber(cur.distance_m) + " m" + in_set +
-                           " is not longer than " + prev.time_text + " for " +
-                           FormatNumber(prev.distance_m) + " m (line " + std::to_string(prev.line) +
-                           "): times must grow with distance");
+                  "time " + cur.time_text + " for " + FormatNumber(cur.distance_m) + " m" + in_set +
+                      " is not longer than " + prev.time_text + " for " +
+                      FormatNumber(prev.distance_m) + " m (line " + std::to_string(prev.line) +
+                      "): times must grow with distance");
     }
   }
 }

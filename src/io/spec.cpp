@@ -18,8 +18,8 @@
 
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/input_file.hpp"
-#include "swimfit/core/text.hpp"
 #include "swimfit/core/limits.hpp"
+#include "swimfit/core/text.hpp"
 
 namespace swimfit {
 namespace {
@@ -131,8 +131,9 @@ AsciiToml TranscribeToAscii(std::string_view t) {
     }
     if (c != '"' && c != '\'') {
       if (non_ascii(i)) {
-        return fail(i, "a non-ASCII character outside a string or comment (TOML allows them only "
-                       "there: quote the key or the value)");
+        return fail(i,
+                    "a non-ASCII character outside a string or comment (TOML allows them only "
+                    "there: quote the key or the value)");
       }
       out.text += c;
       ++i;
@@ -446,7 +447,8 @@ class SpecReader {
       if (!tol) Fail(LineOf(key), where + " has no 'tolerance'");
       e.tolerance = Number(*tol, where + ".tolerance");
       if (e.tolerance < 0.0) {
-        Fail(LineOf(*tol), where + ".tolerance must not be negative, not " + FormatNumber(e.tolerance));
+        Fail(LineOf(*tol),
+             where + ".tolerance must not be negative, not " + FormatNumber(e.tolerance));
       }
       spec.expected.push_back(std::move(e));
     }

@@ -54,7 +54,7 @@ struct CallbackData {
   double a = 0.0;
   double b = 0.0;
   double u = 0.0;
-  double distance = 0.0;     // root function: g = D - distance
+  double distance = 0.0;  // root function: g = D - distance
   // Event roots (EventIntegrator): g0 = D - next_distance, g1 = E (when
   // watch_energy), g2 = V - target_speed (when watch_speed); an unwatched
   // component is the constant 1 and never has a root.
@@ -117,7 +117,7 @@ static int SwimfitCvodesDistanceRoot(sunrealtype /*t*/, N_Vector y, sunrealtype*
 }
 
 static int SwimfitCvodesEventRoots(sunrealtype /*t*/, N_Vector y, sunrealtype* gout,
-                                    void* user_data) {
+                                   void* user_data) {
   try {
     const auto* data = static_cast<const CallbackData*>(user_data);
     gout[0] = NV_Ith_S(y, kIndexD) - data->next_distance;
@@ -320,8 +320,7 @@ class Session {
       Check(CVodeSetRootDirection(mem_.get(), &direction), "CVodeSetRootDirection");
       Check(CVodeSetNoInactiveRootWarn(mem_.get()), "CVodeSetNoInactiveRootWarn");
     } else if (event_roots) {
-      Check(CVodeRootInit(mem_.get(), kNumEventRoots, SwimfitCvodesEventRoots),
-            "CVodeRootInit");
+      Check(CVodeRootInit(mem_.get(), kNumEventRoots, SwimfitCvodesEventRoots), "CVodeRootInit");
       Check(CVodeSetNoInactiveRootWarn(mem_.get()), "CVodeSetNoInactiveRootWarn");
     }
   }
@@ -364,8 +363,8 @@ class Session {
     }
     if (flag != CV_SUCCESS && flag != CV_TSTOP_RETURN && flag != CV_ROOT_RETURN) {
       throw Error(ErrorKind::kSolver, "", 0,
-                       "CVODES failed at t = " + FormatTime(t_returned) + ": unexpected return " +
-                           FlagName(flag));
+                  "CVODES failed at t = " + FormatTime(t_returned) + ": unexpected return " +
+                      FlagName(flag));
     }
     last_ = GetState(flag == CV_TSTOP_RETURN ? t_stop_ : t_returned);
     have_last_ = flag != CV_ROOT_RETURN;
@@ -513,7 +512,6 @@ std::optional<double> CvodesIntegrator::TimeToDistance(double a, double b, doubl
   if (session.state().D >= distance) return session.state().t;
   return std::nullopt;
 }
-
 
 struct EventIntegrator::Impl {
   Impl(const CvodesOptions& options, double a, double b, double E0)

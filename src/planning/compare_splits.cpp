@@ -19,7 +19,7 @@ RaceSplitComparison CompareSplits(const ModelParameters& p, const Record& record
                                   const PlanOptions& options) {
   if (record.splits_s.empty()) {
     throw Error(ErrorKind::kRecords, file, record.line,
-                     fmt::format("the {:g} m record has no splits to compare", record.distance_m));
+                fmt::format("the {:g} m record has no splits to compare", record.distance_m));
   }
   RaceSplitComparison out;
   out.record = record;
@@ -43,8 +43,8 @@ RaceSplitComparison CompareSplits(const ModelParameters& p, const Record& record
                                             SplitDistances(D, out.split_every_m), out.pool.unit_m);
   if (model.size() != real.size()) {
     throw Error(ErrorKind::kRecords, file, record.line,
-                     fmt::format("{} splits cannot be placed evenly on the {:g} m race",
-                                 record.splits_s.size(), D));
+                fmt::format("{} splits cannot be placed evenly on the {:g} m race",
+                            record.splits_s.size(), D));
   }
   const double scale = record.time_s / out.plan.time;
   double previous_real = 0.0, previous_scaled = 0.0;

@@ -1,12 +1,12 @@
 #include "swimfit/planning/pacing.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
-
-#include <fmt/format.h>
 
 namespace swimfit {
 namespace {
@@ -156,16 +156,15 @@ class LawFollower {
  private:
   double a_, b_;
   const PacingLaw& law_;
-  std::size_t piece_ = 0;    // time law: the current piece
-  std::size_t target_ = 0;   // speed law: the current target
-  bool at_target_ = false;   // speed law: V has reached the current target
+  std::size_t piece_ = 0;   // time law: the current piece
+  std::size_t target_ = 0;  // speed law: the current target
+  bool at_target_ = false;  // speed law: V has reached the current target
 };
 
 }  // namespace
 
-PacingRun SimulatePacing(double a, double b, double E0, const PacingLaw& law,
-                         double stop_distance, double stop_time,
-                         const std::vector<double>& sample_times,
+PacingRun SimulatePacing(double a, double b, double E0, const PacingLaw& law, double stop_distance,
+                         double stop_time, const std::vector<double>& sample_times,
                          const std::vector<double>& crossing_distances,
                          const CvodesOptions& options) {
   EventIntegrator integrator(options, a, b, E0);  // checks a, b, E0 and the options
@@ -230,10 +229,9 @@ PacingRun SimulatePacing(double a, double b, double E0, const PacingLaw& law,
     // Integrate through the sample times (dense output, no restart) until an
     // event or t_stop.
     for (;;) {
-      const double t_out =
-          next_sample < sample_times.size() && sample_times[next_sample] < t_stop
-              ? sample_times[next_sample]
-              : t_stop;
+      const double t_out = next_sample < sample_times.size() && sample_times[next_sample] < t_stop
+                               ? sample_times[next_sample]
+                               : t_stop;
       SegmentStop stop = integrator.Advance(t_out);
       if (stop.at_event) {
         state = stop.state;

@@ -16,7 +16,6 @@
 namespace swimfit {
 namespace {
 
-
 bool Positive(const TrajectoryArc<double>& arc, double tolerance) {
   return arc.t_end - arc.t_start >= tolerance;
 }
@@ -144,13 +143,13 @@ RacePlan MinimumTimePlan(const ModelParameters& p, double distance_m, const Pool
   ValidateParameters(p);
   if (!(std::isfinite(distance_m) && distance_m > 0.0)) {
     throw Error(ErrorKind::kUsage, "", 0,
-                     fmt::format("race distance {} m is not positive and finite", distance_m));
+                fmt::format("race distance {} m is not positive and finite", distance_m));
   }
   const double laps = distance_m / pool.length_m;
   if (std::fabs(laps - std::round(laps)) > 1e-9 * std::max(1.0, laps) || std::round(laps) < 1) {
     throw Error(ErrorKind::kUsage, "", 0,
-                     fmt::format("a {:.6g} {} race is not a whole number of lengths of a {} pool",
-                                 distance_m / pool.unit_m, pool.unit, pool.name));
+                fmt::format("a {:.6g} {} race is not a whole number of lengths of a {} pool",
+                            distance_m / pool.unit_m, pool.unit, pool.name));
   }
   RacePlan plan;
   plan.model = p;

@@ -28,7 +28,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // will in any useful sense (a glide covers only ln(1 + a*V0*t)/a).
 constexpr double kHorizonFactor = 100.0;
 
-
 [[noreturn]] void Fail(const std::string& file, int line, const std::string& reason) {
   throw Error(ErrorKind::kProfile, file, line, reason);
 }
@@ -67,7 +66,6 @@ double SolveSpeed(F f, double lo, double hi) {
       f, lo, hi, f(lo), f(hi), boost::math::tools::eps_tolerance<double>(52), max_iter);
   return 0.5 * (x_lo + x_hi);
 }
-
 
 // u at time t of a run: the control of the last switch at or before t.
 double ControlAt(const PacingRun& run, double t) {
@@ -444,12 +442,11 @@ SimulationResult Simulate(const ModelParameters& p, const Strategy& strategy,
   const double D = options.distance_m;
   if (!(std::isfinite(D) && D > 0.0)) {
     throw Error(ErrorKind::kUsage, "", 0,
-                     fmt::format("race distance {} m is not positive and finite", D));
+                fmt::format("race distance {} m is not positive and finite", D));
   }
   if (options.time_limit && !(std::isfinite(*options.time_limit) && *options.time_limit > 0.0)) {
-    throw Error(
-        ErrorKind::kUsage, "", 0,
-        fmt::format("time limit {} s is not positive and finite", *options.time_limit));
+    throw Error(ErrorKind::kUsage, "", 0,
+                fmt::format("time limit {} s is not positive and finite", *options.time_limit));
   }
   SimulationResult r;
   r.strategy = strategy;
@@ -462,15 +459,15 @@ SimulationResult Simulate(const ModelParameters& p, const Strategy& strategy,
 
   const bool time_mode = options.time_limit.has_value();
   // A target time far beyond the optimum is still a finish to wait for.
-  const double horizon =
-      time_mode ? *options.time_limit
-                : std::max(kHorizonFactor * r.optimal_time, 2.0 * strategy.target_time.value_or(0.0));
+  const double horizon = time_mode ? *options.time_limit
+                                   : std::max(kHorizonFactor * r.optimal_time,
+                                              2.0 * strategy.target_time.value_or(0.0));
   const double stop_distance = time_mode ? kInf : D;
   const std::vector<double> crossings =
       time_mode ? std::vector<double>{} : CrossingDistances(D, options.pool);
   try {
-    r.run = SimulatePacing(p.a, p.b, p.E0, law, stop_distance, horizon, {}, crossings,
-                           options.cvodes);
+    r.run =
+        SimulatePacing(p.a, p.b, p.E0, law, stop_distance, horizon, {}, crossings, options.cvodes);
   } catch (const std::invalid_argument& e) {
     Fail(src, 0, e.what());
   }
@@ -488,8 +485,8 @@ SimulationResult Simulate(const ModelParameters& p, const Strategy& strategy,
                          : std::string()));
   }
   if (options.resolution > 0.0 && std::isfinite(options.resolution)) {
-    r.trajectory = SampleTrajectory(p, law, r.run, stop_distance, horizon, options.resolution,
-                                    options.cvodes);
+    r.trajectory =
+        SampleTrajectory(p, law, r.run, stop_distance, horizon, options.resolution, options.cvodes);
   }
 
   r.finished = r.run.reached_distance;

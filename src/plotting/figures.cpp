@@ -1,12 +1,12 @@
 #include "swimfit/plotting/figures.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 namespace swimfit {
 namespace {
@@ -45,10 +45,10 @@ std::string FitLabel(const FitResult& fit) {
 std::string Paper(const Structure& s) { return Escape(s.ToPaperString()); }
 
 std::string ModelLine(const FitResult& fit) {
-  return fmt::format("a = {:.3g} /m, b = {:.4f} N/kg, E_0 = {:.2f} J/kg, structure {}, "
-                     "T_c = {:.2f} s",
-                     fit.model.a, fit.model.b, fit.model.E0, Paper(fit.winner().structure),
-                     fit.critical_time);
+  return fmt::format(
+      "a = {:.3g} /m, b = {:.4f} N/kg, E_0 = {:.2f} J/kg, structure {}, "
+      "T_c = {:.2f} s",
+      fit.model.a, fit.model.b, fit.model.E0, Paper(fit.winner().structure), fit.critical_time);
 }
 
 // Columns t, D, V, u, E of a sampled trajectory, each prefixed.
@@ -79,9 +79,10 @@ std::string SwitchTimeArrows(const CandidateSolution& s) {
   std::string out;
   const auto switches = s.SwitchTimes();
   for (std::size_t i = 0; i < switches.size(); ++i) {
-    out += fmt::format("set arrow from {0:.12g}, graph 0 to {0:.12g}, graph 1 nohead dt 2 "
-                       "lc rgb \"#808080\"\n",
-                       switches[i]);
+    out += fmt::format(
+        "set arrow from {0:.12g}, graph 0 to {0:.12g}, graph 1 nohead dt 2 "
+        "lc rgb \"#808080\"\n",
+        switches[i]);
   }
   return out;
 }
@@ -98,13 +99,15 @@ std::string SplitMarks(const std::vector<Split>& splits, bool labels) {
     if (!std::isfinite(s.time)) continue;
     const bool labelled = i % every == every - 1 || i + 1 == splits.size();
     if (!all_lines && !labelled) continue;
-    out += fmt::format("set arrow from {0:.12g}, graph 0 to {0:.12g}, graph 1 nohead dt 3 "
-                       "lc rgb \"#606060\"\n",
-                       s.distance_m);
+    out += fmt::format(
+        "set arrow from {0:.12g}, graph 0 to {0:.12g}, graph 1 nohead dt 3 "
+        "lc rgb \"#606060\"\n",
+        s.distance_m);
     if (labels && labelled) {
-      out += fmt::format("set label \"{:.2f} s\" at {:.12g}, graph 0.92 right offset -0.5,0 "
-                         "font \",11\" tc rgb \"#404040\"\n",
-                         s.time, s.distance_m);
+      out += fmt::format(
+          "set label \"{:.2f} s\" at {:.12g}, graph 0.92 right offset -0.5,0 "
+          "font \",11\" tc rgb \"#404040\"\n",
+          s.time, s.distance_m);
     }
   }
   return out;
@@ -156,8 +159,8 @@ std::vector<SwitchTimePoint> SwitchTimesAgainstTf(const ModelParameters& p,
   return out;
 }
 
-std::vector<TrajectorySample> SampleArcs(const std::vector<TrajectoryArc<double>>& arcs,
-                                         double a, double b, double samples_per_second) {
+std::vector<TrajectorySample> SampleArcs(const std::vector<TrajectoryArc<double>>& arcs, double a,
+                                         double b, double samples_per_second) {
   std::vector<TrajectorySample> out;
   for (const auto& arc : arcs) {
     const double length = arc.t_end - arc.t_start;
@@ -190,9 +193,9 @@ std::vector<CurvePoint> FitCurve(const FitResult& fit, double t_max, int points,
 Figure SwitchTimesFigure(const FitResult& fit, const FigureOptions& options) {
   const std::vector<Structure> winner_only{fit.winner().structure};
   const auto& candidates = options.switch_all_candidates ? FitCandidates(fit) : winner_only;
-  const auto points = SwitchTimesAgainstTf(fit.model, candidates, options.switch_tf_lo,
-                                           options.switch_tf_hi, options.switch_tf_step,
-                                           options.solver);
+  const auto points =
+      SwitchTimesAgainstTf(fit.model, candidates, options.switch_tf_lo, options.switch_tf_hi,
+                           options.switch_tf_step, options.solver);
   Figure f;
   f.name = "fig1_switch_times";
   f.description = "optimal switch times t1*, t2* against the race time tf (paper's Figure 1)";
@@ -235,41 +238,46 @@ Figure SwitchTimesFigure(const FitResult& fit, const FigureOptions& options) {
     }
   }
   if (std::isfinite(band_lo)) {
-    body += fmt::format("set object 1 rect from {:.12g}, graph 0 to {:.12g}, graph 1 behind "
-                        "fc rgb \"#eeeeee\" fs solid noborder\n",
-                        std::max(options.switch_tf_lo, band_lo - 0.5 * options.switch_tf_step),
-                        band_hi + 0.5 * options.switch_tf_step);
+    body += fmt::format(
+        "set object 1 rect from {:.12g}, graph 0 to {:.12g}, graph 1 behind "
+        "fc rgb \"#eeeeee\" fs solid noborder\n",
+        std::max(options.switch_tf_lo, band_lo - 0.5 * options.switch_tf_step),
+        band_hi + 0.5 * options.switch_tf_step);
   }
   if (Tc > options.switch_tf_lo && Tc < options.switch_tf_hi) {
-    body += fmt::format("set arrow from {0:.12g}, graph 0 to {0:.12g}, graph 1 nohead dt 2 "
-                        "lc rgb \"#808080\"\n"
-                        "set label 1 \"T_c = {0:.2f} s\" at {0:.12g}, graph 0.6 offset 0.5,0\n",
-                        Tc);
+    body += fmt::format(
+        "set arrow from {0:.12g}, graph 0 to {0:.12g}, graph 1 nohead dt 2 "
+        "lc rgb \"#808080\"\n"
+        "set label 1 \"T_c = {0:.2f} s\" at {0:.12g}, graph 0.6 offset 0.5,0\n",
+        Tc);
   }
   // t2* and t1* differ by a factor of 40: one panel each, or t1* is a flat
   // line at the bottom of t2*'s axis.
-  body += "set ylabel \"t_2^* (s)\"\n"
-          "set format x \"\"\n"
-          "set key top left\n"
-          "plot datafile using \"tf_s\":\"t2_s\" with linespoints pt 1 ps 0.8 pi 8 lw 2 "
-          "lc rgb \"#d62728\" title \"t_2^*: cruise ends, energy exhausted (+)\", \\\n"
-          "     datafile using \"tf_s\":\"tf_s\" with lines dt 2 lw 1 lc rgb \"#404040\" "
-          "title \"t_f (the race's end)\"\n";
-  body += "unset label 1\n"
-          "set format x \"%g\"\n"
-          "set xlabel \"race time t_f (s)\"\n"
-          "set ylabel \"t_1^* (s)\"\n";
+  body +=
+      "set ylabel \"t_2^* (s)\"\n"
+      "set format x \"\"\n"
+      "set key top left\n"
+      "plot datafile using \"tf_s\":\"t2_s\" with linespoints pt 1 ps 0.8 pi 8 lw 2 "
+      "lc rgb \"#d62728\" title \"t_2^*: cruise ends, energy exhausted (+)\", \\\n"
+      "     datafile using \"tf_s\":\"tf_s\" with lines dt 2 lw 1 lc rgb \"#404040\" "
+      "title \"t_f (the race's end)\"\n";
+  body +=
+      "unset label 1\n"
+      "set format x \"%g\"\n"
+      "set xlabel \"race time t_f (s)\"\n"
+      "set ylabel \"t_1^* (s)\"\n";
   if (t1_top > 0.0 && std::isfinite(band_lo)) {
     body += fmt::format("set yrange [0:{:.12g}]\n", 1.25 * t1_top);
     body += fmt::format("set label 2 {} at {:.12g}, graph 0.6 offset 0.5,0 font \",11\"\n",
                         GnuplotString(Escape("shaded: {1} or {1,0} wins, not {1,uc,0}")),
                         band_hi + 0.04 * (options.switch_tf_hi - options.switch_tf_lo));
   }
-  body += ""
-          "set key top right\n"
-          "plot datafile using \"tf_s\":\"t1_s\" with linespoints pt 6 ps 0.8 pi 8 lw 2 "
-          "lc rgb \"#1f77b4\" title \"t_1^*: full thrust ends (O)\"\n"
-          "unset multiplot\n";
+  body +=
+      ""
+      "set key top right\n"
+      "plot datafile using \"tf_s\":\"t1_s\" with linespoints pt 6 ps 0.8 pi 8 lw 2 "
+      "lc rgb \"#1f77b4\" title \"t_1^*: full thrust ends (O)\"\n"
+      "unset multiplot\n";
   f.body = body;
   f.height = 750;
   return f;
@@ -286,8 +294,8 @@ Figure ProfileFigure(const FitResult& fit, const FigureOptions& options, bool fo
   f.description = fmt::format("optimal {} at tf = {:.2f} s (paper's Figure {})",
                               force ? "normalised force u*(t)" : "speed V*(t)", options.profile_tf,
                               force ? 2 : 3);
-  AddTrajectory(f.data, "", SampleArcs(s.arcs, fit.model.a, fit.model.b,
-                                       options.samples_per_second));
+  AddTrajectory(f.data, "",
+                SampleArcs(s.arcs, fit.model.a, fit.model.b, options.samples_per_second));
   const double Ve = fit.model.Ve();
   std::string body = kStyle;
   body += fmt::format(
@@ -319,9 +327,10 @@ Figure ProfileFigure(const FitResult& fit, const FigureOptions& options, bool fo
   }
   if (!force) legend += fmt::format(", D* = {:.2f} m", s.distance);
   body += "set key center center\n";
-  body += fmt::format("plot datafile using \"t_s\":\"{}\" with lines lw 2.5 lc rgb \"#1f77b4\" "
-                      "title {}",
-                      force ? "force_u" : "speed_m_per_s", GnuplotString(legend));
+  body += fmt::format(
+      "plot datafile using \"t_s\":\"{}\" with lines lw 2.5 lc rgb \"#1f77b4\" "
+      "title {}",
+      force ? "force_u" : "speed_m_per_s", GnuplotString(legend));
   if (!force) {
     body += fmt::format(
         ", \\\n     {:.12g} with lines dt 2 lw 1.5 lc rgb \"#d62728\" title {}", Ve,
@@ -377,18 +386,18 @@ Figure FitFigure(const FitResult& fit, const FigureOptions& options) {
   for (double e : rel) max_err = std::max(max_err, std::fabs(e));
   const double err_range = std::max(1.0, 1.3 * max_err);
   std::string body = kStyle;
-  body += fmt::format(
-      "set multiplot title {} font \",14\"\n",
-      GnuplotString(Title("Fit: records against the model's maximal distance D*(t)",
-                          FitLabel(fit)) +
-                    "\n" + ModelLine(fit)));
+  body += fmt::format("set multiplot title {} font \",14\"\n",
+                      GnuplotString(Title("Fit: records against the model's maximal distance D*(t)",
+                                          FitLabel(fit)) +
+                                    "\n" + ModelLine(fit)));
   body += fmt::format("set xrange [0:{:.12g}]\n", t_max);
   // The upper panel takes two thirds of the height: the residuals need less.
   body += "set lmargin 10\nset rmargin 3\nset size 1,0.56\nset origin 0,0.32\n";
-  body += "set ylabel \"distance D (m)\"\nset format x \"\"\nset key top left\n"
-          "set offsets 0,0,graph 0.08,0\n"
-          "plot datafile using \"curve_t_s\":\"curve_distance_m\" with lines lw 2.5 "
-          "lc rgb \"#1f77b4\" title \"model D*(t) at the fitted b, E_0\"";
+  body +=
+      "set ylabel \"distance D (m)\"\nset format x \"\"\nset key top left\n"
+      "set offsets 0,0,graph 0.08,0\n"
+      "plot datafile using \"curve_t_s\":\"curve_distance_m\" with lines lw 2.5 "
+      "lc rgb \"#1f77b4\" title \"model D*(t) at the fitted b, E_0\"";
   // One point style per role in the fit, listed only when a record has it.
   struct Role {
     int stage;
@@ -399,26 +408,29 @@ Figure FitFigure(const FitResult& fit, const FigureOptions& options) {
                            Role{2, "pt 5 ps 1.5 lc rgb \"#d62728\"", "record, stage 2 (fits E_0)"},
                            Role{0, "pt 9 ps 1.6 lc rgb \"#ff7f0e\"", "record, not fitted"}}) {
     if (std::find(stage.begin(), stage.end(), role.stage) == stage.end()) continue;
-    body += fmt::format(", \\\n     datafile using \"record_t_s\":(column(\"stage\") == {} ? "
-                        "column(\"record_distance_m\") : NaN) with points {} title \"{}\"",
-                        role.stage, role.style, role.title);
+    body += fmt::format(
+        ", \\\n     datafile using \"record_t_s\":(column(\"stage\") == {} ? "
+        "column(\"record_distance_m\") : NaN) with points {} title \"{}\"",
+        role.stage, role.style, role.title);
   }
-  body += ", \\\n     datafile using \"record_t_s\":\"record_distance_m\":\"record\" with labels "
-          "offset 0,1.3 font \",11\" notitle\n";
+  body +=
+      ", \\\n     datafile using \"record_t_s\":\"record_distance_m\":\"record\" with labels "
+      "offset 0,1.3 font \",11\" notitle\n";
   body += "set offsets 0,0,0,0\nset size 1,0.28\nset origin 0,0.02\n";
   body += fmt::format("set yrange [{:.6g}:{:.6g}]\n", -err_range, err_range);
-  body += "set format x \"%g\"\nset xlabel \"time t (s)\"\n"
-          "set ylabel \"(D* - D)/D (%)\"\nset key bottom left\n"
-          "plot 0 with lines lc rgb \"#404040\" notitle, \\\n"
-          "     datafile using \"record_t_s\":\"relative_error_percent\" with impulses lw 3 "
-          "lc rgb \"#d62728\" notitle, \\\n"
-          "     datafile using \"record_t_s\":\"relative_error_percent\" with points pt 7 "
-          "ps 1.2 lc rgb \"#d62728\" title \"relative residual of each record\", \\\n"
-          "     datafile using \"record_t_s\":\"relative_error_percent\":"
-          "(abs(column(\"relative_error_percent\")) < 0.005 ? \"0.00 %\" : "
-          "sprintf(\"%+.2f %%\", column(\"relative_error_percent\"))) with labels left "
-          "offset 1,0 font \",11\" notitle\n"
-          "unset multiplot\n";
+  body +=
+      "set format x \"%g\"\nset xlabel \"time t (s)\"\n"
+      "set ylabel \"(D* - D)/D (%)\"\nset key bottom left\n"
+      "plot 0 with lines lc rgb \"#404040\" notitle, \\\n"
+      "     datafile using \"record_t_s\":\"relative_error_percent\" with impulses lw 3 "
+      "lc rgb \"#d62728\" notitle, \\\n"
+      "     datafile using \"record_t_s\":\"relative_error_percent\" with points pt 7 "
+      "ps 1.2 lc rgb \"#d62728\" title \"relative residual of each record\", \\\n"
+      "     datafile using \"record_t_s\":\"relative_error_percent\":"
+      "(abs(column(\"relative_error_percent\")) < 0.005 ? \"0.00 %\" : "
+      "sprintf(\"%+.2f %%\", column(\"relative_error_percent\"))) with labels left "
+      "offset 1,0 font \",11\" notitle\n"
+      "unset multiplot\n";
   f.body = body;
   f.height = 800;
   return f;
@@ -443,32 +455,36 @@ Figure PlanFigure(const RacePlan& plan, const std::string& label, double samples
 
   std::string summary = PlanSummary(plan);
   if (plan.has_cruise) {
-    summary += fmt::format("\nfull thrust to {:.1f} m ({:.2f} s), cruise at {:.3f} m/s "
-                           "(u_c = {:.3f}), energy out at {:.1f} m, glide {:.2f} s",
-                           plan.full_thrust_end_distance, plan.full_thrust_end_time,
-                           plan.cruise_speed, plan.cruise_force, plan.exhaustion_distance,
-                           plan.glide_duration);
+    summary += fmt::format(
+        "\nfull thrust to {:.1f} m ({:.2f} s), cruise at {:.3f} m/s "
+        "(u_c = {:.3f}), energy out at {:.1f} m, glide {:.2f} s",
+        plan.full_thrust_end_distance, plan.full_thrust_end_time, plan.cruise_speed,
+        plan.cruise_force, plan.exhaustion_distance, plan.glide_duration);
   }
   std::string body = kStyle;
   body += fmt::format(
-      "set multiplot layout 3,1 margins 0.10,0.96,0.07,0.83 spacing 0,0.035 title {} font \",14\"\n",
+      "set multiplot layout 3,1 margins 0.10,0.96,0.07,0.83 spacing 0,0.035 title {} font "
+      "\",14\"\n",
       GnuplotString(Title("Minimum-time race plan", label) + "\n" + summary));
   body += fmt::format("set xrange [0:{:.12g}]\n", plan.distance_m);
   body += SplitMarks(plan.lap_splits, true);
   // Headroom above the fastest speed for the split labels.
   body += fmt::format("set yrange [0:{:.12g}]\n", SpeedTop(samples, {}));
-  body += "set format x \"\"\nset ylabel \"speed V (m/s)\"\nset key bottom right\n"
-          "plot datafile using \"distance_m\":\"speed_m_per_s\" with lines lw 2.5 "
-          "lc rgb \"#1f77b4\" title \"speed (dotted lines: splits, cumulative times)\"\n";
-  body += "unset label\nset yrange [-0.05:1.2]\nset ylabel \"force u\"\nset key bottom right\n"
-          "plot datafile using \"distance_m\":\"force_u\" with lines lw 2.5 lc rgb \"#ff7f0e\" "
-          "title \"normalised force u (1 = maximal thrust)\"\n";
+  body +=
+      "set format x \"\"\nset ylabel \"speed V (m/s)\"\nset key bottom right\n"
+      "plot datafile using \"distance_m\":\"speed_m_per_s\" with lines lw 2.5 "
+      "lc rgb \"#1f77b4\" title \"speed (dotted lines: splits, cumulative times)\"\n";
+  body +=
+      "unset label\nset yrange [-0.05:1.2]\nset ylabel \"force u\"\nset key bottom right\n"
+      "plot datafile using \"distance_m\":\"force_u\" with lines lw 2.5 lc rgb \"#ff7f0e\" "
+      "title \"normalised force u (1 = maximal thrust)\"\n";
   body += fmt::format("set yrange [0:{:.12g}]\n", 1.08 * p.E0);
-  body += "set format x \"%g\"\nset xlabel \"distance (m)\"\nset ylabel \"energy E (J/kg)\"\n"
-          "set key top right\n"
-          "plot datafile using \"distance_m\":\"energy_J_per_kg\" with lines lw 2.5 "
-          "lc rgb \"#2ca02c\" title \"anaerobic energy left\"\n"
-          "unset multiplot\n";
+  body +=
+      "set format x \"%g\"\nset xlabel \"distance (m)\"\nset ylabel \"energy E (J/kg)\"\n"
+      "set key top right\n"
+      "plot datafile using \"distance_m\":\"energy_J_per_kg\" with lines lw 2.5 "
+      "lc rgb \"#2ca02c\" title \"anaerobic energy left\"\n"
+      "unset multiplot\n";
   f.body = body;
   f.height = 850;
   return f;
@@ -484,9 +500,8 @@ Figure PacingFigure(const RacePlan& plan, const SimulationResult& simulated,
   AddTrajectory(f.data, "optimal_", optimal);
   AddTrajectory(f.data, "simulated_", simulated.trajectory);
 
-  const std::string sim_name = simulated.description.empty()
-                                   ? StrategyName(simulated.strategy.kind)
-                                   : simulated.description;
+  const std::string sim_name =
+      simulated.description.empty() ? StrategyName(simulated.strategy.kind) : simulated.description;
   const std::string sim_result =
       simulated.finished
           ? fmt::format("{:.2f} s ({:.2f} s lost)", simulated.finish_time, simulated.seconds_lost)
@@ -496,11 +511,11 @@ Figure PacingFigure(const RacePlan& plan, const SimulationResult& simulated,
                   plan.distance_m / plan.pool.unit_m, plan.pool.unit, plan.pool.name, plan.time,
                   sim_result, Escape(sim_name));
   const std::string opt_title = fmt::format("optimal plan {}", Paper(plan.structure));
-  const std::string sim_title = "simulated " + StrategyName(simulated.strategy.kind) +
-                                (simulated.energy_ran_out
-                                     ? fmt::format(" (energy out at {:.1f} m)",
-                                                   simulated.exhaustion_distance)
-                                     : "");
+  const std::string sim_title =
+      "simulated " + StrategyName(simulated.strategy.kind) +
+      (simulated.energy_ran_out
+           ? fmt::format(" (energy out at {:.1f} m)", simulated.exhaustion_distance)
+           : "");
   // Only the top panel has a key: the same two curves are in every panel.
   auto two = [&](const std::string& y, bool key) {
     return fmt::format(
@@ -513,7 +528,8 @@ Figure PacingFigure(const RacePlan& plan, const SimulationResult& simulated,
   };
   std::string body = kStyle;
   body += fmt::format(
-      "set multiplot layout 3,1 margins 0.10,0.96,0.07,0.82 spacing 0,0.035 title {} font \",14\"\n",
+      "set multiplot layout 3,1 margins 0.10,0.96,0.07,0.82 spacing 0,0.035 title {} font "
+      "\",14\"\n",
       GnuplotString(Title("Pacing: the optimal plan against a simulated strategy (CVODES)", label) +
                     "\n" + subtitle));
   body += fmt::format("set xrange [0:{:.12g}]\n", plan.distance_m);

@@ -1,34 +1,33 @@
 #include "swimfit/plotting/gnuplot.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
-#include <stdexcept>
-#include <string_view>
 #include <cerrno>
 #include <chrono>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <thread>
 #include <utility>
 #include <vector>
 
-#include <fmt/format.h>
-
-#include "swimfit/core/text.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/limits.hpp"
 #include "swimfit/core/output.hpp"
+#include "swimfit/core/text.hpp"
 #include "swimfit_version.hpp"
 
 namespace swimfit {
@@ -42,7 +41,8 @@ void CheckFigureName(const std::string& name) {
   const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
   });
-  if (!ok) throw std::logic_error("figure name '" + ToPrintableLine(name) + "' is not a plain file stem");
+  if (!ok)
+    throw std::logic_error("figure name '" + ToPrintableLine(name) + "' is not a plain file stem");
 }
 
 // Text for a '#' comment line: one line, and never ending in a backslash
@@ -81,7 +81,7 @@ std::string FindGnuplot(const RenderOptions& options) {
   if (name.find('/') != std::string::npos) {
     if (::access(name.c_str(), X_OK) == 0) return name;
     throw Error(ErrorKind::kOutput, name, 0,
-                     "cannot render figures: gnuplot is not executable here; " + advice);
+                "cannot render figures: gnuplot is not executable here; " + advice);
   }
   const char* path = std::getenv("PATH");
   std::stringstream dirs(path ? path : "/usr/bin:/bin");
@@ -91,7 +91,7 @@ std::string FindGnuplot(const RenderOptions& options) {
     if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
   }
   throw Error(ErrorKind::kOutput, "", 0,
-                   "cannot render figures: '" + name + "' was not found on PATH; " + advice);
+              "cannot render figures: '" + name + "' was not found on PATH; " + advice);
 }
 
 std::string ReadWholeFile(const fs::path& path) {
@@ -186,8 +186,7 @@ void Spawn(const std::string& gnuplot, const fs::path& dir, Batch& batch) {
 std::string Finish(const fs::path& dir, Batch& batch, double timeout_s) {
   if (!batch.spawn_error.empty()) return batch.spawn_error;
   int status = 0;
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   bool timed_out = false;
   for (;;) {
     const pid_t r = ::waitpid(batch.pid, &status, WNOHANG);
@@ -213,22 +212,21 @@ std::string Finish(const fs::path& dir, Batch& batch, double timeout_s) {
   log = ToValidUtf8(log);
   while (!log.empty() && (log.back() == '\n' || log.back() == ' ')) log.pop_back();
   if (timed_out) {
-    return fmt::format("gnuplot did not finish within {:g} s and was stopped (set "
-                       "SWIMFIT_GNUPLOT_TIMEOUT to allow longer)",
-                       timeout_s);
+    return fmt::format(
+        "gnuplot did not finish within {:g} s and was stopped (set "
+        "SWIMFIT_GNUPLOT_TIMEOUT to allow longer)",
+        timeout_s);
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    const std::string how = WIFEXITED(status)
-                                ? fmt::format("exit status {}", WEXITSTATUS(status))
-                                : fmt::format("signal {}", WTERMSIG(status));
+    const std::string how = WIFEXITED(status) ? fmt::format("exit status {}", WEXITSTATUS(status))
+                                              : fmt::format("signal {}", WTERMSIG(status));
     return fmt::format("gnuplot failed ({}){}{}", how, log.empty() ? "" : ": ", log);
   }
   std::error_code ec;
   for (const Outputs& o : batch.figures) {
     for (const auto& tmp : {o.svg_tmp, o.png_tmp}) {
       if (fs::file_size(dir / tmp, ec) == 0 || ec) {
-        return "gnuplot wrote no output for " + o.figure->name +
-               (log.empty() ? "" : ": " + log);
+        return "gnuplot wrote no output for " + o.figure->name + (log.empty() ? "" : ": " + log);
       }
     }
   }
@@ -305,10 +303,11 @@ std::string GnuplotString(std::string_view text) {
 void CheckScriptInert(std::string_view script) {
   // The words that make gnuplot run a command, read a file as commands or
   // evaluate a string as commands. swimfit's scripts never use them.
-  static const char* const kForbiddenWords[] = {"system", "shell", "load", "call", "eval",
-                                                "evaluate", "import", "save", "cd", "pipe"};
+  static const char* const kForbiddenWords[] = {"system",   "shell",  "load", "call", "eval",
+                                                "evaluate", "import", "save", "cd",   "pipe"};
   const auto fail = [&](std::size_t line, const std::string& what) {
-    throw std::logic_error(fmt::format("gnuplot script line {} would not be inert: {}", line, what));
+    throw std::logic_error(
+        fmt::format("gnuplot script line {} would not be inert: {}", line, what));
   };
   std::size_t line = 1;
   bool statement_start = true;
@@ -402,8 +401,9 @@ std::string GnuplotScript(const Figure& figure, const RenderOptions& options) {
       figure.width, figure.height, font);
   s += "    set output svgout\n";
   s += "  } else {\n";
-  s += fmt::format("    set terminal pngcairo size {},{} enhanced font {} background rgb \"white\"\n",
-                   figure.width, figure.height, font);
+  s += fmt::format(
+      "    set terminal pngcairo size {},{} enhanced font {} background rgb \"white\"\n",
+      figure.width, figure.height, font);
   s += "    set output pngout\n";
   s += "  }\n";
   s += "  set datafile separator comma\n";

@@ -1,10 +1,10 @@
 #include "swimfit/report/report.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "swimfit/core/json.hpp"
@@ -49,14 +49,15 @@ std::string FormatE0(const FittedValue& v) {
 
 std::string Join(const std::vector<double>& xs, const char* unit) {
   std::string s;
-  for (std::size_t i = 0; i < xs.size(); ++i) s += fmt::format("{}{:g}{}", i ? ", " : "", xs[i], unit);
+  for (std::size_t i = 0; i < xs.size(); ++i)
+    s += fmt::format("{}{:g}{}", i ? ", " : "", xs[i], unit);
   return s;
 }
 
 void AppendPlan(std::string& out, const CandidateSolution& plan, const ModelParameters& model) {
   out += fmt::format("    structure {} (candidate {}), D* = {:.4f} m in {:.2f} s\n",
-                     plan.effective.ToPaperString(), plan.structure.ToPaperString(),
-                     plan.distance, plan.tf);
+                     plan.effective.ToPaperString(), plan.structure.ToPaperString(), plan.distance,
+                     plan.tf);
   for (const auto& arc : plan.arcs) {
     if (arc.t_end - arc.t_start < plan.collapse_tolerance) continue;
     const char* what = arc.kind == ArcKind::kFull     ? "full thrust"
@@ -79,8 +80,8 @@ void AppendPlan(std::string& out, const CandidateSolution& plan, const ModelPara
 }
 
 void AppendRecords(std::string& out, const std::vector<RecordResult>& results) {
-  out += fmt::format("    {:>8} {:>9} {:>5} {:>11} {:>9} {:>10} {:>10}\n", "d (m)", "t (s)", "stage",
-                     "D*(t) (m)", "err (%)", "T*(d) (s)", "structure");
+  out += fmt::format("    {:>8} {:>9} {:>5} {:>11} {:>9} {:>10} {:>10}\n", "d (m)", "t (s)",
+                     "stage", "D*(t) (m)", "err (%)", "T*(d) (s)", "structure");
   for (const auto& rr : results) {
     out += fmt::format("    {:>8g} {:>9.2f} {:>5} {:>11.4f} {:>9.3f} {:>10.3f} {:>10}\n",
                        rr.record.distance_m, rr.record.time_s,
@@ -128,8 +129,11 @@ PlanOptions NoTrajectory() {
 }
 
 nlohmann::json StatusJson(const SolverStatus& s) {
-  return {{"termination", s.termination}, {"message", s.message}, {"usable", s.usable},
-          {"iterations", s.iterations},   {"initial_cost", s.initial_cost},
+  return {{"termination", s.termination},
+          {"message", s.message},
+          {"usable", s.usable},
+          {"iterations", s.iterations},
+          {"initial_cost", s.initial_cost},
           {"final_cost", s.final_cost}};
 }
 
@@ -180,24 +184,24 @@ Comparisons CompareWithSpec(const FitResult& result) {
     const auto it = q.find(e.name);
     if (it == q.end()) {
       row.known = false;
-      row.reason = fmt::format("{}:{}: '{}' is not a quantity this fit produces", spec.path,
-                               e.line, e.name);
+      row.reason =
+          fmt::format("{}:{}: '{}' is not a quantity this fit produces", spec.path, e.line, e.name);
     } else {
       row.actual = it->second;
       row.correct_digits = CorrectDigits(row.actual, row.expected);
       row.pass = std::abs(row.actual - row.expected) <= row.tolerance;
       if (!row.pass) {
-        row.reason = fmt::format("{} moved: expected {:.10g} ± {:.3g}, got {:.10g} (off by {:.3g})",
-                                 e.name, e.value, e.tolerance, row.actual,
-                                 row.actual - row.expected);
+        row.reason =
+            fmt::format("{} moved: expected {:.10g} ± {:.3g}, got {:.10g} (off by {:.3g})", e.name,
+                        e.value, e.tolerance, row.actual, row.actual - row.expected);
       }
     }
     c.regression.push_back(row);
   }
   const std::string structure = result.winner().structure.ToString();
   if (spec.expected_structure && *spec.expected_structure != structure) {
-    c.expected_structure_failure = fmt::format("structure moved: expected {}, got {}",
-                                               *spec.expected_structure, structure);
+    c.expected_structure_failure =
+        fmt::format("structure moved: expected {}, got {}", *spec.expected_structure, structure);
   }
 
   // Replays for the published values that miss: the paper may have computed
@@ -261,16 +265,16 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
   out += fmt::format("Stage 1: b from the {} record(s) under full thrust (eq. 30)\n",
                      Join(r.stage1.distances, " m"));
   out += fmt::format("  b  = {:.6f} N/kg  [{}]\n", r.stage1.b.value,
-                     r.stage1.b.standard_error
-                         ? fmt::format("± {:.6f}", *r.stage1.b.standard_error)
-                         : r.stage1.b.uncertainty_note);
+                     r.stage1.b.standard_error ? fmt::format("± {:.6f}", *r.stage1.b.standard_error)
+                                               : r.stage1.b.uncertainty_note);
   out += fmt::format("  Ve = sqrt(b/a)   = {:.6f} m/s\n", r.stage1.Ve);
   out += fmt::format("  r  = 2 sqrt(a b) = {:.6f} /s\n", r.stage1.r);
-  out += fmt::format("  solver: {} after {} iterations, cost {:.3e}\n\n", r.stage1.status.termination,
-                     r.stage1.status.iterations, r.stage1.status.final_cost);
+  out +=
+      fmt::format("  solver: {} after {} iterations, cost {:.3e}\n\n", r.stage1.status.termination,
+                  r.stage1.status.iterations, r.stage1.status.final_cost);
 
-  out += fmt::format("Stage 2: E0 from the {} records, {} residuals\n", Join(r.stage2_distances, " m"),
-                     ToString(spec.residual));
+  out += fmt::format("Stage 2: E0 from the {} records, {} residuals\n",
+                     Join(r.stage2_distances, " m"), ToString(spec.residual));
   out += fmt::format("  feasible E0 interval: ({:.4f}, {:.4f}) J/kg\n", r.E0_interval.first,
                      r.E0_interval.second);
   out += fmt::format("  {:<18} {:>28} {:>12}  {}\n", "candidate", "E0* (J/kg)", "cost",
@@ -285,14 +289,16 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
   const CandidateFit& w = r.winner();
   out += fmt::format("  winner: {}, E0* = {} J/kg [{}]\n", w.structure.ToPaperString(),
                      FormatE0(w.E0), w.E0.uncertainty_note);
-  out += fmt::format("  solver: {} after {} iterations\n", w.status.termination,
-                     w.status.iterations);
+  out +=
+      fmt::format("  solver: {} after {} iterations\n", w.status.termination, w.status.iterations);
   if (r.grid) {
-    out += fmt::format("  the paper's grid method (step {:g} J/kg, {} points): {}, E0* = {:g} J/kg\n",
-                       r.grid->step, r.grid->points, r.grid->structure.ToPaperString(), r.grid->E0);
+    out +=
+        fmt::format("  the paper's grid method (step {:g} J/kg, {} points): {}, E0* = {:g} J/kg\n",
+                    r.grid->step, r.grid->points, r.grid->structure.ToPaperString(), r.grid->E0);
   }
-  out += fmt::format("\nCritical time Tc = {:.4f} s (full thrust spends E0*), Dmax = E0*/b = {:.4f} m\n",
-                     r.critical_time, r.critical_distance);
+  out += fmt::format(
+      "\nCritical time Tc = {:.4f} s (full thrust spends E0*), Dmax = E0*/b = {:.4f} m\n",
+      r.critical_time, r.critical_distance);
   out += fmt::format("\nRecords at the fitted E0* = {:.4f} J/kg ({})\n", r.model.E0,
                      w.structure.ToPaperString());
   AppendRecords(out, r.record_results);
@@ -300,14 +306,15 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
   // them, at the fitted parameters.
   for (const auto& rr : r.record_results) {
     if (rr.record.splits_s.empty()) continue;
-    out += "\n" + FormatSplitComparison(
-                      CompareSplits(r.model, rr.record, r.records.path, std::nullopt, NoTrajectory()),
-                      r.records.path);
+    out += "\n" + FormatSplitComparison(CompareSplits(r.model, rr.record, r.records.path,
+                                                      std::nullopt, NoTrajectory()),
+                                        r.records.path);
   }
   if (r.reference_results) {
     const ModelParameters ref{r.model.a, r.model.b, *spec.reference_E0};
-    out += fmt::format("\nRecords at the reference E0 = {:g} J/kg (Tc = {:.4f} s, Dmax = {:.4f} m)\n",
-                       *spec.reference_E0, CriticalTime(ref), CriticalDistance(ref));
+    out +=
+        fmt::format("\nRecords at the reference E0 = {:g} J/kg (Tc = {:.4f} s, Dmax = {:.4f} m)\n",
+                    *spec.reference_E0, CriticalTime(ref), CriticalDistance(ref));
     AppendRecords(out, *r.reference_results);
   }
   for (const auto& plan : r.plans) {
@@ -317,7 +324,8 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
   }
   if (!c.published.empty() || spec.published_structure) {
     out += "\nComparison with the published values\n";
-    out += fmt::format("  {:<28} {:>10} {:>14}  {}\n", "quantity", "printed", "computed", "verdict");
+    out +=
+        fmt::format("  {:<28} {:>10} {:>14}  {}\n", "quantity", "printed", "computed", "verdict");
     if (spec.published_structure) {
       const std::string got = w.structure.ToString();
       out += fmt::format("  {:<28} {:>10} {:>14}  {}\n", "structure", *spec.published_structure,
@@ -325,8 +333,8 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
     }
     for (const auto& p : c.published) {
       if (!p.known) {
-        out += fmt::format("  {:<28} {:>10.{}f} {:>14}  unknown quantity name\n", p.name,
-                           p.printed, p.decimals, "-");
+        out += fmt::format("  {:<28} {:>10.{}f} {:>14}  unknown quantity name\n", p.name, p.printed,
+                           p.decimals, "-");
         continue;
       }
       out += fmt::format("  {:<28} {:>10.{}f} {:>14.{}f}  {}\n", p.name, p.printed, p.decimals,
@@ -354,9 +362,13 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
 std::string FormatJson(const FitResult& r, const Comparisons& c) {
   nlohmann::json j;
   j["swimfit_version"] = SWIMFIT_VERSION;
-  j["spec"] = {{"path", r.spec.path}, {"name", r.spec.name}, {"residual", ToString(r.spec.residual)}};
+  j["spec"] = {
+      {"path", r.spec.path}, {"name", r.spec.name}, {"residual", ToString(r.spec.residual)}};
   j["records_file"] = r.records.path;
-  j["model"] = {{"a", r.model.a}, {"b", r.model.b}, {"Ve", r.stage1.Ve}, {"r", r.stage1.r},
+  j["model"] = {{"a", r.model.a},
+                {"b", r.model.b},
+                {"Ve", r.stage1.Ve},
+                {"r", r.stage1.r},
                 {"E0", r.model.E0}};
   j["E0_interval"] = {r.E0_interval.first, r.E0_interval.second};
   j["structure"] = r.winner().structure.ToString();
@@ -364,8 +376,8 @@ std::string FormatJson(const FitResult& r, const Comparisons& c) {
   j["critical_distance"] = r.critical_distance;
   j["standard_errors"] = {
       {"b", r.stage1.b.standard_error ? nlohmann::json(*r.stage1.b.standard_error) : nullptr},
-      {"E0", r.winner().E0.standard_error ? nlohmann::json(*r.winner().E0.standard_error)
-                                          : nullptr}};
+      {"E0",
+       r.winner().E0.standard_error ? nlohmann::json(*r.winner().E0.standard_error) : nullptr}};
   j["fitted"] = {{"b", FittedJson(r.stage1.b)}, {"E0", FittedJson(r.winner().E0)}};
   j["solver"] = {{"stage1", StatusJson(r.stage1.status)},
                  {"stage2", StatusJson(r.winner().status)}};
@@ -381,8 +393,10 @@ std::string FormatJson(const FitResult& r, const Comparisons& c) {
   }
   j["candidates"] = candidates;
   if (r.grid) {
-    j["grid"] = {{"step", r.grid->step}, {"points", r.grid->points},
-                 {"structure", r.grid->structure.ToString()}, {"E0", r.grid->E0},
+    j["grid"] = {{"step", r.grid->step},
+                 {"points", r.grid->points},
+                 {"structure", r.grid->structure.ToString()},
+                 {"E0", r.grid->E0},
                  {"cost", r.grid->cost}};
   }
   j["records"] = RecordsJson(r.record_results);
@@ -404,16 +418,23 @@ std::string FormatJson(const FitResult& r, const Comparisons& c) {
   j["quantities"] = quantities;
   nlohmann::json regression = nlohmann::json::array();
   for (const auto& row : c.regression) {
-    regression.push_back({{"name", row.name}, {"expected", row.expected},
-                          {"tolerance", row.tolerance}, {"actual", row.actual},
-                          {"correct_digits", row.correct_digits}, {"pass", row.pass}});
+    regression.push_back({{"name", row.name},
+                          {"expected", row.expected},
+                          {"tolerance", row.tolerance},
+                          {"actual", row.actual},
+                          {"correct_digits", row.correct_digits},
+                          {"pass", row.pass}});
   }
   j["regression"] = {{"passed", c.regression_passed()}, {"values", regression}};
   nlohmann::json published = nlohmann::json::array();
   for (const auto& p : c.published) {
-    published.push_back({{"name", p.name}, {"printed", p.printed}, {"decimals", p.decimals},
+    published.push_back({{"name", p.name},
+                         {"printed", p.printed},
+                         {"decimals", p.decimals},
                          {"computed", p.known ? nlohmann::json(p.computed) : nullptr},
-                         {"matches", p.matches}, {"reproduced_by", p.replay}, {"note", p.note}});
+                         {"matches", p.matches},
+                         {"reproduced_by", p.replay},
+                         {"note", p.note}});
   }
   j["published"] = published;
   return DumpJson(j, 2);

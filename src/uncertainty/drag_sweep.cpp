@@ -1,10 +1,10 @@
 #include "swimfit/uncertainty/drag_sweep.hpp"
 
-#include <cmath>
-#include <stdexcept>
-
 #include <fmt/format.h>
+
+#include <cmath>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "swimfit/core/json.hpp"
 #include "swimfit/core/parallel.hpp"
@@ -13,9 +13,8 @@ namespace swimfit {
 
 std::vector<double> DragGrid(double from, double to, double step) {
   if (!(from > 0.0) || !(to >= from) || !(step > 0.0) || !std::isfinite(from + to + step)) {
-    throw std::invalid_argument(
-        fmt::format("drag grid {:g}:{:g}:{:g} must have 0 < from <= to and step > 0", from, to,
-                    step));
+    throw std::invalid_argument(fmt::format(
+        "drag grid {:g}:{:g}:{:g} must have 0 < from <= to and step > 0", from, to, step));
   }
   const double count = std::floor((to - from) / step + 1e-3) + 1.0;
   if (count > 1e5) throw std::invalid_argument("drag grid has more than 10^5 points");
@@ -31,9 +30,11 @@ std::vector<double> ParseDragGrid(const std::string& text) {
   for (int i = 0; i < 3; ++i) {
     const std::size_t colon = text.find(':', pos);
     if ((i < 2) != (colon != std::string::npos)) {
-      throw std::invalid_argument("drag grid '" + text + "' is not FROM:TO:STEP (e.g. 0.25:0.50:0.01)");
+      throw std::invalid_argument("drag grid '" + text +
+                                  "' is not FROM:TO:STEP (e.g. 0.25:0.50:0.01)");
     }
-    const std::string part = text.substr(pos, colon == std::string::npos ? std::string::npos : colon - pos);
+    const std::string part =
+        text.substr(pos, colon == std::string::npos ? std::string::npos : colon - pos);
     std::size_t used = 0;
     try {
       v[i] = std::stod(part, &used);
@@ -49,8 +50,8 @@ std::vector<double> ParseDragGrid(const std::string& text) {
 }
 
 std::vector<DragSweepPoint> SweepDrag(const FitSpec& spec, const RecordSet& records,
-                                      const std::vector<double>& drags,
-                                      const SolverOptions& solver, int threads) {
+                                      const std::vector<double>& drags, const SolverOptions& solver,
+                                      int threads) {
   std::vector<DragSweepPoint> points(drags.size());
   ParallelFor(drags.size(), threads, [&](std::size_t i) {
     DragSweepPoint& p = points[i];
@@ -69,17 +70,17 @@ std::vector<DragSweepPoint> SweepDrag(const FitSpec& spec, const RecordSet& reco
 
 std::string FormatDragSweepReport(const std::vector<DragSweepPoint>& points) {
   std::string out = "\nSweep of the drag coefficient a (b and E0* refitted at each a)\n";
-  out += fmt::format("  {:>8} {:>10} {:>9} {:>11} {:>23} {:>12} {:>9}  {}\n", "a (1/m)",
-                     "b (N/kg)", "Ve (m/s)", "E0* (J/kg)", "E0 interval (J/kg)", "cost", "Tc (s)",
-                     "structure");
+  out += fmt::format("  {:>8} {:>10} {:>9} {:>11} {:>23} {:>12} {:>9}  {}\n", "a (1/m)", "b (N/kg)",
+                     "Ve (m/s)", "E0* (J/kg)", "E0 interval (J/kg)", "cost", "Tc (s)", "structure");
   for (const auto& p : points) {
     if (!p.ok) {
       out += fmt::format("  {:>8.4f}  failed: {}\n", p.a, p.reason);
       continue;
     }
-    out += fmt::format("  {:>8.4f} {:>10.6f} {:>9.5f} {:>11.4f} {:>23} {:>12.5e} {:>9.3f}  {{{}}}{}\n",
-                       p.a, p.fit.b, p.fit.Ve, p.fit.E0, fmt::format("({:.3f}, {:.3f})", p.fit.E0_lo, p.fit.E0_hi),
-                       p.fit.cost, p.fit.critical_time, p.fit.structure, p.fit.E0_on_bound ? " on a bound" : "");
+    out += fmt::format(
+        "  {:>8.4f} {:>10.6f} {:>9.5f} {:>11.4f} {:>23} {:>12.5e} {:>9.3f}  {{{}}}{}\n", p.a,
+        p.fit.b, p.fit.Ve, p.fit.E0, fmt::format("({:.3f}, {:.3f})", p.fit.E0_lo, p.fit.E0_hi),
+        p.fit.cost, p.fit.critical_time, p.fit.structure, p.fit.E0_on_bound ? " on a bound" : "");
   }
   return out;
 }
@@ -91,9 +92,15 @@ std::string DragSweepJson(const std::vector<DragSweepPoint>& points) {
     if (!p.ok) {
       j["reason"] = p.reason;
     } else {
-      j.update({{"b", p.fit.b}, {"Ve", p.fit.Ve}, {"r", p.fit.r}, {"E0", p.fit.E0},
-                {"E0_interval", {p.fit.E0_lo, p.fit.E0_hi}}, {"E0_on_bound", p.fit.E0_on_bound},
-                {"structure", p.fit.structure}, {"cost", p.fit.cost}, {"critical_time", p.fit.critical_time}});
+      j.update({{"b", p.fit.b},
+                {"Ve", p.fit.Ve},
+                {"r", p.fit.r},
+                {"E0", p.fit.E0},
+                {"E0_interval", {p.fit.E0_lo, p.fit.E0_hi}},
+                {"E0_on_bound", p.fit.E0_on_bound},
+                {"structure", p.fit.structure},
+                {"cost", p.fit.cost},
+                {"critical_time", p.fit.critical_time}});
     }
     arr.push_back(j);
   }

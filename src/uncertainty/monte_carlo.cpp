@@ -1,14 +1,14 @@
 #include "swimfit/uncertainty/monte_carlo.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <random>
 #include <stdexcept>
-
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "swimfit/core/json.hpp"
 #include "swimfit/core/parallel.hpp"
@@ -137,9 +137,8 @@ MonteCarloResult RunMonteCarlo(const FitSpec& spec, const RecordSet& records,
 }
 
 std::string DescribeMonteCarlo(const MonteCarloOptions& o) {
-  const std::string time = o.time_sigma > 0.0
-                               ? fmt::format("Gaussian sigma {:g} s", o.time_sigma)
-                               : fmt::format("uniform +-{:g} s", o.time_half_width);
+  const std::string time = o.time_sigma > 0.0 ? fmt::format("Gaussian sigma {:g} s", o.time_sigma)
+                                              : fmt::format("uniform +-{:g} s", o.time_half_width);
   const std::string drag = o.drag_rel_sigma > 0.0
                                ? fmt::format("a*(1 + {:g} z), z ~ N(0,1)", o.drag_rel_sigma)
                                : std::string("fixed");
@@ -177,10 +176,10 @@ std::string MonteCarloJson(const MonteCarloResult& mc) {
   j["failed"] = mc.failed;
   if (mc.failed) j["first_failure"] = mc.first_failure;
   j["seed"] = mc.options.seed;
-  j["time_noise"] = mc.options.time_sigma > 0.0
-                        ? nlohmann::json{{"kind", "gaussian"}, {"sigma_s", mc.options.time_sigma}}
-                        : nlohmann::json{{"kind", "uniform"},
-                                         {"half_width_s", mc.options.time_half_width}};
+  j["time_noise"] =
+      mc.options.time_sigma > 0.0
+          ? nlohmann::json{{"kind", "gaussian"}, {"sigma_s", mc.options.time_sigma}}
+          : nlohmann::json{{"kind", "uniform"}, {"half_width_s", mc.options.time_half_width}};
   j["drag_rel_sigma"] = mc.options.drag_rel_sigma;
   j["a"] = DistributionJson(mc.a);
   j["b"] = DistributionJson(mc.b);

@@ -40,10 +40,10 @@
 
 #include "fuzz_support.hpp"
 #include "model_source.hpp"
-#include "swimfit/io/residual_kind.hpp"
 #include "swimfit/control/structure.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/io/records.hpp"
+#include "swimfit/io/residual_kind.hpp"
 #include "swimfit/planning/plan.hpp"
 #include "swimfit/planning/simulate.hpp"
 #include "swimfit/uncertainty/drag_sweep.hpp"
@@ -80,8 +80,8 @@ double Read(std::string_view s, bool* range) {
 }
 
 struct TimeOracle {
-  bool grammar = false;       // the text is shaped like a time
-  bool must_accept = false;   // ... and its value is unambiguous and valid
+  bool grammar = false;      // the text is shaped like a time
+  bool must_accept = false;  // ... and its value is unambiguous and valid
   double value = 0.0;
 };
 
@@ -101,8 +101,9 @@ TimeOracle OracleTime(std::string_view text) {
   }
   const std::string_view last = parts.back();
   const auto dot = last.find('.');
-  if (dot == std::string_view::npos ? !Digits(last)
-                                    : !(Digits(last.substr(0, dot)) && Digits(last.substr(dot + 1)))) {
+  if (dot == std::string_view::npos
+          ? !Digits(last)
+          : !(Digits(last.substr(0, dot)) && Digits(last.substr(dot + 1)))) {
     return o;
   }
   o.grammar = true;

@@ -201,8 +201,8 @@ void CheckItems(const StreamResult& s, const std::string& path) {
     int first = recs.front().line;
     for (const Record& r : recs) first = std::min(first, r.line);
     if (item.first_line != first) {
-      Finding("stream: set '%s' first_line %d, but its first record is on line %d",
-              item.id.c_str(), item.first_line, first);
+      Finding("stream: set '%s' first_line %d, but its first record is on line %d", item.id.c_str(),
+              item.first_line, first);
     }
   }
 }
@@ -254,9 +254,10 @@ void Check(const std::string& text, const std::string& path, const std::string& 
     if (!item.error.empty()) {
       any_error = true;
       if (whole.ok && std::find(ids.begin(), ids.end(), item.id) == ids.end()) {
-        Finding("disagreement: ParseRecords accepted the file, the stream failed set '%s', "
-                "which it had not delivered before: %s",
-                item.id.c_str(), item.error.c_str());
+        Finding(
+            "disagreement: ParseRecords accepted the file, the stream failed set '%s', "
+            "which it had not delivered before: %s",
+            item.id.c_str(), item.error.c_str());
       }
     } else {
       for (const Record& r : item.records.records) {

@@ -46,7 +46,8 @@ void CheckCanonical(const std::string& s, const char* what) {
     Finding("ReadSpec accepted %s '%s' that Structure::Parse rejects: %s", what, s.c_str(),
             e.what());
   }
-  if (again != s) Finding("ReadSpec kept %s '%s', not canonical ('%s')", what, s.c_str(), again.c_str());
+  if (again != s)
+    Finding("ReadSpec kept %s '%s', not canonical ('%s')", what, s.c_str(), again.c_str());
 }
 
 void CheckSpec(const swimfit::FitSpec& spec, const std::string& path) {

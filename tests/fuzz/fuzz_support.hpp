@@ -98,15 +98,15 @@ inline int LowestFreeFd() {
 
 // Checks what every Error promises: the expected kind and file, a line
 // that is 0 or within the input (`max_line`), and a reason.
-inline void CheckInputError(const Error& e, ErrorKind kind, const std::string& file,
-                            int max_line, const char* where) {
+inline void CheckInputError(const Error& e, ErrorKind kind, const std::string& file, int max_line,
+                            const char* where) {
   if (e.kind() != kind) {
     Finding("%s: Error of kind %d, expected %d: %s", where, static_cast<int>(e.kind()),
             static_cast<int>(kind), e.what());
   }
   if (e.file() != file) {
-    Finding("%s: Error names file '%s', expected '%s': %s", where, e.file().c_str(),
-            file.c_str(), e.what());
+    Finding("%s: Error names file '%s', expected '%s': %s", where, e.file().c_str(), file.c_str(),
+            e.what());
   }
   if (e.line() < 0 || e.line() > max_line) {
     Finding("%s: Error at line %d, outside 0..%d: %s", where, e.line(), max_line, e.what());

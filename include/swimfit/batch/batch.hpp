@@ -37,8 +37,8 @@ struct BatchOptions {
   FitSpec spec;
   SolverOptions solver;
   BatchFormat format = BatchFormat::kCsv;
-  int threads = 0;          // calibration workers; 0 = all cores
-  std::size_t chunk = 16;   // sets per work unit
+  int threads = 0;         // calibration workers; 0 = all cores
+  std::size_t chunk = 16;  // sets per work unit
   // Monte Carlo per set (run on the set's worker, seeded the same for every
   // set so a set's intervals do not depend on where it is in the input).
   std::optional<MonteCarloOptions> monte_carlo;
@@ -49,9 +49,9 @@ struct SetOutcome {
   std::size_t index = 0;
   std::string id;
   bool ok = false;
-  std::string reason;  // when !ok
+  std::string reason;                    // when !ok
   std::vector<double> distances, times;  // the records (m, s)
-  FitSummary fit;                         // when ok
+  FitSummary fit;                        // when ok
   std::optional<MonteCarloResult> monte_carlo;
 };
 

@@ -26,18 +26,18 @@ struct SyntheticOptions {
   std::size_t sets = 1000;
   std::vector<double> distances{50.0, 100.0, 200.0};  // m, the shortest is the sprint
   double a = 0.32;
-  double b_min = 1.4, b_max = 2.2;       // N/kg
+  double b_min = 1.4, b_max = 2.2;          // N/kg
   double dmax_min = 60.0, dmax_max = 92.0;  // m
-  double time_noise = 0.0;               // s, uniform +-time_noise on every time
+  double time_noise = 0.0;                  // s, uniform +-time_noise on every time
   std::uint64_t seed = 1;
-  int threads = 0;                       // WriteSyntheticCsv: 0 = all cores
+  int threads = 0;  // WriteSyntheticCsv: 0 = all cores
 };
 
 struct SyntheticSet {
-  std::string id;                 // "s000042"
-  ModelParameters truth;          // a, b, E0 the times come from
+  std::string id;                   // "s000042"
+  ModelParameters truth;            // a, b, E0 the times come from
   std::vector<double> exact_times;  // T*(d), before noise
-  std::vector<Record> records;    // with noise, set = id
+  std::vector<Record> records;      // with noise, set = id
 };
 
 // Throws Error(kUsage) unless sets, distances (2 to

@@ -17,9 +17,9 @@
 #include <utility>
 #include <vector>
 
-#include "swimfit/io/residual_kind.hpp"
 #include "swimfit/control/optimal.hpp"
 #include "swimfit/io/records.hpp"
+#include "swimfit/io/residual_kind.hpp"
 #include "swimfit/io/spec.hpp"
 
 namespace swimfit {
@@ -76,10 +76,10 @@ struct GridFit {
 // The plan of a record at the fitted parameters.
 struct RecordResult {
   Record record;
-  int stage = 0;  // 1, 2, or 0 (not used by the fit, predicted only)
-  double predicted_distance = 0.0;  // D*(t) (m)
-  double relative_error = 0.0;      // (D* - d)/d
-  double predicted_time = 0.0;      // T*(d) (s)
+  int stage = 0;                          // 1, 2, or 0 (not used by the fit, predicted only)
+  double predicted_distance = 0.0;        // D*(t) (m)
+  double relative_error = 0.0;            // (D* - d)/d
+  double predicted_time = 0.0;            // T*(d) (s)
   std::optional<CandidateSolution> plan;  // at tf = the record's time
 };
 

@@ -17,8 +17,8 @@
 
 #include <ceres/ceres.h>
 
-#include "swimfit/io/residual_kind.hpp"
 #include "swimfit/control/optimal.hpp"
+#include "swimfit/io/residual_kind.hpp"
 #include "swimfit/model/arcs.hpp"
 
 namespace swimfit {

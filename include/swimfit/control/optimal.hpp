@@ -27,10 +27,9 @@
 #include <string_view>
 #include <vector>
 
-#include "swimfit/core/error.hpp"
-
 #include "swimfit/control/structure.hpp"
 #include "swimfit/control/trajectory.hpp"
+#include "swimfit/core/error.hpp"
 
 namespace swimfit {
 
@@ -74,9 +73,9 @@ struct CandidateSolution {
   std::vector<double> fractions;  // the free fractions (trajectory.hpp)
   std::vector<TrajectoryArc<double>> arcs;
   double tf = 0.0;
-  double distance = 0.0;          // D*(tf) within this structure (m)
-  double energy_left = 0.0;       // E(tf) (J/kg)
-  std::string method;             // "closed form", "pontryagin", "grid + BFGS"
+  double distance = 0.0;             // D*(tf) within this structure (m)
+  double energy_left = 0.0;          // E(tf) (J/kg)
+  std::string method;                // "closed form", "pontryagin", "grid + BFGS"
   double collapse_tolerance = 1e-5;  // arcs shorter than this (s) do not count
   bool collapsed() const { return effective != structure; }
   // End times of the arcs of `effective` but the last: the switch times.

@@ -19,15 +19,15 @@ namespace swimfit {
 // 100-127 for its own parse errors; ours stay below.
 enum ExitCode : int {
   kExitOk = 0,
-  kExitInternal = 1,      // a bug: please report it
-  kExitUsage = 2,         // bad command line (other than CLI11's own codes)
-  kExitBadRecords = 3,    // malformed or inconsistent record file
-  kExitBadSpec = 4,       // malformed fit spec
-  kExitInfeasible = 5,    // records the model cannot explain (e.g. empty E0 interval)
-  kExitSolverFailure = 6, // Ceres or CVODES did not converge
-  kExitOutput = 7,        // result files could not be written
-  kExitRegression = 8,    // `swimfit check`: a fitted value left its tolerance
-  kExitBadProfile = 9,    // `swimfit simulate`: malformed pacing profile or strategy
+  kExitInternal = 1,        // a bug: please report it
+  kExitUsage = 2,           // bad command line (other than CLI11's own codes)
+  kExitBadRecords = 3,      // malformed or inconsistent record file
+  kExitBadSpec = 4,         // malformed fit spec
+  kExitInfeasible = 5,      // records the model cannot explain (e.g. empty E0 interval)
+  kExitSolverFailure = 6,   // Ceres or CVODES did not converge
+  kExitOutput = 7,          // result files could not be written
+  kExitRegression = 8,      // `swimfit check`: a fitted value left its tolerance
+  kExitBadProfile = 9,      // `swimfit simulate`: malformed pacing profile or strategy
   kExitBatchFailures = 10,  // `swimfit batch`: at least one record set failed
 };
 
@@ -49,13 +49,20 @@ class Error : public std::runtime_error {
   const std::string& reason() const { return reason_; }
   int exit_code() const {
     switch (kind_) {
-      case ErrorKind::kRecords: return kExitBadRecords;
-      case ErrorKind::kSpec: return kExitBadSpec;
-      case ErrorKind::kInfeasible: return kExitInfeasible;
-      case ErrorKind::kSolver: return kExitSolverFailure;
-      case ErrorKind::kOutput: return kExitOutput;
-      case ErrorKind::kUsage: return kExitUsage;
-      case ErrorKind::kProfile: return kExitBadProfile;
+      case ErrorKind::kRecords:
+        return kExitBadRecords;
+      case ErrorKind::kSpec:
+        return kExitBadSpec;
+      case ErrorKind::kInfeasible:
+        return kExitInfeasible;
+      case ErrorKind::kSolver:
+        return kExitSolverFailure;
+      case ErrorKind::kOutput:
+        return kExitOutput;
+      case ErrorKind::kUsage:
+        return kExitUsage;
+      case ErrorKind::kProfile:
+        return kExitBadProfile;
     }
     return kExitInternal;
   }

@@ -2,9 +2,8 @@
 #ifndef SWIMFIT_CORE_JSON_HPP_
 #define SWIMFIT_CORE_JSON_HPP_
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace swimfit {
 

@@ -52,7 +52,7 @@ inline constexpr std::size_t kMaxArcs = 8;
 // Inputs: a text file read whole (records, specs, profiles, fit JSON), one
 // line of any input (streamed batch files too), rows of one record set.
 inline constexpr std::uintmax_t kMaxInputFileBytes = 64u << 20;  // 64 MiB
-inline constexpr std::size_t kMaxLineBytes = 1u << 20;            // 1 MiB
+inline constexpr std::size_t kMaxLineBytes = 1u << 20;           // 1 MiB
 inline constexpr std::size_t kMaxRecordsPerSet = 1000;
 
 // `synthesize`: record sets, distances per set.

@@ -25,16 +25,16 @@
 namespace swimfit {
 
 struct Record {
-  double distance_m = 0.0;    // race distance (m); distance_yd is converted on read
-  double time_s = 0.0;        // final time (s)
-  std::string time_text;      // the time as written in the file
-  int line = 0;               // line of the file the record came from
+  double distance_m = 0.0;  // race distance (m); distance_yd is converted on read
+  double time_s = 0.0;      // final time (s)
+  std::string time_text;    // the time as written in the file
+  int line = 0;             // line of the file the record came from
   std::string athlete, stroke, sex, pool, competition, date, source, set;
   std::vector<double> splits_s;  // cumulative split times (s), may be empty
 };
 
 struct RecordSet {
-  std::string path;             // the file the records were read from
+  std::string path;  // the file the records were read from
   // Without a `set` column: sorted by distance, strictly increasing. With
   // one (a batch file): grouped by set in order of first appearance, each
   // group sorted by strictly increasing distance.

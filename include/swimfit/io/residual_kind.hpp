@@ -15,9 +15,12 @@ enum class ResidualKind { kRelative, kAbsolute, kTime };
 
 inline std::string_view ToString(ResidualKind k) {
   switch (k) {
-    case ResidualKind::kRelative: return "relative";
-    case ResidualKind::kAbsolute: return "absolute";
-    case ResidualKind::kTime: return "time";
+    case ResidualKind::kRelative:
+      return "relative";
+    case ResidualKind::kAbsolute:
+      return "absolute";
+    case ResidualKind::kTime:
+      return "time";
   }
   return "relative";
 }

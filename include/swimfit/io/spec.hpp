@@ -39,8 +39,8 @@
 #include <string>
 #include <vector>
 
-#include "swimfit/io/residual_kind.hpp"
 #include "swimfit/control/structure.hpp"
+#include "swimfit/io/residual_kind.hpp"
 
 namespace swimfit {
 
@@ -54,13 +54,13 @@ struct ExpectedValue {
 struct PublishedValue {
   std::string name;
   double value = 0.0;
-  int decimals = 2;    // the printed precision: compare at 0.5*10^-decimals
-  std::string note;    // why the computed value may differ, if it does
+  int decimals = 2;  // the printed precision: compare at 0.5*10^-decimals
+  std::string note;  // why the computed value may differ, if it does
   int line = 0;
 };
 
 struct FitSpec {
-  std::string path;          // the spec file itself
+  std::string path;  // the spec file itself
   std::string name;
   std::string description;
   std::string records_path;  // resolved against the spec's directory
@@ -69,10 +69,10 @@ struct FitSpec {
   std::vector<double> stage1_distances;  // empty: the shortest record
   std::vector<double> stage2_distances;  // empty: all records not in stage 1
   ResidualKind residual = ResidualKind::kRelative;
-  std::vector<Structure> candidates;     // empty: PaperCandidates()
-  std::optional<double> grid_step;       // the paper's grid method, if set
-  std::optional<double> reference_E0;    // evaluate records at this E0 too
-  std::vector<double> plan_times;        // plans to print (s)
+  std::vector<Structure> candidates;   // empty: PaperCandidates()
+  std::optional<double> grid_step;     // the paper's grid method, if set
+  std::optional<double> reference_E0;  // evaluate records at this E0 too
+  std::vector<double> plan_times;      // plans to print (s)
   std::optional<std::string> expected_structure;
   std::vector<ExpectedValue> expected;
   std::optional<std::string> published_structure;

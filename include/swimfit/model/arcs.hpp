@@ -109,8 +109,7 @@ ArcEnd<T> FullThrust(const U& a, const T& b, const T& V0, const T& tau) {
 // with 1-(1-z^2)e^-2ad = -expm1(-2ad) + z^2 e^-2ad: no cancellation for short
 // arcs (from rest or not) or for z close to 1.
 template <typename T, typename U>
-T FullThrustDurationToDistance(const U& a, const T& b, const T& V0,
-                                   const T& d) {
+T FullThrustDurationToDistance(const U& a, const T& b, const T& V0, const T& d) {
   using std::exp;
   using std::expm1;
   using std::log1p;
@@ -129,16 +128,14 @@ T FullThrustDurationToDistance(const U& a, const T& b, const T& V0,
 
 // Duration of full thrust from V0 that spends the energy dE >= 0.
 template <typename T, typename U>
-T FullThrustDurationToEnergy(const U& a, const T& b, const T& V0,
-                                 const T& dE) {
+T FullThrustDurationToEnergy(const U& a, const T& b, const T& V0, const T& dE) {
   return FullThrustDurationToDistance(a, b, V0, T(dE / b));
 }
 
 // Duration of full thrust from V0 to reach the speed V1 in [V0, Ve):
 // tau = (atanh(V1/Ve) - atanh(V0/Ve))/k, with atanh written through log1p.
 template <typename T, typename U>
-T FullThrustDurationToSpeed(const U& a, const T& b, const T& V0,
-                                const T& V1) {
+T FullThrustDurationToSpeed(const U& a, const T& b, const T& V0, const T& V1) {
   using std::log1p;
   using std::sqrt;
   const T Ve = TerminalSpeed(a, b);

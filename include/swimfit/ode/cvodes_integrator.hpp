@@ -51,8 +51,7 @@ class CvodesIntegrator {
   explicit CvodesIntegrator(CvodesOptions options = {});
 
   // State at t_final (<= the last piece's t_end), from V = 0, E = E0, D = 0.
-  IntegratedState Integrate(double a, double b, double E0,
-                            const std::vector<ControlPiece>& pieces,
+  IntegratedState Integrate(double a, double b, double E0, const std::vector<ControlPiece>& pieces,
                             double t_final) const;
 
   // States at each of `times` (sorted, within the pieces).
@@ -74,7 +73,7 @@ class CvodesIntegrator {
 // The events an EventIntegrator segment watches; it stops at the first.
 struct SegmentEvents {
   double distance = std::numeric_limits<double>::max();  // D rises to it
-  bool energy = false;      // E falls to 0
+  bool energy = false;                                   // E falls to 0
   int speed_direction = 0;  // V crosses `speed` rising (+1) or falling (-1); 0: unwatched
   double speed = 0.0;       // m/s
 };

@@ -55,9 +55,8 @@ struct PacingRun {
 // std::invalid_argument for a bad law (u outside [0, 1], times or distances
 // not increasing, a target speed outside [0, Ve)) and Error(kSolver)
 // when CVODES fails.
-PacingRun SimulatePacing(double a, double b, double E0, const PacingLaw& law,
-                         double stop_distance, double stop_time,
-                         const std::vector<double>& sample_times = {},
+PacingRun SimulatePacing(double a, double b, double E0, const PacingLaw& law, double stop_distance,
+                         double stop_time, const std::vector<double>& sample_times = {},
                          const std::vector<double>& crossing_distances = {},
                          const CvodesOptions& options = {});
 

@@ -52,12 +52,12 @@ struct FigureOptions {
 // Figure 1's data: one row per tf.
 struct SwitchTimePoint {
   double tf = 0.0;
-  Structure effective;        // of the winner at tf: {1}, {1,0}, {1,uc,0}, ...
+  Structure effective;  // of the winner at tf: {1}, {1,0}, {1,uc,0}, ...
   // First and second switch times; NaN when absent ({1}: no switch). For
   // {1,0} (the {1,uc,0} family just above Tc, with a cruise of zero length)
   // t1 = t2 = Tc: full thrust ends when the energy does.
   double t1 = 0.0, t2 = 0.0;
-  double distance = 0.0;      // D*(tf) (m)
+  double distance = 0.0;  // D*(tf) (m)
 };
 std::vector<SwitchTimePoint> SwitchTimesAgainstTf(const ModelParameters& p,
                                                   const std::vector<Structure>& candidates,
@@ -68,8 +68,8 @@ std::vector<SwitchTimePoint> SwitchTimesAgainstTf(const ModelParameters& p,
 // ends and inside at `samples_per_second`, every sample carrying the u of its
 // own arc. At a switch time there are therefore two samples, with the old and
 // the new u, and a line through the samples draws the jump.
-std::vector<TrajectorySample> SampleArcs(const std::vector<TrajectoryArc<double>>& arcs,
-                                         double a, double b, double samples_per_second);
+std::vector<TrajectorySample> SampleArcs(const std::vector<TrajectoryArc<double>>& arcs, double a,
+                                         double b, double samples_per_second);
 
 // The fit figure's curve: D*(t) of the fit's winning structure at the fitted
 // parameters (as the records were evaluated), t on (0, t_max].

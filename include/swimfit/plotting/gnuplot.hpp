@@ -40,7 +40,7 @@ class CsvTable {
 };
 
 struct Figure {
-  std::string name;   // file stem, e.g. "fig1_switch_times"
+  std::string name;         // file stem, e.g. "fig1_switch_times"
   std::string description;  // one line, for the script's header comment
   CsvTable data;
   // gnuplot commands that draw the figure on the current terminal, reading
@@ -70,8 +70,8 @@ std::string GnuplotScript(const Figure& figure, const RenderOptions& options = {
 // cannot be created or written, when gnuplot is not installed (the message
 // says how to install it), when gnuplot fails (its own error message is
 // included) or when it leaves an empty file.
-void StageFigures(const std::vector<Figure>& figures, const std::string& dir,
-                  OutputSet& outputs, const RenderOptions& options = {});
+void StageFigures(const std::vector<Figure>& figures, const std::string& dir, OutputSet& outputs,
+                  const RenderOptions& options = {});
 
 // StageFigures into a set of their own, committed at once.
 void RenderFigures(const std::vector<Figure>& figures, const std::string& dir,

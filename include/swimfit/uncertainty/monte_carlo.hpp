@@ -60,16 +60,15 @@ struct MonteCarloResult {
   std::size_t failed = 0;     // whose calibration threw (e.g. empty E0 interval)
   std::string first_failure;  // the reason of the first failed sample
   Distribution a, b, Ve, r, E0;
-  std::vector<double> distances;               // each record's distance (m)
-  std::vector<Distribution> predicted_time;    // T*(d) per record (s)
+  std::vector<double> distances;                             // each record's distance (m)
+  std::vector<Distribution> predicted_time;                  // T*(d) per record (s)
   std::vector<std::pair<std::string, std::size_t>> winners;  // structure -> samples
 };
 
 // Runs the samples. Throws std::invalid_argument for bad options (samples < 1,
 // negative widths). Failed samples are counted, not thrown.
 MonteCarloResult RunMonteCarlo(const FitSpec& spec, const RecordSet& records,
-                               const MonteCarloOptions& options,
-                               const SolverOptions& solver = {});
+                               const MonteCarloOptions& options, const SolverOptions& solver = {});
 
 // "time: uniform +-0.005 s, drag: a*(1 + 0.1 z); 1000 samples, seed 2006271".
 std::string DescribeMonteCarlo(const MonteCarloOptions& options);
