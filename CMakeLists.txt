@@ -47,7 +47,11 @@ find_package(Boost 1.74 REQUIRED)
 find_library(CSV_LIBRARY NAMES csv REQUIRED)
 find_path(CSV_INCLUDE_DIR NAMES csv.h REQUIRED)
 
-set(SWIMFIT_WARNINGS -Wall -Wextra)
+set(SWIMFIT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
+option(SWIMFIT_WERROR "Treat compiler warnings as errors (CI)" OFF)
+if(SWIMFIT_WERROR)
+  list(APPEND SWIMFIT_WARNINGS -Werror)
+endif()
 
 add_subdirectory(src)
 

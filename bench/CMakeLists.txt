@@ -3,5 +3,6 @@ file(GLOB SWIMFIT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/be
 if(SWIMFIT_BENCH_SOURCES)
   add_executable(swimfit_bench ${SWIMFIT_BENCH_SOURCES})
   target_compile_definitions(swimfit_bench PRIVATE SWIMFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(swimfit_bench PRIVATE ${SWIMFIT_WARNINGS})
   target_link_libraries(swimfit_bench PRIVATE swimfit benchmark::benchmark benchmark::benchmark_main)
 endif()

@@ -150,7 +150,7 @@ double NelderMead(const Structure& structure, const ModelParameters& p, double t
     std::vector<double> c(k, 0.0);
     for (std::size_t i = 0; i <= k; ++i) {
       if (i == w) continue;
-      for (std::size_t j = 0; j < k; ++j) c[j] += x[i][j] / k;
+      for (std::size_t j = 0; j < k; ++j) c[j] += x[i][j] / static_cast<double>(k);
     }
     const std::vector<double> xr = along(c, x[w], -1.0);
     const double fr = f(xr);

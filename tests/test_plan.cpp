@@ -69,7 +69,7 @@ TEST(PlanSplits, ConsistentWithTimeAtDistance) {
   double sum = 0.0, previous = 0.0;
   for (std::size_t i = 0; i < plan.lap_splits.size(); ++i) {
     const Split& s = plan.lap_splits[i];
-    EXPECT_DOUBLE_EQ(s.distance_m, 25.0 * (i + 1));
+    EXPECT_DOUBLE_EQ(s.distance_m, 25.0 * static_cast<double>(i + 1));
     EXPECT_GT(s.time, previous);
     previous = s.time;
     sum += s.interval;

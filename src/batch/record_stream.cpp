@@ -117,7 +117,8 @@ class FileSource final : public RecordSetStream::Source {
   }
 
   double fraction() const override {
-    return total_ > 0 ? std::min(1.0, static_cast<double>(consumed_) / total_) : 0.0;
+    return total_ > 0 ? std::min(1.0, static_cast<double>(consumed_) / static_cast<double>(total_))
+                      : 0.0;
   }
 
  private:
@@ -353,7 +354,7 @@ class DirectorySource final : public RecordSetStream::Source {
   }
 
   double fraction() const override {
-    return files_.empty() ? 1.0 : static_cast<double>(next_) / files_.size();
+    return files_.empty() ? 1.0 : static_cast<double>(next_) / static_cast<double>(files_.size());
   }
 
  private:

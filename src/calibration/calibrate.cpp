@@ -246,7 +246,7 @@ Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind
   double b = 0.0;
   for (const auto& r : sprint) {
     const double Ve0 = 1.1 * r.distance_m / r.time_s;
-    b += a * Ve0 * Ve0 / sprint.size();
+    b += a * Ve0 * Ve0 / static_cast<double>(sprint.size());
   }
   ceres::Problem problem;
   for (const auto& r : sprint) {
@@ -359,7 +359,7 @@ GridFit FitEnergyOnGrid(const std::vector<Structure>& candidates, const ModelPar
       std::vector<double> best_residuals;
       for (auto& res : residuals) res->set_continuation(continuation);
       for (long k = first; k <= last; ++k) {
-        const double E0 = k * step;
+        const double E0 = static_cast<double>(k) * step;
         double cost = 0.0;
         std::vector<double> rs;
         for (const auto& res : residuals) {

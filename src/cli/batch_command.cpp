@@ -116,7 +116,8 @@ class ProgressBar {
     const int filled = static_cast<int>(std::lround(fraction * kWidth));
     std::fprintf(stderr, "\r[%s%s] %3.0f%%  %zu sets, %zu failed, %.0f sets/s ",
                  std::string(filled, '#').c_str(), std::string(kWidth - filled, '.').c_str(),
-                 100.0 * fraction, s.read, s.failed, s.seconds > 0 ? s.read / s.seconds : 0.0);
+                 100.0 * fraction, s.read, s.failed,
+                 s.seconds > 0 ? static_cast<double>(s.read) / s.seconds : 0.0);
     drawn_ = true;
   }
   void Finish() {
@@ -158,7 +159,8 @@ int RunBatchCommand(const BatchCliOptions& o) {
       "swimfit batch: {} read = {} fitted + {} failed + {} skipped, in {:.2f} s ({:.0f} sets/s, "
       "{} threads)\n",
       summary.read + skipped.size(), summary.fitted, summary.failed, skipped.size(),
-      summary.seconds, summary.seconds > 0 ? summary.read / summary.seconds : 0.0,
+      summary.seconds,
+      summary.seconds > 0 ? static_cast<double>(summary.read) / summary.seconds : 0.0,
       options.threads > 0 ? options.threads
                           : static_cast<int>(std::thread::hardware_concurrency()));
   for (const SkippedEntry& e : skipped) text += "  skipped " + e.path + ": " + e.reason + "\n";

@@ -62,7 +62,7 @@ std::optional<MonteCarloOptions> MonteCarloFromCli(const UncertaintyCliOptions& 
     throw usage(fmt::format("--drag-rel-sigma {} must be in [0, 1)", o.drag_rel_sigma));
   }
   MonteCarloOptions mc;
-  mc.samples = o.monte_carlo;
+  mc.samples = static_cast<int>(o.monte_carlo);  // checked against kMaxMonteCarloDraws
   mc.seed = o.seed;
   mc.time_half_width = o.time_resolution;
   mc.time_sigma = o.time_sigma.value_or(0.0);

@@ -143,7 +143,9 @@ std::vector<SwitchTimePoint> SwitchTimesAgainstTf(const ModelParameters& p,
   // Counted steps, not accumulated ones, so that hi is hit exactly.
   const long n = std::lround(std::floor((hi - lo) / step + 1e-9));
   for (long i = 0; i <= n; ++i) {
-    const double tf = i == n && std::fabs(lo + n * step - hi) < 1e-9 ? hi : lo + i * step;
+    const double tf = i == n && std::fabs(lo + static_cast<double>(n) * step - hi) < 1e-9
+                          ? hi
+                          : lo + static_cast<double>(i) * step;
     const OptimalSolution solved = SolveOptimal(candidates, p, tf, options);
     const CandidateSolution& w = solved.winner();
     const std::vector<double> switches = w.SwitchTimes();

@@ -20,7 +20,8 @@ std::vector<double> DragGrid(double from, double to, double step) {
   if (count > 1e5) throw std::invalid_argument("drag grid has more than 10^5 points");
   std::vector<double> out;
   // k*step from `from`, not repeated addition: no drift over many points.
-  for (long k = 0; k < static_cast<long>(count); ++k) out.push_back(from + k * step);
+  for (long k = 0; k < static_cast<long>(count); ++k)
+    out.push_back(from + static_cast<double>(k) * step);
   return out;
 }
 

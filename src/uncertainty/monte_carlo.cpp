@@ -26,10 +26,10 @@ struct Sample {
 
 double Percentile(const std::vector<double>& sorted, double q) {
   if (sorted.empty()) return std::nan("");
-  const double h = q * (sorted.size() - 1);
+  const double h = q * static_cast<double>(sorted.size() - 1);
   const std::size_t lo = static_cast<std::size_t>(std::floor(h));
   const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
-  return sorted[lo] + (h - lo) * (sorted[hi] - sorted[lo]);
+  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
 }
 
 nlohmann::json DistributionJson(const Distribution& d) {
@@ -47,10 +47,10 @@ Distribution Summarize(std::vector<double> values) {
     return d;
   }
   std::sort(values.begin(), values.end());
-  d.mean = std::accumulate(values.begin(), values.end(), 0.0) / values.size();
+  d.mean = std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
   double ss = 0.0;
   for (double v : values) ss += (v - d.mean) * (v - d.mean);
-  d.std = values.size() > 1 ? std::sqrt(ss / (values.size() - 1)) : 0.0;
+  d.std = values.size() > 1 ? std::sqrt(ss / static_cast<double>(values.size() - 1)) : 0.0;
   d.p2_5 = Percentile(values, 0.025);
   d.p50 = Percentile(values, 0.5);
   d.p97_5 = Percentile(values, 0.975);
