@@ -11,6 +11,7 @@ endif()
 option(SWIMFIT_BUILD_TESTS "Build the test suite" ON)
 option(SWIMFIT_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(SWIMFIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SWIMFIT_PCH "Precompile the heavy third-party headers of the tests and the CLI" ON)
 option(SWIMFIT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; see scripts/fuzz)" OFF)
 
 if(SWIMFIT_SANITIZE)
@@ -47,7 +48,10 @@ find_package(Boost 1.74 REQUIRED)
 find_library(CSV_LIBRARY NAMES csv REQUIRED)
 find_path(CSV_INCLUDE_DIR NAMES csv.h REQUIRED)
 
-set(SWIMFIT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
+# clang's -Wconversion also warns on every signed/unsigned mix (gcc's does
+# not in C++): index arithmetic, noise here.
+set(SWIMFIT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                     $<$<CXX_COMPILER_ID:Clang>:-Wno-sign-conversion>)
 option(SWIMFIT_WERROR "Treat compiler warnings as errors (CI)" OFF)
 if(SWIMFIT_WERROR)
   list(APPEND SWIMFIT_WARNINGS -Werror)

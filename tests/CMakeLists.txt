@@ -3,6 +3,11 @@ include(GoogleTest)
 file(GLOB SWIMFIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(swimfit_tests main.cpp ${SWIMFIT_TEST_SOURCES})
 target_compile_options(swimfit_tests PRIVATE ${SWIMFIT_WARNINGS})
+# The suite's own code is assertions and small loops: -O1 compiles it in
+# half the time of -O3, and the library it tests keeps the build's level.
+if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
+  target_compile_options(swimfit_tests PRIVATE -O1)
+endif()
 target_compile_definitions(swimfit_tests PRIVATE
   SWIMFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SWIMFIT_CLI="$<TARGET_FILE:swimfit_cli>")
@@ -10,3 +15,8 @@ target_link_libraries(swimfit_tests PRIVATE swimfit GTest::gtest
                       nlohmann_json::nlohmann_json fmt::fmt SUNDIALS::cvodes_shared)
 add_dependencies(swimfit_tests swimfit_cli)
 gtest_discover_tests(swimfit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+if(SWIMFIT_PCH)
+  # The heavy third-party headers, parsed once for the whole suite.
+  target_precompile_headers(swimfit_tests PRIVATE <gtest/gtest.h> <nlohmann/json.hpp>
+                            <fmt/format.h> <ceres/ceres.h> <filesystem> <fstream> <string> <vector>)
+endif()
