@@ -17,6 +17,11 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_
 
 set(SWIMFIT_LAYERS)
 
+# Their pimpl structs hold types of the file's anonymous namespace, which a
+# unity build would place in an included file (gcc: -Wsubobject-linkage).
+set_source_files_properties(io/records.cpp ode/cvodes_integrator.cpp
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+
 # swimfit_add_layer(NAME [PUBLIC deps...] [PRIVATE deps...]): the library
 # swimfit_NAME of src/NAME/*.cpp (an INTERFACE library when the folder has
 # headers only), its headers in include/swimfit/NAME/.

@@ -14,6 +14,9 @@ target_compile_definitions(swimfit_tests PRIVATE
 target_link_libraries(swimfit_tests PRIVATE swimfit GTest::gtest
                       nlohmann_json::nlohmann_json fmt::fmt SUNDIALS::cvodes_shared)
 add_dependencies(swimfit_tests swimfit_cli)
+# Test files share names in their anonymous namespaces (kSource, kA, ...):
+# each is its own translation unit even in a unity build.
+set_target_properties(swimfit_tests PROPERTIES UNITY_BUILD OFF)
 gtest_discover_tests(swimfit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 if(SWIMFIT_PCH)
   # The heavy third-party headers, parsed once for the whole suite.
