@@ -53,7 +53,11 @@ constexpr double kTinyDurationFraction = 1e-12;
 struct CallbackData {
   double a = 0.0;
   double b = 0.0;
+  double sigma = 0.0;  // aerobic supply (W/kg)
   double u = 0.0;
+  bool hold_energy = false;  // u = sigma/(b*V) instead of u
+  // The force b*u at speed v.
+  double Force(double v) const { return hold_energy ? sigma / v : b * u; }
   double distance = 0.0;  // root function: g = D - distance
   // Event roots (EventIntegrator): g0 = D - next_distance, g1 = E (when
   // watch_energy), g2 = V - target_speed (when watch_speed); an unwatched
@@ -77,8 +81,9 @@ static int SwimfitCvodesRhs(sunrealtype /*t*/, N_Vector y, N_Vector ydot, void* 
     const auto* data = static_cast<const CallbackData*>(user_data);
     const sunrealtype v = NV_Ith_S(y, kIndexV);
     if (!std::isfinite(v)) return -1;  // unrecoverable: CV_RHSFUNC_FAIL
-    NV_Ith_S(ydot, kIndexV) = data->b * data->u - data->a * v * v;
-    NV_Ith_S(ydot, kIndexE) = -data->b * data->u * v;
+    const double force = data->Force(v);
+    NV_Ith_S(ydot, kIndexV) = force - data->a * v * v;
+    NV_Ith_S(ydot, kIndexE) = data->sigma - force * v;
     NV_Ith_S(ydot, kIndexD) = v;
     return 0;
   } catch (...) {
@@ -96,8 +101,13 @@ static int SwimfitCvodesJacobian(sunrealtype /*t*/, N_Vector y, N_Vector /*fy*/,
     for (sunindextype i = 0; i < kNumStates; ++i) {
       for (sunindextype j = 0; j < kNumStates; ++j) SM_ELEMENT_D(jac, i, j) = 0.0;
     }
-    SM_ELEMENT_D(jac, kIndexV, kIndexV) = -2.0 * data->a * v;
-    SM_ELEMENT_D(jac, kIndexE, kIndexV) = -data->b * data->u;
+    if (data->hold_energy) {
+      // f_V = sigma/V - a*V^2, f_E = 0.
+      SM_ELEMENT_D(jac, kIndexV, kIndexV) = -data->sigma / (v * v) - 2.0 * data->a * v;
+    } else {
+      SM_ELEMENT_D(jac, kIndexV, kIndexV) = -2.0 * data->a * v;
+      SM_ELEMENT_D(jac, kIndexE, kIndexV) = -data->b * data->u;
+    }
     SM_ELEMENT_D(jac, kIndexD, kIndexV) = 1.0;
     return 0;
   } catch (...) {
@@ -280,9 +290,10 @@ bool IsTiny(double duration, double t) {
 class Session {
  public:
   Session(const CvodesOptions& options, double a, double b, double E0,
-          std::optional<double> root_distance, bool event_roots = false) {
+          std::optional<double> root_distance, bool event_roots = false, double sigma = 0.0) {
     data_.a = a;
     data_.b = b;
+    data_.sigma = sigma;
 
     SUNContext ctx = nullptr;
     int flag = SUNContext_Create(nullptr, &ctx);
@@ -333,8 +344,9 @@ class Session {
   // Restarts the integrator at the current state with control u, never to
   // step past t_stop. Returns false when the piece is too short for CVODES;
   // Advance() then takes one explicit Euler step instead.
-  bool StartPiece(double u, double t_stop) {
+  bool StartPiece(double u, double t_stop, bool hold_energy = false) {
     data_.u = u;
+    data_.hold_energy = hold_energy;
     t_stop_ = t_stop;
     t_start_ = state_.t;
     have_last_ = false;
@@ -429,8 +441,9 @@ class Session {
     const double h = t - s.t;
     IntegratedState out = s;
     out.t = t;
-    out.V += h * (data_.b * data_.u - data_.a * s.V * s.V);
-    out.E += h * (-data_.b * data_.u * s.V);
+    const double force = data_.Force(s.V);
+    out.V += h * (force - data_.a * s.V * s.V);
+    out.E += h * (data_.sigma - force * s.V);
     out.D += h * s.V;
     return out;
   }
@@ -466,7 +479,18 @@ IntegratedState CvodesIntegrator::Integrate(double a, double b, double E0,
 std::vector<IntegratedState> CvodesIntegrator::Sample(double a, double b, double E0,
                                                       const std::vector<ControlPiece>& pieces,
                                                       const std::vector<double>& times) const {
-  ValidateModel(a, b, E0);
+  return Sample(OdeModel{a, b, E0, 0.0}, pieces, times);
+}
+
+std::vector<IntegratedState> CvodesIntegrator::Sample(const OdeModel& model,
+                                                      const std::vector<ControlPiece>& pieces,
+                                                      const std::vector<double>& times) const {
+  ValidateModel(model.a, model.b, model.E0);
+  if (!(std::isfinite(model.sigma) && model.sigma >= 0.0)) {
+    throw std::invalid_argument(
+        "CvodesIntegrator: aerobic supply sigma must be finite and >= 0, got " +
+        FormatTime(model.sigma));
+  }
   ValidatePieces(pieces);
   ValidateTimes(pieces, times);
 
@@ -474,10 +498,10 @@ std::vector<IntegratedState> CvodesIntegrator::Sample(double a, double b, double
   out.reserve(times.size());
   if (times.empty()) return out;
 
-  Session session(options_, a, b, E0, std::nullopt);
+  Session session(options_, model.a, model.b, model.E0, std::nullopt, false, model.sigma);
   std::size_t next = 0;
   for (const ControlPiece& piece : pieces) {
-    session.StartPiece(piece.u, piece.t_end);
+    session.StartPiece(piece.u, piece.t_end, piece.hold_energy);
     while (next < times.size() && times[next] <= piece.t_end) {
       out.push_back(session.Advance(times[next]));
       ++next;

@@ -25,10 +25,23 @@
 //  * The energy spent under full thrust is b times the distance swum
 //    (dE/dt = -b*V), so every energy question about a full-thrust arc is a
 //    distance question.
+//
+// With an aerobic supply sigma >= 0 (Keller 1973), dE/dt = sigma - b*u*V:
+// the arcs above keep their V and D, and ArcEnd::E stays the energy spent on
+// propulsion (the supply sigma*tau is the caller's to add). A fourth arc
+// appears, the boundary arc of the state constraint E >= 0: E = 0 held by
+// u = sigma/(b*V), so dV/dt = sigma/V - a*V^2, which tends to the steady
+// speed Vs = (sigma/a)^(1/3). With x = V/Vs,
+//     dt = x dx / (a*Vs*(1 - x^3)),   dD = x^2 dx / (a*(1 - x^3)),
+// both integrable in closed form (partial fractions of x/(1 - x^3)); each
+// difference between two speeds is written through log1p and one atan of a
+// difference, so that short arcs keep their digits.
 #ifndef SWIMFIT_MODEL_ARCS_HPP_
 #define SWIMFIT_MODEL_ARCS_HPP_
 
+#include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace swimfit {
 
@@ -36,6 +49,17 @@ namespace swimfit {
 // large-argument form. Both are exact to rounding on either side; 20 keeps
 // sinh(x) far from overflow and exp(-2x) (~4e-18) negligible against 1.
 inline constexpr double kFullThrustLargeArgument = 20.0;
+
+// The double value of a double or of a ceres::Jet (its part a), for the
+// parts of a computation that iterate in double.
+template <typename T>
+double ScalarValue(const T& x) {
+  if constexpr (std::is_arithmetic_v<T>) {
+    return static_cast<double>(x);
+  } else {
+    return x.a;
+  }
+}
 
 // State at the end of an arc.
 template <typename T>
@@ -201,6 +225,121 @@ T GlideDurationToDistance(const U& a, const T& V0, const T& d) {
 template <typename T, typename U>
 T GlideDurationToSpeed(const U& a, const T& V0, const T& V1) {
   return (V0 - V1) / (a * V0 * V1);
+}
+
+// ---------------------------------------------------------------------------
+// Boundary arc E = 0 of the aerobic model: u = sigma/(b*V), V -> Vs.
+// Speeds on one arc stay on one side of Vs (V0 < V1 < Vs accelerating,
+// V0 > V1 > Vs decelerating); the arc needs u <= 1, i.e. V >= sigma/b.
+// ---------------------------------------------------------------------------
+
+// Steady speed Vs = (sigma/a)^(1/3), where the aerobic supply pays the drag
+// exactly (a*Vs^3 = sigma): Keller's long-race limit.
+template <typename T, typename U>
+T AerobicSteadySpeed(const U& a, const T& sigma) {
+  using std::cbrt;
+  return cbrt(sigma / a);
+}
+
+// Normalised force that keeps E at 0 on the boundary arc: u = sigma/(b*V).
+template <typename T>
+T BoundaryForce(const T& b, const T& sigma, const T& V) {
+  return sigma / (b * V);
+}
+
+// The boundary arc is best followed in its scaled distance w = 3*a*D: the
+// speed is x^3 = 1 - (1 - x0^3)*exp(-w) (so x -> 1 without ever reaching it,
+// where x itself rounds to 1 after a minute), and the duration is
+//   3*a*Vs*tau = w + (3/2) log1p((x - x0)(x + x0 + 1)/(x0^2 + x0 + 1))
+//                  - sqrt(3) atan(sqrt(3)(x - x0)/(2 x x0 + x + x0 + 2)),
+// the differences between x0 and x of -ln|1 - x| + (1/2) ln(x^2 + x + 1)
+// - sqrt(3) atan((2x + 1)/sqrt(3)) (the integral of x/(1 - x^3)), with
+// -ln|1 - x| written through 1 - x^3 = (1 - x0^3) exp(-w): finite and exact
+// to rounding at any w.
+template <typename T, typename U>
+T BoundarySpeedAtScaledDistance(const U& a, const T& sigma, const T& V0, const T& w) {
+  using std::cbrt;
+  using std::expm1;
+  const T Vs = AerobicSteadySpeed(a, sigma);
+  const T x0 = V0 / Vs;
+  const T x0_cubed = x0 * x0 * x0;
+  return Vs * cbrt(x0_cubed - (1.0 - x0_cubed) * expm1(-w));
+}
+
+template <typename T, typename U>
+T BoundaryDurationAtScaledDistance(const U& a, const T& sigma, const T& V0, const T& w) {
+  using std::atan;
+  using std::log1p;
+  const T Vs = AerobicSteadySpeed(a, sigma);
+  const T x0 = V0 / Vs;
+  const T x = BoundarySpeedAtScaledDistance(a, sigma, V0, w) / Vs;
+  const T dx = x - x0;
+  const double root3 = std::sqrt(3.0);
+  const T sum = w + 1.5 * log1p(dx * (x + x0 + 1.0) / (x0 * x0 + x0 + 1.0)) -
+                root3 * atan(root3 * dx / (2.0 * x * x0 + x + x0 + 2.0));
+  return sum / (3.0 * a * Vs);
+}
+
+// Distance swum on the boundary arc from V0 to V1:
+// D = w/(3a), w = -log1p((x0^3 - x1^3)/(1 - x0^3)).
+template <typename T, typename U>
+T BoundaryDistanceToSpeed(const U& a, const T& sigma, const T& V0, const T& V1) {
+  using std::log1p;
+  const T Vs = AerobicSteadySpeed(a, sigma);
+  const T x0 = V0 / Vs;
+  const T x1 = V1 / Vs;
+  const T cube_gap = (x0 - x1) * (x0 * x0 + x0 * x1 + x1 * x1);  // x0^3 - x1^3
+  return -log1p(cube_gap / (1.0 - x0 * x0 * x0)) / (3.0 * a);
+}
+
+// Duration of the boundary arc from V0 to V1.
+template <typename T, typename U>
+T BoundaryDurationToSpeed(const U& a, const T& sigma, const T& V0, const T& V1) {
+  const T w = 3.0 * a * BoundaryDistanceToSpeed(a, sigma, V0, V1);
+  return BoundaryDurationAtScaledDistance(a, sigma, V0, w);
+}
+
+// Speed after the distance d >= 0 on the boundary arc from V0.
+template <typename T, typename U>
+T BoundarySpeedAfterDistance(const U& a, const T& sigma, const T& V0, const T& d) {
+  return BoundarySpeedAtScaledDistance(a, sigma, V0, T(3.0 * a * d));
+}
+
+// Duration of the boundary arc from V0 that swims the distance d.
+template <typename T, typename U>
+T BoundaryDurationToDistance(const U& a, const T& sigma, const T& V0, const T& d) {
+  return BoundaryDurationAtScaledDistance(a, sigma, V0, T(3.0 * a * d));
+}
+
+// Distance swum on the boundary arc from V0 in the duration tau >= 0. The
+// duration has no closed-form inverse: Newton on it in w (dt/dw =
+// 1/(3*a*V), and t(w) is concave while accelerating, convex while easing
+// down, so Newton from w = 0 converges, monotonically after the first step)
+// in double; then one Newton step in T, exact at the converged point, to
+// carry the derivatives (implicit function theorem).
+template <typename T, typename U>
+T BoundaryDistanceAfterDuration(const U& a, const T& sigma, const T& V0, const T& tau) {
+  const double ad = ScalarValue(a);
+  const double sd = ScalarValue(sigma), v0 = ScalarValue(V0), td = ScalarValue(tau);
+  double w = 0.0;
+  for (int i = 0; i < 100; ++i) {
+    const double V = BoundarySpeedAtScaledDistance(ad, sd, v0, w);
+    const double step = (BoundaryDurationAtScaledDistance(ad, sd, v0, w) - td) * 3.0 * ad * V;
+    w = std::max(0.0, w - step);
+    if (!(std::abs(step) > 1e-15 * std::max(1.0, w))) break;
+  }
+  const T wt = T(w);
+  const T V = BoundarySpeedAtScaledDistance(a, sigma, V0, wt);
+  const T wn = wt - (BoundaryDurationAtScaledDistance(a, sigma, V0, wt) - tau) * 3.0 * a * V;
+  return wn / (3.0 * a);
+}
+
+// The boundary arc for a duration tau from V0: the energy spent on
+// propulsion is what the supply brings in, sigma*tau (E stays at 0).
+template <typename T, typename U>
+ArcEnd<T> Boundary(const U& a, const T& sigma, const T& V0, const T& tau) {
+  const T D = BoundaryDistanceAfterDuration(a, sigma, V0, tau);
+  return ArcEnd<T>{BoundarySpeedAfterDistance(a, sigma, V0, D), D, sigma * tau};
 }
 
 }  // namespace swimfit

@@ -1,5 +1,6 @@
 // An independent check of the closed forms: CVODES integrates the model
-//     dV/dt = b*u - a*V^2,  dE/dt = -b*u*V,  dD/dt = V      (eqs. 5, 7)
+//     dV/dt = b*u - a*V^2,  dE/dt = sigma - b*u*V,  dD/dt = V      (eqs. 5, 7;
+//     sigma = 0 in Wang & Wang, an aerobic supply sigma > 0 after Keller 1973)
 // under a piecewise-constant control u(t), with no knowledge of the arcs'
 // closed forms. Each piece is integrated separately (the control jumps at the
 // switch times, so the integrator is re-initialised there rather than asked
@@ -21,6 +22,16 @@ namespace swimfit {
 struct ControlPiece {
   double t_end = 0.0;  // s
   double u = 0.0;      // normalised force in [0, 1]
+  // Instead of u: u = sigma/(b*V), which holds E where it is (dE/dt = 0):
+  // the boundary arc E = 0 of the model with an aerobic supply.
+  bool hold_energy = false;
+};
+
+// The model's parameters: drag a (1/m), maximal force b (N/kg), anaerobic
+// store E0 (J/kg) and aerobic supply sigma (W/kg; 0 is Wang & Wang's model).
+// dE/dt = sigma - b*u*V (Keller 1973).
+struct OdeModel {
+  double a = 0.0, b = 0.0, E0 = 0.0, sigma = 0.0;
 };
 
 struct IntegratedState {
@@ -56,6 +67,10 @@ class CvodesIntegrator {
 
   // States at each of `times` (sorted, within the pieces).
   std::vector<IntegratedState> Sample(double a, double b, double E0,
+                                      const std::vector<ControlPiece>& pieces,
+                                      const std::vector<double>& times) const;
+  // The same with an aerobic supply (model.sigma >= 0).
+  std::vector<IntegratedState> Sample(const OdeModel& model,
                                       const std::vector<ControlPiece>& pieces,
                                       const std::vector<double>& times) const;
 
