@@ -23,8 +23,8 @@ constexpr double kTolerance = 1e-8;        // against CVODES, relative
   const double err = std::fabs(x - y);
   const double scale = std::max(1e-300, std::fabs(y));
   if (std::isfinite(x) && err <= tol * scale) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << x << " vs " << y << ": relative error " << err / scale
-                                       << " > " << tol;
+  return ::testing::AssertionFailure()
+         << x << " vs " << y << ": relative error " << err / scale << " > " << tol;
 }
 
 // A boundary arc from V0 for tau seconds: (sigma, V0, tau). V0 below the
@@ -34,7 +34,7 @@ struct BoundaryCase {
   double sigma, V0, tau;
 };
 const BoundaryCase kCases[] = {
-    {0.9, 0.8, 5.0},  {0.9, 0.8, 60.0},   {0.9, 2.2, 3.0},   {0.9, 2.2, 200.0},
+    {0.9, 0.8, 5.0},  {0.9, 0.8, 60.0},   {0.9, 2.2, 3.0},    {0.9, 2.2, 200.0},
     {1.2, 1.5, 1e-3}, {1.2, 1.55, 400.0}, {0.9, 1.2, 2000.0}, {0.3, 2.0, 2000.0},
 };
 
@@ -56,8 +56,8 @@ CvodesRun CvodesBoundary(double sigma, double V0, double tau, double t_extra = 0
 
 TEST(AerobicArcs, BoundaryArcMatchesCvodes) {
   for (const auto& c : kCases) {
-    SCOPED_TRACE(::testing::Message() << "sigma " << c.sigma << ", V0 " << c.V0 << ", tau "
-                                      << c.tau);
+    SCOPED_TRACE(::testing::Message()
+                 << "sigma " << c.sigma << ", V0 " << c.V0 << ", tau " << c.tau);
     const CvodesRun run = CvodesBoundary(c.sigma, c.V0, c.tau);
     // Full thrust lands on V0 and E = 0 as the closed forms say.
     ASSERT_TRUE(RelNear(run.start.V, c.V0, 1e-10));
@@ -78,8 +78,8 @@ TEST(AerobicArcs, BoundaryArcMatchesCvodes) {
 
 TEST(AerobicArcs, BoundaryArcInversesAgree) {
   for (const auto& c : kCases) {
-    SCOPED_TRACE(::testing::Message() << "sigma " << c.sigma << ", V0 " << c.V0 << ", tau "
-                                      << c.tau);
+    SCOPED_TRACE(::testing::Message()
+                 << "sigma " << c.sigma << ", V0 " << c.V0 << ", tau " << c.tau);
     const ArcEnd<double> arc = Boundary(kA, c.sigma, c.V0, c.tau);
     EXPECT_TRUE(RelNear(BoundarySpeedAfterDistance(kA, c.sigma, c.V0, arc.D), arc.V, 1e-14));
     EXPECT_TRUE(RelNear(BoundaryDurationToDistance(kA, c.sigma, c.V0, arc.D), c.tau, 1e-12));
@@ -125,10 +125,9 @@ using Jet3 = ceres::Jet<double, 3>;
 TEST(AerobicArcs, BoundaryDerivativesMatchFiniteDifferences) {
   for (const auto& c : kCases) {
     if (c.tau < 0.1) continue;  // finite differences need a step well inside tau
-    SCOPED_TRACE(::testing::Message() << "sigma " << c.sigma << ", V0 " << c.V0 << ", tau "
-                                      << c.tau);
-    const ArcEnd<Jet3> jet =
-        Boundary(kA, Jet3(c.sigma, 0), Jet3(c.V0, 1), Jet3(c.tau, 2));
+    SCOPED_TRACE(::testing::Message()
+                 << "sigma " << c.sigma << ", V0 " << c.V0 << ", tau " << c.tau);
+    const ArcEnd<Jet3> jet = Boundary(kA, Jet3(c.sigma, 0), Jet3(c.V0, 1), Jet3(c.tau, 2));
     const double x[3] = {c.sigma, c.V0, c.tau};
     for (int k = 0; k < 3; ++k) {
       const double h = 1e-6 * x[k];

@@ -105,9 +105,10 @@ TEST(Baselines, LeaveOneDistanceOutOnTheWorldRecords) {
     const LeaveOneOut cs = PredictHeldOut(wr, [](const auto& r) { return FitCriticalSpeed(r); });
     const LeaveOneOut eb =
         PredictHeldOut(wr, [](const auto& r) { return FitEnergyBalance(r, 0.32); });
-    std::printf("[baselines] %s: Riegel RMS %.3f %% (max %.3f), critical speed %.3f %% (max %.3f), "
-                "energy balance %.3f %% (max %.3f)\n",
-                b.sex, riegel.rms, riegel.max, cs.rms, cs.max, eb.rms, eb.max);
+    std::printf(
+        "[baselines] %s: Riegel RMS %.3f %% (max %.3f), critical speed %.3f %% (max %.3f), "
+        "energy balance %.3f %% (max %.3f)\n",
+        b.sex, riegel.rms, riegel.max, cs.rms, cs.max, eb.rms, eb.max);
     EXPECT_NEAR(riegel.rms, b.riegel, 0.05);
     EXPECT_NEAR(cs.rms, b.critical_speed, 0.05);
     EXPECT_NEAR(eb.rms, b.energy_balance, 0.005);

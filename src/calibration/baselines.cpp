@@ -98,10 +98,9 @@ EnergyBalanceFit FitEnergyBalance(const std::vector<Record>& records, double a) 
   double sigma = a * v * v * v, E0 = 100.0, t0 = 0.0;
   ceres::Problem problem;
   for (const auto& r : records) {
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<EnergyBalanceResidual, 1, 1, 1, 1>(
-            new EnergyBalanceResidual{a, r.distance_m, r.time_s}),
-        nullptr, &sigma, &E0, &t0);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<EnergyBalanceResidual, 1, 1, 1, 1>(
+                                 new EnergyBalanceResidual{a, r.distance_m, r.time_s}),
+                             nullptr, &sigma, &E0, &t0);
   }
   problem.SetParameterLowerBound(&sigma, 0, 0.0);
   problem.SetParameterLowerBound(&E0, 0, 0.0);
