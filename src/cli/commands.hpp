@@ -34,6 +34,7 @@ Command AddPlanCommand(CLI::App& app);        // plan_command.cpp
 Command AddSimulateCommand(CLI::App& app);    // simulate_command.cpp
 Command AddBatchCommand(CLI::App& app);       // batch_command.cpp
 Command AddSynthesizeCommand(CLI::App& app);  // batch_command.cpp
+Command AddPredictCommand(CLI::App& app);     // predict_command.cpp
 
 // Renders every figure of a fit into `dir` as part of `outputs`
 // (plot_command.cpp), for `fit --plots`.

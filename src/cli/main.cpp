@@ -46,10 +46,10 @@ int main(int argc, char** argv) {
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "let Ceres log to stderr");
 
-  const std::vector<cli::Command> commands{cli::AddFitCommand(app),       cli::AddCheckCommand(app),
-                                           cli::AddPlotCommand(app),      cli::AddPlanCommand(app),
-                                           cli::AddSimulateCommand(app),  cli::AddBatchCommand(app),
-                                           cli::AddSynthesizeCommand(app)};
+  const std::vector<cli::Command> commands{
+      cli::AddFitCommand(app),        cli::AddCheckCommand(app),    cli::AddPlotCommand(app),
+      cli::AddPlanCommand(app),       cli::AddSimulateCommand(app), cli::AddBatchCommand(app),
+      cli::AddSynthesizeCommand(app), cli::AddPredictCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

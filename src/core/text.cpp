@@ -112,6 +112,24 @@ std::string FormatNumber(double x) {
   return buf;
 }
 
+std::string FormatRaceTime(double t) {
+  if (!std::isfinite(t)) return "never";
+  char buf[64];
+  if (t < 60.0) {
+    std::snprintf(buf, sizeof buf, "%.2f", t);
+    return buf;
+  }
+  const double rounded = std::round(t * 100.0) / 100.0;
+  const long minutes = static_cast<long>(rounded / 60.0);
+  const double seconds = rounded - 60.0 * static_cast<double>(minutes);
+  if (minutes < 60) {
+    std::snprintf(buf, sizeof buf, "%ld:%05.2f", minutes, seconds);
+  } else {
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%05.2f", minutes / 60, minutes % 60, seconds);
+  }
+  return buf;
+}
+
 std::string AsciiUpper(std::string_view text) {
   std::string out(text);
   for (char& c : out) {

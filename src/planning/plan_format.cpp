@@ -4,22 +4,14 @@
 
 #include <cmath>
 
+#include "swimfit/core/text.hpp"
+
 namespace swimfit {
 namespace {
 
 using nlohmann::json;
 
-// 47.61, 1:45.35 or 1:02:03.50, as race times are written (and read back
-// by ParseTime).
-std::string Clock(double t) {
-  if (!std::isfinite(t)) return "never";
-  if (t < 60.0) return fmt::format("{:.2f}", t);
-  const double rounded = std::round(t * 100.0) / 100.0;
-  const long minutes = static_cast<long>(rounded / 60.0);
-  const double seconds = rounded - 60.0 * static_cast<double>(minutes);
-  if (minutes < 60) return fmt::format("{}:{:05.2f}", minutes, seconds);
-  return fmt::format("{}:{:02d}:{:05.2f}", minutes / 60, static_cast<int>(minutes % 60), seconds);
-}
+std::string Clock(double t) { return FormatRaceTime(t); }
 
 std::string Dist(double d_m, const Pool& pool) {
   return fmt::format("{:g} {}", std::round(d_m / pool.unit_m * 1e6) / 1e6, pool.unit);

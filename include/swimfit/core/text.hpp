@@ -45,6 +45,10 @@ std::string WithoutBlanks(std::string_view text);
 // (up to 10 significant digits, no trailing zeros).
 std::string FormatNumber(double x);
 
+// A race time as swimmers write it and ParseTime reads it back: 47.61,
+// 1:45.35 or 1:02:03.50 (to the hundredth); "never" when not finite.
+std::string FormatRaceTime(double seconds);
+
 // `text` as one printable line: valid UTF-8, each control character (C0,
 // DEL) replaced by a space. For comments and one-line labels.
 std::string ToPrintableLine(std::string_view text);

@@ -1,0 +1,64 @@
+// `swimfit predict`: the rules of thumb from the command line, the numbers
+// the library gives, and clear errors for what they cannot fit.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "support.hpp"
+#include "swimfit/calibration/baselines.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/io/records.hpp"
+
+namespace swimfit {
+namespace {
+
+using testing_support::Contains;
+using testing_support::Describe;
+using testing_support::ExpectUserError;
+using testing_support::RunCli;
+using testing_support::RunResult;
+
+const std::string kMen = std::string(SWIMFIT_SOURCE_DIR) + "/records/wr2025_men_freestyle_lcm.csv";
+
+TEST(PredictCli, JsonCarriesEveryMethodAndTheLibrarysNumbers) {
+  const RunResult r = RunCli({"predict", "--records", kMen, "--distances", "400,1500", "--json"});
+  ASSERT_EQ(r.exit_code, kExitOk) << Describe(r);
+  const auto doc = nlohmann::json::parse(r.out);
+  ASSERT_EQ(doc["methods"].size(), 3u);
+  const auto records = ReadRecords(kMen).records;
+  const RiegelFit riegel = FitRiegel(records);
+  const auto& first = doc["methods"][0];
+  EXPECT_EQ(first["method"], "riegel");
+  EXPECT_DOUBLE_EQ(first["parameters"]["k"].get<double>(), riegel.k);
+  ASSERT_EQ(first["predictions"].size(), 2u);
+  EXPECT_DOUBLE_EQ(first["predictions"][1]["distance_m"].get<double>(), 1500.0);
+  EXPECT_DOUBLE_EQ(first["predictions"][1]["predicted_time"].get<double>(), riegel.Predict(1500));
+  EXPECT_DOUBLE_EQ(first["predictions"][1]["pace_per_100"].get<double>(),
+                   riegel.Predict(1500) / 15.0);
+  const auto& cs = doc["methods"][1]["parameters"];
+  EXPECT_DOUBLE_EQ(cs["critical_speed_pace_per_100"].get<double>(),
+                   100.0 / cs["critical_speed"].get<double>());
+}
+
+TEST(PredictCli, TableShowsTheRecordBesideThePredictions) {
+  const RunResult r = RunCli({"predict", "--records", kMen, "--method", "critical-speed"});
+  ASSERT_EQ(r.exit_code, kExitOk) << Describe(r);
+  EXPECT_TRUE(Contains(r.out, "critical-speed")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "14:30.67")) << r.out;  // the 1500 m record itself
+  EXPECT_TRUE(Contains(r.out, "per 100 m")) << r.out;
+}
+
+TEST(PredictCli, BadInputIsAClearError) {
+  ExpectUserError(RunCli({"predict", "--records", kMen, "--method", "magic"}), kExitUsage,
+                  "<command line>", "unknown --method 'magic'");
+  ExpectUserError(RunCli({"predict", "--records", kMen, "--distances", "0"}), kExitUsage,
+                  "<command line>", "--distances");
+  const std::string one =
+      std::string(SWIMFIT_SOURCE_DIR) + "/records/cielo2009_men_100free_lcm.csv";
+  ExpectUserError(RunCli({"predict", "--records", one, "--method", "riegel"}), kExitBadRecords, one,
+                  "distinct distances");
+}
+
+}  // namespace
+}  // namespace swimfit
