@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "swimfit/calibration/residuals.hpp"
 #include "swimfit/core/error.hpp"
 
 namespace swimfit {
@@ -104,15 +105,8 @@ EnergyBalanceFit FitEnergyBalance(const std::vector<Record>& records, double a) 
   }
   problem.SetParameterLowerBound(&sigma, 0, 0.0);
   problem.SetParameterLowerBound(&E0, 0, 0.0);
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.max_num_iterations = 200;
-  options.function_tolerance = 1e-15;
-  options.gradient_tolerance = 1e-15;
-  options.parameter_tolerance = 1e-14;
-  options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
+  ceres::Solve(LeastSquaresOptions(), &problem, &summary);
   if (!summary.IsSolutionUsable()) {
     throw Error(ErrorKind::kSolver, "", 0, "the energy-balance fit failed: " + summary.message);
   }

@@ -19,21 +19,6 @@ namespace {
 // (1e-9 relative distance error is 0.1 um on 100 m).
 constexpr double kConfirmTolerance = 1e-9;
 
-ceres::Solver::Options LeastSquaresOptions() {
-  ceres::Solver::Options options;
-  options.minimizer_type = ceres::TRUST_REGION;
-  options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.max_num_iterations = 100;
-  options.function_tolerance = 1e-15;
-  options.gradient_tolerance = 1e-15;
-  options.parameter_tolerance = 1e-13;
-  options.logging_type = ceres::SILENT;
-  options.minimizer_progress_to_stdout = false;
-  options.num_threads = 1;
-  return options;
-}
-
 SolverStatus StatusOf(const ceres::Solver::Summary& summary) {
   SolverStatus s;
   s.termination = ceres::TerminationTypeToString(summary.termination_type);

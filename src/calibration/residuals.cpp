@@ -5,6 +5,21 @@
 
 namespace swimfit {
 
+ceres::Solver::Options LeastSquaresOptions() {
+  ceres::Solver::Options options;
+  options.minimizer_type = ceres::TRUST_REGION;
+  options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = 100;
+  options.function_tolerance = 1e-15;
+  options.gradient_tolerance = 1e-15;
+  options.parameter_tolerance = 1e-13;
+  options.logging_type = ceres::SILENT;
+  options.minimizer_progress_to_stdout = false;
+  options.num_threads = 1;
+  return options;
+}
+
 double OptimalRecordResidual::Residual(double E0, double* derivative) const {
   return Compute(E0, derivative, !continuation_ || last_fractions_.empty(), continuation_);
 }

@@ -23,6 +23,11 @@
 
 namespace swimfit {
 
+// The solver settings of every least-squares fit of the calibration layer:
+// Levenberg-Marquardt on a dense QR (the problems have one to three
+// parameters), tolerances near rounding, silent, one thread.
+ceres::Solver::Options LeastSquaresOptions();
+
 // Residual of a sprint record under full thrust from rest; parameter: b.
 struct SprintResidual {
   double a;
