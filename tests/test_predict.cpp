@@ -36,6 +36,7 @@ TEST(PredictCli, JsonCarriesEveryMethodAndTheLibrarysNumbers) {
   EXPECT_DOUBLE_EQ(first["predictions"][1]["predicted_time"].get<double>(), riegel.Predict(1500));
   EXPECT_DOUBLE_EQ(first["predictions"][1]["pace_per_100"].get<double>(),
                    riegel.Predict(1500) / 15.0);
+  EXPECT_DOUBLE_EQ(first["predictions"][1]["record_time"].get<double>(), 14 * 60 + 30.67);
   const auto& cs = doc["methods"][1]["parameters"];
   EXPECT_DOUBLE_EQ(cs["critical_speed_pace_per_100"].get<double>(),
                    100.0 / cs["critical_speed"].get<double>());

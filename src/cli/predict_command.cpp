@@ -107,9 +107,12 @@ int RunPredict(const PredictCommandOptions& o) {
     for (const auto& f : fits) {
       nlohmann::json preds = nlohmann::json::array();
       for (std::size_t i = 0; i < o.distances.size(); ++i) {
-        preds.push_back({{"distance_m", o.distances[i]},
-                         {"predicted_time", f.times[i]},
-                         {"pace_per_100", 100.0 * f.times[i] / o.distances[i]}});
+        nlohmann::json p = {{"distance_m", o.distances[i]},
+                            {"predicted_time", f.times[i]},
+                            {"pace_per_100", 100.0 * f.times[i] / o.distances[i]}};
+        // The swimmer's own time there, when the records have one.
+        if (const Record* r = records.Find(o.distances[i])) p["record_time"] = r->time_s;
+        preds.push_back(p);
       }
       arr.push_back({{"method", f.method}, {"parameters", f.parameters}, {"predictions", preds}});
     }
