@@ -3,8 +3,9 @@ include(GoogleTest)
 file(GLOB SWIMFIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(swimfit_tests main.cpp ${SWIMFIT_TEST_SOURCES})
 target_compile_options(swimfit_tests PRIVATE ${SWIMFIT_WARNINGS})
-# The suite's own code is assertions and small loops: -O1 compiles it in
-# half the time of -O3, and the library it tests keeps the build's level.
+# The suite's own code is assertions and small loops: -O1 compiles it faster
+# than -O3 (with the precompiled headers, 74 -> 64 s for the suite on two
+# cores), and the library it tests keeps the build's level.
 if(CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
   target_compile_options(swimfit_tests PRIVATE -O1)
 endif()

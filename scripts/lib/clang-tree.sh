@@ -24,7 +24,8 @@ configure_clang_tree() {
   fi
   mkdir -p "$clang_tree"
   # -O1 and line tables only: what sanitizer reports and libFuzzer need, at
-  # about half the compile time of -O3 with full debug information.
+  # less compile time than -O3 with full debug information (with the
+  # other settings: 310 -> 237 s for the whole tree).
   cmake -S "$root" -B "$clang_tree" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \

@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "commands.hpp"
@@ -20,6 +19,7 @@
 #include "swimfit/control/structure.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/output.hpp"
+#include "swimfit/core/parallel.hpp"
 #include "swimfit/core/text.hpp"
 #include "swimfit/io/residual_kind.hpp"
 #include "swimfit/io/spec.hpp"
@@ -161,8 +161,7 @@ int RunBatchCommand(const BatchCliOptions& o) {
       summary.read + skipped.size(), summary.fitted, summary.failed, skipped.size(),
       summary.seconds,
       summary.seconds > 0 ? static_cast<double>(summary.read) / summary.seconds : 0.0,
-      options.threads > 0 ? options.threads
-                          : static_cast<int>(std::thread::hardware_concurrency()));
+      ResolveThreads(options.threads));
   for (const SkippedEntry& e : skipped) text += "  skipped " + e.path + ": " + e.reason + "\n";
   std::fputs(ToPrintableText(text).c_str(), stderr);
   return summary.failed > 0 ? kExitBatchFailures : kExitOk;

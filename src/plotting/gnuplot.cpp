@@ -27,6 +27,7 @@
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/limits.hpp"
 #include "swimfit/core/output.hpp"
+#include "swimfit/core/parallel.hpp"
 #include "swimfit/core/text.hpp"
 #include "swimfit_version.hpp"
 
@@ -439,7 +440,7 @@ void StageFigures(const std::vector<Figure>& figures, const std::string& dir, Ou
     staged.push_back(o);
   }
   if (figures.empty()) return;
-  const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
+  const auto cores = static_cast<std::size_t>(ResolveThreads(0));
   std::vector<Batch> batches(std::min(cores, figures.size()));
   for (std::size_t i = 0; i < staged.size(); ++i) {
     batches[i % batches.size()].figures.push_back(staged[i]);
