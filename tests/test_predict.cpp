@@ -169,6 +169,7 @@ TEST(PredictFromFit, JsonHasTheTimeThePaceAndTheSplits) {
   const auto doc = nlohmann::json::parse(r.out);
   const auto model = nlohmann::json::parse(fit.out)["model"];
   const AerobicParameters p{model["a"], model["b"], model["E0"], model["sigma"]};
+  EXPECT_EQ(doc["model"]["name"], "aerobic");
   EXPECT_DOUBLE_EQ(doc["predicted_time"].get<double>(), AerobicMinimumTime(p, 200.0));
   EXPECT_DOUBLE_EQ(doc["pace_per_100"].get<double>(), doc["predicted_time"].get<double>() / 2.0);
   ASSERT_EQ(doc["splits"].size(), 8u);
@@ -240,6 +241,18 @@ TEST(PredictFromFit, BadOptionsAreUsageErrors) {
   ExpectUserError(RunCli({"predict"}), kExitUsage, "<command line>", "--records");
   ExpectUserError(RunCli({"predict", "--fit", fit, "--distance", "100", "--monte-carlo", "5"}),
                   kExitUsage, "<command line>", "--monte-carlo");
+}
+
+// A fit of the paper's model predicts too (sigma 0, from rest), and says so.
+TEST(PredictFromFit, PaperFitIsNamed) {
+  const std::string fit =
+      std::string(SWIMFIT_SOURCE_DIR) + "/tests/fuzz/corpus/fit_json/wang2006.json";
+  const RunResult r = RunCli({"predict", "--fit", fit, "--distance", "100", "--json"});
+  ASSERT_EQ(r.exit_code, kExitOk) << Describe(r);
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["model"]["name"], "wang2006");
+  EXPECT_EQ(doc["model"]["sigma"].get<double>(), 0.0);
+  EXPECT_FALSE(doc.contains("turns"));
 }
 
 // The turns model from the command line: its fit file names the model and
@@ -354,6 +367,7 @@ TEST(PredictFromFit, FittedStartIsInTheFitAndThePrediction) {
   const RunResult r = RunCli({"predict", "--fit", path, "--distance", "400", "--json"});
   ASSERT_EQ(r.exit_code, kExitOk) << Describe(r);
   const auto out = nlohmann::json::parse(r.out);
+  EXPECT_EQ(out["model"]["name"], "aerobic-turns");
   EXPECT_DOUBLE_EQ(out["model"]["start"]["time"].get<double>(), library.start->time);
   EXPECT_DOUBLE_EQ(
       out["predicted_time"].get<double>(),

@@ -404,9 +404,12 @@ TEST(RecordsErrors, TimesMustGrowWithDistance) {
 
 TEST(RecordsErrors, BadSplits) {
   ExpectRecordsError("distance_m,time,splits\n200,1:42.00,24.23;50.12;50.00;1:42.00\n", 2,
-                     "split 3 (50.00) is not after split 2");
+                     "split 3 (50.00 s) is not after split 2 (50.12 s)");
+  // A split typed as m:ss is shown in seconds too, beside the one it is compared with.
+  ExpectRecordsError("distance_m,time,splits\n200,1:42.00,24.23;50.12;1:15.40;1:15.10;1:42.00\n", 2,
+                     "split 4 (1:15.10 = 75.10 s) is not after split 3 (75.40 s)");
   ExpectRecordsError("distance_m,time,splits\n100,46.91,22.17;47.50\n", 2,
-                     "split 2 (47.50) is after the final time 46.91 s");
+                     "split 2 (47.50 s) is after the final time 46.91 s");
   ExpectRecordsError("distance_m,time,splits\n100,46.91,22.1x\n", 2,
                      "split 1: time '22.1x' is not a time");
 }

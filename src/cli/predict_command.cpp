@@ -268,7 +268,8 @@ int RunPredictFromFit(const PredictCommandOptions& o) {
   if (o.json) {
     nlohmann::json doc;
     doc["fit_file"] = o.fit_path;
-    doc["model"] = {{"a", p.a}, {"b", p.b}, {"E0", p.E0}, {"sigma", p.sigma}};
+    const char* name = fit.turn_gain ? "aerobic-turns" : fit.aerobic ? "aerobic" : "wang2006";
+    doc["model"] = {{"name", name}, {"a", p.a}, {"b", p.b}, {"E0", p.E0}, {"sigma", p.sigma}};
     if (fit.turn_gain) {
       doc["model"]["turn_gain_m"] = *fit.turn_gain;
       doc["model"]["start"] = RaceStartJson(fit.start);

@@ -157,6 +157,14 @@ std::vector<std::string_view> SplitTokens(std::string_view text) {
   return out;
 }
 
+// A split as the file has it and in seconds, so that a message compares like
+// with like: "1:02.5 = 62.50 s".
+std::string AsTyped(std::string_view tok, double seconds) {
+  const std::string in_seconds = Fixed2(seconds) + " s";
+  return tok.find(':') == std::string_view::npos ? in_seconds
+                                                 : std::string(tok) + " = " + in_seconds;
+}
+
 std::vector<double> ParseSplits(std::string_view text, double final_time) {
   std::vector<double> out;
   int index = 0;
@@ -169,13 +177,13 @@ std::vector<double> ParseSplits(std::string_view text, double final_time) {
       throw std::invalid_argument("split " + std::to_string(index) + ": " + e.what());
     }
     if (!out.empty() && t <= out.back()) {
-      throw std::invalid_argument("split " + std::to_string(index) + " (" + std::string(tok) +
+      throw std::invalid_argument("split " + std::to_string(index) + " (" + AsTyped(tok, t) +
                                   ") is not after split " + std::to_string(index - 1) + " (" +
                                   Fixed2(out.back()) +
                                   " s): splits are cumulative and must increase");
     }
     if (t > final_time) {
-      throw std::invalid_argument("split " + std::to_string(index) + " (" + std::string(tok) +
+      throw std::invalid_argument("split " + std::to_string(index) + " (" + AsTyped(tok, t) +
                                   ") is after the final time " + Fixed2(final_time) + " s");
     }
     out.push_back(t);
