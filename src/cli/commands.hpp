@@ -36,6 +36,7 @@ Command AddBatchCommand(CLI::App& app);       // batch_command.cpp
 Command AddSynthesizeCommand(CLI::App& app);  // batch_command.cpp
 Command AddPredictCommand(CLI::App& app);     // predict_command.cpp
 Command AddVerifyCommand(CLI::App& app);      // verify_command.cpp
+Command AddSplitsCommand(CLI::App& app);      // splits_command.cpp
 
 // Renders every figure of a fit into `dir` as part of `outputs`
 // (plot_command.cpp), for `fit --plots`.

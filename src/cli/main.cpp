@@ -49,7 +49,8 @@ int main(int argc, char** argv) {
   const std::vector<cli::Command> commands{
       cli::AddFitCommand(app),        cli::AddCheckCommand(app),    cli::AddPlotCommand(app),
       cli::AddPlanCommand(app),       cli::AddSimulateCommand(app), cli::AddBatchCommand(app),
-      cli::AddSynthesizeCommand(app), cli::AddPredictCommand(app),  cli::AddVerifyCommand(app)};
+      cli::AddSynthesizeCommand(app), cli::AddPredictCommand(app),  cli::AddVerifyCommand(app),
+      cli::AddSplitsCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

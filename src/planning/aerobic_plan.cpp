@@ -23,6 +23,7 @@ AerobicRacePlan PlanAerobicRace(const AerobicParameters& p, double distance, con
   const RaceGeometry geometry =
       turn_gain ? TurnsGeometry(pool.length_m, *turn_gain, start) : RaceGeometry{};
   plan.turn_gain = turn_gain;
+  plan.start = start;
   plan.turns = turn_gain ? TurnCount(geometry, plan.distance_m) : 0;
   plan.predicted_time = RaceMinimumTime(p, geometry, plan.distance_m);
   plan.pace_per_100 = 100.0 * plan.predicted_time / distance;

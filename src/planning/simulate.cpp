@@ -50,9 +50,9 @@ std::vector<SpeedTarget> ShapeTargets(double V1, double ratio, double distance_m
 double ShapeRatio(const Strategy& s) {
   switch (s.kind) {
     case StrategyKind::kNegativeSplit:
-      return 1.0 + s.split_percent / 100.0;
+      return BackHalfSpeedRatio(true, s.split_percent);
     case StrategyKind::kPositiveSplit:
-      return 1.0 - s.split_percent / 100.0;
+      return BackHalfSpeedRatio(false, s.split_percent);
     default:
       return 1.0;
   }
@@ -77,6 +77,10 @@ double ControlAt(const PacingRun& run, double t) {
 }
 
 }  // namespace
+
+double BackHalfSpeedRatio(bool negative_split, double percent) {
+  return negative_split ? 1.0 + percent / 100.0 : 1.0 - percent / 100.0;
+}
 
 std::optional<StrategyKind> ParseStrategyKind(std::string_view text) {
   const std::string t = AsciiLower(TrimBlanks(text));

@@ -41,6 +41,9 @@ inline constexpr Range kTurnGainRange{"turn gain", "m", 0.0, 10.0};
 // the speed where the free swimming takes over (below the records' 3 m/s).
 inline constexpr Range kStartTimeRange{"start time to 15 m", "s", 1.0, 30.0};
 inline constexpr Range kStartSpeedRange{"speed at 15 m", "m/s", 0.05, 3.0};
+// How much faster (negative) or slower (positive) the back half of a goal
+// split sheet is than the front half (planning/split_sheet.hpp).
+inline constexpr Range kSplitPercentRange{"split difference", "%", 0.0, 20.0};
 // Pieces of the control in the direct transcription (`swimfit verify`).
 inline constexpr int kMinTranscriptionIntervals = 2;
 inline constexpr int kMaxTranscriptionIntervals = 10000;

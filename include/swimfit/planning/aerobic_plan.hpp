@@ -27,6 +27,7 @@ struct AerobicRacePlan {
   double pace_per_100 = 0.0;        // s per 100 of the pool's unit
   std::optional<double> turn_gain;  // m per wall: the turns model
   int turns = 0;                    // walls the race turns at (turns model)
+  std::optional<RaceStart> start;   // the start section (turns model), when it has one
   AerobicSolution optimum;          // of the free swimming at predicted_time (control/race.hpp)
   // Every 50 (every length in a 25 m or 25 yd pool), the finish included.
   std::vector<AerobicSplit> splits;

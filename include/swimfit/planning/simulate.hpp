@@ -41,6 +41,11 @@ enum class StrategyKind {
   kSpeedProfile,  // distance -> target speed
 };
 
+// The back half's speed over the front half's in a split of `percent` %:
+// 1 + P/100 for a negative split, 1 − P/100 for a positive one (the one
+// definition `simulate` and the split sheet share).
+double BackHalfSpeedRatio(bool negative_split, double percent);
+
 // "all-out", "even", "negative-split", "positive-split", "profile".
 std::optional<StrategyKind> ParseStrategyKind(std::string_view text);
 std::string StrategyName(StrategyKind kind);
