@@ -91,7 +91,7 @@ TEST(PredictCli, MonteCarloBandsAroundEveryPrediction) {
   }
   EXPECT_EQ(RunCli(args).out, r.out) << "same seed, same bands";
   ExpectUserError(RunCli({"predict", "--records", kMen, "--monte-carlo", "-1"}), kExitUsage,
-                  "<command line>", "--monte-carlo");
+                  "<command line>", "-1 Monte Carlo draws is outside");
 }
 
 TEST(PredictCli, TableShowsTheRecordBesideThePredictions) {
@@ -104,9 +104,9 @@ TEST(PredictCli, TableShowsTheRecordBesideThePredictions) {
 
 TEST(PredictCli, BadInputIsAClearError) {
   ExpectUserError(RunCli({"predict", "--records", kMen, "--method", "magic"}), kExitUsage,
-                  "<command line>", "unknown --method 'magic'");
+                  "<command line>", "unknown method 'magic'");
   ExpectUserError(RunCli({"predict", "--records", kMen, "--distances", "0"}), kExitUsage,
-                  "<command line>", "--distances");
+                  "<command line>", "distances = 0 is outside");
   const std::string one =
       std::string(SWIMFIT_SOURCE_DIR) + "/records/cielo2009_men_100free_lcm.csv";
   ExpectUserError(RunCli({"predict", "--records", one, "--method", "riegel"}), kExitBadRecords, one,

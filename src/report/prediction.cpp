@@ -1,0 +1,421 @@
+#include "swimfit/report/prediction.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <exception>
+#include <functional>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "swimfit/calibration/baselines.hpp"
+#include "swimfit/control/aerobic.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/core/limits.hpp"
+#include "swimfit/core/parallel.hpp"
+#include "swimfit/core/random.hpp"
+#include "swimfit/core/text.hpp"
+
+namespace swimfit {
+namespace {
+
+// One method fitted to a set of records: its parameters and its prediction
+// of a race of d metres in a pool of L metres (only the model with turns
+// reads the pool).
+struct MethodFit {
+  std::string method;
+  nlohmann::json parameters;
+  std::string summary;  // the parameters in words
+  std::function<double(double d, double L)> predict_in;
+  std::vector<FitWarning> warnings;  // the model's only
+};
+
+MethodFit FitMethod(const std::string& method, const RecordSet& set,
+                    const RecordsPredictionOptions& setting) {
+  const std::vector<Record>& records = set.records;
+  const double drag = setting.drag;
+  MethodFit out;
+  out.method = method;
+  if (method == "model") {
+    AerobicFitOptions options;
+    options.a = drag;
+    options.turn_gain = setting.turn_gain;
+    options.start = setting.start;
+    const AerobicFitResult f = FitAerobic(set, options);
+    const AerobicParameters m = f.model;
+    out.parameters = {{"a", m.a}, {"b", m.b}, {"E0", m.E0}, {"sigma", m.sigma}};
+    out.summary =
+        fmt::format("aerobic model{}: b = {:.4f} N/kg, E0 = {:.2f} J/kg, sigma = {:.4f} W/kg",
+                    setting.turn_gain ? " with turns" : "", m.b, m.E0, m.sigma);
+    if (setting.turn_gain) {
+      const double gain = *setting.turn_gain;
+      out.parameters["turn_gain_m"] = gain;
+      out.summary += fmt::format(", turn gain {:g} m", gain);
+      const std::optional<RaceStart> start = setting.start;
+      if (start) {
+        out.parameters["start"] = RaceStartJson(start);
+        out.summary += fmt::format(", 15 m in {:g} s from {:g} m/s", start->time, start->speed);
+      }
+      out.predict_in = [m, gain, start](double d, double L) {
+        return RaceMinimumTime(m, TurnsGeometry(L, gain, start), d);
+      };
+    } else {
+      out.predict_in = [m](double d, double) { return AerobicMinimumTime(m, d); };
+    }
+    out.warnings = f.warnings;
+  } else if (method == "riegel") {
+    const RiegelFit f = FitRiegel(records);
+    out.parameters = {{"c", f.c}, {"k", f.k}};
+    out.summary = fmt::format("T = {:.4g} * D^{:.4f}", f.c, f.k);
+    out.predict_in = [f](double d, double) { return f.Predict(d); };
+  } else if (method == "critical-speed") {
+    const CriticalSpeedFit f = FitCriticalSpeed(records);
+    out.parameters = {{"critical_speed", f.critical_speed},
+                      {"critical_speed_pace_per_100", 100.0 / f.critical_speed},
+                      {"d_prime", f.d_prime}};
+    out.summary = fmt::format("CS = {:.4f} m/s ({} per 100 m), D' = {:.2f} m", f.critical_speed,
+                              FormatRaceTime(100.0 / f.critical_speed), f.d_prime);
+    out.predict_in = [f](double d, double) { return f.Predict(d); };
+  } else {
+    const EnergyBalanceFit f = FitEnergyBalance(records, drag);
+    out.parameters = {{"a", f.a}, {"sigma", f.sigma}, {"E0", f.E0}, {"t0", f.t0}};
+    out.summary = fmt::format("a = {:g} /m, sigma = {:.4f} W/kg, E0 = {:.2f} J/kg, t0 = {:.3f} s",
+                              f.a, f.sigma, f.E0, f.t0);
+    out.predict_in = [f](double d, double) { return f.Predict(d); };
+  }
+  return out;
+}
+
+// The leave-one-out spread of a method: each record between the shortest
+// and the longest predicted from all the others (the validation protocol of
+// the README), the RMS of the relative errors. Records whose rest the method
+// cannot fit are left out; nullopt when fewer than two are left.
+std::optional<double> LeaveOneOutRms(const std::string& method, const RecordSet& set,
+                                     const RecordsPredictionOptions& setting) {
+  double sum = 0.0;
+  int n = 0;
+  // Record files are sorted by distance: the first and last are the ends.
+  for (std::size_t i = 1; i + 1 < set.records.size(); ++i) {
+    RecordSet rest = set;
+    rest.records.erase(rest.records.begin() + static_cast<std::ptrdiff_t>(i));
+    try {
+      const MethodFit f = FitMethod(method, rest, setting);
+      const Record& held = set.records[i];
+      // The held-out race in its own pool.
+      const double L = PoolLengthMetres(held.pool).value_or(setting.pool.length_m);
+      const double e = (f.predict_in(held.distance_m, L) - held.time_s) / held.time_s;
+      if (!std::isfinite(e)) continue;
+      sum += e * e;
+      ++n;
+    } catch (const std::exception&) {
+      continue;
+    }
+  }
+  if (n < 2) return std::nullopt;
+  return std::sqrt(sum / n);
+}
+
+// The 2.5 and 97.5 percentiles of each method's prediction at each distance
+// over `draws` refits to the record times, each moved uniformly within
+// +-half_width (timing to the hundredth: 0.005 s). Draw k depends on the
+// seed and k only.
+struct MonteCarloBand {
+  std::vector<double> low, high;  // per distance
+  int failed = 0;                 // draws whose fit failed
+};
+MonteCarloBand TimingNoiseBand(const std::string& method, const RecordSet& set,
+                               const std::vector<double>& distances,
+                               const RecordsPredictionOptions& setting, long long draws,
+                               std::uint64_t seed, double half_width) {
+  const std::size_t n = static_cast<std::size_t>(draws);
+  std::vector<std::vector<double>> samples(n);
+  ParallelFor(n, 0, [&](std::size_t k) {
+    std::mt19937_64 rng(MixSeed(seed, k));
+    RecordSet moved = set;
+    for (auto& r : moved.records) r.time_s += Uniform(rng, -half_width, half_width);
+    try {
+      const MethodFit f = FitMethod(method, moved, setting);
+      for (double d : distances) samples[k].push_back(f.predict_in(d, setting.pool.length_m));
+    } catch (const std::exception&) {
+      samples[k].clear();  // counted as failed below
+    }
+  });
+  MonteCarloBand band;
+  for (std::size_t i = 0; i < distances.size(); ++i) {
+    std::vector<double> at;
+    for (const auto& s : samples) {
+      if (s.size() == distances.size() && std::isfinite(s[i])) at.push_back(s[i]);
+    }
+    if (at.empty()) {
+      band.low.push_back(std::nan(""));
+      band.high.push_back(std::nan(""));
+      continue;
+    }
+    std::sort(at.begin(), at.end());
+    const auto q = [&](double p) {
+      return at[static_cast<std::size_t>(std::lround(p * static_cast<double>(at.size() - 1)))];
+    };
+    band.low.push_back(q(0.025));
+    band.high.push_back(q(0.975));
+  }
+  for (const auto& s : samples) band.failed += s.size() == distances.size() ? 0 : 1;
+  return band;
+}
+
+}  // namespace
+
+const std::vector<std::string>& PredictionMethods() {
+  static const std::vector<std::string> methods{"model", "riegel", "critical-speed",
+                                                "energy-balance"};
+  return methods;
+}
+
+RecordsPrediction PredictFromRecords(const RecordSet& records,
+                                     const RecordsPredictionOptions& options) {
+  RecordsPrediction out;
+  out.records = records;
+  out.options = options;
+  RecordsPredictionOptions& o = out.options;
+  if (o.methods.empty()) o.methods = PredictionMethods();
+  for (const auto& m : o.methods) {
+    const auto& known = PredictionMethods();
+    if (std::find(known.begin(), known.end(), m) == known.end()) {
+      throw std::invalid_argument("unknown method '" + ToPrintableLine(m) +
+                                  "': want model, riegel, critical-speed or energy-balance");
+    }
+  }
+  if (const std::string bad = OutOfRange(kDragRange, o.drag, "drag"); !bad.empty()) {
+    throw std::invalid_argument(bad);
+  }
+  for (double d : o.distances) {
+    if (const std::string bad = OutOfRange(kDistanceRange, d, "distances"); !bad.empty()) {
+      throw std::invalid_argument(bad);
+    }
+  }
+  if (o.pool.unit != "m") {
+    throw std::invalid_argument(
+        "predictions from records are for races in metres: pool 50m or 25m");
+  }
+  if (o.start && !o.turn_gain) throw std::invalid_argument("a start section needs the turns");
+  if (o.turn_gain) {
+    for (double d : o.distances) {
+      const double lengths = d / o.pool.length_m;
+      if (std::abs(lengths - std::round(lengths)) > 1e-9) {
+        throw std::invalid_argument(
+            fmt::format("distances: {:g} m is not a whole number of {:g} m lengths (pool {})", d,
+                        o.pool.length_m, o.pool.name));
+      }
+    }
+  }
+  if (o.monte_carlo < 0 || o.monte_carlo > static_cast<long long>(kMaxMonteCarloDraws)) {
+    throw std::invalid_argument(
+        fmt::format("{} Monte Carlo draws is outside [0, {}]", o.monte_carlo, kMaxMonteCarloDraws));
+  }
+  if (!(o.time_resolution > 0.0 && o.time_resolution <= 10.0)) {
+    throw std::invalid_argument("time_resolution must lie in (0, 10] s");
+  }
+  for (const auto& m : o.methods) {
+    MethodFit f;
+    try {
+      f = FitMethod(m, records, o);
+    } catch (const std::invalid_argument& e) {
+      throw Error(ErrorKind::kRecords, records.path, 0, m + ": " + e.what());
+    }
+    MethodPrediction p;
+    p.method = f.method;
+    p.parameters = f.parameters;
+    p.summary = f.summary;
+    p.warnings = f.warnings;
+    for (double d : o.distances) p.times.push_back(f.predict_in(d, o.pool.length_m));
+    p.leave_one_out_rms = LeaveOneOutRms(m, records, o);
+    if (o.monte_carlo > 0) {
+      MonteCarloBand band =
+          TimingNoiseBand(m, records, o.distances, o, o.monte_carlo, o.seed, o.time_resolution);
+      p.mc_low = std::move(band.low);
+      p.mc_high = std::move(band.high);
+      p.mc_failed = band.failed;
+    }
+    out.methods.push_back(std::move(p));
+  }
+  return out;
+}
+
+nlohmann::json RecordsPredictionJson(const RecordsPrediction& p) {
+  const RecordsPredictionOptions& o = p.options;
+  nlohmann::json doc;
+  doc["records_file"] = p.records.path;
+  // The pool of the model's predicted races (the rules know no pools).
+  doc["pool"] = o.turn_gain ? nlohmann::json(o.pool.name) : nlohmann::json(nullptr);
+  nlohmann::json arr = nlohmann::json::array();
+  for (const MethodPrediction& f : p.methods) {
+    nlohmann::json preds = nlohmann::json::array();
+    for (std::size_t i = 0; i < o.distances.size(); ++i) {
+      const double t = f.times[i];
+      nlohmann::json row = {{"distance_m", o.distances[i]},
+                            {"predicted_time", t},
+                            {"pace_per_100", 100.0 * t / o.distances[i]}};
+      if (f.leave_one_out_rms) {
+        row["band_low"] = t * (1.0 - *f.leave_one_out_rms);
+        row["band_high"] = t * (1.0 + *f.leave_one_out_rms);
+      }
+      if (o.monte_carlo > 0) {
+        row["mc_low"] = f.mc_low[i];
+        row["mc_high"] = f.mc_high[i];
+      }
+      // The swimmer's own time there, when the records have one.
+      if (const Record* r = p.records.Find(o.distances[i])) row["record_time"] = r->time_s;
+      preds.push_back(row);
+    }
+    nlohmann::json warnings = nlohmann::json::array();
+    for (const auto& w : f.warnings) warnings.push_back({{"code", w.code}, {"message", w.message}});
+    arr.push_back({{"method", f.method},
+                   {"parameters", f.parameters},
+                   {"leave_one_out_rms", f.leave_one_out_rms ? nlohmann::json(*f.leave_one_out_rms)
+                                                             : nlohmann::json(nullptr)},
+                   {"predictions", preds},
+                   {"warnings", warnings}});
+    if (o.monte_carlo > 0) {
+      arr.back()["monte_carlo"] = {{"draws", o.monte_carlo},
+                                   {"failed", f.mc_failed},
+                                   {"seed", o.seed},
+                                   {"time_half_width_s", o.time_resolution}};
+    }
+  }
+  doc["methods"] = arr;
+  return doc;
+}
+
+std::string FormatRecordsPrediction(const RecordsPrediction& p) {
+  const RecordsPredictionOptions& o = p.options;
+  const auto& fits = p.methods;
+  std::string out = fmt::format(
+      "Predictions from {} ({} records), each method fitted to all of them{}\n",
+      ToPrintableLine(p.records.path), p.records.records.size(),
+      o.turn_gain ? fmt::format("; the model's races in a {} pool", o.pool.name) : std::string());
+  for (const MethodPrediction& f : fits) {
+    out += fmt::format("  {:<15} {}\n", f.method, f.summary);
+    out += fmt::format("  {:<15} leave-one-out spread: {}\n", "",
+                       f.leave_one_out_rms ? fmt::format("{:.2f} %", 100.0 * *f.leave_one_out_rms)
+                                           : std::string("too few records"));
+  }
+  out += fmt::format("\n  {:>10}", "distance");
+  for (const auto& f : fits) out += fmt::format(" {:>16}", f.method);
+  out += fmt::format(" {:>12}\n", "record");
+  for (std::size_t i = 0; i < o.distances.size(); ++i) {
+    out += fmt::format("  {:>8g} m", o.distances[i]);
+    for (const auto& f : fits) out += fmt::format(" {:>16}", FormatRaceTime(f.times[i]));
+    const Record* r = p.records.Find(o.distances[i]);
+    out += fmt::format(" {:>12}\n", r ? FormatRaceTime(r->time_s) : std::string("-"));
+  }
+  if (o.monte_carlo > 0) {
+    out += fmt::format(
+        "\n  Timing noise: 95 % of {} refits to the record times moved within +-{} s fall "
+        "within\n  {:>10}",
+        o.monte_carlo, FormatNumber(o.time_resolution), "");
+    for (const auto& f : fits) out += fmt::format(" {:>16}", f.method);
+    out += "\n";
+    for (std::size_t i = 0; i < o.distances.size(); ++i) {
+      out += fmt::format("  {:>8g} m", o.distances[i]);
+      for (const auto& f : fits) {
+        out +=
+            fmt::format(" {:>16}", fmt::format("+-{:.2f} s", 0.5 * (f.mc_high[i] - f.mc_low[i])));
+      }
+      out += "\n";
+    }
+  }
+  for (const auto& f : fits) {
+    for (const auto& w : f.warnings) out += fmt::format("\n  [{}] {}", w.code, w.message);
+  }
+  out +=
+      "\n\nThe leave-one-out spread is the RMS error of each record between the shortest and "
+      "the\nlongest predicted from all the others: what to expect of a prediction between "
+      "the records,\nmore beyond them; it measures how well the method follows the records. "
+      "The model is the\naerobic optimal-pacing model, ";
+  out += !o.turn_gain ? std::string("starting from rest, with no dive and no turns")
+         : o.start    ? fmt::format(
+                            "diving to 15 m in {:g} s and turning at every wall of the pool,\n"
+                               "where the push-off gains {:g} m",
+                            o.start->time, *o.turn_gain)
+                   : fmt::format(
+                         "starting from rest (no dive) and turning at every wall of the "
+                         "pool,\nwhere the push-off gains {:g} m",
+                         *o.turn_gain);
+  out +=
+      "; the three rules fit a curve through the records and know nothing\nof pacing or "
+      "pools.\n";
+  return out;
+}
+
+AerobicRacePlan PredictFromFit(const FitModel& fit, double distance, const Pool& pool) {
+  const AerobicParameters p{fit.model.a, fit.model.b, fit.model.E0, fit.sigma};
+  return PlanAerobicRace(p, distance, pool, fit.turn_gain, fit.start);
+}
+
+nlohmann::json FitPredictionJson(const AerobicRacePlan& plan, const FitModel& fit,
+                                 const std::string& fit_path) {
+  const Pool& pool = plan.pool;
+  nlohmann::json doc;
+  doc["fit_file"] = fit_path;
+  const char* name = fit.turn_gain ? "aerobic-turns" : fit.aerobic ? "aerobic" : "wang2006";
+  doc["model"] = {{"name", name},
+                  {"a", fit.model.a},
+                  {"b", fit.model.b},
+                  {"E0", fit.model.E0},
+                  {"sigma", fit.sigma}};
+  if (fit.turn_gain) {
+    doc["model"]["turn_gain_m"] = *fit.turn_gain;
+    doc["model"]["start"] = RaceStartJson(fit.start);
+    doc["turns"] = plan.turns;
+  }
+  doc["distance"] = plan.distance;
+  doc["distance_m"] = plan.distance_m;
+  doc["pool"] = pool.name;
+  doc["predicted_time"] = plan.predicted_time;
+  doc["pace_per_100"] = plan.pace_per_100;
+  doc["structure"] = plan.optimum.structure;
+  nlohmann::json splits = nlohmann::json::array();
+  for (const auto& sp : plan.splits) {
+    splits.push_back({{"distance", sp.distance},
+                      {"distance_m", sp.distance * pool.unit_m},
+                      {"time", sp.time},
+                      {"lap", sp.lap}});
+  }
+  doc["splits"] = splits;
+  return doc;
+}
+
+std::string FormatFitPrediction(const AerobicRacePlan& plan, const FitModel& fit,
+                                const std::string& fit_path) {
+  const Pool& pool = plan.pool;
+  const std::string unit = pool.unit;
+  std::string out =
+      fmt::format("Prediction from {} (b = {:.4f} N/kg, E0 = {:.2f} J/kg, sigma = {:.4f} W/kg)\n",
+                  ToPrintableLine(fit_path), fit.model.b, fit.model.E0, fit.sigma);
+  out += fmt::format("  {:g} {} in a {} pool: {}, {} per 100 {}, optimal control {{{}}}\n\n",
+                     plan.distance, unit, pool.name, FormatRaceTime(plan.predicted_time),
+                     FormatRaceTime(plan.pace_per_100), unit, plan.optimum.structure);
+  out += fmt::format("  {:>10}  {:>10}  {:>8}\n", "distance", "time", "split");
+  for (const auto& sp : plan.splits) {
+    out += fmt::format("  {:>7g} {:<2}  {:>10}  {:>8.2f}\n", sp.distance, unit,
+                       FormatRaceTime(sp.time), sp.lap);
+  }
+  const std::string opening =
+      fit.start ? fmt::format("dives to 15 m in {:.2f} s and swims on from {:.2f} m/s",
+                              fit.start->time, fit.start->speed)
+                : std::string("swims from rest (no dive)");
+  out += fit.turn_gain ? fmt::format(
+                             "\nThe model {};\nat each of its {} walls the push-off gains "
+                             "{:g} m, so the pool sets the time as well as where\nthe splits "
+                             "fall.\n",
+                             opening, plan.turns, *fit.turn_gain)
+                       : std::string(
+                             "\nThe model swims from rest with no dive and no turns: the pool "
+                             "sets where the splits fall,\nnot the time.\n");
+  return out;
+}
+
+}  // namespace swimfit
