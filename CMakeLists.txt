@@ -67,6 +67,7 @@ if(SWIMFIT_WERROR)
 endif()
 
 add_subdirectory(src)
+include(cmake/python.cmake)
 
 if(SWIMFIT_BUILD_TESTS)
   enable_testing()

@@ -24,3 +24,12 @@ if(SWIMFIT_PCH)
   target_precompile_headers(swimfit_tests PRIVATE <gtest/gtest.h> <nlohmann/json.hpp>
                             <fmt/format.h> <ceres/ceres.h> <filesystem> <fstream> <string> <vector>)
 endif()
+
+# The Python module (cmake/python.cmake), by pytest with Debian's python3.
+if(SWIMFIT_PYTHON)
+  add_test(NAME Python.Module
+           COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Python.Module PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SWIMFIT_CLI=$<TARGET_FILE:swimfit_cli>;SWIMFIT_BUILD_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
+endif()
