@@ -33,3 +33,17 @@ if(SWIMFIT_PYTHON)
   set_tests_properties(Python.Module PROPERTIES TIMEOUT 300 ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SWIMFIT_CLI=$<TARGET_FILE:swimfit_cli>;SWIMFIT_BUILD_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# The HTML report in headless Chromium (tests/render); it says it is skipped
+# where chromium is not installed.
+if(PYTHON_EXECUTABLE OR EXISTS /usr/bin/python3)
+  if(NOT PYTHON_EXECUTABLE)
+    set(PYTHON_EXECUTABLE /usr/bin/python3)
+  endif()
+  add_test(NAME Html.RendersInChromium
+           COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/render
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Html.RendersInChromium PROPERTIES TIMEOUT 300
+    SKIP_REGULAR_EXPRESSION "chromium is not installed"
+    ENVIRONMENT "SWIMFIT_CLI=$<TARGET_FILE:swimfit_cli>;PYTHONDONTWRITEBYTECODE=1")
+endif()

@@ -50,7 +50,7 @@ TEST(CliBasics, Version) {
   ASSERT_EQ(std::count(version.begin(), version.end(), '.'), 2) << version;
   ASSERT_EQ(version.find_first_not_of("0123456789."), std::string::npos) << version;
   // The same version as the JSON document carries.
-  const RunResult fit = RunCli({"fit", "fits/wang2006.toml", "--json"});
+  const RunResult fit = RunCli({"fit", testing_support::kOneCandidateSpec, "--json"});
   ASSERT_EQ(fit.exit_code, kExitOk) << Describe(fit);
   EXPECT_EQ(ParseJson(fit).value("swimfit_version", ""), version);
 }
@@ -311,7 +311,7 @@ std::vector<std::string> Entries(const fs::path& dir) {
 TEST(CliOut, WritesReportAndJson) {
   TempDir dir;
   const fs::path out = dir.path() / "results" / "sydney";  // parents are created
-  const RunResult r = RunCli({"fit", "fits/wang2006.toml", "--out", out.string()});
+  const RunResult r = RunCli({"fit", testing_support::kOneCandidateSpec, "--out", out.string()});
   ASSERT_EQ(r.exit_code, kExitOk) << Describe(r);
   EXPECT_EQ(Entries(out), (std::vector<std::string>{"fit.json", "report.txt"}))
       << "no temporary files may be left behind";

@@ -37,6 +37,7 @@ Command AddSynthesizeCommand(CLI::App& app);  // batch_command.cpp
 Command AddPredictCommand(CLI::App& app);     // predict_command.cpp
 Command AddVerifyCommand(CLI::App& app);      // verify_command.cpp
 Command AddSplitsCommand(CLI::App& app);      // splits_command.cpp
+Command AddReportCommand(CLI::App& app);      // report_command.cpp
 
 // Renders every figure of a fit into `dir` as part of `outputs`
 // (plot_command.cpp), for `fit --plots`.

@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
       cli::AddFitCommand(app),        cli::AddCheckCommand(app),    cli::AddPlotCommand(app),
       cli::AddPlanCommand(app),       cli::AddSimulateCommand(app), cli::AddBatchCommand(app),
       cli::AddSynthesizeCommand(app), cli::AddPredictCommand(app),  cli::AddVerifyCommand(app),
-      cli::AddSplitsCommand(app)};
+      cli::AddSplitsCommand(app),     cli::AddReportCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,99 @@
+// `swimfit report FIT.json|SPEC.toml --html OUT.html`: the fit as one
+// self-contained HTML page to read on a phone or print (plotting/html_report.hpp).
+#include <fmt/format.h>
+
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "commands.hpp"
+#include "model_source.hpp"
+#include "swimfit/calibration/calibrate.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/core/input_file.hpp"
+#include "swimfit/core/limits.hpp"
+#include "swimfit/core/output.hpp"
+#include "swimfit/core/text.hpp"
+#include "swimfit/io/records.hpp"
+#include "swimfit/io/spec.hpp"
+#include "swimfit/plotting/html_report.hpp"
+#include "swimfit/report/report.hpp"
+
+namespace swimfit::cli {
+namespace {
+
+struct ReportCommandOptions {
+  std::string input;  // FIT.json, or SPEC.toml (calibrated here)
+  std::string html_path;
+  std::string pool = "50m";
+  std::optional<double> distance;
+  std::string target;
+};
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+int RunReport(const ReportCommandOptions& o) {
+  if (o.html_path.empty()) throw Error(ErrorKind::kUsage, "", 0, "give --html OUT.html");
+  HtmlReportOptions options;
+  const auto pool = ParsePool(o.pool);
+  if (!pool) {
+    throw Error(ErrorKind::kUsage, "", 0,
+                "--pool must be 25m, 50m or 25yd, not '" + ToPrintableLine(o.pool) + "'");
+  }
+  options.pool = *pool;
+  if (o.distance) {
+    RequireInRange(kDistanceRange, *o.distance * pool->unit_m, "--distance (in metres)");
+    options.distance = *o.distance;
+  }
+  if (!o.target.empty()) {
+    options.target = ParseTimeOption(o.target, "--target");
+    RequireInRange(kRaceTimeRange, *options.target, "--target");
+  }
+  // A spec is calibrated here, and its fit document reported like a file's.
+  std::string fit_json;
+  if (EndsWith(o.input, ".toml")) {
+    const FitSpec spec = ReadSpec(o.input);
+    const FitResult result = Calibrate(spec, ReadRecords(spec.records_path));
+    fit_json = FormatJson(result, CompareWithSpec(result));
+  } else {
+    fit_json = ReadInputFile(o.input, ErrorKind::kSpec);
+  }
+  std::string html;
+  try {
+    html = HtmlReport(fit_json, o.input, options);
+  } catch (const std::invalid_argument& e) {
+    throw Error(ErrorKind::kUsage, "", 0, std::string("--distance or --target: ") + e.what());
+  }
+  // Computed in full before anything is written; never over an input.
+  OutputSet outputs;
+  outputs.Add(o.html_path, html);
+  outputs.Commit();
+  WriteStdout(fmt::format("wrote {} ({} bytes)\n", ToPrintableLine(o.html_path), html.size()));
+  return kExitOk;
+}
+
+}  // namespace
+
+Command AddReportCommand(CLI::App& app) {
+  auto o = std::make_shared<ReportCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "report",
+      "write a fit as one self-contained HTML page: parameters in plain words, records, "
+      "predictions, the optimal race with its split sheet, warnings; printable on A4");
+  cmd->add_option("fit", o->input, "a fit file (`swimfit fit --json`, any model) or a fit spec")
+      ->required();
+  cmd->add_option("--html", o->html_path, "the HTML file to write")->required();
+  cmd->add_option("--pool", o->pool,
+                  "pool of the predictions and the race: 50m (default), 25m, 25yd");
+  cmd->add_option("--distance", o->distance,
+                  "the race of the split sheet, in the pool's unit (default: the longest record)");
+  cmd->add_option("--target", o->target,
+                  "the split sheet's goal time (default: the model's own time)");
+  return {cmd, [o] { return RunReport(*o); }};
+}
+
+}  // namespace swimfit::cli

@@ -1,0 +1,163 @@
+// The HTML report and its SVG charts: self-contained (no script, nothing
+// fetched), every number from the library, user text escaped, and `swimfit
+// report` with clear errors. How the page renders is checked in headless
+// Chromium by tests/render.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "support.hpp"
+#include "swimfit/calibration/aerobic_fit.hpp"
+#include "swimfit/control/race.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/core/text.hpp"
+#include "swimfit/io/records.hpp"
+#include "swimfit/planning/aerobic_plan.hpp"
+#include "swimfit/planning/split_sheet.hpp"
+#include "swimfit/plotting/html_report.hpp"
+#include "swimfit/plotting/svg.hpp"
+#include "swimfit/report/aerobic_report.hpp"
+
+namespace swimfit {
+namespace test_html_report {
+namespace {
+
+using testing_support::Contains;
+using testing_support::Describe;
+using testing_support::ExpectUserError;
+using testing_support::RunCli;
+using testing_support::RunResult;
+
+int Count(const std::string& text, const std::string& part) {
+  int n = 0;
+  for (std::size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + 1)) {
+    ++n;
+  }
+  return n;
+}
+
+const std::string kWomen =
+    std::string(SWIMFIT_SOURCE_DIR) + "/records/wr2025_women_freestyle_lcm.csv";
+
+std::string WomenTurnsFit(AerobicFitResult* out = nullptr) {
+  AerobicFitOptions options;
+  options.turn_gain = kDefaultTurnGain;
+  const RecordSet set = ReadRecords(kWomen);
+  const AerobicFitResult fit = FitAerobic(set, options);
+  if (out) *out = fit;
+  return FormatAerobicJson(fit, set.path);
+}
+
+TEST(Svg, TicksAreRoundAndCoverTheRange) {
+  EXPECT_EQ(NiceTicks(0.0, 10.0, 5), (std::vector<double>{0, 2, 4, 6, 8, 10}));
+  EXPECT_EQ(NiceTicks(1.53, 1.97, 4), (std::vector<double>{1.6, 1.7, 1.8, 1.9}));
+  const std::vector<double> t = NiceTicks(25.0, 1575.0, 8);
+  ASSERT_GE(t.size(), 4u);
+  EXPECT_DOUBLE_EQ(t[1] - t[0], 200.0);
+  EXPECT_EQ(NiceTicks(3.0, 3.0, 5), (std::vector<double>{3.0}));
+}
+
+TEST(Svg, TextIsEscapedAndTheChartHasItsSeries) {
+  SvgChart chart;
+  chart.id = "a b<";  // not [a-z0-9-]: made safe
+  chart.title = "<script>alert('x')</script> & \"quotes\"\x01";
+  chart.series.push_back({"line", {0, 1, 2}, {1, 3, 2}});
+  chart.series.push_back({"dots", {0.5, std::nan("")}, {2, 2}, "#c0392b", false, true});
+  const std::string svg = RenderSvg(chart);
+  EXPECT_FALSE(Contains(svg, "<script")) << svg;
+  EXPECT_TRUE(
+      Contains(svg, "&lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt; &amp; &quot;quotes&quot;"));
+  EXPECT_TRUE(Contains(svg, "id=\"a-b-\"")) << svg;
+  EXPECT_EQ(Count(svg, "<polyline"), 1);
+  EXPECT_EQ(Count(svg, "<circle"), 2);  // one finite dot and its legend mark
+  EXPECT_EQ(XmlEscape("a\xff"), "a\xEF\xBF\xBD");
+  SvgChart empty;
+  EXPECT_TRUE(Contains(RenderSvg(empty), "no data"));
+}
+
+TEST(HtmlReport, SelfContainedWithTheLibrarysNumbers) {
+  AerobicFitResult fit;
+  const std::string doc = WomenTurnsFit(&fit);
+  HtmlReportOptions options;
+  options.pool = *ParsePool("25m");
+  const std::string html = HtmlReport(doc, "women.json", options);
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_EQ(Count(html, "<section"), 5);
+  EXPECT_EQ(Count(html, "<svg"), 2);
+  // Nothing runs and nothing is fetched: no script, no link, no source, no
+  // url() but the charts' own clip paths.
+  for (const char* part : {"<script", "<link", "src=", "<img", "@import", "url(h", "url(/"}) {
+    EXPECT_FALSE(Contains(html, part)) << part;
+  }
+  EXPECT_TRUE(IsValidUtf8(html));
+  // The predicted 400 m in the 25 m pool, as the library computes it.
+  const AerobicParameters& p = fit.model;
+  const double t400 = RaceMinimumTime(p, TurnsGeometry(25.0, kDefaultTurnGain), 400.0);
+  EXPECT_TRUE(Contains(html, "<td>400 m</td><td>" + FormatRaceTime(t400) + "</td>")) << t400;
+  // The race is the longest record (1500 m), its sheet every 100 m, ending
+  // at the model's time.
+  const AerobicRacePlan plan =
+      PlanAerobicRace(p, 1500.0, *ParsePool("25m"), kDefaultTurnGain, std::nullopt);
+  const SplitSheet sheet = OptimalSplitSheet(plan, plan.predicted_time);
+  EXPECT_TRUE(Contains(html, "The 1500 m: her optimal race")) << html.substr(0, 400);
+  EXPECT_TRUE(Contains(html, "<td>1500 m</td><td>" + FormatRaceTime(sheet.lengths.back().time)));
+  EXPECT_TRUE(Contains(html, "<td>100 m</td><td>" + FormatRaceTime(sheet.lengths[3].time)));
+  EXPECT_FALSE(Contains(html, "<td>50 m</td><td>" + FormatRaceTime(sheet.lengths[1].time)));
+  EXPECT_TRUE(Contains(html, "print"));  // the A4 print rules
+}
+
+TEST(HtmlReport, AGoalTimeScalesTheSheetAndUserTextIsEscaped) {
+  // The paper's fit, with an athlete's name that is markup.
+  const RunResult fit = RunCli({"fit", testing_support::kOneCandidateSpec, "--json"});
+  ASSERT_EQ(fit.exit_code, kExitOk) << Describe(fit);
+  nlohmann::json doc = nlohmann::json::parse(fit.out);
+  for (auto& r : doc["records"]) r["athlete"] = "<img src=x onerror=alert(1)>";
+  HtmlReportOptions options;
+  options.distance = 200.0;
+  options.target = 120.0;
+  const std::string html = HtmlReport(doc.dump(), "hostile.json", options);
+  EXPECT_FALSE(Contains(html, "<img")) << "markup from a record file";
+  EXPECT_TRUE(Contains(html, "&lt;img src=x onerror=alert(1)&gt;"));
+  EXPECT_TRUE(Contains(html, "<td>200 m</td><td>2:00.00</td>"));
+  EXPECT_TRUE(Contains(html, "200 m or less"));  // the paper's model's limit
+  EXPECT_FALSE(Contains(html, "<td>400 m</td>"));
+  options.distance = 110.0;
+  EXPECT_THROW(HtmlReport(doc.dump(), "x.json", options), std::invalid_argument);
+  EXPECT_THROW(HtmlReport("{\"not\": \"a fit\"}", "x.json"), Error);
+}
+
+TEST(ReportCli, WritesThePageAndNamesBadInput) {
+  testing_support::TempDir dir;
+  const std::string out = (dir.path() / "report.html").string();
+  const RunResult r = RunCli({"report", testing_support::kOneCandidateSpec, "--html", out});
+  ASSERT_EQ(r.exit_code, kExitOk) << Describe(r);
+  EXPECT_TRUE(Contains(r.out, "wrote")) << r.out;
+  const std::string html = testing_support::ReadFile(out);
+  EXPECT_EQ(Count(html, "<svg"), 2);
+  EXPECT_TRUE(Contains(html, "Gary Hall Jr."));  // the 50 m record's athletes name the page
+
+  const std::string fit = dir.Write(
+      "fit.json", RunCli({"fit", "--records", kWomen, "--model", "aerobic-turns", "--json"}).out);
+  const RunResult yards = RunCli(
+      {"report", fit, "--html", out, "--pool", "25yd", "--distance", "500", "--target", "4:40"});
+  ASSERT_EQ(yards.exit_code, kExitOk) << Describe(yards);
+  EXPECT_TRUE(Contains(testing_support::ReadFile(out), "<td>500 yd</td><td>4:40.00</td>"));
+
+  ExpectUserError(RunCli({"report", fit, "--html", fit}), kExitOutput, fit, "");
+  EXPECT_TRUE(Contains(testing_support::ReadFile(fit), "\"model\""))
+      << "the input is never overwritten";
+  const std::string bad = dir.Write("bad.json", "{\"records\": []}\n");
+  ExpectUserError(RunCli({"report", bad, "--html", out}), kExitBadSpec, bad, "model");
+  ExpectUserError(RunCli({"report", fit, "--html", out, "--distance", "110"}), kExitUsage,
+                  "<command line>", "whole number of pool lengths");
+  ExpectUserError(RunCli({"report", fit, "--html", out, "--pool", "33m"}), kExitUsage,
+                  "<command line>", "--pool");
+  ExpectUserError(RunCli({"report", fit, "--html", out, "--target", "soon"}), kExitUsage,
+                  "<command line>", "--target");
+}
+
+}  // namespace
+}  // namespace test_html_report
+}  // namespace swimfit
