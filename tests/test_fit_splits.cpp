@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "swimfit/calibration/calibrate.hpp"
+#include "swimfit/control/structure.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"
 #include "swimfit/planning/compare_splits.hpp"
@@ -27,7 +28,10 @@ constexpr char kRecords[] =
 
 TEST(FitSplits, ReportAndJsonCompareRealSplits) {
   const RecordSet records = ParseRecords(kRecords, "mem.csv");
-  const FitResult fit = Calibrate(DefaultSpec("mem.csv"), records);
+  // The paper's winner only: the comparison is of splits, not of the search.
+  FitSpec spec = DefaultSpec("mem.csv");
+  spec.candidates = {CruiseGlide()};
+  const FitResult fit = Calibrate(spec, records);
   const Comparisons c = CompareWithSpec(fit);
   const std::string report = FormatReport(fit, c);
   const nlohmann::json j = nlohmann::json::parse(FormatJson(fit, c));
