@@ -66,15 +66,25 @@ def _time_text(t):
     return str(t)
 
 
+def _read_file(path, kind, exit_code):
+    """(the bytes of a file, its name); the library checks what they hold.
+    A file that cannot be read is a swimfit.Error of `kind`, as in the CLI."""
+    path = os.fspath(path)
+    try:
+        with open(path, "rb") as f:
+            return f.read(), path
+    except OSError as e:
+        reason = f"cannot be read: {e.strerror}"
+        error = Error(f"{path}: {reason}")
+        error.kind, error.exit_code, error.file, error.line, error.reason = (
+            kind, exit_code, path, 0, reason)
+        raise error from None
+
+
 def _records_input(records):
     """(CSV text or bytes, name) of a record list, DataFrame or file path."""
     if isinstance(records, (str, os.PathLike)):
-        path = os.fspath(records)
-        try:
-            with open(path, "rb") as f:
-                return f.read(), path
-        except OSError as e:
-            raise Error(f"{path}: cannot be read: {e.strerror}") from None
+        return _read_file(records, "records", 3)
     try:
         import pandas
     except ImportError:  # pragma: no cover - pandas is optional
@@ -100,12 +110,7 @@ def _fit_input(fit):
     if isinstance(fit, dict):
         return json.dumps(fit), "<fit>"
     if isinstance(fit, (str, os.PathLike)):
-        path = os.fspath(fit)
-        try:
-            with open(path, "rb") as f:
-                return f.read(), path
-        except OSError as e:
-            raise Error(f"{path}: cannot be read: {e.strerror}") from None
+        return _read_file(fit, "spec", 4)
     raise UsageError("fit must be a swimfit.Fit, a fit document (dict) or a fit JSON file")
 
 

@@ -175,7 +175,9 @@ def test_errors_carry_the_kind_the_exit_code_and_the_line():
     assert aerobic.value.kind == "spec" and "sigma" in aerobic.value.reason
     with pytest.raises(swimfit.Error) as missing:
         swimfit.fit("records/no_such_file.csv")
-    assert "no_such_file.csv" in str(missing.value)
+    e = missing.value
+    assert (e.kind, e.exit_code, e.file) == ("records", 3, "records/no_such_file.csv")
+    assert str(e).startswith("records/no_such_file.csv: cannot be read")
 
 
 def test_install_puts_the_module_where_debian_python_finds_it(tmp_path):
