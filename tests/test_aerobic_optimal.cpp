@@ -140,6 +140,32 @@ TEST(AerobicOptimal, CvodesSwimsTheSameRace) {
   }
 }
 
+// A store so small that it runs out before full thrust reaches the steady
+// speed Vs: no cruise can drain it (a cruise at or below Vs refills it), so
+// the optimum is full thrust to Tc and then the boundary arc, which speeds
+// up towards Vs. CVODES swims the same race.
+TEST(AerobicOptimal, AStoreThatRunsOutBelowTheSteadySpeedIsFullThrustThenBoundary) {
+  const AerobicParameters p{0.32, 1.8, 0.1, 1.5};
+  const double Tc = AerobicCriticalTime(p);
+  const double Vs = AerobicSteadySpeed(p.a, p.sigma);
+  ASSERT_LT(FullThrust(p.a, p.b, 0.0, Tc).V, Vs) << "the case this test is about";
+  for (const double tf : {20.0, 60.0, 300.0}) {
+    const AerobicSolution s = SolveAerobic(p, tf);
+    EXPECT_EQ(s.structure, "1,B") << tf;
+    EXPECT_DOUBLE_EQ(s.t2, Tc) << tf;
+    const std::vector<ControlPiece> pieces{{Tc, 1.0, false}, {tf, 0.0, true}};
+    const std::vector<IntegratedState> at =
+        CvodesIntegrator().Sample(OdeModel{p.a, p.b, p.E0, p.sigma}, pieces, {Tc, tf});
+    EXPECT_NEAR(at[0].E, 0.0, 1e-7) << tf;
+    EXPECT_NEAR(at[1].E, 0.0, 1e-7) << tf;
+    EXPECT_NEAR(at[1].V, s.V_end, 1e-8) << tf;
+    EXPECT_LE(s.V_end, Vs * (1.0 + 1e-12)) << tf;  // towards Vs, to rounding by 60 s
+    EXPECT_NEAR(at[1].D, s.distance, 1e-8 * s.distance) << tf;
+  }
+  // The minimum time inverts it.
+  EXPECT_NEAR(SolveAerobic(p, AerobicMinimumTime(p, 100.0)).distance, 100.0, 1e-9);
+}
+
 // The envelope theorem: at the optimal t1 held fixed, the Jet derivatives of
 // CruiseBoundaryDistance are those of D*; dD*/dE0 is beta = 1/(3*a*Vc^2).
 TEST(AerobicOptimal, DerivativesAtFixedT1AreThoseOfTheOptimum) {

@@ -2,16 +2,19 @@
 // fetched), every number from the library, user text escaped, and `swimfit
 // report` with clear errors. How the page renders is checked in headless
 // Chromium by tests/render.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 
 #include "support.hpp"
 #include "swimfit/calibration/aerobic_fit.hpp"
 #include "swimfit/control/race.hpp"
 #include "swimfit/core/error.hpp"
+#include "swimfit/core/limits.hpp"
 #include "swimfit/core/text.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/planning/aerobic_plan.hpp"
@@ -126,6 +129,45 @@ TEST(HtmlReport, AGoalTimeScalesTheSheetAndUserTextIsEscaped) {
   options.distance = 110.0;
   EXPECT_THROW(HtmlReport(doc.dump(), "x.json", options), std::invalid_argument);
   EXPECT_THROW(HtmlReport("{\"not\": \"a fit\"}", "x.json"), Error);
+}
+
+// Over the corners of the valid parameter box, with and without the aerobic
+// supply and the turns: a page, or a clear rejection of the race, never a
+// crash, a hang or a non-finite number on the page.
+TEST(HtmlReport, EveryCornerOfTheParameterBoxGivesAPage) {
+  int pages = 0;
+  for (const double a : {kDragRange.lo, 0.32, kDragRange.hi}) {
+    for (const double b : {kForceRange.lo, 1.8, kForceRange.hi}) {
+      for (const double E0 : {kEnergyRange.lo, 176.0, kEnergyRange.hi}) {
+        for (const double sigma : {0.0, 1.5, kSupplyRange.hi}) {
+          for (const bool turns : {false, true}) {
+            nlohmann::json doc;
+            doc["model"] = {{"a", a}, {"b", b}, {"E0", E0}, {"sigma", sigma}};
+            if (sigma > 0.0 || turns) doc["model"]["name"] = turns ? "aerobic-turns" : "aerobic";
+            if (turns) doc["model"]["turn_gain_m"] = kDefaultTurnGain;
+            doc["records"] = nlohmann::json::array(
+                {{{"distance_m", 50.0}, {"time", 25.0}}, {{"distance_m", 400.0}, {"time", 260.0}}});
+            const std::string where =
+                fmt::format("a {} b {} E0 {} sigma {} turns {}", a, b, E0, sigma, turns);
+            std::string html;
+            try {
+              html = HtmlReport(doc.dump(), "corner.json");
+            } catch (const std::exception& e) {
+              ADD_FAILURE() << where << ": " << e.what();
+              continue;
+            }
+            ++pages;
+            EXPECT_TRUE(IsValidUtf8(html)) << where;
+            for (const char* bad : {">nan", ">inf", "nan<", "inf<", "never"}) {
+              EXPECT_FALSE(Contains(html, bad)) << where << ": " << bad;
+            }
+            EXPECT_EQ(Count(html, "<svg"), 2) << where;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(pages, 3 * 3 * 3 * 3 * 2);
 }
 
 TEST(ReportCli, WritesThePageAndNamesBadInput) {

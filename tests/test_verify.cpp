@@ -47,6 +47,15 @@ TEST(Verify, TheAerobicOptimumAgrees) {
   EXPECT_DOUBLE_EQ(v.candidate_distance, SolveAerobic(p, 250.0).distance);
 }
 
+// A store that runs out below the steady speed: {1,B}, which no
+// unrestricted control beats.
+TEST(Verify, TheAerobicOptimumAgreesWhenTheStoreRunsOutEarly) {
+  const AerobicParameters p{0.32, 1.8, 0.1, 1.5};
+  const Verification v = VerifyOptimum(p, 60.0);
+  EXPECT_EQ(v.structure, "1,B");
+  EXPECT_EQ(v.verdict, Verdict::kAgrees) << v.gap;
+}
+
 // The judgement alone, on a solved transcription: a candidate that falls
 // short of it by more than the borrowed energy is worth is beaten; one far
 // above it leaves the check inconclusive.

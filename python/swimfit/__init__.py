@@ -258,7 +258,7 @@ class SplitSheet(_Result):
 
 
 def fit(records, model="wang2006", drag=None, residual=None, sigma=None, turn_gain=None,
-        start=None, fit_start=False):
+        start=None, fit_start=False, strict=False):
     """Calibrate a model to records; the same as `swimfit fit --records F
     [--model M] --json`.
 
@@ -268,6 +268,8 @@ def fit(records, model="wang2006", drag=None, residual=None, sigma=None, turn_ga
     0.32). residual: the paper's stage 2, "relative" (default), "absolute" or
     "time". sigma: hold the aerobic supply (W/kg). turn_gain (m per wall),
     start=(time to 15 m, speed there) and fit_start: the turns model.
+    strict: a warning (a record the model cannot fit as it stands) raises
+    swimfit.Error (kind "infeasible", exit code 5), as `fit --strict`.
     """
     csv, name = _records_input(records)
     start_time, start_speed = (None, None)
@@ -283,7 +285,18 @@ def fit(records, model="wang2006", drag=None, residual=None, sigma=None, turn_ga
                 raise UsageError("start must be (time to 15 m, speed there)") from None
     text = _lib.fit(csv, name, model, drag, residual or "", sigma, turn_gain, start_time,
                     start_speed, bool(fit_start))
-    return Fit(json.loads(text))
+    result = Fit(json.loads(text))
+    warnings = result.warnings
+    if strict and warnings:
+        w = warnings[0]
+        more = f" (and {len(warnings) - 1} more warnings)" if len(warnings) > 1 else ""
+        reason = f"strict: [{w['code']}] {w['message']}{more}"
+        line = w.get("line") or 0
+        error = Error(f"{name}:{line}: {reason}" if line else f"{name}: {reason}")
+        error.kind, error.exit_code, error.file, error.line, error.reason = (
+            "infeasible", 5, name, line, reason)
+        raise error
+    return result
 
 
 def plan(fit, distance, pool="50m", resolution=0.1):

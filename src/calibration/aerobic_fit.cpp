@@ -260,7 +260,8 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
           {"record-beyond-1500m", DistanceName(f.distance_m),
            fmt::format("the {} record is longer than the races the model is validated on (50 to "
                        "{:g} m): its constant aerobic supply may not hold there",
-                       DistanceName(f.distance_m), kLongestValidatedRace)});
+                       DistanceName(f.distance_m), kLongestValidatedRace),
+           f.line});
     }
   }
   // Where the model cannot follow the records.
@@ -270,7 +271,8 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
           {"record-misfit", DistanceName(f.distance_m),
            fmt::format("the model misses the {} record by {:+.1f} % ({:.2f} s against {:.2f} s)",
                        DistanceName(f.distance_m), 100.0 * f.time_error, f.predicted_time,
-                       f.time_s)});
+                       f.time_s),
+           f.line});
     }
   }
   for (int k = 0; k < 3; ++k) {

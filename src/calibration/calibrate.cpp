@@ -10,6 +10,8 @@
 #include "swimfit/calibration/residuals.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/limits.hpp"
+#include "swimfit/core/text.hpp"
+#include "swimfit/model/arcs.hpp"
 
 namespace swimfit {
 namespace {
@@ -418,6 +420,19 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
 
   const Structure& winner = out.winner().structure;
   out.record_results = EvaluateRecords(records, stages, winner, out.model, options);
+  // A record the model swims in more than ten times its time is a typing
+  // slip (1:08.0 for a 200 m), not a result.
+  for (const RecordResult& rr : out.record_results) {
+    const Record& r = rr.record;
+    if (!(rr.predicted_time <= 10.0 * r.time_s)) {
+      throw Error(
+          ErrorKind::kInfeasible, records.path, r.line,
+          fmt::format("the fitted model swims {:g} m in {}, more than ten times the "
+                      "record's {}: check the time (m:ss.hh) and the distance",
+                      r.distance_m, FormatRaceTime(rr.predicted_time), FormatRaceTime(r.time_s)));
+    }
+  }
+  out.warnings = PaperFitWarnings(out);
   if (!full) {
     for (auto& r : out.record_results) r.plan.reset();
     return out;
@@ -428,6 +443,48 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
   }
   for (double tf : spec.plan_times) {
     out.plans.push_back(SolveOptimal(candidates, out.model, tf, options));
+  }
+  return out;
+}
+
+std::vector<FitWarning> PaperFitWarnings(const FitResult& fit) {
+  std::vector<FitWarning> out;
+  const double a = fit.model.a, b = fit.model.b;
+  const auto label = [](const Record& r) { return fmt::format("{:g} m", r.distance_m); };
+  for (const RecordResult& rr : fit.record_results) {
+    const Record& r = rr.record;
+    // Full thrust from rest is the farthest any store takes the swimmer in
+    // the record's time (eq. 28): past it, no E0 fits the record.
+    const double reach = FullThrust(a, b, 0.0, r.time_s).D;
+    if (rr.stage != 1 && reach < r.distance_m * (1.0 - 1e-9)) {
+      out.push_back({"record-unreachable", label(r),
+                     fmt::format("no energy store reaches {:g} m in {}: with the b of the sprint "
+                                 "record, full thrust from rest covers only {:.2f} m in that "
+                                 "time; check the times, or the model cannot fit this swimmer",
+                                 r.distance_m, FormatRaceTime(r.time_s), reach),
+                     r.line});
+    }
+    for (const RecordResult& shorter : fit.record_results) {
+      const Record& s = shorter.record;
+      if (s.distance_m < r.distance_m &&
+          r.distance_m / r.time_s > (s.distance_m / s.time_s) * (1.0 + 1e-9)) {
+        out.push_back({"record-faster-than-shorter", label(r),
+                       fmt::format("{:g} m in {} ({:.3f} m/s) is faster per metre than {:g} m "
+                                   "in {} ({:.3f} m/s): longer races are slower; check both "
+                                   "times",
+                                   r.distance_m, FormatRaceTime(r.time_s), r.distance_m / r.time_s,
+                                   s.distance_m, FormatRaceTime(s.time_s), s.distance_m / s.time_s),
+                       r.line});
+        break;
+      }
+    }
+    if (r.distance_m > kPaperLongestRace * (1.0 + 1e-12)) {
+      out.push_back({"record-beyond-model", label(r),
+                     fmt::format("the paper's model has no aerobic supply and is meant for races "
+                                 "of {:g} m or less; fit --model aerobic for {:g} m",
+                                 kPaperLongestRace, r.distance_m),
+                     r.line});
+    }
   }
   return out;
 }

@@ -42,7 +42,20 @@ struct FitOptions {
   std::optional<double> sigma;           // --sigma: hold the aerobic supply (aerobic models)
   TurnsOptions turns;                    // --turn-gain, --start-time, --start-speed
   bool fit_start = false;                // --fit-start: the start time from the splits
+  bool strict = false;                   // --strict: a warning is an error (exit 5)
 };
+
+// --strict: the first warning as an error naming the record's line, before
+// anything is written.
+void FailOnWarnings(const std::vector<FitWarning>& warnings, const std::string& records_path) {
+  if (warnings.empty()) return;
+  const FitWarning& w = warnings.front();
+  throw Error(
+      ErrorKind::kInfeasible, records_path, w.line,
+      fmt::format("--strict: [{}] {}{}", w.code, w.message,
+                  warnings.size() > 1 ? fmt::format(" (and {} more warnings)", warnings.size() - 1)
+                                      : std::string()));
+}
 
 FitSpec LoadSpec(const FitOptions& o) {
   if (!o.spec_path.empty() && !o.records_path.empty()) {
@@ -122,6 +135,7 @@ int RunAerobicFit(const FitOptions& o) {
   }
   RequireOneRecordSet(records, "fit");
   const AerobicFitResult fit = FitAerobic(records, options);
+  if (o.strict) FailOnWarnings(fit.warnings, records.path);
   const std::string report = FormatAerobicReport(fit, records.path);
   const std::string json = FormatAerobicJson(fit, records.path);
   OutputSet outputs;
@@ -150,6 +164,7 @@ int RunFit(const FitOptions& o) {
   const FitSpec spec = LoadSpec(o);
   const RecordSet records = ReadRecords(spec.records_path);
   const FitResult result = Calibrate(spec, records);
+  if (o.strict) FailOnWarnings(result.warnings, records.path);
   const Comparisons comparisons = CompareWithSpec(result);
   // Everything is computed before anything is written: no partial output.
   std::string report = FormatReport(result, comparisons);
@@ -237,6 +252,9 @@ Command AddFitCommand(CLI::App& app) {
                   "the turns of each record's pool)");
   cmd->add_option("--sigma", o->sigma, "aerobic models: hold sigma (W/kg) instead of fitting it");
   AddTurnsOptions(cmd, o->turns);
+  cmd->add_flag("--strict", o->strict,
+                "treat any warning (a record the model cannot fit as it stands) as an error: "
+                "exit 5, nothing written");
   cmd->add_flag("--fit-start", o->fit_start,
                 "aerobic-turns: fit the start time to the records' splits (the speed held at "
                 "--start-speed, default 0.9 x the shortest record's mean speed)");

@@ -133,24 +133,30 @@ AerobicSolution SolveAerobic(const AerobicParameters& p, double tf, double V0) {
   const double Vs = p.sigma > 0.0 ? AerobicSteadySpeed(p.a, p.sigma) : 0.0;
   const double s_Vs = V0 > Vs ? -GlideDurationToSpeed(p.a, V0, std::max(Vs, 1e-300 * V0))
                               : FullThrustDurationToSpeed(p.a, p.b, V0, Vs);
-  // The shortest first arc whose cruise still exhausts the store by tf.
-  double lo = Tc;
-  double gap = Tc - s_Vs;
-  do {
-    gap *= 0.5;
-    lo = s_Vs + gap;
-  } while (TimeToExhaust(p, lo, V0) <= tf && gap > 1e-300);
-  const double s_min = Root([&](double x) { return TimeToExhaust(p, x, V0) - tf; }, lo, Tc);
-
-  // D(s) on [s_min, Tc]; the glide and the full-thrust families separately,
-  // as D may have a kink at s = 0 where they meet.
   double best_s = Tc;
-  double best_D = Distance(p, tf, Tc, V0);
-  if (s_min < 0.0) {
-    BestOnInterval(p, tf, V0, s_min, 0.0, &best_s, &best_D);
-    BestOnInterval(p, tf, V0, 0.0, Tc, &best_s, &best_D);
-  } else {
-    BestOnInterval(p, tf, V0, s_min, Tc, &best_s, &best_D);
+  // When the store runs out before full thrust reaches Vs (a small E0 beside
+  // the supply), no cruise can drain it, for a cruise at or below Vs refills
+  // it: the family is the one member s = Tc, full thrust until E = 0 and then
+  // the boundary arc, which speeds up towards Vs: {1,B}.
+  if (s_Vs < Tc) {
+    // The shortest first arc whose cruise still exhausts the store by tf.
+    double lo = Tc;
+    double gap = Tc - s_Vs;
+    do {
+      gap *= 0.5;
+      lo = s_Vs + gap;
+    } while (TimeToExhaust(p, lo, V0) <= tf && gap > 1e-300);
+    const double s_min = Root([&](double x) { return TimeToExhaust(p, x, V0) - tf; }, lo, Tc);
+
+    // D(s) on [s_min, Tc]; the glide and the full-thrust families
+    // separately, as D may have a kink at s = 0 where they meet.
+    double best_D = Distance(p, tf, Tc, V0);
+    if (s_min < 0.0) {
+      BestOnInterval(p, tf, V0, s_min, 0.0, &best_s, &best_D);
+      BestOnInterval(p, tf, V0, 0.0, Tc, &best_s, &best_D);
+    } else {
+      BestOnInterval(p, tf, V0, s_min, Tc, &best_s, &best_D);
+    }
   }
 
   s.glide_first = best_s < 0.0;

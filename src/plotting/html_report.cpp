@@ -9,8 +9,10 @@
 #include <stdexcept>
 #include <vector>
 
+#include "swimfit/calibration/aerobic_fit.hpp"
 #include "swimfit/control/aerobic.hpp"
 #include "swimfit/control/race.hpp"
+#include "swimfit/core/limits.hpp"
 #include "swimfit/core/text.hpp"
 #include "swimfit/io/fit_json.hpp"
 #include "swimfit/planning/aerobic_plan.hpp"
@@ -99,8 +101,8 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
   const RaceGeometry geometry =
       fit.turn_gain ? TurnsGeometry(pool.length_m, *fit.turn_gain, fit.start) : RaceGeometry{};
   const auto time_for = [&](double distance_m) { return RaceMinimumTime(p, geometry, distance_m); };
-  // The paper's model is for 200 m or less.
-  const double longest_m = paper ? 200.0 : 1500.0;
+  // The paper's model is for 200 m or less, the aerobic one for 1500 m.
+  const double longest_m = paper ? kPaperLongestRace : kLongestValidatedRace;
 
   // The records of the document, as the fit evaluated them.
   struct Row {

@@ -8,6 +8,7 @@
 #include "swimfit/core/text.hpp"
 #include "swimfit/io/fit_json.hpp"
 #include "swimfit/model/arcs.hpp"
+#include "swimfit/report/report.hpp"
 
 namespace swimfit {
 namespace {
@@ -150,13 +151,7 @@ std::string FormatAerobicJson(const AerobicFitResult& fit, const std::string& re
   } else {
     doc["correlations"] = nullptr;
   }
-  nlohmann::json warnings = nlohmann::json::array();
-  for (const auto& w : fit.warnings) {
-    nlohmann::json j = {{"code", w.code}, {"message", w.message}};
-    j["record"] = w.record.empty() ? nlohmann::json(nullptr) : nlohmann::json(w.record);
-    warnings.push_back(j);
-  }
-  doc["warnings"] = warnings;
+  doc["warnings"] = WarningsJson(fit.warnings);
   return DumpJson(doc, 2) + "\n";
 }
 

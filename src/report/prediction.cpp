@@ -19,6 +19,7 @@
 #include "swimfit/core/parallel.hpp"
 #include "swimfit/core/random.hpp"
 #include "swimfit/core/text.hpp"
+#include "swimfit/report/report.hpp"
 
 namespace swimfit {
 namespace {
@@ -270,14 +271,12 @@ nlohmann::json RecordsPredictionJson(const RecordsPrediction& p) {
       if (const Record* r = p.records.Find(o.distances[i])) row["record_time"] = r->time_s;
       preds.push_back(row);
     }
-    nlohmann::json warnings = nlohmann::json::array();
-    for (const auto& w : f.warnings) warnings.push_back({{"code", w.code}, {"message", w.message}});
     arr.push_back({{"method", f.method},
                    {"parameters", f.parameters},
                    {"leave_one_out_rms", f.leave_one_out_rms ? nlohmann::json(*f.leave_one_out_rms)
                                                              : nlohmann::json(nullptr)},
                    {"predictions", preds},
-                   {"warnings", warnings}});
+                   {"warnings", WarningsJson(f.warnings)}});
     if (o.monte_carlo > 0) {
       arr.back()["monte_carlo"] = {{"draws", o.monte_carlo},
                                    {"failed", f.mc_failed},

@@ -250,6 +250,18 @@ Comparisons CompareWithSpec(const FitResult& result) {
   return c;
 }
 
+nlohmann::json WarningsJson(const std::vector<FitWarning>& warnings) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& w : warnings) {
+    out.push_back(
+        {{"code", w.code},
+         {"record", w.record.empty() ? nlohmann::json(nullptr) : nlohmann::json(w.record)},
+         {"line", w.line > 0 ? nlohmann::json(w.line) : nlohmann::json(nullptr)},
+         {"message", w.message}});
+  }
+  return out;
+}
+
 std::string FormatReport(const FitResult& r, const Comparisons& c) {
   std::string out;
   const FitSpec& spec = r.spec;
@@ -302,6 +314,12 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
   out += fmt::format("\nRecords at the fitted E0* = {:.4f} J/kg ({})\n", r.model.E0,
                      w.structure.ToPaperString());
   AppendRecords(out, r.record_results);
+  if (!r.warnings.empty()) {
+    out += "\nWarnings:\n";
+    for (const auto& warning : r.warnings) {
+      out += fmt::format("  [{}] {}\n", warning.code, warning.message);
+    }
+  }
   // Records that carry real splits: the model's minimum-time splits beside
   // them, at the fitted parameters.
   for (const auto& rr : r.record_results) {
@@ -407,6 +425,7 @@ std::string FormatJson(const FitResult& r, const Comparisons& c) {
         CompareSplits(r.model, rr.record, r.records.path, std::nullopt, NoTrajectory()),
         r.records.path);
   }
+  j["warnings"] = WarningsJson(r.warnings);
   if (r.reference_results) {
     j["reference"] = {{"E0", *r.spec.reference_E0}, {"records", RecordsJson(*r.reference_results)}};
   }

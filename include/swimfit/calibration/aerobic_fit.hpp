@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "swimfit/calibration/fit_warning.hpp"
 #include "swimfit/control/aerobic.hpp"
 #include "swimfit/control/race.hpp"
 #include "swimfit/io/records.hpp"
@@ -59,13 +60,6 @@ struct AerobicFitOptions {
 // Error(kRecords, path, line) for the turns model and a record without a pool.
 RaceGeometry RecordGeometry(const AerobicFitOptions& options, const Record& record,
                             const std::string& path);
-
-// A named warning about a fit: what a coach should know before trusting it.
-struct FitWarning {
-  std::string code;     // "sigma-not-identified", "parameters-correlated", ...
-  std::string record;   // the record it concerns ("400 m"), or empty
-  std::string message;  // in words
-};
 
 struct AerobicRecordFit {
   double distance_m = 0.0;

@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "swimfit/calibration/fit_warning.hpp"
 #include "swimfit/control/optimal.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/residual_kind.hpp"
@@ -100,6 +101,8 @@ struct FitResult {
   // winning structure.
   std::optional<std::vector<RecordResult>> reference_results;
   std::vector<OptimalSolution> plans;  // at spec.plan_times
+  // Records the model cannot fit as they stand (PaperFitWarnings).
+  std::vector<FitWarning> warnings;
   const CandidateFit& winner() const { return candidates[best]; }
 };
 
@@ -125,11 +128,19 @@ enum class Detail {
 
 // Runs both stages. Throws Error: kRecords when the records do not fit
 // the spec's stages (missing distance, too few records), kSpec for a grid
-// with no point or too many, kInfeasible for an empty E0 interval, kSolver
-// when Ceres fails.
+// with no point or too many, kInfeasible for an empty E0 interval or a
+// record the fitted model swims in more than ten times its time (a typing
+// slip, not a result), kSolver when Ceres fails. The result's warnings are
+// PaperFitWarnings'.
 FitResult Calibrate(const FitSpec& spec, const RecordSet& records,
                     const SolverOptions& options = {}, Detail detail = Detail::kFull);
 
+// What a fit of the paper's model cannot honestly say, one warning each:
+//   record-unreachable          a stage-2 record farther than full thrust
+//                               from rest covers in its time: no E0 reaches it;
+//   record-faster-than-shorter  a record faster per metre than a shorter one;
+//   record-beyond-model         a record longer than 200 m (no aerobic supply).
+std::vector<FitWarning> PaperFitWarnings(const FitResult& fit);
 // Stage 1 alone: b from sprint records under full thrust.
 Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind kind,
                        bool standard_errors = true);

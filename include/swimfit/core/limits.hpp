@@ -48,6 +48,9 @@ inline constexpr Range kSplitPercentRange{"split difference", "%", 0.0, 20.0};
 inline constexpr int kMinTranscriptionIntervals = 2;
 inline constexpr int kMaxTranscriptionIntervals = 10000;
 
+// The longest race the paper's model is meant for: it has no aerobic
+// supply (Wang & Wang 2006, section 1).
+inline constexpr double kPaperLongestRace = 200.0;  // m
 // Race distances and times a user asks about (plan, simulate, synthesize).
 inline constexpr Range kDistanceRange{"race distance", "m", 1.0, 25000.0};
 inline constexpr Range kRaceTimeRange{"race time", "s", 0.01, 36000.0};

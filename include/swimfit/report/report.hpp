@@ -3,6 +3,7 @@
 #ifndef SWIMFIT_REPORT_REPORT_HPP_
 #define SWIMFIT_REPORT_REPORT_HPP_
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -56,6 +57,10 @@ std::string FormatReport(const FitResult& result, const Comparisons& comparisons
 // standard_errors, solver, records (with plans), candidates, grid,
 // comparisons. SI units.
 std::string FormatJson(const FitResult& result, const Comparisons& comparisons);
+
+// A fit's warnings as the JSON lists them: {code, record and line (or
+// null), message}.
+nlohmann::json WarningsJson(const std::vector<FitWarning>& warnings);
 
 }  // namespace swimfit
 

@@ -1,0 +1,127 @@
+// Records the paper's model cannot fit as they stand: named warnings in the
+// report and the JSON, an error for a predicted time more than ten times the
+// record (a typing slip), and `fit --strict`, which makes a warning exit 5.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "support.hpp"
+#include "swimfit/calibration/calibrate.hpp"
+#include "swimfit/core/error.hpp"
+#include "swimfit/io/records.hpp"
+#include "swimfit/io/spec.hpp"
+#include "swimfit/model/arcs.hpp"
+#include "swimfit/report/report.hpp"
+
+namespace swimfit {
+namespace test_fit_warnings {
+namespace {
+
+using testing_support::Contains;
+using testing_support::Describe;
+using testing_support::ExpectUserError;
+using testing_support::RunCli;
+using testing_support::RunResult;
+
+FitResult FitText(const std::string& csv) {
+  return Calibrate(DefaultSpec("mem.csv"), ParseRecords(csv, "mem.csv"));
+}
+
+const FitWarning* Find(const FitResult& fit, const std::string& code) {
+  for (const FitWarning& w : fit.warnings) {
+    if (w.code == code) return &w;
+  }
+  return nullptr;
+}
+
+TEST(FitWarnings, TheShippedRecordsRaiseNone) {
+  const FitResult fit = FitText("distance_m,time\n50,21.98\n100,48.30\n200,1:45.35\n");
+  EXPECT_TRUE(fit.warnings.empty());
+  const auto j = nlohmann::json::parse(FormatJson(fit, CompareWithSpec(fit)));
+  EXPECT_EQ(j["warnings"], nlohmann::json::array());
+  EXPECT_FALSE(Contains(FormatReport(fit, CompareWithSpec(fit)), "Warnings"));
+}
+
+// 100 m in 40 s after a 21.98 s 50 m: faster than full thrust from rest
+// covers in 40 s, so no store reaches it; and faster per metre than the 50.
+TEST(FitWarnings, ARecordFullThrustCannotReachIsNamed) {
+  const FitResult fit = FitText("distance_m,time\n50,21.98\n100,40.00\n200,1:45.35\n");
+  const FitWarning* w = Find(fit, "record-unreachable");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->record, "100 m");
+  EXPECT_EQ(w->line, 3);
+  const double reach = FullThrust(fit.model.a, fit.model.b, 0.0, 40.0).D;
+  EXPECT_LT(reach, 100.0);
+  EXPECT_NEAR(reach, 92.77, 0.005);  // the distance the trial measured
+  EXPECT_TRUE(Contains(w->message, "92.77 m")) << w->message;
+  const FitWarning* faster = Find(fit, "record-faster-than-shorter");
+  ASSERT_NE(faster, nullptr);
+  EXPECT_EQ(faster->record, "100 m");
+  // In the report and the JSON, with the record and its line.
+  const Comparisons c = CompareWithSpec(fit);
+  EXPECT_TRUE(Contains(FormatReport(fit, c), "[record-unreachable] no energy store reaches 100 m"));
+  const auto j = nlohmann::json::parse(FormatJson(fit, c));
+  ASSERT_GE(j["warnings"].size(), 2u);
+  EXPECT_EQ(j["warnings"][0]["code"], "record-unreachable");
+  EXPECT_EQ(j["warnings"][0]["record"], "100 m");
+  EXPECT_EQ(j["warnings"][0]["line"], 3);
+}
+
+TEST(FitWarnings, ARecordBeyondTwoHundredMetresIsNamed) {
+  const FitResult fit = FitText("distance_m,time\n50,21.98\n100,48.30\n200,1:45.35\n400,3:40.07\n");
+  const FitWarning* w = Find(fit, "record-beyond-model");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->record, "400 m");
+  EXPECT_TRUE(Contains(w->message, "--model aerobic")) << w->message;
+  EXPECT_EQ(Find(fit, "record-unreachable"), nullptr);
+}
+
+// A 200 m typed as 5:27.9 (for 1:47.9): the fitted model needs 12.5 hours
+// for it, which is an error, not a result. Typed as 1:08.0 it is faster
+// than full thrust: a warning, with the record's line.
+TEST(FitWarnings, APredictedTimeTenTimesTheRecordIsAnError) {
+  try {
+    FitText("distance_m,time\n50,21.98\n100,48.30\n200,5:27.90\n");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInfeasible);
+    EXPECT_EQ(e.line(), 4);
+    EXPECT_TRUE(Contains(e.reason(), "12:27:57.61, more than ten times the record's 5:27.90"))
+        << e.what();
+  }
+  const FitResult fast = FitText("distance_m,time\n50,21.98\n100,48.30\n200,1:08.00\n");
+  const FitWarning* w = Find(fast, "record-unreachable");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->record, "200 m");
+  EXPECT_EQ(w->line, 4);
+}
+
+TEST(FitStrict, AWarningExitsFiveAndWritesNothing) {
+  testing_support::TempDir dir;
+  const std::string records =
+      dir.Write("fast.csv", "distance_m,time\n50,21.98\n100,40.00\n200,1:45.35\n");
+  const std::string out = (dir.path() / "out").string();
+  const RunResult loose = RunCli({"fit", "--records", records});
+  ASSERT_EQ(loose.exit_code, kExitOk) << Describe(loose);
+  EXPECT_TRUE(Contains(loose.out, "[record-unreachable]")) << loose.out;
+  ExpectUserError(RunCli({"fit", "--records", records, "--strict", "--out", out}), kExitInfeasible,
+                  records + ":3", "--strict: [record-unreachable]");
+  EXPECT_FALSE(testing_support::fs::exists(out)) << "nothing is written";
+  // Without a warning --strict changes nothing.
+  const std::string sydney =
+      std::string(SWIMFIT_SOURCE_DIR) + "/records/sydney2000_men_freestyle_lcm.csv";
+  const RunResult plain = RunCli({"fit", "--records", sydney});
+  const RunResult strict = RunCli({"fit", "--records", sydney, "--strict"});
+  ASSERT_EQ(strict.exit_code, kExitOk) << Describe(strict);
+  EXPECT_EQ(strict.out, plain.out);
+  // The typing slip is an error with or without --strict.
+  const std::string slip =
+      dir.Write("slip.csv", "distance_m,time\n50,21.98\n100,48.30\n200,5:27.90\n");
+  ExpectUserError(RunCli({"fit", "--records", slip}), kExitInfeasible, slip + ":4",
+                  "more than ten times");
+}
+
+}  // namespace
+}  // namespace test_fit_warnings
+}  // namespace swimfit
