@@ -93,6 +93,13 @@ set(SWIMFIT_CLI_OPTION_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/model_source.cpp
 add_library(swimfit_cli_options STATIC ${SWIMFIT_CLI_OPTION_SOURCES})
 target_include_directories(swimfit_cli_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_compile_options(swimfit_cli_options PRIVATE ${SWIMFIT_WARNINGS})
+# In the sanitizer and fuzzing tree the CLI's own code (option parsing and
+# printing, CLI11's templates) compiles at -O0: it runs once per command,
+# the numerics it calls are the layers' (-O1 there), and it is the tree's
+# slowest code to compile.
+if(SWIMFIT_FUZZ)
+  target_compile_options(swimfit_cli_options PRIVATE -O0)
+endif()
 target_link_libraries(swimfit_cli_options PUBLIC swimfit_uncertainty CLI11::CLI11 PRIVATE fmt::fmt)
 
 file(GLOB SWIMFIT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
@@ -100,7 +107,7 @@ list(REMOVE_ITEM SWIMFIT_CLI_SOURCES ${SWIMFIT_CLI_OPTION_SOURCES})
 add_executable(swimfit_cli ${SWIMFIT_CLI_SOURCES})
 set_target_properties(swimfit_cli PROPERTIES OUTPUT_NAME swimfit RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_include_directories(swimfit_cli PRIVATE ${PROJECT_BINARY_DIR}/generated)
-target_compile_options(swimfit_cli PRIVATE ${SWIMFIT_WARNINGS})
+target_compile_options(swimfit_cli PRIVATE ${SWIMFIT_WARNINGS} $<$<BOOL:${SWIMFIT_FUZZ}>:-O0>)
 target_link_libraries(swimfit_cli PRIVATE swimfit_cli_options swimfit_batch swimfit_report
                       swimfit_plotting
                       CLI11::CLI11 fmt::fmt glog::glog)

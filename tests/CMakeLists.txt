@@ -30,7 +30,8 @@ if(SWIMFIT_PYTHON)
   add_test(NAME Python.Module
            COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(Python.Module PROPERTIES TIMEOUT 300 ENVIRONMENT
+  # COST: started first, beside the suite, rather than alone at its end.
+  set_tests_properties(Python.Module PROPERTIES TIMEOUT 300 COST 1000 ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SWIMFIT_CLI=$<TARGET_FILE:swimfit_cli>;SWIMFIT_BUILD_DIR=${PROJECT_BINARY_DIR};PYTHONDONTWRITEBYTECODE=1")
 endif()
 
@@ -43,7 +44,7 @@ if(PYTHON_EXECUTABLE OR EXISTS /usr/bin/python3)
   add_test(NAME Html.RendersInChromium
            COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/render
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(Html.RendersInChromium PROPERTIES TIMEOUT 300
+  set_tests_properties(Html.RendersInChromium PROPERTIES TIMEOUT 300 COST 1000
     SKIP_REGULAR_EXPRESSION "chromium is not installed"
     ENVIRONMENT "SWIMFIT_CLI=$<TARGET_FILE:swimfit_cli>;PYTHONDONTWRITEBYTECODE=1")
 endif()
