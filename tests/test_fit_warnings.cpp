@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "support.hpp"
 #include "swimfit/calibration/calibrate.hpp"
@@ -95,6 +96,28 @@ TEST(FitWarnings, APredictedTimeTenTimesTheRecordIsAnError) {
   ASSERT_NE(w, nullptr);
   EXPECT_EQ(w->record, "200 m");
   EXPECT_EQ(w->line, 4);
+}
+
+// Stage 1 takes the sprint swum at full thrust: without a record of 50 m or
+// less it is refused, on the shortest record's line, unless a spec names
+// the stage-1 distance.
+TEST(FitStages, NoSprintRecordIsRefusedUnlessTheSpecNamesIt) {
+  const std::string csv = "distance_m,time\n100,48.30\n200,1:45.35\n400,3:45.00\n";
+  try {
+    FitText(csv);
+    ADD_FAILURE() << "a 100 m fitted as the sprint";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kRecords);
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_TRUE(Contains(e.reason(), "stage 1 fits b from a sprint of 50 m or less")) << e.what();
+    EXPECT_TRUE(Contains(e.reason(), "[stage1] distances = [100]")) << e.what();
+  }
+  FitSpec named = DefaultSpec("mem.csv");
+  named.stage1_distances = {100.0};
+  const FitResult fit = Calibrate(named, ParseRecords(csv, "mem.csv"));
+  EXPECT_EQ(fit.stage1.distances, (std::vector<double>{100.0}));
+  // 50 yd (45.72 m) is a sprint.
+  EXPECT_NO_THROW(FitText("distance_m,time\n45.72,20.00\n91.44,44.00\n182.88,1:36.00\n"));
 }
 
 TEST(FitStrict, AWarningExitsFiveAndWritesNothing) {

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -241,6 +242,61 @@ TEST(PredictFromFit, BadOptionsAreUsageErrors) {
   ExpectUserError(RunCli({"predict"}), kExitUsage, "<command line>", "--records");
   ExpectUserError(RunCli({"predict", "--fit", fit, "--distance", "100", "--monte-carlo", "5"}),
                   kExitUsage, "<command line>", "--monte-carlo");
+}
+
+// --csv: the table for a spreadsheet, one header row with units, times to
+// the hundredth, laps that add up; never over an input.
+TEST(PredictCli, CsvHoldsTheTable) {
+  testing_support::TempDir dir;
+  const std::string csv = (dir.path() / "predictions.csv").string();
+  const RunResult r = RunCli({"predict", "--records", kMen, "--method", "riegel", "--distances",
+                              "400,1500", "--csv", csv, "--json"});
+  ASSERT_EQ(r.exit_code, kExitOk) << Describe(r);
+  const auto doc = nlohmann::json::parse(r.out);
+  const std::string table = testing_support::ReadFile(csv);
+  const auto first = doc["methods"][0]["predictions"][0];
+  EXPECT_EQ(table.substr(0, table.find('\n')),
+            "method,distance_m,predicted_time_s,predicted_time,pace_per_100m_s,record_time_s,"
+            "band_low_s,band_high_s,mc_low_s,mc_high_s");
+  EXPECT_TRUE(
+      Contains(table, fmt::format("\nriegel,400,{:.2f},", first["predicted_time"].get<double>())))
+      << table;
+  EXPECT_TRUE(Contains(
+      table, fmt::format(",{:.2f},{:.2f},{:.2f},,\n", first["record_time"].get<double>(),
+                         first["band_low"].get<double>(), first["band_high"].get<double>())))
+      << table;
+  int rows = 0;
+  for (char c : table) rows += c == '\n';
+  EXPECT_EQ(rows, 1 + 2);
+
+  const RunResult fit = RunCli({"fit", "--records", kMen, "--model", "aerobic-turns", "--json"});
+  ASSERT_EQ(fit.exit_code, kExitOk) << Describe(fit);
+  const std::string path = dir.Write("fit.json", fit.out);
+  const std::string splits = (dir.path() / "splits.csv").string();
+  const RunResult race = RunCli(
+      {"predict", "--fit", path, "--distance", "200", "--pool", "25m", "--csv", splits, "--json"});
+  ASSERT_EQ(race.exit_code, kExitOk) << Describe(race);
+  const double predicted = nlohmann::json::parse(race.out)["predicted_time"].get<double>();
+  std::istringstream lines(testing_support::ReadFile(splits));
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "distance_m,time_s,lap_s,time,lap");
+  double sum = 0.0, last = 0.0;
+  int n = 0;
+  while (std::getline(lines, line)) {
+    std::vector<std::string> cells;
+    std::stringstream cellstream(line);
+    for (std::string c; std::getline(cellstream, c, ',');) cells.push_back(c);
+    ASSERT_EQ(cells.size(), 5u) << line;
+    last = std::stod(cells[1]);
+    sum += std::stod(cells[2]);
+    ++n;
+  }
+  EXPECT_EQ(n, 8);
+  EXPECT_NEAR(last, std::round(predicted * 100.0) / 100.0, 1e-9);
+  EXPECT_NEAR(sum, last, 1e-9);
+  ExpectUserError(RunCli({"predict", "--fit", path, "--distance", "200", "--csv", path}),
+                  kExitOutput, path, "");
 }
 
 // A fit of the paper's model predicts too (sigma 0, from rest), and says so.

@@ -152,7 +152,22 @@ Stages AssignStages(const FitSpec& spec, const RecordSet& records) {
   }
   Stages s;
   s.stage1 = spec.stage1_distances;
-  if (s.stage1.empty()) s.stage1.push_back(records.records.front().distance_m);
+  if (s.stage1.empty()) {
+    // Stage 1 takes the race swum at full thrust (eq. 30): a sprint. A
+    // longer shortest record would give a b without a word of warning, so
+    // it must be named in a spec.
+    const Record& shortest = records.records.front();
+    if (shortest.distance_m > kLongestSprint * (1.0 + 1e-12)) {
+      throw Error(
+          ErrorKind::kRecords, records.path, shortest.line,
+          fmt::format("the shortest record is {:g} m: stage 1 fits b from a sprint of "
+                      "{:g} m or less, which the model swims at full thrust (eq. 30); add "
+                      "a {:g} m record, or name the stage-1 distance in a fit spec "
+                      "([stage1] distances = [{:g}]) to fit b from it anyway",
+                      shortest.distance_m, kLongestSprint, kLongestSprint, shortest.distance_m));
+    }
+    s.stage1.push_back(shortest.distance_m);
+  }
   s.stage2 = spec.stage2_distances;
   if (s.stage2.empty()) {
     for (const auto& r : records.records) {

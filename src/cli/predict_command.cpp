@@ -38,7 +38,8 @@ struct PredictCommandOptions {
   std::string model = "aerobic";  // the optimal-control model: aerobic | aerobic-turns
   TurnsOptions turns;             // --turn-gain, --start-time, --start-speed (aerobic-turns)
   bool json = false;
-  long long monte_carlo = 0;  // draws of the record times; 0: off
+  std::optional<std::string> csv_path;  // --csv: the table for a spreadsheet
+  long long monte_carlo = 0;            // draws of the record times; 0: off
   std::uint64_t seed = 2006271;
   double time_resolution = 0.005;  // s: each record time uniform within +- this
 };
@@ -101,6 +102,10 @@ int RunPredictFromFit(const PredictCommandOptions& o) {
   }
   const std::string out = o.json ? DumpJson(FitPredictionJson(plan, fit, o.fit_path), 2) + "\n"
                                  : FormatFitPrediction(plan, fit, o.fit_path);
+  // Computed in full before anything is written; never over an input.
+  OutputSet outputs;
+  if (o.csv_path) outputs.Add(*o.csv_path, FitPredictionCsv(plan));
+  outputs.Commit();
   WriteStdout(out);
   return kExitOk;
 }
@@ -136,6 +141,9 @@ int RunPredict(const PredictCommandOptions& o) {
   }
   const std::string out = o.json ? DumpJson(RecordsPredictionJson(prediction), 2) + "\n"
                                  : FormatRecordsPrediction(prediction);
+  OutputSet outputs;
+  if (o.csv_path) outputs.Add(*o.csv_path, RecordsPredictionCsv(prediction));
+  outputs.Commit();
   WriteStdout(out);
   return kExitOk;
 }
@@ -167,6 +175,9 @@ Command AddPredictCommand(CLI::App& app) {
       ->delimiter(',');
   sub->add_option("--drag", o->drag, "energy balance: drag coefficient a (1/m), default 0.32");
   sub->add_flag("--json", o->json, "print one JSON document instead of the table");
+  sub->add_option("--csv", o->csv_path,
+                  "also write the table to this CSV file (the predictions per method and "
+                  "distance, or with --fit the splits)");
   sub->add_option("--monte-carlo", o->monte_carlo,
                   "with --records: refit N times to the record times moved by timing noise, "
                   "for a 95 % band");

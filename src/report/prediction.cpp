@@ -349,6 +349,46 @@ std::string FormatRecordsPrediction(const RecordsPrediction& p) {
   return out;
 }
 
+std::string RecordsPredictionCsv(const RecordsPrediction& p) {
+  const RecordsPredictionOptions& o = p.options;
+  const auto cell = [](bool has, double v) {
+    return has ? fmt::format("{:.2f}", v) : std::string();
+  };
+  std::string out =
+      "method,distance_m,predicted_time_s,predicted_time,pace_per_100m_s,record_time_s,"
+      "band_low_s,band_high_s,mc_low_s,mc_high_s\n";
+  for (const MethodPrediction& f : p.methods) {
+    for (std::size_t i = 0; i < o.distances.size(); ++i) {
+      const double t = f.times[i];
+      const Record* r = p.records.Find(o.distances[i]);
+      const bool band = f.leave_one_out_rms.has_value();
+      const bool mc = o.monte_carlo > 0;
+      out += fmt::format("{},{:g},{:.2f},{},{:.2f},{},{},{},{},{}\n", f.method, o.distances[i], t,
+                         FormatRaceTime(t), 100.0 * t / o.distances[i],
+                         cell(r != nullptr, r ? r->time_s : 0.0),
+                         cell(band, band ? t * (1.0 - *f.leave_one_out_rms) : 0.0),
+                         cell(band, band ? t * (1.0 + *f.leave_one_out_rms) : 0.0),
+                         cell(mc, mc ? f.mc_low[i] : 0.0), cell(mc, mc ? f.mc_high[i] : 0.0));
+    }
+  }
+  return out;
+}
+
+std::string FitPredictionCsv(const AerobicRacePlan& plan) {
+  // Each lap the difference of the cumulative times to the hundredth, so
+  // that the laps add up to the final time in a spreadsheet.
+  std::string out = fmt::format("distance_{},time_s,lap_s,time,lap\n", plan.pool.unit);
+  double previous = 0.0;
+  for (const AerobicSplit& s : plan.splits) {
+    const double time = std::round(s.time * 100.0) / 100.0;
+    const double lap = std::round((time - previous) * 100.0) / 100.0;
+    previous = time;
+    out += fmt::format("{:g},{:.2f},{:.2f},{},{}\n", s.distance, time, lap, FormatRaceTime(time),
+                       FormatRaceTime(lap));
+  }
+  return out;
+}
+
 AerobicRacePlan PredictFromFit(const FitModel& fit, double distance, const Pool& pool) {
   const AerobicParameters p{fit.model.a, fit.model.b, fit.model.E0, fit.sigma};
   return PlanAerobicRace(p, distance, pool, fit.turn_gain, fit.start);

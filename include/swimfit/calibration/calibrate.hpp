@@ -126,8 +126,13 @@ enum class Detail {
   kLean,  // none of those: for batch runs and Monte Carlo, where only the values matter
 };
 
+// The longest record that stage 1 takes by default as the sprint swum at
+// full thrust (m; 50 yd is 45.72 m).
+inline constexpr double kLongestSprint = 50.0;
+
 // Runs both stages. Throws Error: kRecords when the records do not fit
-// the spec's stages (missing distance, too few records), kSpec for a grid
+// the spec's stages (missing distance, too few records, no record of
+// kLongestSprint or less when the spec names no stage-1 distance), kSpec for a grid
 // with no point or too many, kInfeasible for an empty E0 interval or a
 // record the fitted model swims in more than ten times its time (a typing
 // slip, not a result), kSolver when Ceres fails. The result's warnings are

@@ -76,6 +76,11 @@ nlohmann::json RecordsPredictionJson(const RecordsPrediction& p);
 // The methods' parameters and spreads, the table of predicted times beside
 // the records, the Monte Carlo band, the warnings and what they mean.
 std::string FormatRecordsPrediction(const RecordsPrediction& p);
+// One header row, a row per method and distance: method, distance_m,
+// predicted_time_s, predicted_time (m:ss.hh), pace_per_100m_s,
+// record_time_s, band_low_s, band_high_s, mc_low_s, mc_high_s (empty where
+// there is none); times to the hundredth.
+std::string RecordsPredictionCsv(const RecordsPrediction& p);
 
 // One race of a fit file: `distance` in the pool's unit. Throws
 // std::invalid_argument for a distance that is not a whole number of
@@ -88,6 +93,9 @@ nlohmann::json FitPredictionJson(const AerobicRacePlan& plan, const FitModel& fi
                                  const std::string& fit_path);
 std::string FormatFitPrediction(const AerobicRacePlan& plan, const FitModel& fit,
                                 const std::string& fit_path);
+// The splits: distance_<unit>, time_s, lap_s, time (m:ss.hh), lap; to the
+// hundredth.
+std::string FitPredictionCsv(const AerobicRacePlan& plan);
 
 }  // namespace swimfit
 
