@@ -2,6 +2,7 @@
 // through the shell with stdout and stderr captured to files. Every user
 // error must give its documented exit code (core/error.hpp), name the file and
 // line and the reason on stderr, and print nothing on stdout.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -318,6 +319,40 @@ TEST(CliOut, WritesReportAndJson) {
   EXPECT_EQ(ReadFile(out / "report.txt"), r.out);
   const json j = json::parse(ReadFile(out / "fit.json"));
   EXPECT_EQ(j.value("structure", ""), "1,uc,0");
+}
+
+// --csv: the records against the fit, one header row with units and a row
+// per record, the same numbers as the JSON at the report's precision.
+TEST(CliOut, CsvHoldsTheRecordsTable) {
+  TempDir dir;
+  const std::string csv = (dir.path() / "records.csv").string();
+  const RunResult r = RunCli({"fit", "--records", kSydney, "--json", "--csv", csv});
+  ASSERT_EQ(r.exit_code, kExitOk) << Describe(r);
+  const json doc = json::parse(r.out);
+  const std::string table = ReadFile(csv);
+  EXPECT_EQ(table.substr(0, table.find('\n')),
+            "distance_m,time_s,stage,predicted_distance_m,distance_error_pct,predicted_time_s,"
+            "time_error_pct,structure");
+  EXPECT_TRUE(Contains(table, fmt::format("\n100,48.30,2,{:.4f},",
+                                          doc["records"][1]["predicted_distance"].get<double>())))
+      << table;
+  EXPECT_TRUE(
+      Contains(table, fmt::format(",{:.3f},", doc["records"][2]["predicted_time"].get<double>())))
+      << table;
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 4);
+
+  const std::string women = kSource + "/records/wr2025_women_freestyle_lcm.csv";
+  const RunResult a =
+      RunCli({"fit", "--records", women, "--model", "aerobic-turns", "--json", "--csv", csv});
+  ASSERT_EQ(a.exit_code, kExitOk) << Describe(a);
+  const std::string aerobic = ReadFile(csv);
+  EXPECT_EQ(aerobic.substr(0, aerobic.find('\n')),
+            "distance_m,time_s,pool_length_m,predicted_time_s,time_error_pct,structure");
+  EXPECT_TRUE(Contains(
+      aerobic, fmt::format("\n1500,920.48,50,{:.3f},",
+                           json::parse(a.out)["records"][5]["predicted_time"].get<double>())))
+      << aerobic;
+  EXPECT_EQ(std::count(aerobic.begin(), aerobic.end(), '\n'), 7);
 }
 
 TEST(CliOut, RefusesToOverwriteAnInput) {

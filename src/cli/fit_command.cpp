@@ -36,6 +36,7 @@ struct FitOptions {
   std::string residual;
   bool json = false;
   std::optional<std::string> out_dir;
+  std::optional<std::string> csv_path;   // --csv: the records table
   std::optional<std::string> plots_dir;  // --plots: render the fit's figures here
   UncertaintyCliOptions uncertainty;     // --monte-carlo, --sweep-drag
   std::string model = "wang2006";        // --model wang2006 | aerobic | aerobic-turns
@@ -139,6 +140,7 @@ int RunAerobicFit(const FitOptions& o) {
   const std::string report = FormatAerobicReport(fit, records.path);
   const std::string json = FormatAerobicJson(fit, records.path);
   OutputSet outputs;
+  if (o.csv_path) outputs.Add(*o.csv_path, AerobicRecordsCsv(fit));
   if (o.out_dir) {
     EnsureDirectory(*o.out_dir);
     outputs.Add((fs::path(*o.out_dir) / "report.txt").string(), report);
@@ -172,6 +174,7 @@ int RunFit(const FitOptions& o) {
   // Monte Carlo and the drag sweep, appended to the report and the JSON.
   AppendUncertainty(o.uncertainty, spec, records, &report, &json);
   OutputSet outputs;  // report, JSON and figures change together
+  if (o.csv_path) outputs.Add(*o.csv_path, RecordsCsv(result));
   if (o.out_dir) {
     EnsureDirectory(*o.out_dir);
     outputs.Add((fs::path(*o.out_dir) / "report.txt").string(), report);
@@ -244,6 +247,7 @@ Command AddFitCommand(CLI::App& app) {
   cmd->add_option("--residual", o->residual, "stage-2 residual: relative, absolute or time");
   cmd->add_flag("--json", o->json, "print one JSON document instead of the report");
   cmd->add_option("--out", o->out_dir, "also write report.txt and fit.json into this directory");
+  cmd->add_option("--csv", o->csv_path, "also write the records against the fit to this CSV file");
   cmd->add_option("--plots", o->plots_dir, "also render the fit's figures into this directory");
   AddUncertaintyOptions(cmd, &o->uncertainty, /*sweep=*/true);
   cmd->add_option("--model", o->model,

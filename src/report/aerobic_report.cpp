@@ -91,6 +91,17 @@ std::string FormatAerobicReport(const AerobicFitResult& fit, const std::string& 
   return out;
 }
 
+std::string AerobicRecordsCsv(const AerobicFitResult& fit) {
+  std::string out = "distance_m,time_s,pool_length_m,predicted_time_s,time_error_pct,structure\n";
+  for (std::size_t i = 0; i < fit.records.size(); ++i) {
+    const AerobicRecordFit& r = fit.records[i];
+    out += fmt::format("{:g},{:.2f},{},{:.3f},{:.3f},\"{}\"\n", r.distance_m, r.time_s,
+                       fit.turn_gain ? fmt::format("{:g}", fit.geometries[i].pool_length) : "",
+                       r.predicted_time, 100.0 * r.time_error, r.structure);
+  }
+  return out;
+}
+
 std::string FormatAerobicJson(const AerobicFitResult& fit, const std::string& records_path) {
   const AerobicParameters& m = fit.model;
   nlohmann::json doc;

@@ -250,6 +250,20 @@ Comparisons CompareWithSpec(const FitResult& result) {
   return c;
 }
 
+std::string RecordsCsv(const FitResult& r) {
+  std::string out =
+      "distance_m,time_s,stage,predicted_distance_m,distance_error_pct,predicted_time_s,"
+      "time_error_pct,structure\n";
+  for (const auto& rr : r.record_results) {
+    out += fmt::format("{:g},{:.2f},{},{:.4f},{:.3f},{:.3f},{:.3f},\"{}\"\n", rr.record.distance_m,
+                       rr.record.time_s, rr.stage, rr.predicted_distance, 100.0 * rr.relative_error,
+                       rr.predicted_time,
+                       100.0 * (rr.predicted_time - rr.record.time_s) / rr.record.time_s,
+                       rr.plan ? rr.plan->effective.ToString() : "");
+  }
+  return out;
+}
+
 nlohmann::json WarningsJson(const std::vector<FitWarning>& warnings) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& w : warnings) {

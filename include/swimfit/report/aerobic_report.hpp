@@ -18,6 +18,11 @@ std::string FormatAerobicReport(const AerobicFitResult& fit, const std::string& 
 // standard_errors, correlations, warnings. SI units.
 std::string FormatAerobicJson(const AerobicFitResult& fit, const std::string& records_path);
 
+// The records against the fit, for a spreadsheet: one header row with units,
+// a row per record (distance_m, time_s, pool_length_m (empty from rest),
+// predicted_time_s, time_error_pct, structure).
+std::string AerobicRecordsCsv(const AerobicFitResult& fit);
+
 }  // namespace swimfit
 
 #endif  // SWIMFIT_REPORT_AEROBIC_REPORT_HPP_

@@ -58,6 +58,12 @@ std::string FormatReport(const FitResult& result, const Comparisons& comparisons
 // comparisons. SI units.
 std::string FormatJson(const FitResult& result, const Comparisons& comparisons);
 
+// The records against the fit, for a spreadsheet: one header row with
+// units, a row per record (distance_m, time_s, stage, predicted_distance_m,
+// distance_error_pct, predicted_time_s, time_error_pct, structure), at the
+// report's precision.
+std::string RecordsCsv(const FitResult& result);
+
 // A fit's warnings as the JSON lists them: {code, record and line (or
 // null), message}.
 nlohmann::json WarningsJson(const std::vector<FitWarning>& warnings);
