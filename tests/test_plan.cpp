@@ -209,6 +209,37 @@ TEST(PlanCli, TableJsonAndCsv) {
   fs::remove(csv);
 }
 
+// The pace per 100 beside every speed: of the race, of the cruise, and of
+// each split (its interval over its length), in the text and the JSON.
+TEST(PlanCli, PacePerHundredBesideTheSpeeds) {
+  const std::string fit = FitJson();
+  const RunResult j =
+      RunCli({"plan", "--fit", fit, "--distance", "100", "--pool", "25m", "--json"});
+  ASSERT_EQ(j.exit_code, kExitOk) << Describe(j);
+  const json doc = json::parse(j.out);
+  EXPECT_DOUBLE_EQ(doc["pace_per_100"].get<double>(), doc["time"].get<double>());
+  EXPECT_DOUBLE_EQ(doc["cruise"]["pace_per_100"].get<double>(),
+                   100.0 / doc["cruise"]["speed"].get<double>());
+  const json& laps = doc["splits"]["laps"];
+  ASSERT_EQ(laps.size(), 4u);
+  for (const auto& lap : laps) {
+    EXPECT_DOUBLE_EQ(lap["pace_per_100"].get<double>(), 4.0 * lap["interval"].get<double>());
+  }
+  const json& fifties = doc["splits"]["fifties"];
+  ASSERT_EQ(fifties.size(), 2u);
+  EXPECT_DOUBLE_EQ(fifties[1]["pace_per_100"].get<double>(),
+                   2.0 * fifties[1]["interval"].get<double>());
+  // In yards, per 100 yd.
+  const RunResult y =
+      RunCli({"plan", "--fit", fit, "--distance", "100", "--pool", "25yd", "--json"});
+  ASSERT_EQ(y.exit_code, kExitOk) << Describe(y);
+  const json yd = json::parse(y.out);
+  EXPECT_DOUBLE_EQ(yd["pace_per_100"].get<double>(), yd["time"].get<double>());
+  const RunResult text = RunCli({"plan", "--fit", fit, "--distance", "100", "--pool", "25m"});
+  EXPECT_TRUE(Contains(text.out, "per 100 m), structure")) << text.out;
+  EXPECT_TRUE(Contains(text.out, "lap   per 100")) << text.out;
+}
+
 TEST(PlanCli, FromSpecAndCompareSplits) {
   const RunResult r = RunCli({"plan", "--spec", "fits/wang2006.toml", "--compare-splits",
                               "records/cielo2009_men_100free_lcm.csv"});

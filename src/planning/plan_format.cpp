@@ -17,14 +17,23 @@ std::string Dist(double d_m, const Pool& pool) {
   return fmt::format("{:g} {}", std::round(d_m / pool.unit_m * 1e6) / 1e6, pool.unit);
 }
 
+// The mean pace over a split (s per 100 of the pool's unit): its interval
+// over the distance since the split before.
+double PacePer100(const Split& s, double previous_distance_in_unit) {
+  return 100.0 * s.interval / (s.distance_in_unit - previous_distance_in_unit);
+}
+
 json SplitsJson(const std::vector<Split>& splits) {
   json out = json::array();
+  double previous = 0.0;
   for (const auto& s : splits) {
     out.push_back({{"distance_m", s.distance_m},
                    {"distance", s.distance_in_unit},
                    {"time", s.time},
                    {"interval", s.interval},
+                   {"pace_per_100", PacePer100(s, previous)},
                    {"speed", s.speed}});
+    previous = s.distance_in_unit;
   }
   return out;
 }
@@ -40,11 +49,14 @@ json TrajectoryJson(const std::vector<TrajectorySample>& samples) {
 std::string SplitTable(const std::vector<Split>& laps, const std::vector<Split>& fifties,
                        const Pool& pool) {
   const bool both = pool.length_in_unit() < 50.0 - 1e-9;
-  std::string out = fmt::format("  {:>9}  {:>9}  {:>7}  {:>8}", "distance", "time", "lap", "speed");
+  std::string out = fmt::format("  {:>9}  {:>9}  {:>7}  {:>8}  {:>8}", "distance", "time", "lap",
+                                "per 100", "speed");
   out += both ? fmt::format("  {:>8}\n", "per 50") : "\n";
+  double previous = 0.0;
   for (const auto& lap : laps) {
-    out += fmt::format("  {:>9}  {:>9}  {:>7.2f}  {:>8.3f}", Dist(lap.distance_m, pool),
-                       Clock(lap.time), lap.interval, lap.speed);
+    out += fmt::format("  {:>9}  {:>9}  {:>7.2f}  {:>8}  {:>8.3f}", Dist(lap.distance_m, pool),
+                       Clock(lap.time), lap.interval, Clock(PacePer100(lap, previous)), lap.speed);
+    previous = lap.distance_in_unit;
     if (both) {
       for (const auto& f : fifties) {
         if (std::fabs(f.distance_m - lap.distance_m) < 1e-9 * std::max(1.0, lap.distance_m)) {
@@ -70,17 +82,20 @@ std::string FormatPlan(const RacePlan& plan) {
   const Pool& pool = plan.pool;
   std::string out =
       fmt::format("Minimum-time plan: {} in a {} pool\n", Dist(plan.distance_m, pool), pool.name);
-  out += fmt::format("  predicted time   {}  ({:.4f} s), structure {}\n", Clock(plan.time),
-                     plan.time, plan.structure.ToPaperString());
+  out += fmt::format("  predicted time   {}  ({:.4f} s, {} per 100 {}), structure {}\n",
+                     Clock(plan.time), plan.time,
+                     Clock(100.0 * plan.time * pool.unit_m / plan.distance_m), pool.unit,
+                     plan.structure.ToPaperString());
   out += fmt::format(
       "  full thrust      u = 1 from the start to t1 = {:.3f} s, {:.2f} m, up to "
       "{:.4f} m/s\n",
       plan.full_thrust_end_time, plan.full_thrust_end_distance, plan.full_thrust_end_speed);
   if (plan.has_cruise) {
     out += fmt::format(
-        "  cruise           Vc = {:.4f} m/s, uc = {:.4f} (force {:.4f} N/kg), to t2 = {:.3f} s\n",
-        plan.cruise_speed, plan.cruise_force, plan.cruise_force * plan.model.b,
-        plan.cruise_end_time);
+        "  cruise           Vc = {:.4f} m/s ({} per 100 {}), uc = {:.4f} (force {:.4f} N/kg), to "
+        "t2 = {:.3f} s\n",
+        plan.cruise_speed, Clock(100.0 * pool.unit_m / plan.cruise_speed), pool.unit,
+        plan.cruise_force, plan.cruise_force * plan.model.b, plan.cruise_end_time);
   } else {
     out += "  cruise           none\n";
   }
@@ -129,6 +144,7 @@ json RacePlanJson(const RacePlan& plan) {
                {"pool", pool.name},
                {"pool_length_m", pool.length_m}};
   j["time"] = plan.time;
+  j["pace_per_100"] = 100.0 * plan.time * pool.unit_m / plan.distance_m;
   j["structure"] = plan.structure.ToString();
   j["critical_time"] = plan.critical_time;
   j["critical_distance"] = plan.critical_distance;
@@ -136,6 +152,7 @@ json RacePlanJson(const RacePlan& plan) {
                       {"end_distance", plan.full_thrust_end_distance},
                       {"end_speed", plan.full_thrust_end_speed}};
   j["cruise"] = plan.has_cruise ? json{{"speed", plan.cruise_speed},
+                                       {"pace_per_100", 100.0 * pool.unit_m / plan.cruise_speed},
                                        {"force", plan.cruise_force},
                                        {"force_N_per_kg", plan.cruise_force * plan.model.b},
                                        {"start_time", plan.full_thrust_end_time},
