@@ -8,7 +8,9 @@
 #include <vector>
 
 #include "support.hpp"
+#include "swimfit/calibration/aerobic_fit.hpp"
 #include "swimfit/calibration/calibrate.hpp"
+#include "swimfit/control/race.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"
@@ -118,6 +120,55 @@ TEST(FitStages, NoSprintRecordIsRefusedUnlessTheSpecNamesIt) {
   EXPECT_EQ(fit.stage1.distances, (std::vector<double>{100.0}));
   // 50 yd (45.72 m) is a sprint.
   EXPECT_NO_THROW(FitText("distance_m,time\n45.72,20.00\n91.44,44.00\n182.88,1:36.00\n"));
+}
+
+// One stroke per set, and one pool where the model has no turns; a stroke
+// other than freestyle is fitted with a warning about a.
+TEST(FitRecordSets, MixedStrokesAndPoolsAreRefusedAndOtherStrokesNamed) {
+  const std::string header = "distance_m,time,stroke,pool\n";
+  try {
+    FitText(header +
+            "50,21.98,freestyle,LCM\n100,53.00,Backstroke,LCM\n200,1:45.35,freestyle,LCM\n");
+    ADD_FAILURE() << "mixed strokes fitted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kRecords);
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_TRUE(Contains(e.reason(), "mixes strokes: 'Backstroke' here and 'freestyle' on line 2"))
+        << e.what();
+  }
+  const std::string pools =
+      header + "50,21.98,freestyle,LCM\n100,47.00,freestyle,SCM\n200,1:45.35,freestyle,LCM\n";
+  try {
+    FitText(pools);
+    ADD_FAILURE() << "mixed pools fitted by a model without turns";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_TRUE(Contains(e.reason(), "mixes pools: 'SCM' here and 'LCM' on line 2")) << e.what();
+  }
+  AerobicFitOptions turns;
+  turns.turn_gain = kDefaultTurnGain;
+  const RecordSet mixed = ParseRecords(pools, "mem.csv");
+  EXPECT_NO_THROW(FitAerobic(mixed, turns)) << "the turns model swims each pool";
+  EXPECT_THROW(FitAerobic(mixed, AerobicFitOptions{}), Error) << "from rest a pool is a pool";
+  // Case and an empty field do not make a mix.
+  EXPECT_NO_THROW(
+      FitText(header + "50,21.98,Freestyle,lcm\n100,48.30,,\n200,1:45.35,freestyle,LCM\n"));
+
+  const FitResult back = FitText(
+      header + "50,25.00,backstroke,LCM\n100,53.00,backstroke,LCM\n200,1:55.00,backstroke,LCM\n");
+  const FitWarning* w = Find(back, "stroke-not-freestyle");
+  ASSERT_NE(w, nullptr);
+  EXPECT_TRUE(Contains(w->message, "backstroke")) << w->message;
+  EXPECT_TRUE(Contains(w->message, "--drag")) << w->message;
+  const AerobicFitResult aerobic = FitAerobic(
+      ParseRecords(
+          header +
+              "50,25.00,backstroke,LCM\n100,53.00,backstroke,LCM\n200,1:55.00,backstroke,LCM\n",
+          "mem.csv"),
+      AerobicFitOptions{});
+  bool named = false;
+  for (const auto& x : aerobic.warnings) named = named || x.code == "stroke-not-freestyle";
+  EXPECT_TRUE(named);
 }
 
 TEST(FitStrict, AWarningExitsFiveAndWritesNothing) {

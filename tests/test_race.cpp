@@ -186,9 +186,16 @@ TEST(Race, TurnsFitRecoversTheSwimmerAcrossPools) {
   ASSERT_EQ(fit.geometries.size(), 6u);
   EXPECT_EQ(fit.geometries[0].pool_length, 25.0);
   EXPECT_EQ(fit.geometries[5].pool_length, 50.0);
-  // The model from rest, with no turns, cannot follow these records.
   EXPECT_LT(fit.rms_time_error, 1e-7);
-  EXPECT_GT(FitAerobic(set).rms_time_error, 1e-3);
+  // The model from rest, with no turns, cannot tell the pools apart: it
+  // refuses the mix, on the first record in another pool.
+  try {
+    FitAerobic(set);
+    ADD_FAILURE() << "a model without turns fitted two pools";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kRecords);
+    EXPECT_NE(std::string(e.what()).find("mixes pools"), std::string::npos) << e.what();
+  }
 
   set.records[3].pool.clear();
   try {

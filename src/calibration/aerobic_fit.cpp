@@ -13,6 +13,7 @@
 
 #include "swimfit/calibration/baselines.hpp"
 #include "swimfit/calibration/calibrate.hpp"
+#include "swimfit/calibration/record_checks.hpp"
 #include "swimfit/calibration/residuals.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/limits.hpp"
@@ -252,6 +253,7 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
                             "the records do not determine the fitted parameters (a singular "
                             "Jacobian): the values are one point of a family that fits as well"});
   }
+  if (auto stroke = StrokeWarning(set, options.a)) out.warnings.push_back(*stroke);
   // Where the model has not been validated: races beyond 1500 m, where a
   // constant aerobic supply is an assumption the world records do not test.
   for (const auto& f : out.records) {
@@ -399,6 +401,9 @@ RaceStart FirstStartGuess(const RecordSet& set) {
 }
 
 AerobicFitResult FitAerobic(const RecordSet& set, const AerobicFitOptions& options) {
+  // The turns model swims each record in its own pool; from rest, a pool is
+  // a pool.
+  RequireOneStrokeAndPool(set, options.turn_gain.has_value());
   if ((options.start || options.fit_start) && !options.turn_gain) {
     throw Error(ErrorKind::kUsage, "", 0, "the start section goes with the turns model");
   }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 
+#include "swimfit/calibration/record_checks.hpp"
 #include "swimfit/calibration/residuals.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/limits.hpp"
@@ -150,6 +151,7 @@ Stages AssignStages(const FitSpec& spec, const RecordSet& records) {
                               records.records.front().set, r.set));
     }
   }
+  RequireOneStrokeAndPool(records, /*turns=*/false);
   Stages s;
   s.stage1 = spec.stage1_distances;
   if (s.stage1.empty()) {
@@ -501,6 +503,7 @@ std::vector<FitWarning> PaperFitWarnings(const FitResult& fit) {
                      r.line});
     }
   }
+  if (auto stroke = StrokeWarning(fit.records, a)) out.push_back(*stroke);
   return out;
 }
 

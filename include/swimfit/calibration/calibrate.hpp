@@ -144,7 +144,8 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records,
 //   record-unreachable          a stage-2 record farther than full thrust
 //                               from rest covers in its time: no E0 reaches it;
 //   record-faster-than-shorter  a record faster per metre than a shorter one;
-//   record-beyond-model         a record longer than 200 m (no aerobic supply).
+//   record-beyond-model         a record longer than 200 m (no aerobic supply);
+//   stroke-not-freestyle        StrokeWarning (calibration/record_checks.hpp).
 std::vector<FitWarning> PaperFitWarnings(const FitResult& fit);
 // Stage 1 alone: b from sprint records under full thrust.
 Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind kind,
