@@ -181,6 +181,12 @@ TEST(SimulateCli, StrategiesRun) {
   const json doc = json::parse(r.out);
   EXPECT_GT(doc["seconds_lost"].get<double>(), 0.0);
   EXPECT_EQ(doc["splits"]["laps"].size(), 4u);
+  // The pace per 100 beside the time, the target speeds and the splits.
+  EXPECT_DOUBLE_EQ(doc["pace_per_100"].get<double>(), doc["finish_time"].get<double>());
+  const json& target = doc["strategy"]["targets"][0];
+  EXPECT_DOUBLE_EQ(target["pace_per_100"].get<double>(), 100.0 / target["speed"].get<double>());
+  EXPECT_DOUBLE_EQ(doc["splits"]["laps"][1]["pace_per_100"].get<double>(),
+                   4.0 * doc["splits"]["laps"][1]["interval"].get<double>());
   const std::string profile = WriteTemp("speed.csv", "distance_m,speed\n0,2.2\n50,2.3\n");
   const RunResult p = RunCli(Args({"simulate", "--distance", "100", "--profile", profile}));
   ASSERT_EQ(p.exit_code, kExitOk) << Describe(p);

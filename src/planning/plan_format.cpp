@@ -246,7 +246,9 @@ std::string FormatSimulation(const SimulationResult& r, const SimulationOptions&
                        Clock(*options.time_limit), r.distance_reached,
                        r.distance_reached + r.metres_short);
   } else {
-    out += fmt::format("  finishing time   {}  ({:.4f} s)\n", Clock(r.finish_time), r.finish_time);
+    out += fmt::format("  finishing time   {}  ({:.4f} s, {} per 100 {})\n", Clock(r.finish_time),
+                       r.finish_time,
+                       Clock(100.0 * r.finish_time * pool.unit_m / options.distance_m), pool.unit);
   }
   if (r.energy_ran_out && r.finished &&
       r.exhaustion_distance >= options.distance_m * (1.0 - 1e-9)) {
@@ -280,7 +282,11 @@ json SimulationJson(const SimulationResult& r, const SimulationOptions& options)
   if (r.strategy.target_time) j["strategy"]["target_time"] = *r.strategy.target_time;
   j["strategy"]["targets"] = json::array();
   for (const auto& t : r.targets) {
-    j["strategy"]["targets"].push_back({{"from_distance", t.from_distance}, {"speed", t.speed}});
+    j["strategy"]["targets"].push_back(
+        {{"from_distance", t.from_distance},
+         {"speed", t.speed},
+         {"pace_per_100",
+          t.speed > 0.0 ? json(100.0 * options.pool.unit_m / t.speed) : json(nullptr)}});
   }
   j["race"] = {
       {"distance_m", options.distance_m}, {"pool", options.pool.name}, {"unit", options.pool.unit}};
@@ -291,6 +297,7 @@ json SimulationJson(const SimulationResult& r, const SimulationOptions& options)
     j["metres_short"] = r.metres_short;
   } else {
     j["finish_time"] = r.finish_time;
+    j["pace_per_100"] = 100.0 * r.finish_time * options.pool.unit_m / options.distance_m;
   }
   j["energy_left"] = r.energy_left;
   j["energy_ran_out"] = r.energy_ran_out;
