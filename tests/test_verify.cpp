@@ -1,5 +1,6 @@
 // `swimfit verify` and control/verify.hpp: the verdicts, what the command
 // prints, and clear errors.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -98,6 +99,20 @@ TEST(VerifyCli, JsonForTheAerobicModel) {
   EXPECT_DOUBLE_EQ(race["candidate_distance"].get<double>(),
                    SolveAerobic({0.32, 1.8, 100.0, 1.5}, 120.0).distance);
   EXPECT_EQ(doc["verified"], true);
+  // --csv: the same race, a header row and a row, at the table's precision.
+  testing_support::TempDir dir;
+  const std::string csv = (dir.path() / "races.csv").string();
+  const RunResult c = RunCli(
+      {"verify", "--b", "1.8", "--E0", "100", "--sigma", "1.5", "--tf", "120", "--csv", csv});
+  ASSERT_EQ(c.exit_code, kExitOk) << Describe(c);
+  const std::string table = testing_support::ReadFile(csv);
+  EXPECT_EQ(table.substr(0, table.find('\n')),
+            "tf_s,structure,candidate_method,candidate_distance_m,transcription_distance_m,gap_m,"
+            "gap_lower_m,gap_upper_m,borrowed_energy_jpkg,verdict");
+  EXPECT_TRUE(Contains(table, fmt::format("\n120.000,\"1,uc,B\",aerobic optimum,{:.9f},",
+                                          race["candidate_distance"].get<double>())))
+      << table;
+  EXPECT_TRUE(Contains(table, ",agrees\n")) << table;
 }
 
 // Two intervals cannot follow the optimum: the check says so, and fails.

@@ -33,6 +33,7 @@ struct VerifyCommandOptions {
   std::vector<std::string> tf;
   int intervals = TranscriptionOptions{}.intervals;
   bool json = false;
+  std::optional<std::string> csv_path;   // --csv: the races table
   std::optional<std::string> plots_dir;  // --plots: the structure map with the races on it
 };
 
@@ -123,6 +124,18 @@ int RunVerify(const VerifyCommandOptions& o) {
                   : "Not every race agrees (exit code 11).");
   }
   OutputSet outputs;  // the figure, then stdout: nothing is written on an error
+  if (o.csv_path) {
+    std::string csv =
+        "tf_s,structure,candidate_method,candidate_distance_m,transcription_distance_m,gap_m,"
+        "gap_lower_m,gap_upper_m,borrowed_energy_jpkg,verdict\n";
+    for (const auto& v : results) {
+      csv +=
+          fmt::format("{:.3f},\"{}\",{},{:.9f},{:.9f},{:.3e},{:.3e},{:.3e},{:.3e},{}\n", v.tf,
+                      v.structure, v.method, v.candidate_distance, v.transcription_distance, v.gap,
+                      -v.allowance, v.shortfall_limit, v.borrowed_energy, VerdictName(v.verdict));
+    }
+    outputs.Add(*o.csv_path, csv);
+  }
   if (o.plots_dir) {
     if (o.V0 > 0.0) {
       throw Error(ErrorKind::kUsage, "", 0, "--plots draws the map of races from rest: drop --v0");
@@ -161,6 +174,7 @@ Command AddVerifyCommand(CLI::App& app) {
       ->delimiter(',');
   sub->add_option("--intervals", o->intervals, "pieces of the transcribed control, default 400");
   sub->add_flag("--json", o->json, "print one JSON document instead of the table");
+  sub->add_option("--csv", o->csv_path, "also write the races table to this CSV file");
   sub->add_option("--plots", o->plots_dir,
                   "render the structure map over (sigma, tf) with the races on it into this "
                   "directory");
