@@ -100,7 +100,8 @@ target_compile_options(swimfit_cli_options PRIVATE ${SWIMFIT_WARNINGS})
 if(SWIMFIT_FUZZ)
   target_compile_options(swimfit_cli_options PRIVATE -O0)
 endif()
-target_link_libraries(swimfit_cli_options PUBLIC swimfit_uncertainty CLI11::CLI11 PRIVATE fmt::fmt)
+target_link_libraries(swimfit_cli_options PUBLIC swimfit_uncertainty swimfit_planning CLI11::CLI11
+                      PRIVATE fmt::fmt)
 
 file(GLOB SWIMFIT_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 list(REMOVE_ITEM SWIMFIT_CLI_SOURCES ${SWIMFIT_CLI_OPTION_SOURCES})

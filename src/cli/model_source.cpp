@@ -10,6 +10,7 @@
 
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/core/error.hpp"
+#include "swimfit/core/text.hpp"
 #include "swimfit/io/fit_json.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"
@@ -82,6 +83,15 @@ void RequireOneRecordSet(const RecordSet& records, std::string_view command) {
           "the file holds more than one record set; " + std::string(command) + " takes one");
     }
   }
+}
+
+Pool PoolOption(const std::string& text) {
+  const auto pool = ParsePool(text);
+  if (!pool) {
+    throw Error(ErrorKind::kUsage, "", 0,
+                "--pool must be 25m, 50m or 25yd, not '" + ToPrintableLine(text) + "'");
+  }
+  return *pool;
 }
 
 double ParseTimeOption(const std::string& text, const std::string& option) {

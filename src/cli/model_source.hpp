@@ -13,6 +13,7 @@
 #include "swimfit/control/race.hpp"
 #include "swimfit/core/limits.hpp"
 #include "swimfit/io/records.hpp"
+#include "swimfit/planning/plan.hpp"
 
 namespace swimfit::cli {
 
@@ -47,6 +48,9 @@ void RequireInRange(const Range& range, double value, std::string_view option);
 // Throws Error(kRecords, file, line) naming `command` when `records` holds
 // more than one record set (a batch file): the command takes one swimmer.
 void RequireOneRecordSet(const RecordSet& records, std::string_view command);
+
+// The pool of --pool ("25m", "50m", "25yd"); Error(kUsage) naming it otherwise.
+Pool PoolOption(const std::string& text);
 
 // Parses a time given on the command line ("48.30", "1:45.35"); kUsage on error.
 double ParseTimeOption(const std::string& text, const std::string& option);

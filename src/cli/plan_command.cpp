@@ -34,14 +34,6 @@ struct PlanCommandOptions {
   std::optional<std::string> plots_dir;  // --plots (plot_command.cpp): plan and pacing figures
 };
 
-Pool ParsePoolOption(const std::string& text) {
-  const auto pool = ParsePool(text);
-  if (!pool) {
-    throw Error(ErrorKind::kUsage, "", 0, "--pool must be 25m, 50m or 25yd, not '" + text + "'");
-  }
-  return *pool;
-}
-
 int RunPlan(const PlanCommandOptions& o) {
   const LoadedModel loaded = LoadModel(o.model);
   RequireInRange(kResolutionRange, o.resolution, "--resolution");
@@ -61,7 +53,7 @@ int RunPlan(const PlanCommandOptions& o) {
     for (const Record& r : records.records) {
       if (r.splits_s.empty()) continue;
       // Where the race was swum (the record's pool column), else --pool.
-      const Pool pool = PoolOfRecord(r).value_or(ParsePoolOption(o.pool));
+      const Pool pool = PoolOfRecord(r).value_or(PoolOption(o.pool));
       if (o.distance && std::fabs(*o.distance * pool.unit_m - r.distance_m) > 1e-9 * r.distance_m) {
         continue;
       }
@@ -89,7 +81,7 @@ int RunPlan(const PlanCommandOptions& o) {
       throw Error(ErrorKind::kUsage, "", 0,
                   "give --distance (in the pool's unit), or --compare-splits RECORDS.csv");
     }
-    const Pool pool = ParsePoolOption(o.pool);
+    const Pool pool = PoolOption(o.pool);
     RequireInRange(kDistanceRange, *o.distance * pool.unit_m, "--distance (in metres)");
     const RacePlan plan = MinimumTimePlan(loaded.model, *o.distance * pool.unit_m, pool, options);
     text = FormatModelHeader(loaded.model, loaded.description) + "\n" + FormatPlan(plan);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "model_source.hpp"
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/output.hpp"
@@ -34,10 +35,7 @@ struct PlotOptions {
 
 FigureOptions ToFigureOptions(const PlotOptions& o) {
   FigureOptions f;
-  const auto pool = ParsePool(o.pool);
-  if (!pool) {
-    throw Error(ErrorKind::kUsage, "", 0, "--pool must be 25m, 50m or 25yd, not '" + o.pool + "'");
-  }
+  const std::optional<Pool> pool = PoolOption(o.pool);
   if (!(o.distance > 0.0) || !std::isfinite(o.distance)) {
     throw Error(ErrorKind::kUsage, "", 0,
                 fmt::format("--distance {} is not a positive race distance", o.distance));

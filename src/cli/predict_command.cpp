@@ -49,11 +49,7 @@ struct PredictCommandOptions {
 RecordsPredictionOptions MakeSetting(const PredictCommandOptions& o) {
   RecordsPredictionOptions setting;
   setting.drag = o.drag;
-  const auto pool = ParsePool(o.pool);
-  if (!pool) {
-    throw Error(ErrorKind::kUsage, "", 0,
-                "--pool must be 25m, 50m or 25yd, not '" + ToPrintableLine(o.pool) + "'");
-  }
+  const std::optional<Pool> pool = PoolOption(o.pool);
   setting.pool = *pool;
   if (o.model == "aerobic-turns") {
     setting.turn_gain = TurnGainOf(o.turns);
@@ -87,11 +83,7 @@ int RunPredictFromFit(const PredictCommandOptions& o) {
   if (o.monte_carlo != 0) {
     throw Error(ErrorKind::kUsage, "", 0, "--monte-carlo refits records: it goes with --records");
   }
-  const auto pool = ParsePool(o.pool);
-  if (!pool) {
-    throw Error(ErrorKind::kUsage, "", 0,
-                "--pool must be 25m, 50m or 25yd, not '" + ToPrintableLine(o.pool) + "'");
-  }
+  const std::optional<Pool> pool = PoolOption(o.pool);
   RequireInRange(kDistanceRange, *o.distance * pool->unit_m, "--distance");
   const FitModel fit = ReadFitModelWithSupply(o.fit_path);
   AerobicRacePlan plan;

@@ -39,11 +39,7 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 int RunReport(const ReportCommandOptions& o) {
   if (o.html_path.empty()) throw Error(ErrorKind::kUsage, "", 0, "give --html OUT.html");
   HtmlReportOptions options;
-  const auto pool = ParsePool(o.pool);
-  if (!pool) {
-    throw Error(ErrorKind::kUsage, "", 0,
-                "--pool must be 25m, 50m or 25yd, not '" + ToPrintableLine(o.pool) + "'");
-  }
+  const std::optional<Pool> pool = PoolOption(o.pool);
   options.pool = *pool;
   if (o.distance) {
     RequireInRange(kDistanceRange, *o.distance * pool->unit_m, "--distance (in metres)");

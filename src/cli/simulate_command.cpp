@@ -77,10 +77,7 @@ int RunSimulate(const SimulateCommandOptions& o) {
     strategy.target_time = ParseTimeOption(o.target_time, "--target-time");
   }
   if (!o.distance) throw Error(ErrorKind::kUsage, "", 0, "give --distance");
-  const auto pool = ParsePool(o.pool);
-  if (!pool) {
-    throw Error(ErrorKind::kUsage, "", 0, "--pool must be 25m, 50m or 25yd, not '" + o.pool + "'");
-  }
+  const std::optional<Pool> pool = PoolOption(o.pool);
   RequireInRange(kResolutionRange, o.resolution, "--resolution");
   RequireInRange(kDistanceRange, *o.distance * pool->unit_m, "--distance (in metres)");
   const LoadedModel loaded = LoadModel(o.model);

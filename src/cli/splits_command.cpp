@@ -40,11 +40,7 @@ constexpr double kDefaultPercent = 2.0;
 int RunSplits(const SplitsCommandOptions& o) {
   if (!o.distance) throw Error(ErrorKind::kUsage, "", 0, "give --distance (in the pool's unit)");
   if (o.target.empty()) throw Error(ErrorKind::kUsage, "", 0, "give --target (e.g. 2:10.00)");
-  const auto pool = ParsePool(o.pool);
-  if (!pool) {
-    throw Error(ErrorKind::kUsage, "", 0,
-                "--pool must be 25m, 50m or 25yd, not '" + ToPrintableLine(o.pool) + "'");
-  }
+  const std::optional<Pool> pool = PoolOption(o.pool);
   RequireInRange(kDistanceRange, *o.distance * pool->unit_m, "--distance (in metres)");
   const double target = ParseTimeOption(o.target, "--target");
   RequireInRange(kRaceTimeRange, target, "--target");
