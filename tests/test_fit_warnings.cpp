@@ -1,6 +1,7 @@
 // Records the paper's model cannot fit as they stand: named warnings in the
 // report and the JSON, an error for a predicted time more than ten times the
 // record (a typing slip), and `fit --strict`, which makes a warning exit 5.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -10,6 +11,8 @@
 #include "support.hpp"
 #include "swimfit/calibration/aerobic_fit.hpp"
 #include "swimfit/calibration/calibrate.hpp"
+#include "swimfit/calibration/record_checks.hpp"
+#include "swimfit/control/aerobic.hpp"
 #include "swimfit/control/race.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/io/records.hpp"
@@ -171,6 +174,28 @@ TEST(FitRecordSets, MixedStrokesAndPoolsAreRefusedAndOtherStrokesNamed) {
   EXPECT_TRUE(named);
 }
 
+// A 200 m typed as 5:27.9 for 1:47.9 is 59 % slower per metre than the
+// 100 m: both models say so, on its line; the turns model fits it otherwise.
+TEST(FitWarnings, ARecordFarSlowerThanTheShorterOneIsNamedByBothModels) {
+  const std::string csv = "distance_m,time,pool\n50,30.50,SCM\n100,1:07.20,SCM\n200,5:27.90,SCM\n";
+  AerobicFitOptions turns;
+  turns.turn_gain = kDefaultTurnGain;
+  const AerobicFitResult aerobic = FitAerobic(ParseRecords(csv, "mem.csv"), turns);
+  const FitWarning* found = nullptr;
+  for (const auto& w : aerobic.warnings) {
+    if (w.code == "record-much-slower-than-shorter") found = &w;
+  }
+  ASSERT_NE(found, nullptr);
+  EXPECT_EQ(found->line, 4);
+  EXPECT_TRUE(Contains(found->message, "59 % slower per metre than 100 m")) << found->message;
+  // Real bests drop 3-12 % a step: none of the shipped sets is named.
+  for (const char* file : {"wr2025_men_freestyle_lcm.csv", "wr2025_women_freestyle_lcm.csv",
+                           "example_club_swimmer_scm.csv", "sydney2000_men_freestyle_lcm.csv"}) {
+    const RecordSet set = ReadRecords(std::string(SWIMFIT_SOURCE_DIR) + "/records/" + file);
+    EXPECT_TRUE(SpeedOrderWarnings(set).empty()) << file;
+  }
+}
+
 TEST(FitStrict, AWarningExitsFiveAndWritesNothing) {
   testing_support::TempDir dir;
   const std::string records =
@@ -189,6 +214,19 @@ TEST(FitStrict, AWarningExitsFiveAndWritesNothing) {
   const RunResult strict = RunCli({"fit", "--records", sydney, "--strict"});
   ASSERT_EQ(strict.exit_code, kExitOk) << Describe(strict);
   EXPECT_EQ(strict.out, plain.out);
+  // sigma-not-identified is the model's note, not a fault of the records:
+  // --strict lets it pass.
+  // Records the model swims exactly, 50 and 100 m: sigma cannot be told
+  // from E0 there, and that is all the fit has to say.
+  const AerobicParameters swimmer{0.32, 1.8, 100.0, 0.0};
+  std::string exact = "distance_m,time\n";
+  for (const double d : {50.0, 100.0}) {
+    exact += fmt::format("{:g},{:.2f}\n", d, AerobicMinimumTime(swimmer, d));
+  }
+  const std::string model_made = dir.Write("exact.csv", exact);
+  const RunResult held = RunCli({"fit", "--records", model_made, "--model", "aerobic", "--strict"});
+  ASSERT_EQ(held.exit_code, kExitOk) << Describe(held);
+  EXPECT_TRUE(Contains(held.out, "[sigma-not-identified]")) << held.out;
   // The typing slip is an error with or without --strict.
   const std::string slip =
       dir.Write("slip.csv", "distance_m,time\n50,21.98\n100,48.30\n200,5:27.90\n");

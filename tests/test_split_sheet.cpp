@@ -103,15 +103,16 @@ TEST(SplitSheet, AnOddNumberOfLengthsSplitsTheMiddleOne) {
 }
 
 // Rounding to the hundredth never leaves the laps short of the target, over
-// the race distances, pools, strategies and the whole valid range of
-// targets and split differences.
+// the race distances, pools, strategies, targets across the swimmable mean
+// speeds and the whole range of split differences.
 TEST(SplitSheet, LapsAddUpOverTheValidRanges) {
   for (const char* pool : {"25m", "50m", "25yd"}) {
     const Pool p = *ParsePool(pool);
     for (const double distance : {50.0, 100.0, 150.0, 200.0, 400.0, 800.0, 1500.0}) {
       for (const auto strategy :
            {SplitStrategy::kEven, SplitStrategy::kNegative, SplitStrategy::kPositive}) {
-        for (const double target : {0.01, 20.01, 130.37, 1000.55, 36000.0}) {
+        for (const double speed : {0.21, 0.77, 1.33, 2.05, 2.99}) {
+          const double target = std::round(distance * p.unit_m / speed * 100.0) / 100.0;
           for (const double percent : {0.0, 0.5, 20.0}) {
             const SplitSheet s = PaceProfileSplitSheet(distance, p, target, strategy, percent);
             SCOPED_TRACE(std::string(pool) + " " + std::to_string(distance) + " " +
@@ -157,6 +158,11 @@ TEST(SplitSheet, BadArgumentsThrow) {
   EXPECT_THROW(PaceProfileSplitSheet(100.0, pool, 60.0, SplitStrategy::kNegative, 25.0),
                std::invalid_argument);
   EXPECT_THROW(PaceProfileSplitSheet(100.0, pool, 60.0, SplitStrategy::kOptimal, 0.0),
+               std::invalid_argument);
+  // A goal no swimmer swims: 200 m in 10 s, or in two hours.
+  EXPECT_THROW(PaceProfileSplitSheet(200.0, pool, 10.0, SplitStrategy::kEven, 0.0),
+               std::invalid_argument);
+  EXPECT_THROW(PaceProfileSplitSheet(200.0, pool, 7200.0, SplitStrategy::kEven, 0.0),
                std::invalid_argument);
   EXPECT_FALSE(ParseSplitStrategy("negative-split").has_value());
 }
@@ -244,6 +250,8 @@ TEST(SplitsCli, BadOptionsAreClearErrors) {
                   "<command line>", "whole number of pool lengths");
   ExpectUserError(RunCli({"splits", "--distance", "100", "--target", "1:0x"}), kExitUsage,
                   "<command line>", "--target");
+  ExpectUserError(RunCli({"splits", "--distance", "200", "--target", "10"}), kExitUsage,
+                  "<command line>", "a mean speed of 20.00 m/s");
   // The CSV never replaces an input.
   ExpectUserError(splits({"--strategy", "optimal", "--fit", fit, "--csv", fit}), kExitOutput, fit,
                   "");

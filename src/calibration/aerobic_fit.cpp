@@ -253,6 +253,7 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
                             "the records do not determine the fitted parameters (a singular "
                             "Jacobian): the values are one point of a family that fits as well"});
   }
+  for (FitWarning& w : SpeedOrderWarnings(set)) out.warnings.push_back(std::move(w));
   if (auto stroke = StrokeWarning(set, options.a)) out.warnings.push_back(*stroke);
   // Where the model has not been validated: races beyond 1500 m, where a
   // constant aerobic supply is an assumption the world records do not test.

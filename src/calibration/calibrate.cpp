@@ -481,20 +481,6 @@ std::vector<FitWarning> PaperFitWarnings(const FitResult& fit) {
                                  r.distance_m, FormatRaceTime(r.time_s), reach),
                      r.line});
     }
-    for (const RecordResult& shorter : fit.record_results) {
-      const Record& s = shorter.record;
-      if (s.distance_m < r.distance_m &&
-          r.distance_m / r.time_s > (s.distance_m / s.time_s) * (1.0 + 1e-9)) {
-        out.push_back({"record-faster-than-shorter", label(r),
-                       fmt::format("{:g} m in {} ({:.3f} m/s) is faster per metre than {:g} m "
-                                   "in {} ({:.3f} m/s): longer races are slower; check both "
-                                   "times",
-                                   r.distance_m, FormatRaceTime(r.time_s), r.distance_m / r.time_s,
-                                   s.distance_m, FormatRaceTime(s.time_s), s.distance_m / s.time_s),
-                       r.line});
-        break;
-      }
-    }
     if (r.distance_m > kPaperLongestRace * (1.0 + 1e-12)) {
       out.push_back({"record-beyond-model", label(r),
                      fmt::format("the paper's model has no aerobic supply and is meant for races "
@@ -503,6 +489,7 @@ std::vector<FitWarning> PaperFitWarnings(const FitResult& fit) {
                      r.line});
     }
   }
+  for (FitWarning& w : SpeedOrderWarnings(fit.records)) out.push_back(std::move(w));
   if (auto stroke = StrokeWarning(fit.records, a)) out.push_back(*stroke);
   return out;
 }

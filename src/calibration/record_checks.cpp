@@ -52,6 +52,51 @@ void RequireOneStrokeAndPool(const RecordSet& records, bool turns) {
   }
 }
 
+std::vector<FitWarning> SpeedOrderWarnings(const RecordSet& records) {
+  std::vector<FitWarning> out;
+  const auto same_pool = [](const Record& x, const Record& y) {
+    const std::string p = AsciiLower(TrimBlanks(x.pool)), q = AsciiLower(TrimBlanks(y.pool));
+    return p.empty() || q.empty() || p == q;
+  };
+  const auto time = [](const Record& r) { return FormatRaceTime(r.time_s); };
+  for (std::size_t i = 0; i < records.records.size(); ++i) {
+    const Record& r = records.records[i];
+    const double v = r.distance_m / r.time_s;
+    const std::string label = fmt::format("{:g} m", r.distance_m);
+    // Records are sorted by distance: the shorter ones come first.
+    const Record* next_shorter = nullptr;
+    for (std::size_t j = 0; j < i; ++j) {
+      const Record& s = records.records[j];
+      if (!same_pool(r, s) || !(s.distance_m < r.distance_m)) continue;
+      next_shorter = &s;
+      if (v > (s.distance_m / s.time_s) * (1.0 + 1e-9)) {
+        out.push_back(
+            {"record-faster-than-shorter", label,
+             fmt::format("{:g} m in {} ({:.3f} m/s) is faster per metre than {:g} m "
+                         "in {} ({:.3f} m/s): longer races are slower; check both "
+                         "times",
+                         r.distance_m, time(r), v, s.distance_m, time(s), s.distance_m / s.time_s),
+             r.line});
+        next_shorter = nullptr;
+        break;
+      }
+    }
+    if (next_shorter) {
+      const double shorter_v = next_shorter->distance_m / next_shorter->time_s;
+      if (v < (1.0 - kSpeedDropLimit) * shorter_v) {
+        out.push_back(
+            {"record-much-slower-than-shorter", label,
+             fmt::format("{:g} m in {} ({:.3f} m/s) is {:.0f} % slower per metre than {:g} m in "
+                         "{} ({:.3f} m/s), where bests drop 3 to 12 %: check the time (m:ss.hh)",
+                         r.distance_m, time(r), v, 100.0 * (1.0 - v / shorter_v),
+                         next_shorter->distance_m, time(*next_shorter), shorter_v),
+             r.line});
+      }
+    }
+  }
+  return out;
+}
+
 std::optional<FitWarning> StrokeWarning(const RecordSet& records, double a) {
   for (const Record& r : records.records) {
     const std::string stroke = AsciiLower(TrimBlanks(r.stroke));

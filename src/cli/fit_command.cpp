@@ -46,16 +46,29 @@ struct FitOptions {
   bool strict = false;                   // --strict: a warning is an error (exit 5)
 };
 
-// --strict: the first warning as an error naming the record's line, before
-// anything is written.
-void FailOnWarnings(const std::vector<FitWarning>& warnings, const std::string& records_path) {
+// --strict: a warning as an error, before anything is written: the first
+// that names a record (with its line), else the first. sigma-not-identified
+// is the model's note that it held sigma, not a fault of the records: it
+// does not count.
+void FailOnWarnings(const std::vector<FitWarning>& all, const std::string& records_path) {
+  std::vector<const FitWarning*> warnings;
+  for (const FitWarning& w : all) {
+    if (w.code != "sigma-not-identified") warnings.push_back(&w);
+  }
   if (warnings.empty()) return;
-  const FitWarning& w = warnings.front();
-  throw Error(
-      ErrorKind::kInfeasible, records_path, w.line,
-      fmt::format("--strict: [{}] {}{}", w.code, w.message,
-                  warnings.size() > 1 ? fmt::format(" (and {} more warnings)", warnings.size() - 1)
-                                      : std::string()));
+  const FitWarning* first = warnings.front();
+  for (const FitWarning* w : warnings) {
+    if (w->line > 0) {
+      first = w;
+      break;
+    }
+  }
+  const std::size_t more = warnings.size() - 1;
+  throw Error(ErrorKind::kInfeasible, records_path, first->line,
+              fmt::format("--strict: [{}] {}{}", first->code, first->message,
+                          more == 0   ? std::string()
+                          : more == 1 ? std::string(" (and 1 more warning)")
+                                      : fmt::format(" (and {} more warnings)", more)));
 }
 
 FitSpec LoadSpec(const FitOptions& o) {

@@ -62,7 +62,7 @@ int RunReport(const ReportCommandOptions& o) {
   try {
     html = HtmlReport(fit_json, o.input, options);
   } catch (const std::invalid_argument& e) {
-    throw Error(ErrorKind::kUsage, "", 0, std::string("--distance or --target: ") + e.what());
+    throw Error(ErrorKind::kUsage, "", 0, e.what());
   }
   // Computed in full before anything is written; never over an input.
   OutputSet outputs;

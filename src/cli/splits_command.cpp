@@ -71,6 +71,7 @@ int RunSplits(const SplitsCommandOptions& o) {
       const FitModel fit = ReadFitModelWithSupply(o.fit_path);
       const AerobicParameters p{fit.model.a, fit.model.b, fit.model.E0, fit.sigma};
       const AerobicRacePlan plan = PlanAerobicRace(p, *o.distance, *pool, fit.turn_gain, fit.start);
+      RequireSwimmableTarget(target, *o.distance, *pool);
       sheet = OptimalSplitSheet(plan, target);
       header = fmt::format("Fit: {} (b = {:.4f} N/kg, E0 = {:.2f} J/kg, sigma = {:.4f} W/kg)\n",
                            ToPrintableLine(o.fit_path), p.b, p.E0, p.sigma);
@@ -79,7 +80,7 @@ int RunSplits(const SplitsCommandOptions& o) {
                                     o.percent.value_or(kDefaultPercent));
     }
   } catch (const std::invalid_argument& e) {
-    throw Error(ErrorKind::kUsage, "", 0, std::string("--distance: ") + e.what());
+    throw Error(ErrorKind::kUsage, "", 0, e.what());
   }
 
   // Everything is computed before anything is written: no partial output.

@@ -31,8 +31,8 @@ namespace {
 
 constexpr double kMetresPerYard = 0.9144;
 constexpr double kMaxDistanceM = 10000.0;
-constexpr double kMaxSpeed = 3.0;  // m/s: faster than any human swimmer
-constexpr double kMinSpeed = 0.2;  // m/s: slower than any race
+constexpr double kMaxSpeed = kMeanRaceSpeedRange.hi;  // m/s: faster than any human swimmer
+constexpr double kMinSpeed = kMeanRaceSpeedRange.lo;  // m/s: slower than any race
 
 constexpr const char* kTimeHint = "(expected seconds such as 48.30 or m:ss.hh such as 1:45.35)";
 

@@ -63,6 +63,20 @@ std::string SheetClock(double t) {
 
 }  // namespace
 
+void RequireSwimmableTarget(double target, double distance, const Pool& pool) {
+  if (!(target > 0.0) || !std::isfinite(target)) {
+    throw std::invalid_argument("the target time must be positive");
+  }
+  const double speed = distance * pool.unit_m / target;
+  if (!kMeanRaceSpeedRange.Contains(speed)) {
+    throw std::invalid_argument(fmt::format(
+        "the target {} for {:g} {} is a mean speed of {:.2f} m/s, outside the {:g} to {:g} m/s "
+        "of any race: check the time (m:ss.hh)",
+        FormatRaceTime(target), distance, pool.unit, speed, kMeanRaceSpeedRange.lo,
+        kMeanRaceSpeedRange.hi));
+  }
+}
+
 std::optional<SplitStrategy> ParseSplitStrategy(std::string_view text) {
   if (text == "optimal") return SplitStrategy::kOptimal;
   if (text == "even") return SplitStrategy::kEven;
@@ -91,9 +105,7 @@ SplitSheet PaceProfileSplitSheet(double distance, const Pool& pool, double targe
     throw std::invalid_argument("the optimal split sheet needs a fitted model");
   }
   const int n = LengthCount(distance, pool);
-  if (!(target > 0.0) || !std::isfinite(target)) {
-    throw std::invalid_argument("the target time must be positive");
-  }
+  RequireSwimmableTarget(target, distance, pool);
   const std::string bad = OutOfRange(kSplitPercentRange, percent, "the split difference");
   if (!bad.empty()) throw std::invalid_argument(bad);
   SplitSheet sheet;

@@ -160,6 +160,7 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
       distance = IsWholeLengths(100.0, pool) ? 100.0 : 2.0 * pool.length_in_unit();
   }
   const AerobicRacePlan plan = PlanAerobicRace(p, distance, pool, fit.turn_gain, fit.start);
+  if (options.target) RequireSwimmableTarget(*options.target, distance, pool);
   const double target = options.target.value_or(plan.predicted_time);
   const SplitSheet sheet = OptimalSplitSheet(plan, target);
 

@@ -298,6 +298,7 @@ std::string Splits(double distance, const std::string& pool_name, double target,
   SplitSheet sheet;
   if (fit_json) {
     const FitModel fit = ParseFitModelWithSupply(*fit_json, name);
+    RequireSwimmableTarget(target, distance, pool);
     sheet = OptimalSplitSheet(PredictFromFit(fit, distance, pool), target);
   } else {
     sheet = PaceProfileSplitSheet(distance, pool, target, *strategy, percent.value_or(2.0));

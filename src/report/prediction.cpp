@@ -454,6 +454,12 @@ std::string FormatFitPrediction(const AerobicRacePlan& plan, const FitModel& fit
                        : std::string(
                              "\nThe model swims from rest with no dive and no turns: the pool "
                              "sets where the splits fall,\nnot the time.\n");
+  if (!fit.aerobic && plan.distance_m > kPaperLongestRace) {
+    out += fmt::format(
+        "The paper's model has no aerobic supply: beyond {:g} m it is an extrapolation (fit "
+        "--model aerobic).\n",
+        kPaperLongestRace);
+  }
   return out;
 }
 

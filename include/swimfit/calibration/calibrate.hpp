@@ -143,7 +143,8 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records,
 // What a fit of the paper's model cannot honestly say, one warning each:
 //   record-unreachable          a stage-2 record farther than full thrust
 //                               from rest covers in its time: no E0 reaches it;
-//   record-faster-than-shorter  a record faster per metre than a shorter one;
+//   record-faster-than-shorter, record-much-slower-than-shorter
+//                               SpeedOrderWarnings (calibration/record_checks.hpp);
 //   record-beyond-model         a record longer than 200 m (no aerobic supply);
 //   stroke-not-freestyle        StrokeWarning (calibration/record_checks.hpp).
 std::vector<FitWarning> PaperFitWarnings(const FitResult& fit);

@@ -51,6 +51,9 @@ inline constexpr int kMaxTranscriptionIntervals = 10000;
 // The longest race the paper's model is meant for: it has no aerobic
 // supply (Wang & Wang 2006, section 1).
 inline constexpr double kPaperLongestRace = 200.0;  // m
+// The mean speed of any race a human swims: a record file's row, a goal
+// time (splits --target, report --target) outside it is a typing slip.
+inline constexpr Range kMeanRaceSpeedRange{"mean race speed", "m/s", 0.2, 3.0};
 // Race distances and times a user asks about (plan, simulate, synthesize).
 inline constexpr Range kDistanceRange{"race distance", "m", 1.0, 25000.0};
 inline constexpr Range kRaceTimeRange{"race time", "s", 0.01, 36000.0};

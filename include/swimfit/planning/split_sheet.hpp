@@ -53,14 +53,21 @@ struct SplitSheet {
 // shapes `simulate` swims): `percent` % faster (negative), the same (even)
 // or `percent` % slower (positive). Every time is to the hundredth
 // and the laps add up to the target. Throws std::invalid_argument for a
-// distance that is not a whole number of lengths, a target that is not
-// positive, a percent outside kSplitPercentRange, or kOptimal (which needs a
-// fitted model: OptimalSplitSheet).
+// distance that is not a whole number of lengths, a target that is not a
+// swimmable time (a mean speed outside kMeanRaceSpeedRange), a percent
+// outside kSplitPercentRange, or kOptimal (which needs a fitted model:
+// OptimalSplitSheet).
 SplitSheet PaceProfileSplitSheet(double distance, const Pool& pool, double target,
                                  SplitStrategy strategy, double percent);
 
+// Throws std::invalid_argument unless `target` (s) for `distance` (in the
+// pool's unit) is a goal some swimmer could swim: a mean speed within
+// kMeanRaceSpeedRange (10 s for a 200 m is a typing slip, not a sheet).
+void RequireSwimmableTarget(double target, double distance, const Pool& pool);
+
 // The optimal sheet: the plan's optimal race (its splits at every length)
-// scaled to `target`, the laps in the plan's proportions.
+// scaled to `target` (positive; a goal the user gives is checked with
+// RequireSwimmableTarget first), the laps in the plan's proportions.
 SplitSheet OptimalSplitSheet(const AerobicRacePlan& plan, double target);
 
 // The sheet as a coach reads it: per length and per 50, cumulative (m:ss.hh)
