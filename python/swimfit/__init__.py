@@ -49,18 +49,44 @@ __all__ = [
 ]
 
 
+def _error(cls, message, kind, exit_code, file=None, line=None, reason=None):
+    """A swimfit.Error (or UsageError) with the fields the library's carry."""
+    error = cls(message)
+    error.kind, error.exit_code, error.file, error.line = kind, exit_code, file, line
+    error.reason = message if reason is None else reason
+    return error
+
+
+def _usage(message):
+    return _error(UsageError, message, "usage", 2)
+
+
+def _number(value, name, kind=float):
+    """`value` as a float (or int), or None; a UsageError naming `name` else."""
+    if value is None:
+        return None
+    if isinstance(value, bool):
+        raise _usage(f"{name} must be a number, not {value!r}")
+    try:
+        return kind(value)
+    except (TypeError, ValueError):
+        raise _usage(f"{name} must be a number, not {value!r}") from None
+
+
 def parse_time(text):
     """A race time as swimmers write it ("47.61", "1:45.35") in seconds."""
-    if isinstance(text, (int, float)):
+    if isinstance(text, (int, float)) and not isinstance(text, bool):
         return float(text)
-    return _lib.parse_time(str(text))
+    if not isinstance(text, str):
+        raise _usage(f"a time must be seconds or text such as 1:45.35, not {text!r}")
+    return _lib.parse_time(text)
 
 
 def _time_text(t):
     # Exact decimal text for a number (repr keeps every digit), the text as
     # given for "m:ss.hh".
     if isinstance(t, bool):
-        raise UsageError("a time must be a number of seconds or text such as 1:45.35")
+        raise _usage("a time must be a number of seconds or text such as 1:45.35")
     if isinstance(t, (int, float)):
         return repr(float(t))
     return str(t)
@@ -75,10 +101,7 @@ def _read_file(path, kind, exit_code):
             return f.read(), path
     except OSError as e:
         reason = f"cannot be read: {e.strerror}"
-        error = Error(f"{path}: {reason}")
-        error.kind, error.exit_code, error.file, error.line, error.reason = (
-            kind, exit_code, path, 0, reason)
-        raise error from None
+        raise _error(Error, f"{path}: {reason}", kind, exit_code, path, None, reason) from None
 
 
 def _records_input(records):
@@ -97,7 +120,7 @@ def _records_input(records):
             distance, time = row
             lines.append(f"{_time_text(distance)},{_time_text(time)}")
     except (TypeError, ValueError):
-        raise UsageError(
+        raise _usage(
             "records must be (distance_m, time) pairs, a DataFrame or a record file"
         ) from None
     return "\n".join(lines) + "\n", "<records>"
@@ -111,7 +134,7 @@ def _fit_input(fit):
         return json.dumps(fit), "<fit>"
     if isinstance(fit, (str, os.PathLike)):
         return _read_file(fit, "spec", 4)
-    raise UsageError("fit must be a swimfit.Fit, a fit document (dict) or a fit JSON file")
+    raise _usage("fit must be a swimfit.Fit, a fit document (dict) or a fit JSON file")
 
 
 class _Result:
@@ -248,6 +271,10 @@ class SplitSheet(_Result):
     `fifties` are DataFrames of distance, distance_m, time, lap,
     pace_per_100."""
 
+    def _summary(self):
+        d = self._doc
+        return f"{d['distance']:g} in a {d['pool']} pool in {d['target']:.2f} s, {d['strategy']}"
+
     @property
     def lengths(self):
         return _frame(self._doc["lengths"], _SPLIT_COLUMNS)
@@ -275,15 +302,16 @@ def fit(records, model="wang2006", drag=None, residual=None, sigma=None, turn_ga
     start_time, start_speed = (None, None)
     if start is not None:
         if fit_start:
-            start_speed = float(start) if isinstance(start, (int, float)) else None
+            start_speed = _number(start, "start") if isinstance(start, (int, float)) else None
             if start_speed is None:
-                raise UsageError("with fit_start, start is the speed held at 15 m (m/s)")
+                raise _usage("with fit_start, start is the speed held at 15 m (m/s)")
         else:
             try:
-                start_time, start_speed = (parse_time(start[0]), float(start[1]))
+                start_time, start_speed = (parse_time(start[0]), _number(start[1], "start speed"))
             except (TypeError, IndexError):
-                raise UsageError("start must be (time to 15 m, speed there)") from None
-    text = _lib.fit(csv, name, model, drag, residual or "", sigma, turn_gain, start_time,
+                raise _usage("start must be (time to 15 m, speed there)") from None
+    text = _lib.fit(csv, name, str(model), _number(drag, "drag"), str(residual or ""),
+                    _number(sigma, "sigma"), _number(turn_gain, "turn_gain"), start_time,
                     start_speed, bool(fit_start))
     result = Fit(json.loads(text))
     warnings = result.warnings
@@ -292,10 +320,8 @@ def fit(records, model="wang2006", drag=None, residual=None, sigma=None, turn_ga
         more = f" (and {len(warnings) - 1} more warnings)" if len(warnings) > 1 else ""
         reason = f"strict: [{w['code']}] {w['message']}{more}"
         line = w.get("line") or 0
-        error = Error(f"{name}:{line}: {reason}" if line else f"{name}: {reason}")
-        error.kind, error.exit_code, error.file, error.line, error.reason = (
-            "infeasible", 5, name, line, reason)
-        raise error
+        raise _error(Error, f"{name}:{line}: {reason}" if line else f"{name}: {reason}",
+                     "infeasible", 5, name, line or None, reason)
     return result
 
 
@@ -303,7 +329,8 @@ def plan(fit, distance, pool="50m", resolution=0.1):
     """The minimum-time plan of a race by the paper's model: `swimfit plan
     --fit F --distance D --pool P --json`. distance in the pool's unit."""
     text, name = _fit_input(fit)
-    return Plan(json.loads(_lib.plan(text, name, float(distance), pool, float(resolution))))
+    return Plan(json.loads(_lib.plan(text, name, _number(distance, "distance"), str(pool),
+                                     _number(resolution, "resolution"))))
 
 
 def simulate(fit, distance, strategy, pool="50m", target_time=None, percent=None,
@@ -313,8 +340,9 @@ def simulate(fit, distance, strategy, pool="50m", target_time=None, percent=None
     plan: `swimfit simulate --json`."""
     text, name = _fit_input(fit)
     target = None if target_time is None else parse_time(target_time)
-    return Simulation(json.loads(_lib.simulate(text, name, float(distance), pool, strategy,
-                                               target, percent, float(resolution))))
+    return Simulation(json.loads(_lib.simulate(
+        text, name, _number(distance, "distance"), str(pool), str(strategy), target,
+        _number(percent, "percent"), _number(resolution, "resolution"))))
 
 
 def predict(source, distance=None, pool="50m", distances=(50, 100, 200, 400, 800, 1500),
@@ -336,19 +364,30 @@ def predict(source, distance=None, pool="50m", distances=(50, 100, 200, 400, 800
         isinstance(source, (str, os.PathLike)) and os.fspath(source).endswith(".json"))
     if is_fit:
         if distance is None:
-            raise UsageError("a prediction from a fit needs distance")
+            raise _usage("a prediction from a fit needs distance")
         text, name = _fit_input(source)
-        return RacePrediction(json.loads(_lib.predict_fit(text, name, float(distance), pool)))
+        return RacePrediction(json.loads(_lib.predict_fit(text, name,
+                                                          _number(distance, "distance"),
+                                                          str(pool))))
     if distance is not None:
-        raise UsageError("distance goes with a fit; from records give distances")
+        raise _usage("distance goes with a fit; from records give distances")
     csv, name = _records_input(source)
     start_time, start_speed = (None, None)
     if start is not None:
-        start_time, start_speed = (parse_time(start[0]), float(start[1]))
-    methods = [] if method is None else [method]
+        try:
+            start_time, start_speed = (parse_time(start[0]), _number(start[1], "start speed"))
+        except (TypeError, IndexError):
+            raise _usage("start must be (time to 15 m, speed there)") from None
+    methods = [] if method is None else [str(method)]
+    try:
+        distances = [_number(d, "distances") for d in distances]
+    except TypeError:
+        raise _usage("distances must be a list of numbers (m)") from None
     return RecordsPrediction(json.loads(_lib.predict_records(
-        csv, name, methods, [float(d) for d in distances], float(drag), model, turn_gain,
-        start_time, start_speed, pool, int(monte_carlo), int(seed), float(time_resolution))))
+        csv, name, methods, distances, _number(drag, "drag"), str(model),
+        _number(turn_gain, "turn_gain"), start_time, start_speed, str(pool),
+        _number(monte_carlo, "monte_carlo", int), _number(seed, "seed", int),
+        _number(time_resolution, "time_resolution"))))
 
 
 def splits(distance, target, pool="50m", strategy="even", percent=None, fit=None):
@@ -359,8 +398,9 @@ def splits(distance, target, pool="50m", strategy="even", percent=None, fit=None
     fit_json, name = (None, "")
     if fit is not None:
         fit_json, name = _fit_input(fit)
-    return SplitSheet(json.loads(_lib.splits(float(distance), pool, parse_time(target), strategy,
-                                             percent, fit_json, name)))
+    return SplitSheet(json.loads(_lib.splits(_number(distance, "distance"), str(pool),
+                                             parse_time(target), str(strategy),
+                                             _number(percent, "percent"), fit_json, name)))
 
 
 def batch(records, drag=None, residual=None, all_candidates=False, threads=0):
@@ -372,14 +412,26 @@ def batch(records, drag=None, residual=None, all_candidates=False, threads=0):
 
     import pandas
 
+    args = (_number(drag, "drag"), str(residual or ""), bool(all_candidates),
+            _number(threads, "threads", int))
     if isinstance(records, (str, os.PathLike)):
-        out = _lib.batch(os.fspath(records), drag, residual or "", bool(all_candidates),
-                         int(threads))
+        out = _lib.batch(os.fspath(records), *args)
     else:
         if not isinstance(records, pandas.DataFrame):
-            raise UsageError("batch takes a DataFrame with a set column, or a batch file")
+            raise _usage("batch takes a DataFrame with a set column, or a batch file")
+        if "set" not in records.columns:
+            raise _usage("batch needs a set column naming each row's record set "
+                         "(fit takes a single set)")
         with tempfile.TemporaryDirectory(prefix="swimfit_batch_") as d:
             path = os.path.join(d, "records.csv")
             records.to_csv(path, index=False, lineterminator="\n")
-            out = _lib.batch(path, drag, residual or "", bool(all_candidates), int(threads))
+            try:
+                out = _lib.batch(path, *args)
+            except Error as e:
+                # Messages name the DataFrame, not the temporary file.
+                e.args = tuple(str(a).replace(path, "<DataFrame>") for a in e.args)
+                if e.file == path:
+                    e.file = "<DataFrame>"
+                raise
+            out = out.replace(path, "<DataFrame>")
     return pandas.read_csv(io.StringIO(out), dtype={"set": str})

@@ -333,6 +333,13 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
       laps.x.push_back(from);
       laps.y.push_back(laps.y.back());
     }
+    // From 10 % below the slowest length to 5 % above the fastest: rounding
+    // of the sheet's hundredths must not look like pacing.
+    const auto [slowest, fastest] = std::minmax_element(laps.y.begin(), laps.y.end());
+    if (slowest != laps.y.end()) {
+      chart.y_range = std::make_pair(std::floor(0.9 * *slowest * 10.0) / 10.0,
+                                     std::ceil(1.05 * *fastest * 10.0) / 10.0);
+    }
     chart.series = {laps};
     html += RenderSvg(chart);
   }

@@ -132,12 +132,12 @@ std::string RenderSvg(const SvgChart& chart) {
   const auto yr = chart.y_range ? chart.y_range : DataExtent(chart.series, false);
   std::string out = fmt::format(
       "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 {} {}\" role=\"img\" "
-      "class=\"chart\" id=\"{}\" font-family=\"sans-serif\" font-size=\"13\">\n",
+      "class=\"chart\" id=\"{}\" font-family=\"sans-serif\" font-size=\"15\">\n",
       chart.width, chart.height, id);
   out += fmt::format("<title>{}</title>\n", XmlEscape(chart.title));
   if (!chart.title.empty()) {
     out += fmt::format(
-        "<text x=\"{:g}\" y=\"22\" text-anchor=\"middle\" font-size=\"15\" "
+        "<text x=\"{:g}\" y=\"22\" text-anchor=\"middle\" font-size=\"16\" "
         "font-weight=\"bold\">{}</text>\n",
         w / 2.0, XmlEscape(chart.title));
   }
@@ -228,7 +228,7 @@ std::string RenderSvg(const SvgChart& chart) {
                                   x + 12.0, y - 4.0, color);
       out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\">{}</text>\n", x + 30.0, y,
                          XmlEscape(s.label));
-      x += 40.0 + 7.5 * static_cast<double>(s.label.size());
+      x += 40.0 + 8.5 * static_cast<double>(s.label.size());
     }
   }
   out += "</svg>\n";

@@ -74,7 +74,7 @@ void Raise(PyObject* type, const std::string& message, const char* kind, int exi
   exc.attr("kind") = kind;
   exc.attr("exit_code") = exit_code;
   exc.attr("file") = file.empty() ? py::object(py::none()) : py::object(py::str(file));
-  exc.attr("line") = line;
+  exc.attr("line") = line > 0 ? py::object(py::int_(line)) : py::object(py::none());
   exc.attr("reason") = reason;
   PyErr_SetObject(type, exc.ptr());
 }

@@ -176,7 +176,7 @@ def test_errors_carry_the_kind_the_exit_code_and_the_line():
     with pytest.raises(swimfit.Error) as missing:
         swimfit.fit("records/no_such_file.csv")
     e = missing.value
-    assert (e.kind, e.exit_code, e.file) == ("records", 3, "records/no_such_file.csv")
+    assert (e.kind, e.exit_code, e.file, e.line) == ("records", 3, "records/no_such_file.csv", None)
     assert str(e).startswith("records/no_such_file.csv: cannot be read")
 
 
@@ -204,3 +204,34 @@ def test_install_puts_the_module_where_debian_python_finds_it(tmp_path):
     assert r.returncode == 0, r.stderr
     assert r.stdout.splitlines()[0].startswith(staged)
     assert round(float(r.stdout.splitlines()[1]), 2) == 176.32
+
+
+def test_bad_arguments_are_usage_errors_with_the_cli_fields():
+    fit = swimfit.fit(SYDNEY)
+    for call in (lambda: swimfit.fit([(50, 30.5, 1)]),
+                 lambda: swimfit.fit(123),
+                 lambda: swimfit.fit(SYDNEY, drag="x"),
+                 lambda: swimfit.predict(fit),
+                 lambda: swimfit.predict(fit, distance="abc"),
+                 lambda: swimfit.predict(WOMEN, monte_carlo="x"),
+                 lambda: swimfit.splits(200, ["2:10"]),
+                 lambda: swimfit.splits(200, 10.0, pool="25m")):
+        with pytest.raises(swimfit.UsageError) as e:
+            call()
+        assert (e.value.kind, e.value.exit_code, e.value.line) == ("usage", 2, None), e.value
+        assert isinstance(e.value, ValueError)
+    with pytest.raises(swimfit.UsageError) as drag:
+        swimfit.fit(SYDNEY, drag="x")
+    assert "drag must be a number" in str(drag.value)
+
+
+def test_batch_names_the_dataframe_and_needs_a_set_column():
+    frame = pandas.DataFrame({"set": ["a"] * 3 + ["b"] * 3,
+                              "distance_m": [50, 100, 200] * 2,
+                              "time": [21.98, 48.30, 105.35, 21.98, 10.0, 105.35]})
+    out = swimfit.batch(frame)
+    assert list(out["status"]) == ["ok", "failed"]
+    assert out["reason"].iloc[1].startswith("<DataFrame>:"), out["reason"].iloc[1]
+    assert "swimfit_batch_" not in out.to_csv()
+    with pytest.raises(swimfit.UsageError):
+        swimfit.batch(frame.drop(columns=["set"]))

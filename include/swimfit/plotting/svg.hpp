@@ -30,7 +30,7 @@ struct SvgChart {
   std::string title;         // may hold user text (an athlete's name): escaped
   std::string x_label, y_label;
   std::vector<SvgSeries> series;
-  // User units: the SVG scales to its box, the 13-unit text with it (600
+  // User units: the SVG scales to its box, the 15-unit text with it (600
   // keeps it readable on a phone).
   int width = 600, height = 360;
   // The axes' ranges; by default the data's, widened to round ticks.
