@@ -299,6 +299,21 @@ TEST(PredictCli, CsvHoldsTheTable) {
                   kExitOutput, path, "");
 }
 
+// With turns, a record is shown beside the predictions of its own pool
+// only: a 25 m pool best is another race than a 50 m pool prediction.
+TEST(PredictCli, RecordsOfAnotherPoolAreNotComparedWithTheTurnsModel) {
+  const std::string club =
+      std::string(SWIMFIT_SOURCE_DIR) + "/records/example_club_swimmer_scm.csv";
+  for (const char* pool : {"25m", "50m"}) {
+    const RunResult r =
+        RunCli({"predict", "--records", club, "--model", "aerobic-turns", "--method", "model",
+                "--distances", "100", "--pool", pool, "--json"});
+    ASSERT_EQ(r.exit_code, kExitOk) << Describe(r);
+    const auto row = nlohmann::json::parse(r.out)["methods"][0]["predictions"][0];
+    EXPECT_EQ(row.contains("record_time"), std::string(pool) == "25m") << pool << row.dump();
+  }
+}
+
 // A fit of the paper's model predicts too (sigma 0, from rest), and says so.
 TEST(PredictFromFit, PaperFitIsNamed) {
   const std::string fit =

@@ -167,6 +167,16 @@ MonteCarloBand TimingNoiseBand(const std::string& method, const RecordSet& set,
   return band;
 }
 
+// The swimmer's own time at `distance_m` in the pool of the predictions: a
+// record swum in another pool is another race to the turns model (and the
+// rules know no pools, so they are compared with it in the same way).
+const Record* RecordInThePool(const RecordsPrediction& p, double distance_m) {
+  const Record* r = p.records.Find(distance_m);
+  if (!r || !p.options.turn_gain) return r;
+  const std::optional<double> length = PoolLengthMetres(r->pool);
+  return length && std::abs(*length - p.options.pool.length_m) > 1e-9 ? nullptr : r;
+}
+
 }  // namespace
 
 const std::vector<std::string>& PredictionMethods() {
@@ -268,7 +278,7 @@ nlohmann::json RecordsPredictionJson(const RecordsPrediction& p) {
         row["mc_high"] = f.mc_high[i];
       }
       // The swimmer's own time there, when the records have one.
-      if (const Record* r = p.records.Find(o.distances[i])) row["record_time"] = r->time_s;
+      if (const Record* r = RecordInThePool(p, o.distances[i])) row["record_time"] = r->time_s;
       preds.push_back(row);
     }
     arr.push_back({{"method", f.method},
@@ -307,7 +317,7 @@ std::string FormatRecordsPrediction(const RecordsPrediction& p) {
   for (std::size_t i = 0; i < o.distances.size(); ++i) {
     out += fmt::format("  {:>8g} m", o.distances[i]);
     for (const auto& f : fits) out += fmt::format(" {:>16}", FormatRaceTime(f.times[i]));
-    const Record* r = p.records.Find(o.distances[i]);
+    const Record* r = RecordInThePool(p, o.distances[i]);
     out += fmt::format(" {:>12}\n", r ? FormatRaceTime(r->time_s) : std::string("-"));
   }
   if (o.monte_carlo > 0) {
@@ -360,7 +370,7 @@ std::string RecordsPredictionCsv(const RecordsPrediction& p) {
   for (const MethodPrediction& f : p.methods) {
     for (std::size_t i = 0; i < o.distances.size(); ++i) {
       const double t = f.times[i];
-      const Record* r = p.records.Find(o.distances[i]);
+      const Record* r = RecordInThePool(p, o.distances[i]);
       const bool band = f.leave_one_out_rms.has_value();
       const bool mc = o.monte_carlo > 0;
       out += fmt::format("{},{:g},{:.2f},{},{:.2f},{},{},{},{},{}\n", f.method, o.distances[i], t,
