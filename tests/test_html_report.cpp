@@ -109,6 +109,14 @@ TEST(HtmlReport, SelfContainedWithTheLibrarysNumbers) {
   EXPECT_TRUE(Contains(html, "<td>100 m</td><td>" + FormatRaceTime(sheet.lengths[3].time)));
   EXPECT_FALSE(Contains(html, "<td>50 m</td><td>" + FormatRaceTime(sheet.lengths[1].time)));
   EXPECT_TRUE(Contains(html, "print"));  // the A4 print rules
+  // A race of 16 lengths or fewer gets a row per length.
+  options.distance = 200.0;
+  const std::string short_race = HtmlReport(doc, "women.json", options);
+  const AerobicRacePlan p200 =
+      PlanAerobicRace(p, 200.0, *ParsePool("25m"), kDefaultTurnGain, std::nullopt);
+  const SplitSheet s200 = OptimalSplitSheet(p200, p200.predicted_time);
+  EXPECT_TRUE(Contains(short_race, "<td>25 m</td><td>" + FormatRaceTime(s200.lengths[0].time)));
+  EXPECT_TRUE(Contains(short_race, "<td>175 m</td><td>" + FormatRaceTime(s200.lengths[6].time)));
 }
 
 TEST(HtmlReport, AGoalTimeScalesTheSheetAndUserTextIsEscaped) {

@@ -303,7 +303,11 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
   html += "</section>\n";
 
   // 4. One race and its split sheet.
-  const double every = sheet.distance > 800.0 ? 100.0 : 50.0;
+  // Every length while the sheet still fits its A4 page with the figure (16
+  // rows: a 400 m in a 25 m pool), then every 50, every 100 beyond 800.
+  const double every = sheet.lengths.size() <= 16 ? sheet.pool.length_in_unit()
+                       : sheet.distance > 800.0   ? 100.0
+                                                  : 50.0;
   const std::vector<GoalSplit> rows = EveryRows(sheet.lengths, every);
   html +=
       fmt::format("<section id=\"race\">\n<h2>The {:g} {}: her optimal race, split by split</h2>\n",
