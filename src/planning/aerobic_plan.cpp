@@ -9,8 +9,7 @@ namespace swimfit {
 AerobicRacePlan PlanAerobicRace(const AerobicParameters& p, double distance, const Pool& pool,
                                 std::optional<double> turn_gain,
                                 const std::optional<RaceStart>& start) {
-  const double lengths = distance / pool.length_in_unit();
-  if (!(distance > 0.0) || std::abs(lengths - std::round(lengths)) > 1e-9 || lengths < 0.5) {
+  if (!WholeLengths(distance, pool)) {
     throw std::invalid_argument("the race distance must be a whole number of pool lengths");
   }
   AerobicRacePlan plan;

@@ -138,6 +138,14 @@ std::vector<Split> SplitsAt(const std::vector<TrajectoryArc<double>>& arcs, doub
   return out;
 }
 
+std::optional<int> WholeLengths(double distance, const Pool& pool) {
+  const double lengths = distance / pool.length_in_unit();
+  if (!(distance > 0.0) || std::abs(lengths - std::round(lengths)) > 1e-9 || lengths < 0.5) {
+    return std::nullopt;
+  }
+  return static_cast<int>(std::lround(lengths));
+}
+
 RacePlan MinimumTimePlan(const ModelParameters& p, double distance_m, const Pool& pool,
                          const PlanOptions& options) {
   ValidateParameters(p);

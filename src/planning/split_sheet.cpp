@@ -16,11 +16,9 @@ double ToHundredth(double t) { return std::round(t * 100.0) / 100.0; }
 
 // The number of lengths of a race; throws unless it is a positive whole number.
 int LengthCount(double distance, const Pool& pool) {
-  const double lengths = distance / pool.length_in_unit();
-  if (!(distance > 0.0) || std::abs(lengths - std::round(lengths)) > 1e-9 || lengths < 0.5) {
-    throw std::invalid_argument("the race distance must be a whole number of pool lengths");
-  }
-  return static_cast<int>(std::lround(lengths));
+  const std::optional<int> n = WholeLengths(distance, pool);
+  if (!n) throw std::invalid_argument("the race distance must be a whole number of pool lengths");
+  return *n;
 }
 
 // The sheet from the exact cumulative times at every length: each time to
@@ -30,8 +28,6 @@ void FillSheet(const std::vector<double>& cumulative, SplitSheet* sheet) {
   const double length = sheet->pool.length_in_unit();
   const int n = static_cast<int>(cumulative.size());
   double previous = 0.0;
-  double previous_fifty_time = 0.0;
-  double previous_fifty_distance = 0.0;
   for (int i = 1; i <= n; ++i) {
     GoalSplit s;
     s.distance = i == n ? sheet->distance : i * length;
@@ -40,16 +36,8 @@ void FillSheet(const std::vector<double>& cumulative, SplitSheet* sheet) {
     s.pace_per_100 = 100.0 * s.lap / length;
     previous = s.time;
     sheet->lengths.push_back(s);
-    const double fifties = s.distance / 50.0;
-    if (i == n || std::abs(fifties - std::round(fifties)) < 1e-9) {
-      GoalSplit f = s;
-      f.lap = ToHundredth(s.time - previous_fifty_time);
-      f.pace_per_100 = 100.0 * f.lap / (s.distance - previous_fifty_distance);
-      previous_fifty_time = s.time;
-      previous_fifty_distance = s.distance;
-      sheet->fifties.push_back(f);
-    }
   }
+  sheet->fifties = SplitsEvery(sheet->lengths, 50.0);
   if (n % 2 == 0) {
     sheet->front_half = sheet->lengths[static_cast<std::size_t>(n / 2 - 1)].time;
     sheet->back_half = ToHundredth(sheet->lengths.back().time - *sheet->front_half);
@@ -62,6 +50,22 @@ std::string SheetClock(double t) {
 }
 
 }  // namespace
+
+std::vector<GoalSplit> SplitsEvery(const std::vector<GoalSplit>& lengths, double every) {
+  std::vector<GoalSplit> out;
+  double previous_time = 0.0, previous_distance = 0.0;
+  for (std::size_t i = 0; i < lengths.size(); ++i) {
+    const double k = lengths[i].distance / every;
+    if (i + 1 != lengths.size() && std::abs(k - std::round(k)) > 1e-9) continue;
+    GoalSplit s = lengths[i];
+    s.lap = ToHundredth(s.time - previous_time);
+    s.pace_per_100 = 100.0 * s.lap / (s.distance - previous_distance);
+    previous_time = s.time;
+    previous_distance = s.distance;
+    out.push_back(s);
+  }
+  return out;
+}
 
 void RequireSwimmableTarget(double target, double distance, const Pool& pool) {
   if (!(target > 0.0) || !std::isfinite(target)) {

@@ -51,38 +51,10 @@ footer { color: #666; font-size: 0.85rem; margin-top: 1rem; }
 }
 )css";
 
-std::string Esc(std::string_view text) { return XmlEscape(text); }
-
-std::string ClockTime(double t) { return FormatRaceTime(t); }
-
-// Whole lengths of the pool, within rounding.
-bool IsWholeLengths(double distance, const Pool& pool) {
-  const double n = distance / pool.length_in_unit();
-  return distance > 0.0 && std::abs(n - std::round(n)) < 1e-9;
-}
-
 // The standard race distances of a pool's unit.
 std::vector<double> StandardRaceDistances(const Pool& pool) {
   return pool.unit == "yd" ? std::vector<double>{50, 100, 200, 500, 1000, 1650}
                            : std::vector<double>{50, 100, 200, 400, 800, 1500};
-}
-
-// Rows of a split sheet every `every` of the pool's unit (and the finish),
-// the laps as differences of the cumulative times.
-std::vector<GoalSplit> EveryRows(const std::vector<GoalSplit>& lengths, double every) {
-  std::vector<GoalSplit> out;
-  double previous_time = 0.0, previous_distance = 0.0;
-  for (std::size_t i = 0; i < lengths.size(); ++i) {
-    const double k = lengths[i].distance / every;
-    if (i + 1 != lengths.size() && std::abs(k - std::round(k)) > 1e-9) continue;
-    GoalSplit s = lengths[i];
-    s.lap = std::round((s.time - previous_time) * 100.0) / 100.0;
-    s.pace_per_100 = 100.0 * s.lap / (s.distance - previous_distance);
-    previous_time = s.time;
-    previous_distance = s.distance;
-    out.push_back(s);
-  }
-  return out;
 }
 
 }  // namespace
@@ -153,11 +125,11 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
   if (!options.distance) {
     for (const Row& r : records) {
       const double d = r.distance_m / pool.unit_m;
-      if (r.distance_m <= longest_m + 1e-9 && IsWholeLengths(d, pool))
+      if (r.distance_m <= longest_m + 1e-9 && WholeLengths(d, pool).has_value())
         distance = std::max(distance, d);
     }
     if (distance == 0.0)
-      distance = IsWholeLengths(100.0, pool) ? 100.0 : 2.0 * pool.length_in_unit();
+      distance = WholeLengths(100.0, pool).has_value() ? 100.0 : 2.0 * pool.length_in_unit();
   }
   const AerobicRacePlan plan = PlanAerobicRace(p, distance, pool, fit.turn_gain, fit.start);
   if (options.target) RequireSwimmableTarget(*options.target, distance, pool);
@@ -168,13 +140,13 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
       "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
   html += fmt::format("<title>swimfit report: {}</title>\n<style>{}</style>\n</head>\n<body>\n",
-                      Esc(subject), kPageStyle);
+                      XmlEscape(subject), kPageStyle);
 
   // 1. The model.
-  html += fmt::format("<section id=\"model\">\n<h1>swimfit report: {}</h1>\n", Esc(subject));
+  html += fmt::format("<section id=\"model\">\n<h1>swimfit report: {}</h1>\n", XmlEscape(subject));
   html +=
       fmt::format("<p class=\"sub\">Fit file {}; model {}; predictions for a {:g} {} pool.</p>\n",
-                  Esc(path), Esc(model_name), pool.length_in_unit(), Esc(unit));
+                  XmlEscape(path), XmlEscape(model_name), pool.length_in_unit(), XmlEscape(unit));
   // Each parameter on a line, what it means below it: readable at any width.
   html += "<h2>The swimmer in the model</h2>\n<table>\n";
   const auto param = [&](const std::string& name, const std::string& value,
@@ -182,7 +154,7 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
     html += fmt::format(
         "<tr class=\"value\"><td>{}</td><td>{}</td></tr>\n<tr><td class=\"words\" "
         "colspan=\"2\">{}</td></tr>\n",
-        Esc(name), Esc(value), Esc(words));
+        XmlEscape(name), XmlEscape(value), XmlEscape(words));
   };
   param("drag a", fmt::format("{:.3g} /m", p.a),
         "How hard the water holds her back: the drag per kilogram is a times the speed squared "
@@ -221,9 +193,9 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
     const double diff = r.model - r.time;
     html += fmt::format(
         "<tr><td>{:g} m</td>{}<td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", r.distance_m,
-        named ? "<td class=\"words\">" + Esc(r.athlete) + "</td>" : std::string(),
-        r.pool.empty() ? "-" : Esc(r.pool), ClockTime(r.time),
-        std::isfinite(r.model) ? ClockTime(r.model) : "-",
+        named ? "<td class=\"words\">" + XmlEscape(r.athlete) + "</td>" : std::string(),
+        r.pool.empty() ? "-" : XmlEscape(r.pool), FormatRaceTime(r.time),
+        std::isfinite(r.model) ? FormatRaceTime(r.model) : "-",
         std::isfinite(diff) ? fmt::format("{:+.2f} s ({:+.1f} %)", diff, 100.0 * diff / r.time)
                             : std::string("-"));
   }
@@ -283,16 +255,16 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
 
   // 3. Predictions.
   html += fmt::format("<section id=\"predictions\">\n<h2>Predicted times in a {:g} {} pool</h2>\n",
-                      pool.length_in_unit(), Esc(unit));
+                      pool.length_in_unit(), XmlEscape(unit));
   html += fmt::format(
       "<div class=\"scroll\"><table>\n<tr><th>race</th><th>time</th><th>pace per "
       "100 {}</th></tr>\n",
-      Esc(unit));
+      XmlEscape(unit));
   for (const double d : StandardRaceDistances(pool)) {
     if (d * pool.unit_m > longest_m + 1e-9) continue;
     const double t = time_for(d * pool.unit_m);
-    html += fmt::format("<tr><td>{:g} {}</td><td>{}</td><td>{}</td></tr>\n", d, Esc(unit),
-                        ClockTime(t), ClockTime(100.0 * t / d));
+    html += fmt::format("<tr><td>{:g} {}</td><td>{}</td><td>{}</td></tr>\n", d, XmlEscape(unit),
+                        FormatRaceTime(t), FormatRaceTime(100.0 * t / d));
   }
   html += "</table></div>\n";
   html += paper ? "<p class=\"note\">The paper's model has no aerobic supply: it is restricted to "
@@ -308,14 +280,15 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
   const double every = sheet.lengths.size() <= 16 ? sheet.pool.length_in_unit()
                        : sheet.distance > 800.0   ? 100.0
                                                   : 50.0;
-  const std::vector<GoalSplit> rows = EveryRows(sheet.lengths, every);
+  const std::vector<GoalSplit> rows = SplitsEvery(sheet.lengths, every);
   html +=
       fmt::format("<section id=\"race\">\n<h2>The {:g} {}: her optimal race, split by split</h2>\n",
-                  sheet.distance, Esc(unit));
+                  sheet.distance, XmlEscape(unit));
   html += fmt::format(
       "<p>The model swims it in <strong>{}</strong> ({} per 100 {}). The sheet is the model's "
       "optimal race scaled to {}{}.</p>\n",
-      ClockTime(plan.predicted_time), ClockTime(plan.pace_per_100), Esc(unit), ClockTime(target),
+      FormatRaceTime(plan.predicted_time), FormatRaceTime(plan.pace_per_100), XmlEscape(unit),
+      FormatRaceTime(target),
       options.target ? fmt::format(", the goal time ({:+.1f} % on the model's)",
                                    100.0 * (target - plan.predicted_time) / plan.predicted_time)
                      : std::string(", its own time"));
@@ -350,10 +323,11 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
   html += fmt::format(
       "<div class=\"scroll\"><table>\n<tr><th>distance</th><th>cumulative</th>"
       "<th>split</th><th>pace per 100 {}</th></tr>\n",
-      Esc(unit));
+      XmlEscape(unit));
   for (const GoalSplit& s : rows) {
     html += fmt::format("<tr><td>{:g} {}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", s.distance,
-                        Esc(unit), ClockTime(s.time), ClockTime(s.lap), ClockTime(s.pace_per_100));
+                        XmlEscape(unit), FormatRaceTime(s.time), FormatRaceTime(s.lap),
+                        FormatRaceTime(s.pace_per_100));
   }
   html += "</table></div>\n";
   html += fit.turn_gain && fit.start
@@ -372,8 +346,8 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
           w.contains("code") && w["code"].is_string() ? w["code"].get<std::string>() : "";
       const std::string message =
           w.contains("message") && w["message"].is_string() ? w["message"].get<std::string>() : "";
-      html += fmt::format("<p class=\"warning\"><strong>{}</strong>: {}</p>\n", Esc(code),
-                          Esc(message));
+      html += fmt::format("<p class=\"warning\"><strong>{}</strong>: {}</p>\n", XmlEscape(code),
+                          XmlEscape(message));
       any = true;
     }
   }
@@ -395,7 +369,7 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
       "<li>Fatigue of the maximal force: only the energy store runs down.</li>\n"
       "<li>Strokes other than freestyle: the drag a is a freestyle value.</li>\n</ul>\n";
   html += fmt::format("<footer>swimfit {} &middot; {}</footer>\n</section>\n</body>\n</html>\n",
-                      SWIMFIT_VERSION, Esc(path));
+                      SWIMFIT_VERSION, XmlEscape(path));
   return html;
 }
 

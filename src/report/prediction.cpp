@@ -214,8 +214,7 @@ RecordsPrediction PredictFromRecords(const RecordSet& records,
   if (o.start && !o.turn_gain) throw std::invalid_argument("a start section needs the turns");
   if (o.turn_gain) {
     for (double d : o.distances) {
-      const double lengths = d / o.pool.length_m;
-      if (std::abs(lengths - std::round(lengths)) > 1e-9) {
+      if (!WholeLengths(d, o.pool)) {
         throw std::invalid_argument(
             fmt::format("distances: {:g} m is not a whole number of {:g} m lengths (pool {})", d,
                         o.pool.length_m, o.pool.name));

@@ -40,6 +40,11 @@ struct Pool {
 // "25m", "50m", "25yd"; also the record files' pool codes "SCM", "LCM",
 // "SCY" (case-insensitive). nullopt for anything else.
 std::optional<Pool> ParsePool(std::string_view text);
+// The number of lengths of `pool` in a race of `distance` (in the pool's
+// unit) when it is a positive whole number (to 1e-9 of a length), else
+// nullopt.
+std::optional<int> WholeLengths(double distance, const Pool& pool);
+
 // The three pools, in that order.
 const std::vector<Pool>& StandardPools();
 

@@ -60,6 +60,11 @@ struct SplitSheet {
 SplitSheet PaceProfileSplitSheet(double distance, const Pool& pool, double target,
                                  SplitStrategy strategy, double percent);
 
+// The rows of a sheet's `lengths` every `every` of the pool's unit (and the
+// finish), each lap the difference of the cumulative times to the
+// hundredth: a sheet's `fifties` are its lengths every 50.
+std::vector<GoalSplit> SplitsEvery(const std::vector<GoalSplit>& lengths, double every);
+
 // Throws std::invalid_argument unless `target` (s) for `distance` (in the
 // pool's unit) is a goal some swimmer could swim: a mean speed within
 // kMeanRaceSpeedRange (10 s for a 200 m is a typing slip, not a sheet).
