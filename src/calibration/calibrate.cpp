@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 
+#include "swimfit/calibration/energy_scan.hpp"
 #include "swimfit/calibration/record_checks.hpp"
 #include "swimfit/calibration/residuals.hpp"
 #include "swimfit/core/error.hpp"
@@ -270,19 +271,28 @@ Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind
   return out;
 }
 
-CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
-                       const std::vector<Record>& records, ResidualKind kind,
-                       std::pair<double, double> interval, const SolverOptions& options,
-                       bool standard_errors) {
+namespace {
+
+// {1,uc,0} by Pontryagin, and the structures with no free arc in closed form:
+// their inner problem has no search to lose its way.
+bool SolvedExactly(const Structure& structure) {
+  return structure.free_arcs() == 0 || structure == CruiseGlide();
+}
+
+// Stage 2 for one structure by Ceres from `start`: first with continuation in
+// the inner solves; if a global solve at the end point finds a farther
+// control, the continuation lost the optimum on the way and the fit is redone
+// with global inner solves throughout.
+CandidateFit SolveEnergyFrom(const Structure& structure, const ModelParameters& model,
+                             const std::vector<Record>& records, ResidualKind kind,
+                             std::pair<double, double> interval, const SolverOptions& options,
+                             double start, bool standard_errors) {
   CandidateFit out;
   out.structure = structure;
   double E0 = 0.0;
   ceres::Solver::Summary summary;
-  // First with continuation in the inner solves; if a global solve at the end
-  // point finds a farther control, the continuation lost the optimum on the
-  // way and the fit is redone with global inner solves throughout.
   for (bool continuation : {true, false}) {
-    E0 = 0.5 * (interval.first + interval.second);
+    E0 = start;
     ceres::Problem problem;
     std::vector<const OptimalRecordResidual*> residuals;  // owned by `problem`
     for (const auto& r : records) {
@@ -295,11 +305,9 @@ CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
     problem.SetParameterLowerBound(&E0, 0, interval.first);
     problem.SetParameterUpperBound(&E0, 0, interval.second);
     ceres::Solve(LeastSquaresOptions(), &problem, &summary);
-    // Structures solved exactly ({1,uc,0} by Pontryagin, those with no free
-    // arc in closed form) have no continuation to confirm.
-    const bool exact = structure.free_arcs() == 0 || structure == CruiseGlide();
+    // Structures solved exactly have no continuation to confirm.
     const bool confirmed =
-        exact ||
+        SolvedExactly(structure) ||
         std::all_of(residuals.begin(), residuals.end(), [&](const OptimalRecordResidual* r) {
           return std::abs(r->Residual(E0) - r->GlobalResidual(E0)) <= kConfirmTolerance;
         });
@@ -316,7 +324,84 @@ CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
     }
     break;
   }
-  const ModelParameters fitted{model.a, model.b, E0};
+  return out;
+}
+
+EnergyMinimum MinimumOf(const CandidateFit& fit) {
+  return {fit.E0.value, fit.cost, fit.E0.on_lower_bound || fit.E0.on_upper_bound};
+}
+
+}  // namespace
+
+CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
+                       const std::vector<Record>& records, ResidualKind kind,
+                       std::pair<double, double> interval, const SolverOptions& options,
+                       bool standard_errors, bool global_search) {
+  const auto [lo, hi] = interval;
+  CandidateFit out = SolveEnergyFrom(structure, model, records, kind, interval, options,
+                                     0.5 * (lo + hi), standard_errors);
+  if (!out.status.usable) return out;
+  // The scan needs a global inner solve at each sample: affordable where the
+  // structure is solved exactly, about a millisecond a record for the
+  // singular families.
+  if (global_search && SolvedExactly(structure)) {
+    GlobalEnergySearch search;
+    search.local = MinimumOf(out);
+    // The scan's residuals from global inner solves: it jumps across the
+    // interval, where a continuation would carry one optimum into another.
+    std::vector<std::unique_ptr<OptimalRecordResidual>> residuals;
+    for (const auto& r : records) {
+      residuals.push_back(std::make_unique<OptimalRecordResidual>(
+          structure, model.a, model.b, r.distance_m, r.time_s, kind, options));
+    }
+    const EnergyScan scan = ScanEnergyCost(
+        [&](double E0, std::vector<double>& rs) {
+          rs.clear();
+          for (const auto& r : residuals) rs.push_back(r->GlobalResidual(E0));
+        },
+        interval, {out.E0.value, out.cost});
+    search.evaluations = scan.samples.size();
+    search.bracket = scan.bracket;
+    search.gap = scan.gap;
+    search.monotone = scan.monotone;
+    search.minima.push_back(search.local);
+    // A sample below the local fit: Ceres again from there.
+    std::optional<CandidateFit> lower;
+    if (scan.best_cost < out.cost * (1.0 - 1e-9)) {
+      lower = SolveEnergyFrom(structure, model, records, kind, interval, options, scan.best_E0,
+                              standard_errors);
+      if (!lower->status.usable) return *lower;
+      search.minima.push_back(MinimumOf(*lower));
+      search.moved = true;
+    }
+    // The other local minima of the samples, polished for the report.
+    const double same = 1e-6 * (hi - lo);
+    const auto known = [&](double E0) {
+      return std::any_of(search.minima.begin(), search.minima.end(),
+                         [&](const EnergyMinimum& m) { return std::abs(m.E0 - E0) <= same; });
+    };
+    for (std::size_t k : SampledLocalMinima(scan)) {
+      const double left = scan.samples[k == 0 ? 0 : k - 1].E0;
+      const double right = scan.samples[std::min(k + 1, scan.samples.size() - 1)].E0;
+      const auto basin = [&](const EnergyMinimum& m) { return left <= m.E0 && m.E0 <= right; };
+      if (std::any_of(search.minima.begin(), search.minima.end(), basin)) continue;
+      const CandidateFit polished = SolveEnergyFrom(structure, model, records, kind, interval,
+                                                    options, scan.samples[k].E0, false);
+      if (polished.status.usable && !known(polished.E0.value)) {
+        search.minima.push_back(MinimumOf(polished));
+      }
+    }
+    std::sort(search.minima.begin(), search.minima.end(),
+              [](const EnergyMinimum& x, const EnergyMinimum& y) { return x.E0 < y.E0; });
+    if (lower) out = std::move(*lower);
+    // The scan's gap is against the lowest cost it knew; restated against
+    // the fit's, which Ceres may have taken lower still.
+    if (std::isfinite(search.gap) && search.gap > 0.0) {
+      search.gap = std::max(0.0, search.gap - (scan.best_cost - out.cost));
+    }
+    out.search = std::move(search);
+  }
+  const ModelParameters fitted{model.a, model.b, out.E0.value};
   for (const auto& r : records) {
     out.effective.push_back(SolveCandidate(structure, fitted, r.time_s, options).effective);
   }

@@ -163,7 +163,93 @@ nlohmann::json RecordsJson(const std::vector<RecordResult>& results) {
   return out;
 }
 
+std::string MinimumText(const EnergyMinimum& m, const std::pair<double, double>& interval) {
+  std::string where;
+  if (m.on_bound) {
+    where = std::abs(m.E0 - interval.first) < std::abs(m.E0 - interval.second)
+                ? ", on the lower bound"
+                : ", on the upper bound";
+  }
+  return fmt::format("E0 = {:.4f} J/kg (cost {:.5e}{})", m.E0, m.cost, where);
+}
+
+nlohmann::json SearchJson(const GlobalEnergySearch& s) {
+  nlohmann::json minima = nlohmann::json::array();
+  for (const auto& m : s.minima) {
+    minima.push_back({{"E0", m.E0}, {"cost", m.cost}, {"on_bound", m.on_bound}});
+  }
+  return {{"evaluations", s.evaluations},
+          {"gap", std::isfinite(s.gap) ? nlohmann::json(s.gap) : nlohmann::json(nullptr)},
+          {"monotone", s.monotone},
+          {"bracket", {s.bracket.first, s.bracket.second}},
+          {"certified", s.certified()},
+          {"local_minima", minima},
+          {"moved_from_local", s.moved},
+          {"local", {{"E0", s.local.E0}, {"cost", s.local.cost}}}};
+}
+
 }  // namespace
+
+std::vector<std::string> Stage2Notes(const FitResult& r) {
+  std::vector<std::string> notes;
+  const CandidateFit& w = r.winner();
+  if (w.search) {
+    const GlobalEnergySearch& s = *w.search;
+    if (s.minima.size() > 1) {
+      std::string list;
+      for (const auto& m : s.minima) {
+        list += (list.empty() ? "" : "; ") + MinimumText(m, r.E0_interval);
+      }
+      notes.push_back(fmt::format(
+          "the cost has {} local minima over the feasible interval: {}; the fit is the lowest",
+          s.minima.size(), list));
+    }
+    if (s.moved) {
+      notes.push_back(fmt::format(
+          "Ceres from the interval's midpoint stopped at the local minimum {}; the global scan "
+          "found the lower one",
+          MinimumText(s.local, r.E0_interval)));
+    }
+    if (!s.certified()) {
+      notes.push_back(
+          std::isfinite(s.gap)
+              ? fmt::format("the global scan ({} evaluations) could not exclude a cost up to "
+                            "{:.3e} below the fit's outside ({:.4f}, {:.4f}) J/kg: the minimum "
+                            "may not be global",
+                            s.evaluations, s.gap, s.bracket.first, s.bracket.second)
+              : fmt::format("the global scan ({} evaluations) cannot certify the minimum: a "
+                            "residual {} between its samples",
+                            s.evaluations,
+                            s.monotone ? "was undefined" : "turned back (not monotone in E0)"));
+    }
+  }
+  // The time residual of a record stops depending on E0 where the store
+  // covers the whole record at full thrust (T* is then the full-thrust
+  // time): on the upper bound that is why the cost keeps falling there.
+  if (w.E0.on_upper_bound && r.spec.residual == ResidualKind::kTime) {
+    for (double d : r.stage2_distances) {
+      const double flat = r.model.b * d;  // full thrust spends b per metre
+      if (flat >= r.E0_interval.second) continue;
+      notes.push_back(fmt::format(
+          "with E0 >= b x {:g} m = {:.4f} J/kg the {:g} m is swum at full thrust throughout, so "
+          "its time stops depending on E0; above that only the longer records place E0, their "
+          "cost falls all the way to the bound, and the data do not determine E0 (the relative "
+          "residual does not have this flat part)",
+          d, flat, d));
+    }
+  }
+  return notes;
+}
+
+std::optional<std::string> GridDisagreement(const FitResult& r) {
+  if (!r.grid) return std::nullopt;
+  const double gap = std::abs(r.grid->E0 - r.model.E0);
+  if (gap <= r.grid->step * (1.0 + 1e-9)) return std::nullopt;
+  return fmt::format(
+      "the grid's E0 = {:g} J/kg and the continuous fit's {:.4f} J/kg are {:.4f} J/kg apart, more "
+      "than one step: the grid's cost {:.5e} against the fit's {:.5e}",
+      r.grid->E0, r.model.E0, gap, r.grid->cost, r.winner().cost);
+}
 
 bool Comparisons::regression_passed() const {
   if (expected_structure_failure) return false;
@@ -317,10 +403,12 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
                      FormatE0(w.E0), w.E0.uncertainty_note);
   out +=
       fmt::format("  solver: {} after {} iterations\n", w.status.termination, w.status.iterations);
+  for (const std::string& note : Stage2Notes(r)) out += "  " + note + "\n";
   if (r.grid) {
     out +=
         fmt::format("  the paper's grid method (step {:g} J/kg, {} points): {}, E0* = {:g} J/kg\n",
                     r.grid->step, r.grid->points, r.grid->structure.ToPaperString(), r.grid->E0);
+    if (auto disagreement = GridDisagreement(r)) out += "  " + *disagreement + "\n";
   }
   out += fmt::format(
       "\nCritical time Tc = {:.4f} s (full thrust spends E0*), Dmax = E0*/b = {:.4f} m\n",
@@ -422,14 +510,18 @@ std::string FormatJson(const FitResult& r, const Comparisons& c) {
                           {"cost", f.cost},
                           {"effective_at_records", eff},
                           {"solver", StatusJson(f.status)}});
+    if (f.search) candidates.back()["global_search"] = SearchJson(*f.search);
   }
   j["candidates"] = candidates;
+  j["stage2_notes"] = Stage2Notes(r);
   if (r.grid) {
+    const auto disagreement = GridDisagreement(r);
     j["grid"] = {{"step", r.grid->step},
                  {"points", r.grid->points},
                  {"structure", r.grid->structure.ToString()},
                  {"E0", r.grid->E0},
-                 {"cost", r.grid->cost}};
+                 {"cost", r.grid->cost},
+                 {"disagreement", disagreement ? nlohmann::json(*disagreement) : nullptr}};
   }
   j["records"] = RecordsJson(r.record_results);
   for (std::size_t i = 0; i < r.record_results.size(); ++i) {

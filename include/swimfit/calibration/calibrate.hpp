@@ -55,6 +55,34 @@ struct Stage1Result {
   SolverStatus status;
 };
 
+// A local minimum of a structure's stage-2 cost, polished by Ceres.
+struct EnergyMinimum {
+  double E0 = 0.0;  // J/kg
+  double cost = 0.0;
+  bool on_bound = false;
+};
+
+// What the global search of stage 2 (calibration/energy_scan.hpp) found for
+// one structure.
+struct GlobalEnergySearch {
+  std::size_t evaluations = 0;  // cost evaluations of the scan
+  // Under the scan's premise (monotone residuals, checked at every sample),
+  // the global minimum lies in this bracket, which holds the fit.
+  std::pair<double, double> bracket{0.0, 0.0};
+  // How far below the fit's cost the bound reaches outside the bracket, on
+  // cells too narrow to split: 0 when the bracket is proved (+inf when the
+  // premise failed).
+  double gap = 0.0;
+  bool monotone = true;
+  // Every local minimum found, in ascending E0; the fit is the lowest.
+  std::vector<EnergyMinimum> minima;
+  // Where the local solve from the interval's midpoint stopped, and whether
+  // the scan moved the fit away from it (to a lower minimum).
+  EnergyMinimum local;
+  bool moved = false;
+  bool certified() const { return gap == 0.0; }
+};
+
 struct CandidateFit {
   Structure structure;
   FittedValue E0;  // J/kg
@@ -63,6 +91,9 @@ struct CandidateFit {
   // What the structure is at each stage-2 record at the fitted E0 ("1,0" when
   // {1,uc,0}'s cruise has zero length there).
   std::vector<Structure> effective;
+  // Absent when the fit was local only (FitEnergy's `global_search` off, or a
+  // singular family).
+  std::optional<GlobalEnergySearch> search;
 };
 
 struct GridFit {
@@ -152,11 +183,18 @@ std::vector<FitWarning> PaperFitWarnings(const FitResult& fit);
 Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind kind,
                        bool standard_errors = true);
 
-// Stage 2 for one structure: E0 on [lo, hi].
+// Stage 2 for one structure: E0 on [lo, hi]. Ceres from the midpoint; then,
+// with `global_search`, the branch and bound of calibration/energy_scan.hpp
+// over the whole interval, Ceres again from every other local minimum of the
+// scan, and the lowest minimum is the fit (CandidateFit::search says what was
+// found). A fit that the midpoint start already finds global is returned as
+// it was. The search runs for the structures solved exactly ({1,uc,0} and
+// those with no free arc); the singular families, whose inner problem is a
+// numerical search, keep the local fit (search absent).
 CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
                        const std::vector<Record>& records, ResidualKind kind,
                        std::pair<double, double> interval, const SolverOptions& options = {},
-                       bool standard_errors = true);
+                       bool standard_errors = true, bool global_search = true);
 
 // The paper's grid method: every E0 = k*step in [lo, hi], every candidate.
 // Throws Error(kSpec, spec_path) when the grid has no point or more

@@ -50,6 +50,16 @@ struct Comparisons {
 
 Comparisons CompareWithSpec(const FitResult& result);
 
+// What the report says under stage 2's winner, none when all is well: the
+// local minima of the cost when there are several, a local solve the global
+// scan corrected, a minimum the scan could not certify, and, for the time
+// residual on the upper bound, the records whose time stops depending on E0.
+std::vector<std::string> Stage2Notes(const FitResult& result);
+
+// When the paper's grid method lands more than one step from the continuous
+// fit: a sentence with both E0 and both costs.
+std::optional<std::string> GridDisagreement(const FitResult& result);
+
 // The readable report (stdout by default).
 std::string FormatReport(const FitResult& result, const Comparisons& comparisons);
 
