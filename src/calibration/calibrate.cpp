@@ -4,7 +4,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <boost/math/tools/roots.hpp>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 
 #include "swimfit/calibration/energy_scan.hpp"
@@ -62,6 +64,7 @@ void AddUncertainty(ceres::Problem& problem, double* x, int residual_count, doub
   covariance.GetCovarianceBlock(x, x, &c);
   const double sigma2 = 2.0 * cost / dof;
   fitted.standard_error = std::sqrt(c * sigma2);
+  fitted.degrees_of_freedom = dof;
   fitted.uncertainty_note =
       fmt::format("from the residual scatter, {} degree{} of freedom", dof, dof == 1 ? "" : "s");
 }
@@ -539,12 +542,50 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
     for (auto& r : out.record_results) r.plan.reset();
     return out;
   }
+  out.implied = ImpliedEnergies(out, options);
   if (spec.reference_E0) {
     const ModelParameters reference{out.model.a, out.model.b, *spec.reference_E0};
     out.reference_results = EvaluateRecords(records, stages, winner, reference, options);
   }
   for (double tf : spec.plan_times) {
     out.plans.push_back(SolveOptimal(candidates, out.model, tf, options));
+  }
+  return out;
+}
+
+std::vector<ImpliedEnergy> ImpliedEnergies(const FitResult& fit, const SolverOptions& options) {
+  std::vector<ImpliedEnergy> out;
+  const double a = fit.model.a, b = fit.model.b;
+  const Structure& winner = fit.winner().structure;
+  for (double d : fit.stage2_distances) {
+    const Record* r = fit.records.Find(d);
+    if (!r) continue;
+    ImpliedEnergy e;
+    e.record = *r;
+    e.range = {fit.E0_interval.first, b * FullThrustDistance(a, b, r->time_s)};
+    const auto miss = [&](double E0) {
+      return SolveCandidate(winner, ModelParameters{a, b, E0}, r->time_s, options).distance - d;
+    };
+    // D* rises with E0: a root exists only between a short and a long end.
+    if (!(e.range.first < e.range.second) || miss(e.range.first) >= 0.0) {
+      e.outside = -1;
+    } else if (miss(e.range.second) < 0.0) {
+      e.outside = 1;
+    } else {
+      std::uintmax_t iterations = 100;
+      const auto [x0, x1] = boost::math::tools::toms748_solve(
+          miss, e.range.first, e.range.second, boost::math::tools::eps_tolerance<double>(44),
+          iterations);
+      e.E0 = 0.5 * (x0 + x1);
+      // The implicit function theorem on D*(t; E0) = d, both partial
+      // derivatives from one Jet evaluation (envelope theorem).
+      using Jet2 = ceres::Jet<double, 2>;
+      const CandidateSolution at =
+          SolveCandidate(winner, ModelParameters{a, b, *e.E0}, r->time_s, options);
+      const Jet2 D = OptimalDistance(at, a, Jet2(b), Jet2(*e.E0, 0), Jet2(r->time_s, 1));
+      e.per_second = -D.v[1] / D.v[0];
+    }
+    out.push_back(std::move(e));
   }
   return out;
 }

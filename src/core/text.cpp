@@ -112,6 +112,14 @@ std::string FormatNumber(double x) {
   return buf;
 }
 
+std::string FormatSpread(double x) {
+  if (!std::isfinite(x) || x == 0.0) return FormatNumber(x);
+  const int digits = std::max(0, 1 - static_cast<int>(std::floor(std::log10(std::abs(x)))));
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, x);
+  return buf;
+}
+
 std::string FormatRaceTime(double t) {
   if (!std::isfinite(t)) return "never";
   char buf[64];

@@ -3,11 +3,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <boost/math/distributions/students_t.hpp>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 
 #include "swimfit/core/json.hpp"
+#include "swimfit/core/text.hpp"
 #include "swimfit/planning/compare_splits.hpp"
 #include "swimfit/planning/plan_format.hpp"
 #include "swimfit_version.hpp"
@@ -41,10 +44,82 @@ double Round(double x, int decimals) {
 
 std::string FormatE0(const FittedValue& v) {
   std::string s = fmt::format("{:.4f}", v.value);
-  if (v.standard_error) s += fmt::format(" ± {:.4f}", *v.standard_error);
   if (v.on_lower_bound) s += " (on the lower bound)";
   if (v.on_upper_bound) s += " (on the upper bound)";
   return s;
+}
+
+// The two-sided 95 % quantile of Student's t with `dof` degrees of freedom.
+double StudentT975(int dof) {
+  const boost::math::students_t t(static_cast<double>(dof));
+  return boost::math::quantile(boost::math::complement(t, 0.025));
+}
+
+double HalfWidth95(const FittedValue& v) {
+  return v.standard_error ? StudentT975(v.degrees_of_freedom) * *v.standard_error : 0.0;
+}
+
+// A fitted value's residual-scatter spread in words: what it measures, and
+// its 95 % t-interval (or the note saying why there is none).
+std::string SpreadText(const FittedValue& v, const char* unit, double feasible_width) {
+  if (!v.standard_error) return v.uncertainty_note;
+  const int dof = v.degrees_of_freedom;
+  const double half = HalfWidth95(v);
+  std::string s = fmt::format(
+      "standard error {} {} from the residual scatter (the records' misfit, not timing noise); "
+      "95 % interval ±{} {} (Student's t = {:.2f}, {} degree{} of freedom)",
+      FormatSpread(*v.standard_error), unit, FormatSpread(half), unit, StudentT975(dof), dof,
+      dof == 1 ? "" : "s");
+  if (feasible_width > 0.0 && 2.0 * half > feasible_width) {
+    s += ", wider than the whole feasible interval";
+  }
+  return s;
+}
+
+void AppendImplied(std::string& out, const FitResult& r) {
+  if (r.implied.empty()) return;
+  out += fmt::format(
+      "\nWhat each stage-2 record says alone (the E0 at which {} swims it in its "
+      "time, a and b as fitted)\n",
+      r.winner().structure.ToPaperString());
+  double lowest = std::numeric_limits<double>::infinity(), highest = -lowest, moved = 0.0;
+  for (const ImpliedEnergy& e : r.implied) {
+    const RecordResult* rr = nullptr;
+    for (const auto& x : r.record_results) {
+      if (x.record.distance_m == e.record.distance_m) rr = &x;
+    }
+    const std::string misfit = rr ? fmt::format("; at E0* the model swims it {:.3f} % {}",
+                                                100.0 * std::abs(rr->relative_error),
+                                                rr->relative_error >= 0.0 ? "too far" : "short")
+                                  : "";
+    const std::string head =
+        fmt::format("  {:g} m in {}: ", e.record.distance_m, FormatRaceTime(e.record.time_s));
+    if (!e.E0) {
+      out += head + (e.outside < 0
+                         ? fmt::format("no E0 of its range ({:.2f}, {:.2f}) J/kg is low enough: "
+                                       "the model swims it farther at every store",
+                                       e.range.first, e.range.second)
+                         : fmt::format("no E0 reaches it: even full thrust from rest falls short"));
+      out += misfit + "\n";
+      continue;
+    }
+    // The time's last printed digit: 0.01 s, so +-0.005 s.
+    const double timing = 0.005 * std::abs(e.per_second);
+    moved = std::max(moved, timing);
+    lowest = std::min(lowest, *e.E0);
+    highest = std::max(highest, *e.E0);
+    std::string where;
+    if (*e.E0 > r.E0_interval.second) where = ", above the feasible interval";
+    out += head + fmt::format("E0 = {:.2f} J/kg{} (its time to 0.01 s moves it ±{} J/kg){}\n",
+                              *e.E0, where, FormatSpread(timing), misfit);
+  }
+  if (r.implied.size() > 1 && std::isfinite(lowest) && highest > lowest) {
+    out += fmt::format(
+        "  Alone they imply E0 from {:.2f} to {:.2f} J/kg, and their timing moves each by at most "
+        "±{} J/kg:\n  the spread is the model's misfit, which E0*'s standard error measures, not a "
+        "measurement error.\n",
+        lowest, highest, FormatSpread(moved));
+  }
 }
 
 std::string Join(const std::vector<double>& xs, const char* unit) {
@@ -140,6 +215,8 @@ nlohmann::json StatusJson(const SolverStatus& s) {
 nlohmann::json FittedJson(const FittedValue& v) {
   return {{"value", v.value},
           {"standard_error", v.standard_error ? nlohmann::json(*v.standard_error) : nullptr},
+          {"degrees_of_freedom", v.standard_error ? nlohmann::json(v.degrees_of_freedom) : nullptr},
+          {"half_width_95", v.standard_error ? nlohmann::json(HalfWidth95(v)) : nullptr},
           {"uncertainty_note", v.uncertainty_note},
           {"on_lower_bound", v.on_lower_bound},
           {"on_upper_bound", v.on_upper_bound}};
@@ -377,8 +454,7 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
   out += fmt::format("Stage 1: b from the {} record(s) under full thrust (eq. 30)\n",
                      Join(r.stage1.distances, " m"));
   out += fmt::format("  b  = {:.6f} N/kg  [{}]\n", r.stage1.b.value,
-                     r.stage1.b.standard_error ? fmt::format("± {:.6f}", *r.stage1.b.standard_error)
-                                               : r.stage1.b.uncertainty_note);
+                     SpreadText(r.stage1.b, "N/kg", 0.0));
   out += fmt::format("  Ve = sqrt(b/a)   = {:.6f} m/s\n", r.stage1.Ve);
   out += fmt::format("  r  = 2 sqrt(a b) = {:.6f} /s\n", r.stage1.r);
   out +=
@@ -399,8 +475,9 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
                        FormatE0(f.E0), f.cost, eff, i == r.best ? "   <- best" : "");
   }
   const CandidateFit& w = r.winner();
-  out += fmt::format("  winner: {}, E0* = {} J/kg [{}]\n", w.structure.ToPaperString(),
-                     FormatE0(w.E0), w.E0.uncertainty_note);
+  out +=
+      fmt::format("  winner: {}, E0* = {} J/kg [{}]\n", w.structure.ToPaperString(), FormatE0(w.E0),
+                  SpreadText(w.E0, "J/kg", r.E0_interval.second - r.E0_interval.first));
   out +=
       fmt::format("  solver: {} after {} iterations\n", w.status.termination, w.status.iterations);
   for (const std::string& note : Stage2Notes(r)) out += "  " + note + "\n";
@@ -416,6 +493,7 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
   out += fmt::format("\nRecords at the fitted E0* = {:.4f} J/kg ({})\n", r.model.E0,
                      w.structure.ToPaperString());
   AppendRecords(out, r.record_results);
+  AppendImplied(out, r);
   if (!r.warnings.empty()) {
     out += "\nWarnings:\n";
     for (const auto& warning : r.warnings) {
@@ -532,6 +610,18 @@ std::string FormatJson(const FitResult& r, const Comparisons& c) {
         r.records.path);
   }
   j["warnings"] = WarningsJson(r.warnings);
+  nlohmann::json implied = nlohmann::json::array();
+  for (const ImpliedEnergy& e : r.implied) {
+    implied.push_back({{"distance_m", e.record.distance_m},
+                       {"time", e.record.time_s},
+                       {"E0", e.E0 ? nlohmann::json(*e.E0) : nullptr},
+                       {"outside", e.outside < 0   ? nlohmann::json("below")
+                                   : e.outside > 0 ? nlohmann::json("above")
+                                                   : nlohmann::json(nullptr)},
+                       {"range", {e.range.first, e.range.second}},
+                       {"E0_per_second", e.E0 ? nlohmann::json(e.per_second) : nullptr}});
+  }
+  j["implied_E0"] = implied;
   if (r.reference_results) {
     j["reference"] = {{"E0", *r.spec.reference_E0}, {"records", RecordsJson(*r.reference_results)}};
   }

@@ -147,6 +147,12 @@ std::string DescribeMonteCarlo(const MonteCarloOptions& o) {
 
 std::string FormatMonteCarloReport(const MonteCarloResult& mc) {
   std::string out = "\nMonte Carlo uncertainty (" + DescribeMonteCarlo(mc.options) + ")\n";
+  // Said beside the numbers, because the residual-scatter standard error of
+  // the fit measures something else and can be thousands of times wider.
+  out += fmt::format(
+      "  what it measures: how far the records' timing{} alone moves the fit; the model's misfit\n"
+      "  is not in it (the fit's standard error and the E0 each record implies alone are)\n",
+      mc.options.drag_rel_sigma > 0.0 ? " and the drag's uncertainty" : "");
   out += fmt::format("  {} of {} samples fitted", mc.samples - mc.failed, mc.samples);
   if (mc.failed) out += fmt::format("; first failure: {}", mc.first_failure);
   out += "\n";

@@ -42,6 +42,7 @@ struct FittedValue {
   // sigma^2 = 2*cost/(n - p). Absent when the stage is exactly determined or
   // the value sits on a bound; `uncertainty_note` then says which.
   std::optional<double> standard_error;
+  int degrees_of_freedom = 0;  // n - p behind standard_error
   std::string uncertainty_note;
   bool on_lower_bound = false;
   bool on_upper_bound = false;
@@ -115,6 +116,23 @@ struct RecordResult {
   std::optional<CandidateSolution> plan;  // at tf = the record's time
 };
 
+// What one stage-2 record says alone: the E0 at which the winning structure
+// swims it in exactly its time. The record's own range of E0 runs from the
+// sprint's need (the feasible interval's lower end) to the store that full
+// thrust spends over the whole record.
+struct ImpliedEnergy {
+  Record record;
+  std::pair<double, double> range{0.0, 0.0};  // J/kg
+  // Absent when no E0 of the range gives the record's time; `outside` then
+  // says which way: -1 the model swims it farther even at the range's lowest
+  // store, +1 not even full thrust from rest reaches it.
+  std::optional<double> E0;
+  int outside = 0;
+  // dE0/dt at E0 (J/kg per s, negative: a slower time means a smaller store):
+  // how far the record's timing moves what it says.
+  double per_second = 0.0;
+};
+
 struct FitResult {
   FitSpec spec;
   RecordSet records;
@@ -134,6 +152,9 @@ struct FitResult {
   std::vector<OptimalSolution> plans;  // at spec.plan_times
   // Records the model cannot fit as they stand (PaperFitWarnings).
   std::vector<FitWarning> warnings;
+  // Each stage-2 record alone (ImpliedEnergies), in stage-2 order; empty in
+  // a lean fit.
+  std::vector<ImpliedEnergy> implied;
   const CandidateFit& winner() const { return candidates[best]; }
 };
 
@@ -179,6 +200,12 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records,
 //   record-beyond-model         a record longer than 200 m (no aerobic supply);
 //   stroke-not-freestyle        StrokeWarning (calibration/record_checks.hpp).
 std::vector<FitWarning> PaperFitWarnings(const FitResult& fit);
+// The E0 each stage-2 record implies alone, with the fit's winning structure,
+// a and b: a root of D*(t; E0) = d, which is monotone in E0, on the record's
+// own range. Where the records imply far-apart stores, the model's misfit,
+// not timing noise, is what limits E0.
+std::vector<ImpliedEnergy> ImpliedEnergies(const FitResult& fit, const SolverOptions& options = {});
+
 // Stage 1 alone: b from sprint records under full thrust.
 Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind kind,
                        bool standard_errors = true);

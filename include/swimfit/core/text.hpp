@@ -45,6 +45,11 @@ std::string WithoutBlanks(std::string_view text);
 // (up to 10 significant digits, no trailing zeros).
 std::string FormatNumber(double x);
 
+// A spread (a standard error, an interval's half-width) to two significant
+// digits, never in exponent form: 44, 4.4, 0.044, 563 (a whole number keeps
+// its digits).
+std::string FormatSpread(double x);
+
 // A race time as swimmers write it and ParseTime reads it back: 47.61,
 // 1:45.35 or 1:02:03.50 (to the hundredth); "never" when not finite.
 std::string FormatRaceTime(double seconds);
