@@ -324,12 +324,73 @@ TEST(RecordsErrors, HeaderProblems) {
   ExpectRecordsError("# c\ntime,athlete\n21.98,x\n", 2, "missing required column 'distance_m'");
   ExpectRecordsError("distance_m,athlete\n50,x\n", 1, "missing required column 'time'");
   // A file without its header: the first data row is read as one.
-  ExpectRecordsError("50,21.98\n100,48.30\n", 1, "unknown column '50'");
-  ExpectRecordsError("distance_m,time,speed\n50,21.98,2.3\n", 1, "unknown column 'speed'");
+  ExpectRecordsError("50,21.98\n100,48.30\n", 1, "is the header row missing?");
   ExpectRecordsError("distance_m,time,Time\n50,21.98,21.98\n", 1, "duplicate column 'time'");
   ExpectRecordsError("distance_m,distance_yd,time\n50,50,21.98\n", 1,
                      "both 'distance_m' and 'distance_yd'");
-  ExpectRecordsError("distance_m,,time\n50,,21.98\n", 1, "column 2 of the header has no name");
+}
+
+// What spreadsheets and their users write.
+TEST(RecordsSpreadsheet, ANameNearAKnownColumnGetsAHint) {
+  ExpectRecordsError("distance,time\n50,21.98\n", 1,
+                     "unknown column 'distance': did you mean distance_m (or distance_yd");
+  ExpectRecordsError("Distance,Time\n50,21.98\n", 1,
+                     "unknown column 'Distance': did you mean distance_m");
+  ExpectRecordsError("distance_m,time_s\n50,21.98\n", 1, "'time_s': did you mean time?");
+  ExpectRecordsError("distance_m,Time (s)\n50,21.98\n", 1, "'Time (s)': did you mean time?");
+  ExpectRecordsError("distance_m,time,athelete\n50,21.98,x\n", 1, "did you mean athlete?");
+  ExpectRecordsError("distance_m,time,name\n50,21.98,x\n", 1, "'name': did you mean athlete?");
+}
+
+TEST(RecordsSpreadsheet, OtherUnknownAndUnnamedColumnsAreIgnoredAndNamed) {
+  const RecordSet set = ParseRecords(
+      "distance_m,time,notes,,\n50,21.98,felt good,,\n100,48.30,,,\n,,,,\n,,,,\n", "mem.csv");
+  ASSERT_EQ(set.records.size(), 2u);
+  EXPECT_DOUBLE_EQ(set.records[1].time_s, 48.30);
+  const std::vector<std::string> ignored{"notes", "column 4", "column 5"};
+  EXPECT_EQ(set.ignored_columns, ignored);
+  // A row may leave out the unnamed columns at its end.
+  EXPECT_EQ(ParseRecords("distance_m,time,,\n50,21.98\n100,48.30,,\n", "mem.csv").records.size(),
+            2u);
+  // An unnamed column with a value in it is not a spreadsheet's leftover.
+  ExpectRecordsError("distance_m,,time\n50,x,21.98\n", 2,
+                     "column 2 has no name in the header (line 1) but holds 'x' here");
+}
+
+TEST(RecordsSpreadsheet, EmptyRowsAreSkippedLikeBlankLines) {
+  const RecordSet set =
+      ParseRecords(",,\ndistance_m,time\n,\n50,21.98\n , \n100,48.30\n,\n", "mem.csv");
+  ASSERT_EQ(set.records.size(), 2u);
+  EXPECT_EQ(set.records[0].line, 4);
+  EXPECT_EQ(set.records[1].line, 6);
+}
+
+TEST(RecordsSpreadsheet, SemicolonsWithDecimalCommasAreRead) {
+  const RecordSet set = ParseRecords(
+      "distance_m;time;athlete;splits\n50;21,98;\"Doe, J.\";\n100;48,30;x;23,10\n"
+      "200;1:45,35;y;\"24,5;51,0;1:18,0\"\n",
+      "mem.csv");
+  ASSERT_EQ(set.records.size(), 3u);
+  EXPECT_DOUBLE_EQ(set.records[0].time_s, 21.98);
+  EXPECT_EQ(set.records[0].athlete, "Doe, J.");
+  EXPECT_DOUBLE_EQ(set.records[1].time_s, 48.30);
+  EXPECT_EQ(set.records[1].time_text, "48,30");
+  EXPECT_DOUBLE_EQ(set.records[2].time_s, 105.35);
+  const std::vector<double> splits{24.5, 51.0, 78.0};
+  EXPECT_EQ(set.records[2].splits_s, splits);
+  // A comma file stays a comma file, though a field holds a semicolon.
+  EXPECT_EQ(
+      ParseRecords("distance_m,time,athlete\n50,21.98,\"a;b\"\n", "mem.csv").records[0].athlete,
+      "a;b");
+}
+
+TEST(RecordsSpreadsheet, ADecimalCommaInACommaFileGetsTheDecimalPoint) {
+  // Unquoted, it splits the field: the count is off, and the message says why.
+  ExpectRecordsError("distance_m,time\n50,21.98\n100,1:07,2\n", 3,
+                     "'1:07,2' looks like a decimal comma: write 1:07.2 with a decimal point");
+  // Quoted, it reaches the time.
+  ExpectRecordsError("distance_m,time\n50,21.98\n100,\"1:07,2\"\n", 3,
+                     "write 1:07.2 with a decimal point");
 }
 
 TEST(RecordsErrors, NoRecords) {

@@ -154,7 +154,7 @@ class FileSource final : public RecordSetStream::Source {
   }
 
   void MakeParser() {
-    parser_.emplace(rows_.front(), path_);
+    parser_.emplace(rows_.front(), path_, splitter_.delimiter());
     row_ = 1;  // the header is not data
   }
 

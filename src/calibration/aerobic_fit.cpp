@@ -147,6 +147,7 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
     }
   }
   AerobicFitResult out;
+  out.ignored_columns = set.ignored_columns;
   const auto [shortest, longest] = std::minmax_element(
       records.begin(), records.end(),
       [](const Record& x, const Record& y) { return x.distance_m < y.distance_m; });

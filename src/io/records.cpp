@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -84,6 +85,17 @@ void OnRowEnd(int /*terminator*/, void* data) {
   st->row_ended = true;
 }
 
+// Rows appended from `from` on whose every field is blank: a spreadsheet's
+// empty rows (",,,"), skipped like blank lines.
+void DropEmptyRows(std::vector<CsvRow>* rows, std::size_t from) {
+  const auto blank = [](const CsvRow& row) {
+    return std::all_of(row.fields.begin(), row.fields.end(),
+                       [](const std::string& f) { return TrimBlanks(f).empty(); });
+  };
+  rows->erase(std::remove_if(rows->begin() + static_cast<std::ptrdiff_t>(from), rows->end(), blank),
+              rows->end());
+}
+
 // ---------------------------------------------------------------------------
 // Columns.
 
@@ -118,6 +130,80 @@ const std::map<std::string, Column>& ColumnNames() {
       {"splits", Column::kSplits},
   };
   return names;
+}
+
+// Levenshtein distance, for the names of columns (a few bytes).
+std::size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// The known column an unknown (lower-case) header name most likely means, if
+// any: a usual synonym, a known name it begins or that begins with it
+// ("distance", "time (s)"), or one a typing slip away (one edit for names of
+// four letters or fewer, two for longer ones). Names far from all of them
+// ("notes") mean nothing to the reader.
+std::optional<std::string> NearColumn(const std::string& name) {
+  static const std::map<std::string, std::string> synonyms = {
+      {"dist", "distance_m"}, {"meters", "distance_m"}, {"metres", "distance_m"},
+      {"m", "distance_m"},    {"yards", "distance_yd"}, {"yd", "distance_yd"},
+      {"seconds", "time"},    {"secs", "time"},         {"result", "time"},
+      {"name", "athlete"},    {"swimmer", "athlete"},   {"gender", "sex"},
+      {"course", "pool"},     {"meet", "competition"},  {"event", "competition"},
+      {"split", "splits"},
+  };
+  if (const auto it = synonyms.find(name); it != synonyms.end()) return it->second;
+  const auto letter = [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9'); };
+  for (const auto& [known, column] : ColumnNames()) {
+    (void)column;
+    if (name.size() >= 3 && known.compare(0, name.size(), name) == 0) return known;
+    if (name.size() > known.size() && name.compare(0, known.size(), known) == 0 &&
+        !letter(name[known.size()])) {
+      return known;
+    }
+  }
+  std::optional<std::string> best;
+  std::size_t best_distance = name.size() <= 4 ? 2 : 3;
+  for (const auto& [known, column] : ColumnNames()) {
+    (void)column;
+    const std::size_t d = EditDistance(name, known);
+    if (d < best_distance) {
+      best_distance = d;
+      best = known;
+    }
+  }
+  return best;
+}
+
+// A number written with a decimal comma, as in files separated by
+// semicolons ("1:07,2", "48,30"), with a decimal point.
+std::string WithDecimalPoint(std::string text) {
+  std::replace(text.begin(), text.end(), ',', '.');
+  return text;
+}
+
+// In a row with more fields than the header: two neighbours that look like
+// a number split at a decimal comma ("1:07" and "2"), joined back.
+std::optional<std::string> DecimalCommaSplit(const CsvRow& row) {
+  for (std::size_t i = 0; i + 1 < row.fields.size(); ++i) {
+    const std::string_view left = TrimBlanks(row.fields[i]);
+    const std::string_view right = TrimBlanks(row.fields[i + 1]);
+    if (!left.empty() && left.back() >= '0' && left.back() <= '9' && !right.empty() &&
+        right.size() <= 2 && AllDigits(right)) {
+      return std::string(left) + "," + std::string(right);
+    }
+  }
+  return std::nullopt;
 }
 
 std::string KnownColumnList() {
@@ -219,7 +305,13 @@ double ParseTime(std::string_view text) {
     pos = colon + 1;
   }
   const auto not_a_time = [&] {
-    return std::invalid_argument("time " + quoted + " is not a time " + kTimeHint);
+    std::string hint;
+    if (s.find(',') != std::string_view::npos) {
+      std::string point(s);
+      std::replace(point.begin(), point.end(), ',', '.');
+      hint = ": write " + point + " with a decimal point";
+    }
+    return std::invalid_argument("time " + quoted + " is not a time " + kTimeHint + hint);
   };
   if (parts.size() > 3) throw not_a_time();
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
@@ -276,7 +368,24 @@ CsvRowSplitter::~CsvRowSplitter() = default;
 
 void CsvRowSplitter::Reset() {
   state_ = std::make_unique<State>();
+  csv_set_delim(&state_->parser, delimiter_);
   row_open_ = false;
+}
+
+void CsvRowSplitter::DecideDelimiter(std::string_view line) {
+  // Outside quotes: a spreadsheet saving "CSV" where the decimal separator is
+  // a comma separates fields with semicolons.
+  std::size_t commas = 0, semicolons = 0;
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') quoted = !quoted;
+    if (quoted) continue;
+    commas += c == ',';
+    semicolons += c == ';';
+  }
+  if (semicolons > 0 && commas == 0) delimiter_ = ';';
+  csv_set_delim(&state_->parser, delimiter_);
+  delimiter_decided_ = true;
 }
 
 void CsvRowSplitter::FeedLine(std::string_view phys, std::vector<CsvRow>* out) {
@@ -289,13 +398,16 @@ void CsvRowSplitter::FeedLine(std::string_view phys, std::vector<CsvRow>* out) {
   if (!row_open_) {
     const std::string_view t = TrimBlanks(phys);
     if (t.empty() || t.front() == '#') return;
+    if (!delimiter_decided_) DecideDelimiter(t);
     state_->st.current.line = line_;
   }
   CsvState& st = state_->st;
   st.out = out;
   st.row_ended = false;
+  const std::size_t before = out->size();
   const std::size_t n =
       csv_parse(&state_->parser, phys.data(), phys.size(), OnField, OnRowEnd, &st);
+  DropEmptyRows(out, before);
   if (n != phys.size()) {
     const std::string reason =
         std::string("malformed CSV: ") + csv_strerror(csv_error(&state_->parser)) +
@@ -323,7 +435,10 @@ void CsvRowSplitter::Finish(std::vector<CsvRow>* out) {
   st.out = out;
   const int open_line = st.current.line;
   st.row_ended = false;
-  if (csv_fini(&state_->parser, OnField, OnRowEnd, &st) != 0) {
+  const std::size_t before = out->size();
+  const int status = csv_fini(&state_->parser, OnField, OnRowEnd, &st);
+  DropEmptyRows(out, before);
+  if (status != 0) {
     Reset();
     throw Error(ErrorKind::kRecords, path_, open_line,
                 "malformed CSV: a quoted field in the row starting on this line is never closed");
@@ -352,20 +467,31 @@ std::string_view StripByteOrderMark(std::string_view text) {
 // ---------------------------------------------------------------------------
 // RecordRowParser
 
-RecordRowParser::RecordRowParser(const CsvRow& header, std::string path)
-    : path_(std::move(path)), header_line_(header.line), columns_(header.fields.size()) {
+RecordRowParser::RecordRowParser(const CsvRow& header, std::string path, char delimiter)
+    : path_(std::move(path)),
+      header_line_(header.line),
+      columns_(header.fields.size()),
+      decimal_comma_(delimiter == ';') {
   const auto fail = [&](const std::string& reason) {
     return Error(ErrorKind::kRecords, path_, header.line, reason);
   };
   for (std::size_t i = 0; i < header.fields.size(); ++i) {
-    const std::string name = AsciiLower(TrimBlanks(header.fields[i]));
+    const std::string typed(TrimBlanks(header.fields[i]));
+    const std::string name = AsciiLower(typed);
     if (name.empty()) {
-      throw fail("column " + std::to_string(i + 1) + " of the header has no name");
+      unnamed_.push_back(i);
+      ignored_.push_back("column " + std::to_string(i + 1));
+      continue;
     }
     const auto it = ColumnNames().find(name);
     if (it == ColumnNames().end()) {
-      throw fail("unknown column '" + std::string(TrimBlanks(header.fields[i])) +
-                 "' (known columns: " + KnownColumnList() + ")");
+      if (const auto near = NearColumn(name)) {
+        throw fail("unknown column '" + typed + "': did you mean " + *near +
+                   (*near == "distance_m" ? " (or distance_yd for yards)" : "") +
+                   "? (known columns: " + KnownColumnList() + ")");
+      }
+      ignored_.push_back(typed);
+      continue;
     }
     const int col = static_cast<int>(it->second);
     if (index_.count(col)) throw fail("duplicate column '" + name + "'");
@@ -400,11 +526,29 @@ Record RecordRowParser::Parse(const CsvRow& row) const {
   const auto fail = [&](const std::string& reason) {
     return Error(ErrorKind::kRecords, path_, row.line, reason);
   };
-  if (row.fields.size() != columns_) {
-    throw fail("row has " + std::to_string(row.fields.size()) + " fields but the header (line " +
-               std::to_string(header_line_) + ") has " + std::to_string(columns_) +
-               " columns (quote a field that contains a comma)");
+  // A spreadsheet may leave out the unnamed columns at the end of a row.
+  std::size_t needed = columns_;
+  while (needed > 0 && std::find(unnamed_.begin(), unnamed_.end(), needed - 1) != unnamed_.end()) {
+    --needed;
   }
+  if (row.fields.size() > columns_ || row.fields.size() < needed) {
+    const auto split = row.fields.size() > columns_ ? DecimalCommaSplit(row) : std::nullopt;
+    throw fail("row has " + std::to_string(row.fields.size()) + " fields but the header (line " +
+               std::to_string(header_line_) + ") has " + std::to_string(columns_) + " columns " +
+               (split ? "('" + *split + "' looks like a decimal comma: write " +
+                            WithDecimalPoint(*split) + " with a decimal point)"
+                      : std::string("(quote a field that contains a comma)")));
+  }
+  for (std::size_t i : unnamed_) {
+    if (i < row.fields.size() && !TrimBlanks(row.fields[i]).empty()) {
+      throw fail("column " + std::to_string(i + 1) + " has no name in the header (line " +
+                 std::to_string(header_line_) + ") but holds '" +
+                 std::string(TrimBlanks(row.fields[i])) + "' here: name it or empty it");
+    }
+  }
+  const auto number = [&](std::string text) {
+    return decimal_comma_ ? WithDecimalPoint(std::move(text)) : text;
+  };
   const auto field = [&](Column c) -> std::string {
     const auto it = index_.find(static_cast<int>(c));
     return it == index_.end() ? std::string() : std::string(TrimBlanks(row.fields[it->second]));
@@ -415,7 +559,7 @@ Record RecordRowParser::Parse(const CsvRow& row) const {
   Record rec;
   rec.line = row.line;
 
-  const std::string dist_text = field(dist_col);
+  const std::string dist_text = number(field(dist_col));
   if (dist_text.empty()) throw fail("distance is empty");
   if (dist_text.front() == '-') {
     throw fail("distance '" + dist_text + "' is negative: it must be positive");
@@ -437,7 +581,7 @@ Record RecordRowParser::Parse(const CsvRow& row) const {
 
   rec.time_text = field(Column::kTime);
   try {
-    rec.time_s = ParseTime(rec.time_text);
+    rec.time_s = ParseTime(number(rec.time_text));
   } catch (const std::invalid_argument& e) {
     throw fail(e.what());
   }
@@ -475,7 +619,7 @@ Record RecordRowParser::Parse(const CsvRow& row) const {
       throw fail("pool SCY is measured in yards, but the file gives distance_m");
     }
   }
-  const std::string splits = field(Column::kSplits);
+  const std::string splits = number(field(Column::kSplits));
   try {
     rec.splits_s = ParseSplits(splits, rec.time_s);
   } catch (const std::invalid_argument& e) {
@@ -535,7 +679,7 @@ RecordSet ParseRecords(std::string_view text, const std::string& path) {
   if (rows.empty()) {
     throw fail(0, "no header row: the file holds only comments and blank lines");
   }
-  const RecordRowParser parser(rows.front(), path);
+  const RecordRowParser parser(rows.front(), path, splitter.delimiter());
   std::vector<Record> records;
   records.reserve(rows.size() - 1);
   for (std::size_t r = 1; r < rows.size(); ++r) records.push_back(parser.Parse(rows[r]));
@@ -554,6 +698,7 @@ RecordSet ParseRecords(std::string_view text, const std::string& path) {
   }
   RecordSet out;
   out.path = path;
+  out.ignored_columns = parser.ignored_columns();
   out.records.reserve(records.size());
   for (std::vector<Record>& group : groups) {
     ValidateRecordGroup(&group, group.front().set, path);

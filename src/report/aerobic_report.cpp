@@ -29,6 +29,7 @@ std::string FormatAerobicReport(const AerobicFitResult& fit, const std::string& 
       "swimfit: the aerobic model (Wang & Wang 2006 with Keller's aerobic supply){} fitted to "
       "{}\n\n",
       fit.turn_gain ? ", with turns," : "", ToPrintableLine(records_path));
+  if (!fit.ignored_columns.empty()) out += IgnoredColumnsLine(fit.ignored_columns) + "\n";
   out += fmt::format("  a      = {} /m (fixed)\n", FormatNumber(m.a));
   out +=
       fmt::format("  b      = {} N/kg (maximal propulsive force; terminal speed Ve = {:.4f} m/s)\n",
@@ -119,6 +120,7 @@ std::string FormatAerobicJson(const AerobicFitResult& fit, const std::string& re
     if (fit.start) doc["model"]["start"]["time_fitted"] = fit.start_fitted;
   }
   doc["records_file"] = records_path;
+  doc["ignored_columns"] = fit.ignored_columns;
   nlohmann::json records = nlohmann::json::array();
   for (std::size_t i = 0; i < fit.records.size(); ++i) {
     const AerobicRecordFit& r = fit.records[i];

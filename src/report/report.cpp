@@ -318,6 +318,12 @@ std::vector<std::string> Stage2Notes(const FitResult& r) {
   return notes;
 }
 
+std::string IgnoredColumnsLine(const std::vector<std::string>& columns) {
+  std::string names;
+  for (const auto& c : columns) names += (names.empty() ? "'" : ", '") + ToPrintableLine(c) + "'";
+  return fmt::format("  (columns the reader ignored: {})", names);
+}
+
 std::optional<std::string> GridDisagreement(const FitResult& r) {
   if (!r.grid) return std::nullopt;
   const double gap = std::abs(r.grid->E0 - r.model.E0);
@@ -448,6 +454,9 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
   if (!spec.description.empty()) out += fmt::format(" — {}", spec.description);
   if (!spec.name.empty() || !spec.description.empty()) out += "\n";
   out += fmt::format("records: {} ({} records)\n", r.records.path, r.records.records.size());
+  if (!r.records.ignored_columns.empty()) {
+    out += IgnoredColumnsLine(r.records.ignored_columns) + "\n";
+  }
   out += fmt::format("drag a = {:g} /m{}\n\n", r.model.a,
                      spec.a_source.empty() ? "" : " (" + spec.a_source + ")");
 
@@ -563,6 +572,7 @@ std::string FormatJson(const FitResult& r, const Comparisons& c) {
   j["spec"] = {
       {"path", r.spec.path}, {"name", r.spec.name}, {"residual", ToString(r.spec.residual)}};
   j["records_file"] = r.records.path;
+  j["ignored_columns"] = r.records.ignored_columns;
   j["model"] = {{"a", r.model.a},
                 {"b", r.model.b},
                 {"Ve", r.stage1.Ve},

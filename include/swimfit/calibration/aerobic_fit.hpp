@@ -85,9 +85,10 @@ struct AerobicFitResult {
   int start_rounds = 0;
   std::vector<RaceGeometry> geometries;  // of each record, in file order
   bool sigma_fitted = false;
-  std::vector<AerobicRecordFit> records;  // in file order
-  double cost = 0.0;                      // 1/2 sum of squared residuals
-  double rms_time_error = 0.0;            // over the records
+  std::vector<AerobicRecordFit> records;     // in file order
+  std::vector<std::string> ignored_columns;  // of the record file (RecordSet)
+  double cost = 0.0;                         // 1/2 sum of squared residuals
+  double rms_time_error = 0.0;               // over the records
   int iterations = 0;
   std::string termination;  // Ceres' message
   // Standard errors of (b, E0, sigma) from sigma_r^2 (J^T J)^-1, with

@@ -28,7 +28,8 @@ struct CsvRow {
 
 // Splits physical lines into RFC 4180 rows (libcsv, strict), one row per
 // line: a quoted field still open at the end of a line is an error on that
-// line. Comment lines ('#' first non-blank) and blank lines are skipped.
+// line. Comment lines ('#' first non-blank), blank lines and rows whose every
+// field is blank (a spreadsheet's empty rows, ",,,") are skipped.
 // Lines longer than kMaxLineBytes are an error.
 class CsvRowSplitter {
  public:
@@ -49,15 +50,23 @@ class CsvRowSplitter {
   bool row_open() const { return row_open_; }
   // Physical lines fed so far.
   int line() const { return line_; }
+  // The field separator: ',' or, when the first row (the header) has
+  // semicolons and no comma outside quotes, ';' (what spreadsheets write
+  // where the decimal separator is a comma).
+  char delimiter() const { return delimiter_; }
   // Drops a partly read row and resets the parser (after an error).
   void Reset();
 
  private:
+  void DecideDelimiter(std::string_view first_row);
+
   struct State;
   std::string path_;
   std::unique_ptr<State> state_;
   bool row_open_ = false;
   int line_ = 0;
+  char delimiter_ = ',';
+  bool delimiter_decided_ = false;
 };
 
 // Splits whole physical lines off the front of `text`: the line terminator
@@ -68,8 +77,14 @@ std::string_view NextPhysicalLine(std::string_view text, std::size_t* pos);
 // Column layout from the header row, and per-row parsing against it.
 class RecordRowParser {
  public:
-  // Validates the header (unknown, duplicate or missing columns).
-  RecordRowParser(const CsvRow& header, std::string path);
+  // Validates the header: duplicate or missing columns, and a name that is
+  // near a known one ("Distance": did you mean distance_m?) are errors.
+  // Other unknown columns ("notes") and unnamed ones (a spreadsheet's empty
+  // trailing columns) are ignored: ignored_columns() names them, and an
+  // unnamed column must stay empty in every row. `delimiter` is the file's
+  // (CsvRowSplitter::delimiter()): with ';', numbers may have a decimal
+  // comma ("1:07,2").
+  RecordRowParser(const CsvRow& header, std::string path, char delimiter = ',');
 
   // One data row: field count, distance, time, speeds, pool, splits.
   Record Parse(const CsvRow& row) const;
@@ -81,13 +96,18 @@ class RecordRowParser {
   bool has_set_column() const;
   int header_line() const { return header_line_; }
   std::size_t column_count() const { return columns_; }
+  // The header's names of the columns it ignores, in file order.
+  const std::vector<std::string>& ignored_columns() const { return ignored_; }
 
  private:
   std::string path_;
   int header_line_ = 0;
   std::size_t columns_ = 0;
   std::map<int, std::size_t> index_;  // Column -> field index
+  std::vector<std::size_t> unnamed_;  // field indices of unnamed columns
+  std::vector<std::string> ignored_;
   bool yards_ = false;
+  bool decimal_comma_ = false;
 };
 
 // Sorts one record set by distance (stable) and checks that distances are

@@ -40,6 +40,9 @@ struct RecordSet {
   // one (a batch file): grouped by set in order of first appearance, each
   // group sorted by strictly increasing distance.
   std::vector<Record> records;
+  // Header columns the reader ignored (unknown names such as "notes"; an
+  // unnamed column shows as "column N"), in file order.
+  std::vector<std::string> ignored_columns;
   // The first record with this distance (to 1e-9 relative, so that converted
   // yards match), or nullptr. In a batch file, filter by `set` instead.
   const Record* Find(double distance_m) const;
