@@ -1,14 +1,17 @@
 // Record files: parsing, provenance, and every error a user can make.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
 
 #include "support.hpp"
+#include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/io/records.hpp"
+#include "swimfit/io/spec.hpp"
 
 namespace swimfit {
 namespace test_records {
@@ -352,6 +355,14 @@ TEST(RecordsSpreadsheet, OtherUnknownAndUnnamedColumnsAreIgnoredAndNamed) {
   // A row may leave out the unnamed columns at its end.
   EXPECT_EQ(ParseRecords("distance_m,time,,\n50,21.98\n100,48.30,,\n", "mem.csv").records.size(),
             2u);
+  // The fits say what was left out.
+  const FitResult fit = Calibrate(
+      DefaultSpec("mem.csv"),
+      ParseRecords("distance_m,time,notes\n50,21.98,a\n100,48.30,b\n200,1:45.35,c\n", "mem.csv"));
+  const auto w = std::find_if(fit.warnings.begin(), fit.warnings.end(),
+                              [](const FitWarning& x) { return x.code == "columns-ignored"; });
+  ASSERT_NE(w, fit.warnings.end());
+  EXPECT_NE(w->message.find("column 'notes' was not read"), std::string::npos) << w->message;
   // An unnamed column with a value in it is not a spreadsheet's leftover.
   ExpectRecordsError("distance_m,,time\n50,x,21.98\n", 2,
                      "column 2 has no name in the header (line 1) but holds 'x' here");

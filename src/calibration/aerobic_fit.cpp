@@ -256,6 +256,7 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
   }
   for (FitWarning& w : SpeedOrderWarnings(set)) out.warnings.push_back(std::move(w));
   if (auto stroke = StrokeWarning(set, options.a)) out.warnings.push_back(*stroke);
+  if (auto columns = IgnoredColumnsWarning(set)) out.warnings.push_back(*columns);
   // Where the model has not been validated: races beyond 1500 m, where a
   // constant aerobic supply is an assumption the world records do not test.
   for (const auto& f : out.records) {

@@ -617,6 +617,7 @@ std::vector<FitWarning> PaperFitWarnings(const FitResult& fit) {
   }
   for (FitWarning& w : SpeedOrderWarnings(fit.records)) out.push_back(std::move(w));
   if (auto stroke = StrokeWarning(fit.records, a)) out.push_back(*stroke);
+  if (auto columns = IgnoredColumnsWarning(fit.records)) out.push_back(*columns);
   return out;
 }
 

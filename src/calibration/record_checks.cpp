@@ -111,4 +111,19 @@ std::optional<FitWarning> StrokeWarning(const RecordSet& records, double a) {
   return std::nullopt;
 }
 
+std::optional<FitWarning> IgnoredColumnsWarning(const RecordSet& records) {
+  if (records.ignored_columns.empty()) return std::nullopt;
+  std::string names;
+  for (const auto& c : records.ignored_columns) {
+    names += (names.empty() ? "'" : ", '") + ToPrintableLine(c) + "'";
+  }
+  return FitWarning{"columns-ignored", "",
+                    fmt::format("the record file's column{} {} {} not read: the reader does not "
+                                "know {} (known columns are listed in docs/records.md)",
+                                records.ignored_columns.size() == 1 ? "" : "s", names,
+                                records.ignored_columns.size() == 1 ? "was" : "were",
+                                records.ignored_columns.size() == 1 ? "it" : "them"),
+                    0};
+}
+
 }  // namespace swimfit

@@ -29,7 +29,6 @@ std::string FormatAerobicReport(const AerobicFitResult& fit, const std::string& 
       "swimfit: the aerobic model (Wang & Wang 2006 with Keller's aerobic supply){} fitted to "
       "{}\n\n",
       fit.turn_gain ? ", with turns," : "", ToPrintableLine(records_path));
-  if (!fit.ignored_columns.empty()) out += IgnoredColumnsLine(fit.ignored_columns) + "\n";
   out += fmt::format("  a      = {} /m (fixed)\n", FormatNumber(m.a));
   out +=
       fmt::format("  b      = {} N/kg (maximal propulsive force; terminal speed Ve = {:.4f} m/s)\n",

@@ -318,12 +318,6 @@ std::vector<std::string> Stage2Notes(const FitResult& r) {
   return notes;
 }
 
-std::string IgnoredColumnsLine(const std::vector<std::string>& columns) {
-  std::string names;
-  for (const auto& c : columns) names += (names.empty() ? "'" : ", '") + ToPrintableLine(c) + "'";
-  return fmt::format("  (columns the reader ignored: {})", names);
-}
-
 std::optional<std::string> GridDisagreement(const FitResult& r) {
   if (!r.grid) return std::nullopt;
   const double gap = std::abs(r.grid->E0 - r.model.E0);
@@ -454,9 +448,7 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
   if (!spec.description.empty()) out += fmt::format(" — {}", spec.description);
   if (!spec.name.empty() || !spec.description.empty()) out += "\n";
   out += fmt::format("records: {} ({} records)\n", r.records.path, r.records.records.size());
-  if (!r.records.ignored_columns.empty()) {
-    out += IgnoredColumnsLine(r.records.ignored_columns) + "\n";
-  }
+
   out += fmt::format("drag a = {:g} /m{}\n\n", r.model.a,
                      spec.a_source.empty() ? "" : " (" + spec.a_source + ")");
 

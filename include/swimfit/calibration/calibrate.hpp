@@ -198,7 +198,8 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records,
 //   record-faster-than-shorter, record-much-slower-than-shorter
 //                               SpeedOrderWarnings (calibration/record_checks.hpp);
 //   record-beyond-model         a record longer than 200 m (no aerobic supply);
-//   stroke-not-freestyle        StrokeWarning (calibration/record_checks.hpp).
+//   stroke-not-freestyle        StrokeWarning (calibration/record_checks.hpp);
+//   columns-ignored             IgnoredColumnsWarning (the same).
 std::vector<FitWarning> PaperFitWarnings(const FitResult& fit);
 // The E0 each stage-2 record implies alone, with the fit's winning structure,
 // a and b: a root of D*(t; E0) = d, which is monotone in E0, on the record's

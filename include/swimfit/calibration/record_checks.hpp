@@ -34,6 +34,11 @@ std::vector<FitWarning> SpeedOrderWarnings(const RecordSet& records);
 // freestyle value. Nothing for freestyle or an unnamed stroke.
 std::optional<FitWarning> StrokeWarning(const RecordSet& records, double a);
 
+// columns-ignored: the record file had columns the reader does not know, or
+// unnamed ones (RecordSet::ignored_columns), so that what it left out is
+// said, not only skipped.
+std::optional<FitWarning> IgnoredColumnsWarning(const RecordSet& records);
+
 }  // namespace swimfit
 
 #endif  // SWIMFIT_CALIBRATION_RECORD_CHECKS_HPP_

@@ -56,10 +56,6 @@ Comparisons CompareWithSpec(const FitResult& result);
 // residual on the upper bound, the records whose time stops depending on E0.
 std::vector<std::string> Stage2Notes(const FitResult& result);
 
-// The report's line naming the record file's ignored columns
-// (RecordSet::ignored_columns), printable whatever the header held.
-std::string IgnoredColumnsLine(const std::vector<std::string>& columns);
-
 // When the paper's grid method lands more than one step from the continuous
 // fit: a sentence with both E0 and both costs.
 std::optional<std::string> GridDisagreement(const FitResult& result);
