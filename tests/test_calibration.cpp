@@ -281,7 +281,8 @@ TEST(CalibrationResidualKind, TimeRunsToTheUpperBound) {
 }
 
 // With time residuals the grid method evaluates the bang-bang candidates at
-// low E0, where {1,0} cannot swim 200 m in any time: MinimumTime() returns
+// low E0, where {1,0} does not swim 200 m within MinimumTime()'s horizon (its
+// glide would take e^(a d) seconds): MinimumTime() returns
 // +infinity, that grid point costs +infinity, and the fit goes on.
 TEST(CalibrationResidualKind, TimeResidualsWithTheGrid) {
   // {1,0} (which cannot reach 200 m at low E0) and {1,uc,0} are enough to

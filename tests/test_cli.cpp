@@ -69,6 +69,18 @@ TEST(CliBasics, NoSubcommandFails) {
   EXPECT_TRUE(Contains(r.err, "subcommand")) << Describe(r);
 }
 
+TEST(CliBasics, AMisspelledSubcommandIsNamedWithTheNearestOne) {
+  RunResult r = RunCli({"fitt", "fits/wang2006.toml"});
+  EXPECT_GE(r.exit_code, 100) << "a CLI11 parse error code: " << Describe(r);
+  EXPECT_TRUE(Contains(r.err, "unknown subcommand 'fitt' (did you mean fit?)")) << Describe(r);
+  EXPECT_TRUE(Contains(r.err, "the subcommands are fit, check,")) << Describe(r);
+  EXPECT_TRUE(r.out.empty()) << Describe(r);
+  r = RunCli({"-v", "plna"});
+  EXPECT_TRUE(Contains(r.err, "(did you mean plan?)")) << Describe(r);
+  r = RunCli({"xyzzy"});
+  EXPECT_TRUE(Contains(r.err, "unknown subcommand 'xyzzy'; the subcommands are")) << Describe(r);
+}
+
 // ---------------------------------------------------------------------------
 // Fits that work.
 

@@ -179,6 +179,18 @@ TEST(GlobalEnergyFit, TheLowerMinimumOnTheBoundWinsOverTheMidpointsLocalOne) {
       << notes[1];
 }
 
+// Absolute residuals do not run onto the upper bound in general: Tokyo 2020
+// men have an interior optimum, proved global.
+TEST(GlobalEnergyFit, TokyoMenWithAbsoluteResidualsHaveAnInteriorOptimum) {
+  const FitResult r = FitRecords("tokyo2020_men_freestyle_lcm.csv", ResidualKind::kAbsolute);
+  ASSERT_TRUE(r.winner().search.has_value());
+  EXPECT_TRUE(r.winner().search->certified());
+  EXPECT_FALSE(r.winner().E0.on_upper_bound);
+  EXPECT_FALSE(r.winner().E0.on_lower_bound);
+  EXPECT_NEAR(r.model.E0, 213.30, 0.005);
+  EXPECT_LT(r.model.E0, r.E0_interval.second - 1.0);
+}
+
 // The paper's fit: one minimum, proved, and the report says nothing more.
 TEST(GlobalEnergyFit, ThePapersFitIsProvedGlobalAndUnchanged) {
   const FitSpec spec = ReadSpec(kSource + "/fits/wang2006.toml");

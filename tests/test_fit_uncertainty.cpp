@@ -38,6 +38,16 @@ TEST(FormatSpread, TwoSignificantDigitsNeverAnExponent) {
   EXPECT_EQ(FormatSpread(0.0), "0");
 }
 
+TEST(EditDistance, InsertionsDeletionsSubstitutionsAndSwaps) {
+  EXPECT_EQ(EditDistance("fit", "fit"), 0u);
+  EXPECT_EQ(EditDistance("fitt", "fit"), 1u);
+  EXPECT_EQ(EditDistance("plna", "plan"), 1u);  // two neighbours swapped
+  EXPECT_EQ(EditDistance("plna", "plot"), 2u);
+  EXPECT_EQ(EditDistance("", "time"), 4u);
+  EXPECT_EQ(EditDistance("athelete", "athlete"), 1u);
+  EXPECT_EQ(EditDistance("notes", "source"), EditDistance("source", "notes"));
+}
+
 // The Sydney records contradict each other: the 100 m alone implies a small
 // store, the 200 m alone one above the whole feasible interval.
 TEST(ImpliedEnergy, EachPaperRecordAloneAndItsTimingSensitivity) {

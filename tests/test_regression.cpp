@@ -136,6 +136,27 @@ TEST_F(RegressionWang2006, RoundedBReplaysReproduceThePapersNumbers) {
   EXPECT_NE(dmax->replay.find("printed b = 1.79"), std::string::npos) << dmax->replay;
 }
 
+// What the README and the spec's notes say about the rounded b, computed:
+// the replayed upper end is 201.86 (printed 201.9), and the same b would
+// make Table 1's 50 m row 49.93 m, not the printed 50.00.
+TEST_F(RegressionWang2006, TheRoundedBsUpperEndAndSprintAreAsTheNotesSay) {
+  const FitSpec spec = ReadSpec(kSource + "/fits/wang2006.toml");
+  const FitResult fit = Calibrate(spec, ReadRecords(spec.records_path));
+  const double rounded_b = 0.32 * 2.37 * 2.37;
+  double upper = 0.0, sprint = 0.0;
+  for (const auto& [name, value] : DerivedQuantities(fit, rounded_b)) {
+    if (name == "E0_hi") upper = value;
+    if (name == "ref.D@21.98") sprint = value;
+  }
+  EXPECT_NEAR(upper, 201.86, 0.005);
+  EXPECT_NEAR(sprint, 49.93, 0.005);
+  for (const PublishedValue& p : spec.published) {
+    if (p.name == "E0_hi") {
+      EXPECT_NE(p.note.find("201.86"), std::string::npos) << p.note;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace test_regression
 }  // namespace swimfit

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,35 @@ int Run(const std::vector<swimfit::cli::Command>& commands) {
     }
   }
   return swimfit::kExitInternal;
+}
+
+// The first word that is not an option, when it names no subcommand: a
+// misspelled one ("fitt") gets its own message instead of CLI11's "A
+// subcommand is required", with the nearest name when one is a slip away.
+std::optional<std::string> UnknownSubcommand(const CLI::App& app, int argc, char** argv) {
+  std::string word;
+  for (int i = 1; i < argc; ++i) {
+    if (argv[i][0] != '-') {
+      word = argv[i];
+      break;
+    }
+  }
+  if (word.empty()) return std::nullopt;
+  std::string names, nearest;
+  std::size_t nearest_distance = 3;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    const std::string& name = sub->get_name();
+    if (name == word) return std::nullopt;
+    names += (names.empty() ? "" : ", ") + name;
+    const std::size_t d = swimfit::EditDistance(word, name);
+    if (d < nearest_distance) {
+      nearest_distance = d;
+      nearest = name;
+    }
+  }
+  return "unknown subcommand '" + swimfit::ToPrintableLine(word) + "'" +
+         (nearest.empty() ? "" : " (did you mean " + nearest + "?)") + "; the subcommands are " +
+         names;
 }
 
 }  // namespace
@@ -54,6 +84,13 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    if (app.get_subcommands().empty()) {  // none parsed
+      if (const auto unknown = UnknownSubcommand(app, argc, argv)) {
+        std::fprintf(stderr, "swimfit: %s\nRun with --help for more information.\n",
+                     unknown->c_str());
+        return e.get_exit_code();
+      }
+    }
     return app.exit(e);
   }
   if (verbose) FLAGS_minloglevel = 0;

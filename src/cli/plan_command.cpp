@@ -113,7 +113,9 @@ Command AddPlanCommand(CLI::App& app) {
                   "race distance in the pool's unit (m, or yd for --pool 25yd)");
   cmd->add_option("--pool", o->pool, "pool length: 25m, 50m (default) or 25yd");
   cmd->add_flag("--json", o->json, "print one JSON document instead of the table");
-  cmd->add_option("--csv", o->csv_path, "write the trajectory (t, D, V, u, E) to this CSV file");
+  cmd->add_option(
+      "--csv", o->csv_path,
+      "write the trajectory (t_s, distance_m, speed_mps, u, energy_jpkg) to this CSV file");
   cmd->add_option("--resolution", o->resolution, "seconds between trajectory samples (0.1)");
   cmd->add_option("--compare-splits", o->compare_path,
                   "record file with a splits column: the model's splits beside the real ones");

@@ -131,7 +131,9 @@ Command AddSimulateCommand(CLI::App& app) {
   cmd->add_option("--time", o->time_limit,
                   "report the distance reached in this time instead of the finishing time");
   cmd->add_flag("--json", o->json, "print one JSON document instead of the table");
-  cmd->add_option("--csv", o->csv_path, "write the trajectory (t, D, V, u, E) to this CSV file");
+  cmd->add_option(
+      "--csv", o->csv_path,
+      "write the trajectory (t_s, distance_m, speed_mps, u, energy_jpkg) to this CSV file");
   cmd->add_option("--resolution", o->resolution, "seconds between trajectory samples (0.1)");
   return {cmd, [o] { return RunSimulate(*o); }};
 }

@@ -374,7 +374,10 @@ double MinimumTime(const Structure& structure, const ModelParameters& p, double 
     }
     if (f_hi < 0.0) {
       // Structures that end every powered arc early (e.g. {1,0}) glide ever
-      // more slowly: some distances are out of their reach in any time.
+      // more slowly, V = V1/(1 + a V1 t): the glide's distance ln(1 + a V1 t)/a
+      // grows without bound, but so slowly (e^(a d)) that a distance past the
+      // horizon searched here, 2^60 times the first bracket, counts as out of
+      // reach.
       if (at) *at = SolveCandidate(structure, p, hi, options);
       return std::numeric_limits<double>::infinity();
     }

@@ -132,22 +132,6 @@ const std::map<std::string, Column>& ColumnNames() {
   return names;
 }
 
-// Levenshtein distance, for the names of columns (a few bytes).
-std::size_t EditDistance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
 // The known column an unknown (lower-case) header name most likely means, if
 // any: a usual synonym, a known name it begins or that begins with it
 // ("distance", "time (s)"), or one a typing slip away (one edit for names of

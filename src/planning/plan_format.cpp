@@ -242,7 +242,7 @@ std::string FormatSimulation(const SimulationResult& r, const SimulationOptions&
                                 Dist(options.distance_m, pool), pool.name);
   out += fmt::format("  strategy         {}\n", r.description);
   if (options.time_limit) {
-    out += fmt::format("  distance in {} s {:.3f} m (the optimal plan swims {:.3f} m)\n",
+    out += fmt::format("  distance in {}: {:.3f} m (the optimal plan swims {:.3f} m)\n",
                        Clock(*options.time_limit), r.distance_reached,
                        r.distance_reached + r.metres_short);
   } else {
@@ -260,7 +260,7 @@ std::string FormatSimulation(const SimulationResult& r, const SimulationOptions&
   } else {
     out += fmt::format("  energy           {:.2f} J/kg left at the end\n", r.energy_left);
   }
-  out += fmt::format("  optimal plan     {} s for {}\n", Clock(r.optimal_time),
+  out += fmt::format("  optimal plan     {} for {}\n", Clock(r.optimal_time),
                      Dist(options.distance_m, pool));
   out += fmt::format("  seconds lost     {:.3f} s against the optimal plan{}\n", r.seconds_lost,
                      options.time_limit ? " (for the distance reached)" : "");

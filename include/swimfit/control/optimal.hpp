@@ -128,8 +128,10 @@ T OptimalDistance(const CandidateSolution& solution, double a, const T& b, const
 
 // Minimum time to swim `distance` within `structure`: the tf with
 // D*(tf) = distance (D* increases with tf). `at` receives the solution there.
-// Returns +infinity when the structure cannot swim `distance` in any time
-// (a {1,0} swimmer glides ever more slowly once the energy is gone).
+// Returns +infinity when the structure does not swim `distance` within a
+// horizon 2^60 times its first bracket (a {1,0} swimmer glides ever more
+// slowly once the energy is gone: its glide covers ln(1 + a V1 t)/a, which
+// grows without bound, but a metre more takes e^a times as long).
 double MinimumTime(const Structure& structure, const ModelParameters& p, double distance,
                    const SolverOptions& options = {}, CandidateSolution* at = nullptr);
 

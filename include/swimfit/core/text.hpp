@@ -45,6 +45,12 @@ std::string WithoutBlanks(std::string_view text);
 // (up to 10 significant digits, no trailing zeros).
 std::string FormatNumber(double x);
 
+// The edit distance between two short words (column names, subcommands):
+// the fewest insertions, deletions, substitutions of bytes and swaps of two
+// neighbours that turn one into the other (optimal string alignment).
+// Quadratic: for names, not for text.
+std::size_t EditDistance(std::string_view a, std::string_view b);
+
 // A spread (a standard error, an interval's half-width) to two significant
 // digits, never in exponent form: 44, 4.4, 0.044, 563 (a whole number keeps
 // its digits).

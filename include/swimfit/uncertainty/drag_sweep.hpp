@@ -1,6 +1,6 @@
 // How the fitted b and E0* depend on the drag coefficient a, which the
-// records cannot fix (the paper takes a = 0.32 /m from passive-drag data;
-// active drag suggests about 0.47 /m).
+// records cannot fix (the paper takes a = 0.32 /m from the men's freestyle
+// active-drag data of its ref. [12], Kolmogorov & Duplishcheva 1992).
 //
 // Why both grow with a: stage 1 makes full thrust swim the sprint distance D
 // in T. With V near Ve for most of a sprint, D ~ Ve*T - ln(2)/a, so Ve =

@@ -6,8 +6,8 @@
 //    resolution: a time printed to 0.01 s is known to +-0.005 s), or, with
 //    time_sigma > 0, by a Gaussian of that standard deviation;
 //  * the drag coefficient: a*(1 + drag_rel_sigma*z), z standard normal
-//    (0.32 /m is passive drag; active-drag measurements suggest about
-//    0.47 /m, so a relative sigma of 0.2 spans both); a draw with a <= 0 is
+//    (0.32 /m comes from one active-drag data set, the paper's ref. [12],
+//    so the drag is the least certain input); a draw with a <= 0 is
 //    drawn again;
 // and reruns the whole two-stage calibration (Calibrate) on the perturbed
 // inputs with the spec's candidates and residual.
