@@ -101,8 +101,6 @@ Eigen::MatrixXd Jacobian(const std::vector<Record>& records, double a,
   return J;
 }
 
-std::string DistanceName(double d) { return fmt::format("{:g} m", d); }
-
 }  // namespace
 
 RaceGeometry RecordGeometry(const AerobicFitOptions& options, const Record& record,
@@ -211,6 +209,7 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
     f.distance_m = r.distance_m;
     f.time_s = r.time_s;
     f.line = r.line;
+    f.label = DistanceLabel(r);
     const AerobicSolution s = SolveRace(out.model, geometry, r.distance_m, r.time_s);
     f.structure = s.structure;
     f.distance_at_time = RaceDistance<double>(geometry, r.distance_m, s, out.model.a, out.model.b,
@@ -262,10 +261,10 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
   for (const auto& f : out.records) {
     if (f.distance_m > kLongestValidatedRace * (1.0 + 1e-9)) {
       out.warnings.push_back(
-          {"record-beyond-1500m", DistanceName(f.distance_m),
+          {"record-beyond-1500m", f.label,
            fmt::format("the {} record is longer than the races the model is validated on (50 to "
                        "{:g} m): its constant aerobic supply may not hold there",
-                       DistanceName(f.distance_m), kLongestValidatedRace),
+                       f.label, kLongestValidatedRace),
            f.line});
     }
   }
@@ -273,10 +272,9 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
   for (const auto& f : out.records) {
     if (std::abs(f.time_error) > 0.05) {
       out.warnings.push_back(
-          {"record-misfit", DistanceName(f.distance_m),
+          {"record-misfit", f.label,
            fmt::format("the model misses the {} record by {:+.1f} % ({:.2f} s against {:.2f} s)",
-                       DistanceName(f.distance_m), 100.0 * f.time_error, f.predicted_time,
-                       f.time_s),
+                       f.label, 100.0 * f.time_error, f.predicted_time, f.time_s),
            f.line});
     }
   }

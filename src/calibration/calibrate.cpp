@@ -593,7 +593,7 @@ std::vector<ImpliedEnergy> ImpliedEnergies(const FitResult& fit, const SolverOpt
 std::vector<FitWarning> PaperFitWarnings(const FitResult& fit) {
   std::vector<FitWarning> out;
   const double a = fit.model.a, b = fit.model.b;
-  const auto label = [](const Record& r) { return fmt::format("{:g} m", r.distance_m); };
+  const auto label = [](const Record& r) { return DistanceLabel(r); };
   for (const RecordResult& rr : fit.record_results) {
     const Record& r = rr.record;
     // Full thrust from rest is the farthest any store takes the swimmer in
@@ -601,10 +601,10 @@ std::vector<FitWarning> PaperFitWarnings(const FitResult& fit) {
     const double reach = FullThrust(a, b, 0.0, r.time_s).D;
     if (rr.stage != 1 && reach < r.distance_m * (1.0 - 1e-9)) {
       out.push_back({"record-unreachable", label(r),
-                     fmt::format("no energy store reaches {:g} m in {}: with the b of the sprint "
+                     fmt::format("no energy store reaches {} in {}: with the b of the sprint "
                                  "record, full thrust from rest covers only {:.2f} m in that "
                                  "time; check the times, or the model cannot fit this swimmer",
-                                 r.distance_m, FormatRaceTime(r.time_s), reach),
+                                 label(r), FormatRaceTime(r.time_s), reach),
                      r.line});
     }
     if (r.distance_m > kPaperLongestRace * (1.0 + 1e-12)) {

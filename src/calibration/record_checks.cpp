@@ -62,7 +62,7 @@ std::vector<FitWarning> SpeedOrderWarnings(const RecordSet& records) {
   for (std::size_t i = 0; i < records.records.size(); ++i) {
     const Record& r = records.records[i];
     const double v = r.distance_m / r.time_s;
-    const std::string label = fmt::format("{:g} m", r.distance_m);
+    const std::string label = DistanceLabel(r);
     // Records are sorted by distance: the shorter ones come first.
     const Record* next_shorter = nullptr;
     for (std::size_t j = 0; j < i; ++j) {
@@ -72,10 +72,10 @@ std::vector<FitWarning> SpeedOrderWarnings(const RecordSet& records) {
       if (v > (s.distance_m / s.time_s) * (1.0 + 1e-9)) {
         out.push_back(
             {"record-faster-than-shorter", label,
-             fmt::format("{:g} m in {} ({:.3f} m/s) is faster per metre than {:g} m "
+             fmt::format("{} in {} ({:.3f} m/s) is faster per metre than {} "
                          "in {} ({:.3f} m/s): longer races are slower; check both "
                          "times",
-                         r.distance_m, time(r), v, s.distance_m, time(s), s.distance_m / s.time_s),
+                         label, time(r), v, DistanceLabel(s), time(s), s.distance_m / s.time_s),
              r.line});
         next_shorter = nullptr;
         break;
@@ -86,10 +86,10 @@ std::vector<FitWarning> SpeedOrderWarnings(const RecordSet& records) {
       if (v < (1.0 - kSpeedDropLimit) * shorter_v) {
         out.push_back(
             {"record-much-slower-than-shorter", label,
-             fmt::format("{:g} m in {} ({:.3f} m/s) is {:.0f} % slower per metre than {:g} m in "
+             fmt::format("{} in {} ({:.3f} m/s) is {:.0f} % slower per metre than {} in "
                          "{} ({:.3f} m/s), where bests drop 3 to 12 %: check the time (m:ss.hh)",
-                         r.distance_m, time(r), v, 100.0 * (1.0 - v / shorter_v),
-                         next_shorter->distance_m, time(*next_shorter), shorter_v),
+                         label, time(r), v, 100.0 * (1.0 - v / shorter_v),
+                         DistanceLabel(*next_shorter), time(*next_shorter), shorter_v),
              r.line});
       }
     }

@@ -30,7 +30,6 @@
 namespace swimfit {
 namespace {
 
-constexpr double kMetresPerYard = 0.9144;
 constexpr double kMaxDistanceM = 10000.0;
 constexpr double kMaxSpeed = kMeanRaceSpeedRange.hi;  // m/s: faster than any human swimmer
 constexpr double kMinSpeed = kMeanRaceSpeedRange.lo;  // m/s: slower than any race
@@ -558,6 +557,7 @@ Record RecordRowParser::Parse(const CsvRow& row) const {
   if (!std::isfinite(dist)) throw fail("distance '" + dist_text + "' is not finite");
   if (dist <= 0.0) throw fail("distance '" + dist_text + "' is zero: it must be positive");
   rec.distance_m = dist * unit;
+  rec.yards = yards_;
   if (rec.distance_m > kMaxDistanceM) {
     throw fail("distance " + dist_text + " " + unit_name + " is above " +
                FormatNumber(kMaxDistanceM) + " m: not a pool race");
@@ -695,6 +695,17 @@ RecordSet ReadRecords(const std::string& path) {
   const std::string text = ReadInputFile(path, ErrorKind::kRecords);
   if (text.empty()) throw Error(ErrorKind::kRecords, path, 0, "the record file is empty");
   return ParseRecords(text, path);
+}
+
+double CourseDistance(const Record& r) {
+  // Rounded back to the file's digits: 45.72 m is 50 yd, not 49.99999999.
+  return r.yards ? std::round(r.distance_m / kMetresPerYard * 1e6) / 1e6 : r.distance_m;
+}
+
+const char* CourseUnit(const Record& r) { return r.yards ? "yd" : "m"; }
+
+std::string DistanceLabel(const Record& r) {
+  return FormatNumber(CourseDistance(r)) + " " + CourseUnit(r);
 }
 
 std::optional<double> PoolLengthMetres(std::string_view code) {

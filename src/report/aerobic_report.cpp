@@ -65,7 +65,7 @@ std::string FormatAerobicReport(const AerobicFitResult& fit, const std::string& 
   out += fmt::format("\n  {:>8}  {:>10}  {:>10}  {:>8}  {}\n", "distance", "record", "model",
                      "error", "optimal control");
   for (const auto& r : fit.records) {
-    out += fmt::format("  {:>6g} m  {:>10}  {:>10}  {:>+7.2f} %  {{{}}}\n", r.distance_m,
+    out += fmt::format("  {:>8}  {:>10}  {:>10}  {:>+7.2f} %  {{{}}}\n", r.label,
                        FormatRaceTime(r.time_s), FormatRaceTime(r.predicted_time),
                        100.0 * r.time_error, r.structure);
   }
@@ -124,6 +124,7 @@ std::string FormatAerobicJson(const AerobicFitResult& fit, const std::string& re
   for (std::size_t i = 0; i < fit.records.size(); ++i) {
     const AerobicRecordFit& r = fit.records[i];
     records.push_back({{"distance_m", r.distance_m},
+                       {"label", r.label},
                        {"time", r.time_s},
                        {"line", r.line},
                        {"predicted_time", r.predicted_time},

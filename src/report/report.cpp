@@ -93,7 +93,7 @@ void AppendImplied(std::string& out, const FitResult& r) {
                                                 rr->relative_error >= 0.0 ? "too far" : "short")
                                   : "";
     const std::string head =
-        fmt::format("  {:g} m in {}: ", e.record.distance_m, FormatRaceTime(e.record.time_s));
+        fmt::format("  {} in {}: ", DistanceLabel(e.record), FormatRaceTime(e.record.time_s));
     if (!e.E0) {
       out += head + (e.outside < 0
                          ? fmt::format("no E0 of its range ({:.2f}, {:.2f}) J/kg is low enough: "
@@ -122,10 +122,14 @@ void AppendImplied(std::string& out, const FitResult& r) {
   }
 }
 
-std::string Join(const std::vector<double>& xs, const char* unit) {
+// The records at these distances (m), as their file names them: "100 m,
+// 200 m" or "100 yd, 200 yd".
+std::string Labels(const RecordSet& records, const std::vector<double>& distances) {
   std::string s;
-  for (std::size_t i = 0; i < xs.size(); ++i)
-    s += fmt::format("{}{:g}{}", i ? ", " : "", xs[i], unit);
+  for (double d : distances) {
+    const Record* r = records.Find(d);
+    s += (s.empty() ? "" : ", ") + (r ? DistanceLabel(*r) : fmt::format("{:g} m", d));
+  }
   return s;
 }
 
@@ -154,14 +158,19 @@ void AppendPlan(std::string& out, const CandidateSolution& plan, const ModelPara
   }
 }
 
+// Distances in the records' own unit: a yard file's report reads in yards.
 void AppendRecords(std::string& out, const std::vector<RecordResult>& results) {
-  out += fmt::format("    {:>8} {:>9} {:>5} {:>11} {:>9} {:>10} {:>10}\n", "d (m)", "t (s)",
-                     "stage", "D*(t) (m)", "err (%)", "T*(d) (s)", "structure");
+  const bool yards = !results.empty() && results.front().record.yards;
+  const double unit_m = yards ? kMetresPerYard : 1.0;
+  const char* unit = yards ? "yd" : "m";
+  out += fmt::format("    {:>8} {:>9} {:>5} {:>11} {:>9} {:>10} {:>10}\n",
+                     fmt::format("d ({})", unit), "t (s)", "stage", fmt::format("D*(t) ({})", unit),
+                     "err (%)", "T*(d) (s)", "structure");
   for (const auto& rr : results) {
     out += fmt::format("    {:>8g} {:>9.2f} {:>5} {:>11.4f} {:>9.3f} {:>10.3f} {:>10}\n",
-                       rr.record.distance_m, rr.record.time_s,
-                       rr.stage == 0 ? "-" : std::to_string(rr.stage), rr.predicted_distance,
-                       100.0 * rr.relative_error, rr.predicted_time,
+                       CourseDistance(rr.record), rr.record.time_s,
+                       rr.stage == 0 ? "-" : std::to_string(rr.stage),
+                       rr.predicted_distance / unit_m, 100.0 * rr.relative_error, rr.predicted_time,
                        rr.plan ? rr.plan->effective.ToPaperString() : "");
   }
 }
@@ -226,6 +235,8 @@ nlohmann::json RecordsJson(const std::vector<RecordResult>& results) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& rr : results) {
     nlohmann::json j = {{"distance_m", rr.record.distance_m},
+                        {"distance", CourseDistance(rr.record)},
+                        {"unit", CourseUnit(rr.record)},
                         {"time", rr.record.time_s},
                         {"time_text", rr.record.time_text},
                         {"line", rr.record.line},
@@ -453,7 +464,7 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
                      spec.a_source.empty() ? "" : " (" + spec.a_source + ")");
 
   out += fmt::format("Stage 1: b from the {} record(s) under full thrust (eq. 30)\n",
-                     Join(r.stage1.distances, " m"));
+                     Labels(r.records, r.stage1.distances));
   out += fmt::format("  b  = {:.6f} N/kg  [{}]\n", r.stage1.b.value,
                      SpreadText(r.stage1.b, "N/kg", 0.0));
   out += fmt::format("  Ve = sqrt(b/a)   = {:.6f} m/s\n", r.stage1.Ve);
@@ -463,7 +474,7 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
                   r.stage1.status.iterations, r.stage1.status.final_cost);
 
   out += fmt::format("Stage 2: E0 from the {} records, {} residuals\n",
-                     Join(r.stage2_distances, " m"), ToString(spec.residual));
+                     Labels(r.records, r.stage2_distances), ToString(spec.residual));
   out += fmt::format("  feasible E0 interval: ({:.4f}, {:.4f}) J/kg\n", r.E0_interval.first,
                      r.E0_interval.second);
   out += fmt::format("  {:<18} {:>28} {:>12}  {}\n", "candidate", "E0* (J/kg)", "cost",
@@ -564,6 +575,9 @@ std::string FormatJson(const FitResult& r, const Comparisons& c) {
   j["spec"] = {
       {"path", r.spec.path}, {"name", r.spec.name}, {"residual", ToString(r.spec.residual)}};
   j["records_file"] = r.records.path;
+  // The course's unit: distances given in yards are reported in yards too
+  // (records[].distance), beside their conversion (distance_m).
+  j["unit"] = !r.records.records.empty() && r.records.records.front().yards ? "yd" : "m";
   j["ignored_columns"] = r.records.ignored_columns;
   j["model"] = {{"a", r.model.a},
                 {"b", r.model.b},

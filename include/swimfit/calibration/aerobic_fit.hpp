@@ -65,6 +65,7 @@ struct AerobicRecordFit {
   double distance_m = 0.0;
   double time_s = 0.0;
   int line = 0;                   // in the record file
+  std::string label;              // "100 m", "50 yd": DistanceLabel of the record
   std::string structure;          // of the optimum at time_s
   double distance_at_time = 0.0;  // D*(time_s) (m)
   double residual = 0.0;          // (D* - d)/d

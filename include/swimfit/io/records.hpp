@@ -32,7 +32,18 @@ struct Record {
   int line = 0;             // line of the file the record came from
   std::string athlete, stroke, sex, pool, competition, date, source, set;
   std::vector<double> splits_s;  // cumulative split times (s), may be empty
+  bool yards = false;            // the file gave distance_yd (distance_m is its conversion)
 };
+
+// The international yard (m), for distance_yd files and 25 yd pools.
+inline constexpr double kMetresPerYard = 0.9144;
+
+// A record's distance as its file gives it: in yards for a distance_yd file.
+double CourseDistance(const Record& r);
+// The record's unit, "m" or "yd".
+const char* CourseUnit(const Record& r);
+// "100 m", "50 yd": the record's distance for a message or a report.
+std::string DistanceLabel(const Record& r);
 
 struct RecordSet {
   std::string path;  // the file the records were read from

@@ -22,10 +22,9 @@
 
 #include "swimfit/control/optimal.hpp"
 #include "swimfit/control/trajectory.hpp"
+#include "swimfit/io/records.hpp"  // kMetresPerYard
 
 namespace swimfit {
-
-inline constexpr double kMetresPerYard = 0.9144;
 
 // A pool: where laps end. Splits are counted in the pool's unit (metres, or
 // yards for a 25-yard pool), so "every 50" means 50 m or 50 yd.
