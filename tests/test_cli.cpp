@@ -81,6 +81,45 @@ TEST(CliBasics, AMisspelledSubcommandIsNamedWithTheNearestOne) {
   EXPECT_TRUE(Contains(r.err, "unknown subcommand 'xyzzy'; the subcommands are")) << Describe(r);
 }
 
+// Every subcommand's --help ends with an example and what it needs, and
+// each example runs as printed (in a scratch copy of the shipped fits and
+// records, with my_swimmer.csv a real record file).
+TEST(CliHelp, EveryExampleRunsAsPrinted) {
+  TempDir dir;
+  const fs::path root = SWIMFIT_SOURCE_DIR;
+  fs::copy(root / "fits", dir.path() / "fits");
+  fs::copy(root / "records", dir.path() / "records");
+  fs::copy_file(root / "records" / "example_club_swimmer_scm.csv", dir.path() / "my_swimmer.csv");
+  const std::string cli = Quote(SWIMFIT_CLI);
+  const std::string in_dir = "cd " + Quote(dir.path().string()) + " && ";
+  ASSERT_EQ(RunShell(in_dir + "(" + cli + " fit fits/wang2006.toml --json > fit.json)").exit_code,
+            0);
+  // In this order, so that batch finds what synthesize wrote.
+  for (const char* name : {"fit", "check", "plot", "plan", "simulate", "synthesize", "batch",
+                           "predict", "verify", "splits", "report"}) {
+    const RunResult help = RunCli({name, "--help"});
+    ASSERT_EQ(help.exit_code, 0) << name;
+    const auto at = help.out.find("\nExample:\n  swimfit ");
+    ASSERT_NE(at, std::string::npos) << name << " --help has no example:\n" << help.out;
+    EXPECT_TRUE(Contains(help.out, "\nNeeds: ")) << name;
+    const auto start = at + std::string("\nExample:\n  swimfit ").size();
+    const std::string example = help.out.substr(start, help.out.find('\n', start) - start);
+    EXPECT_EQ(example.rfind(std::string(name) + " ", 0), 0u) << "the example of " << name;
+    const RunResult run = RunShell(in_dir + cli + " " + example);
+    EXPECT_EQ(run.exit_code, kExitOk) << "swimfit " << example << "\n" << Describe(run);
+  }
+  EXPECT_TRUE(fs::exists(dir.path() / "report.html"));
+  EXPECT_TRUE(fs::exists(dir.path() / "results.csv"));
+}
+
+TEST(CliHelp, TheModelOptionsSayWhatBAndE0AreInASwimmersWords) {
+  const RunResult help = RunCli({"plan", "--help"});
+  EXPECT_TRUE(Contains(help.out, "the most propulsive force the swimmer can make, per kg"))
+      << help.out;
+  EXPECT_TRUE(Contains(help.out, "her anaerobic capacity")) << help.out;
+  EXPECT_TRUE(Contains(RunCli({"fit", "--help"}).out, "relative (default, the paper's)"));
+}
+
 // ---------------------------------------------------------------------------
 // Fits that work.
 

@@ -209,7 +209,8 @@ Command AddBatchCommand(CLI::App& app) {
   cmd->add_option("--spec", o->spec_path,
                   "fit spec for the model and stage settings (its records file is not used)");
   cmd->add_option("--drag", o->drag, "drag coefficient a (1/m), default 0.32");
-  cmd->add_option("--residual", o->residual, "stage-2 residual: relative, absolute or time");
+  cmd->add_option("--residual", o->residual,
+                  "stage-2 residual: relative (default, the paper's), absolute or time");
   cmd->add_option("--candidates", o->candidates,
                   "candidate structures, e.g. \"1,uc,0;1,0\", or all (the paper's ten). Default: "
                   "1,uc,0 only, for speed (the spec's list if it has one)");

@@ -257,7 +257,8 @@ Command AddFitCommand(CLI::App& app) {
   cmd->add_option("spec", o->spec_path, "fit spec (fits/*.toml)");
   cmd->add_option("--records", o->records_path, "record file (CSV) to fit with default settings");
   cmd->add_option("--drag", o->drag, "drag coefficient a (1/m), default 0.32");
-  cmd->add_option("--residual", o->residual, "stage-2 residual: relative, absolute or time");
+  cmd->add_option("--residual", o->residual,
+                  "stage-2 residual: relative (default, the paper's), absolute or time");
   cmd->add_flag("--json", o->json, "print one JSON document instead of the report");
   cmd->add_option("--out", o->out_dir, "also write report.txt and fit.json into this directory");
   cmd->add_option("--csv", o->csv_path, "also write the records against the fit to this CSV file");

@@ -59,6 +59,44 @@ std::optional<std::string> UnknownSubcommand(const CLI::App& app, int argc, char
          names;
 }
 
+// What each subcommand's --help ends with: a line to copy, and what it needs.
+struct Usage {
+  const char* name;
+  const char* example;
+  const char* needs;
+};
+
+constexpr Usage kUsages[] = {
+    {"fit", "swimfit fit --records my_swimmer.csv",
+     "a spec (fits/*.toml) or --records; the residual is relative and a = 0.32 /m unless given"},
+    {"check", "swimfit check fits/*.toml", "one spec or more"},
+    {"plot", "swimfit plot fits/wang2006.toml --out figures", "a spec"},
+    {"plan", "swimfit plan --fit fit.json --distance 100 --pool 25m",
+     "the model (--spec, --fit, or --a --b --E0) and --distance; the pool is 50m unless given"},
+    {"simulate", "swimfit simulate --fit fit.json --distance 200 --strategy even",
+     "the model (--spec, --fit, or --a --b --E0), --distance and --strategy (or --profile); "
+     "--percent P with negative-split and positive-split"},
+    {"batch", "swimfit batch sets.csv --out results.csv", "a batch file or a directory"},
+    {"synthesize", "swimfit synthesize 1000 --out sets.csv", "the number of sets"},
+    {"predict",
+     "swimfit predict --records my_swimmer.csv --model aerobic --distances 50,100,200,400",
+     "--records or --fit (with --fit, --distance)"},
+    {"verify", "swimfit verify --spec fits/wang2006.toml --tf 48.30", "the model and --tf"},
+    {"splits", "swimfit splits --distance 200 --pool 25m --target 2:10.00 --strategy negative",
+     "--distance and --target; the strategy is even and --percent 2 unless given"},
+    {"report", "swimfit report fit.json --html report.html", "a fit (JSON) or a spec, and --html"},
+};
+
+void AddUsageFooters(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    for (const Usage& u : kUsages) {
+      if (sub->get_name() == u.name) {
+        sub->footer(std::string("\nExample:\n  ") + u.example + "\nNeeds: " + u.needs + "\n");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -81,6 +119,7 @@ int main(int argc, char** argv) {
       cli::AddPlanCommand(app),       cli::AddSimulateCommand(app), cli::AddBatchCommand(app),
       cli::AddSynthesizeCommand(app), cli::AddPredictCommand(app),  cli::AddVerifyCommand(app),
       cli::AddSplitsCommand(app),     cli::AddReportCommand(app)};
+  AddUsageFooters(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

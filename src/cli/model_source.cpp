@@ -23,8 +23,12 @@ void AddModelOptions(CLI::App* cmd, ModelSource& source) {
   cmd->add_option("--spec", source.spec_path, "fit spec (fits/*.toml): calibrate, then use it");
   cmd->add_option("--fit", source.fit_path, "the JSON `swimfit fit --json` wrote");
   cmd->add_option("--a", source.a, "drag coefficient a (1/m), with --b and --E0");
-  cmd->add_option("--b", source.b, "maximal propulsive force b (N/kg)");
-  cmd->add_option("--E0", source.E0, "anaerobic energy store E0 (J/kg)");
+  cmd->add_option("--b", source.b,
+                  "b: the most propulsive force the swimmer can make, per kg of body mass (N/kg; "
+                  "about 1.8 for an Olympic sprinter)");
+  cmd->add_option("--E0", source.E0,
+                  "E0: her anaerobic capacity, the energy she can spend beyond what breathing "
+                  "supplies, per kg (J/kg; about 176 for an Olympic sprinter)");
 }
 
 LoadedModel LoadModel(const ModelSource& s, bool aerobic) {
