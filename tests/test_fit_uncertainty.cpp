@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/core/text.hpp"
@@ -109,13 +110,22 @@ TEST(FitUncertaintyReport, TheSpreadSaysWhatItMeasuresWithItsTInterval) {
   EXPECT_TRUE(Contains(json, "\"half_width_95\"")) << json.substr(0, 400);
 }
 
-TEST(FitUncertaintyReport, TheMonteCarloSaysWhatItMeasures) {
+TEST(FitUncertaintyReport, TheMonteCarloSaysWhatItMeasuresAndShowsProgress) {
   const FitSpec spec = ReadSpec(kSource + "/fits/wang2006.toml");
   FitSpec lean = spec;
   lean.candidates = {CruiseGlide()};
   MonteCarloOptions options;
   options.samples = 8;
+  options.threads = 2;
+  std::vector<std::size_t> reported;
+  options.progress = [&](std::size_t done, std::size_t total) {
+    EXPECT_EQ(total, 8u);
+    reported.push_back(done);
+  };
   const MonteCarloResult mc = RunMonteCarlo(lean, ReadRecords(spec.records_path), options);
+  // Progress after every refit, counting up, whatever thread finished it.
+  const std::vector<std::size_t> counted{1, 2, 3, 4, 5, 6, 7, 8};
+  EXPECT_EQ(reported, counted);
   const std::string out = FormatMonteCarloReport(mc);
   EXPECT_TRUE(Contains(out, "what it measures: how far the records' timing alone moves the fit"))
       << out;

@@ -1,5 +1,6 @@
 // swimfit simulate: CVODES pacing against the closed forms and the optimal
 // plan; profiles and strategies that cannot be swum, through the real CLI.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -137,6 +138,27 @@ TEST(SimulateEven, HitsTargetTime) {
 }
 
 // Distance in a given time: all-out for tf <= Tc is the optimum {1}.
+// A 50 m negative split with the fastest pace whose energy lasts would need a
+// second half above Ve: the target is capped, and the description says so,
+// with the energy left over that the simulation also ends with.
+TEST(SimulateSplit, ACapAtTheTerminalSpeedIsReported) {
+  const SimulationResult r =
+      Simulate(kPaper, Named(StrategyKind::kNegativeSplit, {}, 5.0), Race(50.0));
+  EXPECT_NE(r.description.find("capped: the second half's target is held just under the "
+                               "terminal speed Ve = 2.3733 m/s"),
+            std::string::npos)
+      << r.description;
+  EXPECT_GT(r.energy_left, 1.0);
+  EXPECT_NE(r.description.find(fmt::format("{:.2f} J/kg are left", r.energy_left)),
+            std::string::npos)
+      << r.description << " / " << r.energy_left;
+  // Where the energy runs out first, no cap and no such words.
+  const SimulationResult longer =
+      Simulate(kPaper, Named(StrategyKind::kNegativeSplit, {}, 5.0), Race(200.0));
+  EXPECT_EQ(longer.description.find("capped"), std::string::npos) << longer.description;
+  EXPECT_NE(longer.description.find("fastest pace whose energy lasts"), std::string::npos);
+}
+
 TEST(SimulateTimeMode, AllOutBelowCriticalTime) {
   SimulationOptions o = Race(100.0);
   o.time_limit = 30.0;

@@ -146,8 +146,9 @@ TEST(MonteCarlo, DragUncertaintyPropagates) {
   // is close to a's, and far more than timing noise gives (5e-4).
   EXPECT_GT(mc.b.std / mc.b.mean, 0.05);
   EXPECT_LT(mc.b.std / mc.b.mean, 0.1);
-  EXPECT_THROW(RunMonteCarlo(CruiseGlideSpec(), records, MonteCarloOptions{0}),
-               std::invalid_argument);
+  MonteCarloOptions none;
+  none.samples = 0;
+  EXPECT_THROW(RunMonteCarlo(CruiseGlideSpec(), records, none), std::invalid_argument);
 }
 
 TEST(DragSweep, BAndE0GrowWithDrag) {

@@ -1,8 +1,11 @@
 #include "uncertainty_options.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -68,6 +71,17 @@ std::optional<MonteCarloOptions> MonteCarloFromCli(const UncertaintyCliOptions& 
   mc.time_sigma = o.time_sigma.value_or(0.0);
   mc.drag_rel_sigma = o.drag_rel_sigma;
   mc.threads = 0;
+  // On a terminal, a progress line on stderr (a thousand refits over all ten
+  // candidates take a minute); redirected, nothing.
+  if (isatty(STDERR_FILENO)) {
+    mc.progress = [](std::size_t done, std::size_t total) {
+      if (done == total || done % std::max<std::size_t>(1, total / 100) == 0) {
+        std::fprintf(stderr, "\rMonte Carlo: %zu of %zu refits%s", done, total,
+                     done == total ? "\n" : "");
+        std::fflush(stderr);
+      }
+    };
+  }
   return mc;
 }
 

@@ -330,12 +330,22 @@ StrategyLaw ShapedLaw(const ModelParameters& p, const Strategy& strategy, double
     auto g = [&](double V) {
       return SwimSpeedTargets(p, ShapeTargets(V, ratio, D), D).energy - p.E0;
     };
-    if (g(hi) <= 0.0) {
-      V1 = hi;  // the energy lasts even at full thrust: a sprint
+    const double spare = -g(hi);
+    if (spare >= 0.0) {
+      // The energy lasts even with the faster half at the terminal speed: a
+      // sprint. No target can go above Ve, so the store is not used up.
+      V1 = hi;
+      aim = fmt::format(
+          "capped: the {} target is held just under the terminal speed Ve = {:.4f} m/s, the "
+          "fastest any target can be, and {:.2f} J/kg are left at the finish",
+          ratio > 1.0   ? "second half's"
+          : ratio < 1.0 ? "first half's"
+                        : "pace's",
+          Ve, spare);
     } else {
       V1 = SolveSpeed(g, 1e-6 * hi, hi);
+      aim = "fastest pace whose energy lasts to the finish";
     }
-    aim = "fastest pace whose energy lasts to the finish";
   }
   StrategyLaw out;
   out.law.speed_targets = ShapeTargets(V1, ratio, D);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <random>
@@ -86,6 +87,8 @@ MonteCarloResult RunMonteCarlo(const FitSpec& spec, const RecordSet& records,
   }
 
   std::vector<Sample> samples(n);
+  std::mutex progress_mutex;
+  std::size_t done = 0;
   ParallelFor(n, o.threads, [&](std::size_t s) {
     Sample& out = samples[s];
     try {
@@ -97,6 +100,10 @@ MonteCarloResult RunMonteCarlo(const FitSpec& spec, const RecordSet& records,
       out.ok = true;
     } catch (const std::exception& e) {
       out.failure = e.what();
+    }
+    if (o.progress) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      o.progress(++done, n);
     }
   });
 

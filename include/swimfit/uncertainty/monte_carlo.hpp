@@ -21,6 +21,7 @@
 #define SWIMFIT_UNCERTAINTY_MONTE_CARLO_HPP_
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -39,6 +40,10 @@ struct MonteCarloOptions {
   double time_sigma = 0.0;         // s, Gaussian when > 0
   double drag_rel_sigma = 0.0;     // relative standard deviation of a
   int threads = 1;                 // 0: all cores
+  // Called after each sample with the samples done so far and the total,
+  // from the worker threads but never two calls at once (for a progress
+  // bar; nothing by default).
+  std::function<void(std::size_t done, std::size_t total)> progress;
 };
 
 // Summary of one quantity over the samples that fitted.
