@@ -427,6 +427,54 @@ TEST(PlotCli, PlotWritesEveryFigure) {
   }
 }
 
+// The figures of a fit show the swimmer's own races: for the paper's spec
+// the paper's (48.30 s, 100 m in a 50 m pool, Figure 1 on 44 to 105 s); for
+// a club swimmer in a 25 m pool her 100 m, in her pool, where her plan is
+// {1,uc,0} and the title says so.
+TEST(OwnRaceFigures, ThePapersForThePaperAndHerOwnForAClubSwimmer) {
+  const FitSpec paper_spec = ReadSpec(kSource + "/fits/wang2006.toml");
+  const FitResult paper = Calibrate(paper_spec, ReadRecords(paper_spec.records_path));
+  const FigureOptions p = FigureOptionsFor(paper);
+  EXPECT_DOUBLE_EQ(p.profile_tf, 48.30);
+  EXPECT_DOUBLE_EQ(p.race_distance_m, 100.0);
+  EXPECT_DOUBLE_EQ(p.pool.length_m, 50.0);
+  EXPECT_DOUBLE_EQ(p.switch_tf_lo, 44.0);
+  EXPECT_DOUBLE_EQ(p.switch_tf_hi, 105.0);
+
+  const std::string club_path = kSource + "/records/example_club_swimmer_scm.csv";
+  const FitResult club = Calibrate(DefaultSpec(club_path), ReadRecords(club_path));
+  FigureOptions c = FigureOptionsFor(club);
+  EXPECT_DOUBLE_EQ(c.profile_tf, 65.40);  // her 100 m, 1:05.40
+  EXPECT_DOUBLE_EQ(c.race_distance_m, 100.0);
+  EXPECT_DOUBLE_EQ(c.pool.length_m, 25.0);
+  EXPECT_DOUBLE_EQ(c.switch_tf_lo, std::round(0.91 * 65.40));
+  EXPECT_DOUBLE_EQ(c.switch_tf_hi, std::round(142.90));
+  c.switch_tf_step = 1.0;
+  for (const Figure& f : FitFigures(club, c)) {
+    if (f.name != "fig2_force") continue;
+    EXPECT_NE(f.body.find("t_f = 65.40 s, \\{1,uc,0\\}"), std::string::npos) << f.body;
+  }
+  // At the paper's 48.30 s she could only swim full thrust: the flat {1}.
+  FigureOptions at_paper = c;
+  at_paper.profile_tf = 48.30;
+  for (const Figure& f : FitFigures(club, at_paper)) {
+    if (f.name != "fig2_force") continue;
+    EXPECT_NE(f.body.find("t_f = 48.30 s, \\{1\\}"), std::string::npos) << f.body;
+  }
+}
+
+TEST(PlotCli, PlotTakesARecordFile) {
+  TempDir dir;
+  const RunResult r = RunCliLine("plot --records records/example_club_swimmer_scm.csv --out '" +
+                                 (dir.path() / "figs").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ExpectRendered(dir.path() / "figs", "fig2_force");
+  const RunResult neither = RunCliLine("plot --out '" + (dir.path() / "x").string() + "'");
+  EXPECT_NE(neither.exit_code, 0);
+  EXPECT_TRUE(Contains(neither.err, "give a spec (fits/*.toml) or --records FILE.csv"))
+      << neither.err;
+}
+
 TEST(PlotCli, OutputDirectoryThatIsAFileExitsWithOutputError) {
   TempDir dir;
   const fs::path file = dir.path() / "not_a_dir";

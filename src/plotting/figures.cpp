@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "swimfit/core/text.hpp"
+
 namespace swimfit {
 namespace {
 
@@ -390,10 +392,10 @@ Figure ProfileFigure(const FitResult& fit, const FigureOptions& options, bool fo
   std::string body = kStyle;
   body += fmt::format(
       "set title {} font \",14\"\n",
-      GnuplotString(Title(fmt::format("Optimal {} at t_f = {:.2f} s (after Wang \\& Wang 2006, "
-                                      "Fig. {})",
+      GnuplotString(Title(fmt::format("Optimal {} at t_f = {:.2f} s, {} (after Wang \\& Wang "
+                                      "2006, Fig. {})",
                                       force ? "force u*(t)" : "speed V*(t)", options.profile_tf,
-                                      force ? 2 : 3),
+                                      Paper(s.effective), force ? 2 : 3),
                           FitLabel(fit)) +
                     "\n" + ModelLine(fit)));
   body += fmt::format("set xrange [0:{:.12g}]\n", options.profile_tf);
@@ -654,6 +656,31 @@ std::vector<Figure> RaceFigures(const ModelParameters& p, const std::string& lab
   out.push_back(PlanFigure(plan, label, options.samples_per_second));
   out.push_back(PacingFigure(plan, simulated, label, options.samples_per_second));
   return out;
+}
+
+FigureOptions FigureOptionsFor(const FitResult& fit) {
+  FigureOptions o;
+  const Record* shortest = nullptr;
+  double longest_time = 0.0;
+  for (const RecordResult& rr : fit.record_results) {
+    longest_time = std::max(longest_time, rr.record.time_s);
+    if (rr.stage == 2 && (!shortest || rr.record.distance_m < shortest->distance_m)) {
+      shortest = &rr.record;
+    }
+  }
+  if (!shortest) return o;
+  o.profile_tf = fit.spec.plan_times.empty() ? shortest->time_s : fit.spec.plan_times.front();
+  const Record* race = shortest;
+  for (const RecordResult& rr : fit.record_results) {
+    if (std::abs(rr.record.time_s - o.profile_tf) < 5e-3) race = &rr.record;
+  }
+  o.race_distance_m = race->distance_m;
+  const std::string code = AsciiUpper(TrimBlanks(race->pool));
+  if (code == "SCM") o.pool = *ParsePool("25m");
+  if (code == "SCY") o.pool = *ParsePool("25yd");
+  o.switch_tf_lo = std::round(0.91 * shortest->time_s);
+  o.switch_tf_hi = std::max(std::round(longest_time), o.switch_tf_lo + 1.0);
+  return o;
 }
 
 std::vector<Figure> FitFigures(const FitResult& fit, const FigureOptions& options) {

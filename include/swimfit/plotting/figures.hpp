@@ -123,6 +123,15 @@ std::vector<Figure> RaceFigures(const ModelParameters& p, const std::string& lab
 // All six figures of a fit.
 std::vector<Figure> FitFigures(const FitResult& fit, const FigureOptions& options = {});
 
+// The figure options of the swimmer's own race, from her fit: Figures 2 and
+// 3 at the spec's first plan time, or else at the shortest stage-2 record's
+// time; the plan and pacing figures for the record swum in that time (or
+// the shortest stage-2 record), in its pool (50m when the file names none);
+// Figure 1 from 0.91 of the shortest stage-2 record's time to the longest
+// record's, rounded to whole seconds. For the paper's spec these are the
+// paper's: 48.30 s, 100 m in a 50 m pool, 44 to 105 s.
+FigureOptions FigureOptionsFor(const FitResult& fit);
+
 }  // namespace swimfit
 
 #endif  // SWIMFIT_PLOTTING_FIGURES_HPP_
