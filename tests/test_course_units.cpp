@@ -21,6 +21,14 @@ bool Contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
+// The paper's fit with its winning structure only: the units do not depend
+// on the candidates, and one is a tenth of the cost.
+FitSpec OneCandidateSpec(const std::string& path) {
+  FitSpec spec = DefaultSpec(path);
+  spec.candidates = {CruiseGlide()};
+  return spec;
+}
+
 // A short-course-yards swimmer: 50/100/200 yd.
 const char* kYards = "distance_yd,time,pool\n50,19.50,SCY\n100,42.50,SCY\n200,1:33.00,SCY\n";
 
@@ -38,7 +46,7 @@ TEST(CourseUnits, ARecordKnowsItsUnit) {
 
 TEST(CourseUnits, ThePaperFitOfAYardFileReadsInYards) {
   const RecordSet set = ParseRecords(kYards, "scy.csv");
-  const FitResult fit = Calibrate(DefaultSpec("scy.csv"), set);
+  const FitResult fit = Calibrate(OneCandidateSpec("scy.csv"), set);
   const std::string report = FormatReport(fit, CompareWithSpec(fit));
   EXPECT_TRUE(Contains(report, "Stage 1: b from the 50 yd record(s)")) << report;
   EXPECT_FALSE(Contains(report, "45.72")) << report;
@@ -61,7 +69,7 @@ TEST(CourseUnits, WarningsNameTheRecordInItsUnit) {
   // 200 yd faster per length than 100 yd.
   const RecordSet set = ParseRecords(
       "distance_yd,time,pool\n50,19.50,SCY\n100,42.50,SCY\n200,1:24.00,SCY\n", "scy.csv");
-  const FitResult fit = Calibrate(DefaultSpec("scy.csv"), set);
+  const FitResult fit = Calibrate(OneCandidateSpec("scy.csv"), set);
   bool found = false;
   for (const FitWarning& w : fit.warnings) {
     if (w.code != "record-faster-than-shorter") continue;

@@ -77,6 +77,7 @@ TEST(ImpliedEnergy, EachPaperRecordAloneAndItsTimingSensitivity) {
 
 TEST(ImpliedEnergy, ARecordNoStoreReachesIsOutsideAbove) {
   FitSpec spec = DefaultSpec("mem.csv");
+  spec.candidates = {CruiseGlide()};
   // Full thrust with the b of 21.98 s covers only 92.77 m in 40 s.
   const FitResult r = Calibrate(
       spec, ParseRecords("distance_m,time\n50,21.98\n100,40.00\n200,1:45.35\n", "mem.csv"));

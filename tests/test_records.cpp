@@ -356,8 +356,10 @@ TEST(RecordsSpreadsheet, OtherUnknownAndUnnamedColumnsAreIgnoredAndNamed) {
   EXPECT_EQ(ParseRecords("distance_m,time,,\n50,21.98\n100,48.30,,\n", "mem.csv").records.size(),
             2u);
   // The fits say what was left out.
+  FitSpec one_candidate = DefaultSpec("mem.csv");
+  one_candidate.candidates = {CruiseGlide()};
   const FitResult fit = Calibrate(
-      DefaultSpec("mem.csv"),
+      one_candidate,
       ParseRecords("distance_m,time,notes\n50,21.98,a\n100,48.30,b\n200,1:45.35,c\n", "mem.csv"));
   const auto w = std::find_if(fit.warnings.begin(), fit.warnings.end(),
                               [](const FitWarning& x) { return x.code == "columns-ignored"; });
