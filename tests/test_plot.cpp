@@ -471,8 +471,42 @@ TEST(PlotCli, PlotTakesARecordFile) {
   ExpectRendered(dir.path() / "figs", "fig2_force");
   const RunResult neither = RunCliLine("plot --out '" + (dir.path() / "x").string() + "'");
   EXPECT_NE(neither.exit_code, 0);
-  EXPECT_TRUE(Contains(neither.err, "give a spec (fits/*.toml) or --records FILE.csv"))
+  EXPECT_TRUE(
+      Contains(neither.err, "give one of a spec (fits/*.toml), --records FILE.csv or --fit"))
       << neither.err;
+}
+
+// plot --fit fits the JSON's records again (with its residual) and draws the
+// figures; a JSON whose numbers the refit does not give is refused, and so is
+// a fit of the aerobic model.
+TEST(PlotFromFit, AFitFileIsFittedAgainAndChecked) {
+  TempDir dir;
+  const std::string records = "records/rio2016_men_freestyle_lcm.csv";
+  const RunResult json = RunCli({"fit", "--records", records, "--residual", "absolute", "--json"});
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const std::string fit = dir.Write("rio.json", json.out);
+  const RunResult r = RunCli({"plot", "--fit", fit, "--out", (dir.path() / "figs").string()});
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  ExpectRendered(dir.path() / "figs", "fig2_force");
+  // 47.58 s: Rio's 100 m, the shortest stage-2 record.
+  EXPECT_TRUE(Contains(r.out, "at tf = 47.58 s")) << r.out;
+
+  std::string tampered = json.out;
+  const auto at = tampered.find("\"b\": 1.9");
+  ASSERT_NE(at, std::string::npos);
+  tampered.replace(at, 9, "\"b\": 1.8");
+  const std::string bad = dir.Write("tampered.json", tampered);
+  const RunResult refused = RunCli({"plot", "--fit", bad, "--out", (dir.path() / "x").string()});
+  EXPECT_EQ(refused.exit_code, kExitBadSpec) << Describe(refused);
+  EXPECT_TRUE(Contains(refused.err, "its inputs changed since")) << refused.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "x"));
+
+  const RunResult aerobic = RunCli({"fit", "--records", records, "--model", "aerobic", "--json"});
+  ASSERT_EQ(aerobic.exit_code, 0) << aerobic.err;
+  const RunResult no = RunCli({"plot", "--fit", dir.Write("aerobic.json", aerobic.out), "--out",
+                               (dir.path() / "y").string()});
+  EXPECT_EQ(no.exit_code, kExitBadSpec) << Describe(no);
+  EXPECT_TRUE(Contains(no.err, "a fit of the aerobic model")) << no.err;
 }
 
 TEST(PlotCli, OutputDirectoryThatIsAFileExitsWithOutputError) {

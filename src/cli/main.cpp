@@ -71,7 +71,7 @@ constexpr Usage kUsages[] = {
      "a spec (fits/*.toml) or --records; the residual is relative and a = 0.32 /m unless given"},
     {"check", "swimfit check fits/*.toml", "one spec or more"},
     {"plot", "swimfit plot fits/wang2006.toml --out figures",
-     "a spec or --records, and --out; the figures show the swimmer's own races"},
+     "a spec, --records or --fit, and --out; the figures show the swimmer's own races"},
     {"plan", "swimfit plan --fit fit.json --distance 100 --pool 25m",
      "the model (--spec, --fit, or --a --b --E0) and --distance; the pool is 50m unless given"},
     {"simulate", "swimfit simulate --fit fit.json --distance 200 --strategy even",

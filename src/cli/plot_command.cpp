@@ -15,6 +15,7 @@
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/output.hpp"
+#include "swimfit/io/fit_json.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"
 #include "swimfit/planning/plan.hpp"
@@ -27,6 +28,7 @@ namespace {
 struct PlotOptions {
   std::string spec_path;
   std::string records_path;
+  std::string fit_path;
   std::string out_dir;
   // Absent: the swimmer's own race (FigureOptionsFor).
   std::optional<double> distance;
@@ -37,8 +39,9 @@ struct PlotOptions {
 
 // Checks the options before the fit; applies them over the fit's own.
 void CheckPlotOptions(const PlotOptions& o) {
-  if (o.spec_path.empty() == o.records_path.empty()) {
-    throw Error(ErrorKind::kUsage, "", 0, "give a spec (fits/*.toml) or --records FILE.csv");
+  if (!o.spec_path.empty() + !o.records_path.empty() + !o.fit_path.empty() != 1) {
+    throw Error(ErrorKind::kUsage, "", 0,
+                "give one of a spec (fits/*.toml), --records FILE.csv or --fit FIT.json");
   }
   if (o.pool) PoolOption(*o.pool);
   if (o.distance && (!(*o.distance > 0.0) || !std::isfinite(*o.distance))) {
@@ -66,10 +69,42 @@ void PrintWritten(const std::vector<Figure>& figures, const std::string& dir) {
   }
 }
 
+// The fit a fit JSON describes, fitted again from its spec (or its record
+// file and residual): the figures need the whole fit, the JSON holds its
+// numbers. A refit that does not give the JSON's b and E0 means its inputs
+// changed since, and is refused.
+FitResult RefitFromJson(const std::string& fit_path) {
+  const FitSource source = ReadFitSource(fit_path);
+  if (source.fit.aerobic) {
+    throw Error(ErrorKind::kSpec, fit_path, 0,
+                "plot draws the figures of the paper's model; this is a fit of the aerobic model");
+  }
+  FitSpec spec =
+      source.spec_path.empty() ? DefaultSpec(source.records_path) : ReadSpec(source.spec_path);
+  if (source.spec_path.empty() && !source.residual.empty()) {
+    if (const auto kind = ParseResidualKind(source.residual)) spec.residual = *kind;
+  }
+  FitResult fit = Calibrate(spec, ReadRecords(spec.records_path));
+  const auto same = [](double x, double y) { return std::abs(x - y) <= 1e-9 * std::abs(y); };
+  if (!same(fit.model.b, source.fit.model.b) || !same(fit.model.E0, source.fit.model.E0) ||
+      !same(fit.model.a, source.fit.model.a)) {
+    throw Error(ErrorKind::kSpec, fit_path, 0,
+                fmt::format("fitting {} again gives b = {:.6f} N/kg and E0 = {:.4f} J/kg, not the "
+                            "file's {:.6f} and {:.4f}: its inputs changed since; run swimfit fit "
+                            "again",
+                            spec.records_path, fit.model.b, fit.model.E0, source.fit.model.b,
+                            source.fit.model.E0));
+  }
+  return fit;
+}
+
 int RunPlot(const PlotOptions& o) {
   CheckPlotOptions(o);  // bad options fail before the fit
-  const FitSpec spec = o.spec_path.empty() ? DefaultSpec(o.records_path) : ReadSpec(o.spec_path);
-  const FitResult result = Calibrate(spec, ReadRecords(spec.records_path));
+  const FitResult result = [&] {
+    if (!o.fit_path.empty()) return RefitFromJson(o.fit_path);
+    const FitSpec spec = o.spec_path.empty() ? DefaultSpec(o.records_path) : ReadSpec(o.spec_path);
+    return Calibrate(spec, ReadRecords(spec.records_path));
+  }();
   const std::vector<Figure> figures = FitFigures(result, ToFigureOptions(o, result));
   OutputSet outputs;
   StageFigures(figures, o.out_dir, outputs);
@@ -99,6 +134,9 @@ Command AddPlotCommand(CLI::App& app) {
   cmd->add_option("spec", o->spec_path, "fit spec (fits/*.toml)");
   cmd->add_option("--records", o->records_path,
                   "record file (CSV) to fit with default settings, instead of a spec");
+  cmd->add_option("--fit", o->fit_path,
+                  "a fit file (`swimfit fit --json`): fitted again from its spec or records, "
+                  "which must give the same b and E0");
   cmd->add_option("--out", o->out_dir, "directory for the figures (created if missing)")
       ->required();
   cmd->add_option("--distance", o->distance,

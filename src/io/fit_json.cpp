@@ -108,4 +108,26 @@ nlohmann::json RaceStartJson(const std::optional<RaceStart>& start) {
   return {{"distance_m", start->distance}, {"time", start->time}, {"speed", start->speed}};
 }
 
+FitSource ReadFitSource(const std::string& path) {
+  const std::string text = ReadInputFile(path, ErrorKind::kSpec);
+  FitSource out;
+  out.fit = ParseFitModelWithSupply(text, path);  // every check of the model
+  const nlohmann::json doc = nlohmann::json::parse(text.begin(), text.end());
+  const auto string_at = [&](const nlohmann::json& object, const char* key) {
+    const auto it = object.is_object() ? object.find(key) : object.end();
+    return it != object.end() && it->is_string() ? it->get<std::string>() : std::string();
+  };
+  out.records_path = string_at(doc, "records_file");
+  if (out.records_path.empty()) {
+    throw Error(ErrorKind::kSpec, path, 0,
+                "no records_file: a fit JSON written by swimfit fit --json names its records");
+  }
+  const auto spec = doc.find("spec");
+  if (spec != doc.end()) {
+    out.spec_path = string_at(*spec, "path");
+    out.residual = string_at(*spec, "residual");
+  }
+  return out;
+}
+
 }  // namespace swimfit

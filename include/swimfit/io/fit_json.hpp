@@ -39,6 +39,18 @@ struct FitModel {
 FitModel ParseFitModelWithSupply(std::string_view text, const std::string& path);
 FitModel ReadFitModelWithSupply(const std::string& path);
 
+// Where a fit came from, to fit it again: its spec (spec.path, empty for
+// `fit --records`), its record file (records_file) and residual
+// (spec.residual), with the model it gave. Throws Error(kSpec, path, ...) as
+// ParseFitModelWithSupply does, and when records_file is missing.
+struct FitSource {
+  FitModel fit;
+  std::string spec_path;
+  std::string records_path;
+  std::string residual;  // "relative", "absolute" or "time"; empty if not given
+};
+FitSource ReadFitSource(const std::string& path);
+
 // model.start as the fit JSON writes it: {distance_m, time, speed}, or null.
 nlohmann::json RaceStartJson(const std::optional<RaceStart>& start);
 
