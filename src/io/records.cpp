@@ -146,12 +146,12 @@ std::optional<std::string> NearColumn(const std::string& name) {
       {"split", "splits"},
   };
   if (const auto it = synonyms.find(name); it != synonyms.end()) return it->second;
-  const auto letter = [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9'); };
+  const auto word_char = [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9'); };
   for (const auto& [known, column] : ColumnNames()) {
     (void)column;
     if (name.size() >= 3 && known.compare(0, name.size(), name) == 0) return known;
     if (name.size() > known.size() && name.compare(0, known.size(), known) == 0 &&
-        !letter(name[known.size()])) {
+        !word_char(name[known.size()])) {
       return known;
     }
   }

@@ -8,8 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "swimfit/core/text.hpp"
-
 namespace swimfit {
 namespace {
 
@@ -675,9 +673,7 @@ FigureOptions FigureOptionsFor(const FitResult& fit) {
     if (std::abs(rr.record.time_s - o.profile_tf) < 5e-3) race = &rr.record;
   }
   o.race_distance_m = race->distance_m;
-  const std::string code = AsciiUpper(TrimBlanks(race->pool));
-  if (code == "SCM") o.pool = *ParsePool("25m");
-  if (code == "SCY") o.pool = *ParsePool("25yd");
+  if (const std::optional<Pool> pool = ParsePool(race->pool)) o.pool = *pool;  // LCM, SCM, SCY
   o.switch_tf_lo = std::round(0.91 * shortest->time_s);
   o.switch_tf_hi = std::max(std::round(longest_time), o.switch_tf_lo + 1.0);
   return o;
