@@ -285,6 +285,37 @@ TEST(AerobicOptimal, MinimumTimeInvertsTheDistance) {
   EXPECT_LT(T, AerobicMinimumTime(p, 400.0));
 }
 
+// The local solve that the minimum time's Newton steps use: from the optimum
+// at a nearby tf it finds SolveAerobic's optimum, from rest and from a start
+// faster than the cruise (the opening glide). It is local: D over the first
+// arc can have a second maximum at the end of the family (full thrust until
+// the store is empty), and from there it stays on it, metres short, which is
+// why the minimum time confirms its root with SolveAerobic.
+TEST(AerobicOptimal, RefineFollowsTheOptimumAndIsOnlyLocal) {
+  const AerobicParameters p{0.32, 1.9, 90.0, 1.4};
+  for (double V0 : {0.0, 2.0}) {
+    for (double tf : {30.0, 60.0, 120.0, 240.0, 500.0, 900.0}) {
+      const AerobicSolution near = SolveAerobic(p, tf, V0);
+      for (double scale : {0.99, 1.01, 1.1}) {
+        const AerobicSolution global = SolveAerobic(p, tf * scale, V0);
+        const AerobicSolution local = RefineAerobic(p, tf * scale, V0, near);
+        EXPECT_NEAR(local.distance, global.distance, 1e-12 * global.distance)
+            << tf << " s x " << scale << " from " << V0 << " m/s";
+        EXPECT_EQ(local.structure, global.structure) << tf << " s x " << scale;
+      }
+    }
+  }
+  // The women's world-record fit, at the full-thrust time of 400 m.
+  const AerobicParameters women{0.32, 1.5622, 55.0, 1.3424};
+  const double tf = FullThrustDurationToDistance(women.a, women.b, 0.0, 400.0);
+  AerobicSolution from_end;
+  from_end.first_arc = std::numeric_limits<double>::infinity();
+  const AerobicSolution global = SolveAerobic(women, tf);
+  const AerobicSolution local = RefineAerobic(women, tf, 0.0, from_end);
+  EXPECT_LT(local.distance, global.distance - 1.0);
+  EXPECT_GT(local.first_arc, 10.0 * global.first_arc);
+}
+
 // The minimum time's Newton steps use dD*/dtf = V(tf), the Hamiltonian at
 // the free end: against central differences of D*, for every structure
 // (full thrust, the thin {1,B} band, {1,uc,B}) and from a moving start.

@@ -17,6 +17,9 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // A cruise force this close to 1 is full thrust.
 constexpr double kFullThrustForce = 1e-9;
+// Two optima of one race whose distances differ by less than this (relative)
+// are the same optimum, reached by different root searches.
+constexpr double kSameOptimum = 1e-12;
 
 // Roots to the last bits: toms748 on a bracket where f changes sign.
 template <typename F>
@@ -106,59 +109,71 @@ double AerobicCriticalTime(const AerobicParameters& p, double V0) {
   return Root([&](double t) { return StoreAfterFullThrust(p, t, V0); }, lo, hi);
 }
 
-AerobicSolution SolveAerobic(const AerobicParameters& p, double tf, double V0) {
+namespace {
+
+void RequireValid(const AerobicParameters& p, double tf, double V0) {
   if (!(p.a > 0.0) || !(p.b > 0.0) || !(p.E0 >= 0.0) || !(p.sigma >= 0.0) || !(tf > 0.0) ||
       !(V0 >= 0.0) || !std::isfinite(p.a + p.b + p.E0 + p.sigma + tf + V0) ||
       !(V0 < TerminalSpeed(p.a, p.b))) {
     throw std::invalid_argument(
         "aerobic optimum: needs a > 0, b > 0, E0 >= 0, sigma >= 0, tf > 0, 0 <= V0 < Ve");
   }
+}
+
+// Where the first arc's signed duration s of {1,uc,B} may lie at tf: from
+// s_min, the shortest first arc whose cruise still exhausts the store by tf
+// (the longest glide that does, before a start speed above Vs), to Tc. No
+// family (`exists` false) when the store lasts the race (tf <= Tc: {1}) or
+// runs out before full thrust reaches Vs (s = Tc alone: {1,B}).
+struct Family {
+  double Tc = 0.0;
+  bool exists = false;
+  double s_min = 0.0;
+};
+
+Family FamilyAt(const AerobicParameters& p, double tf, double V0) {
+  Family f;
+  f.Tc = AerobicCriticalTime(p, V0);
+  if (tf <= f.Tc) return f;
+  // The cruise must be faster than Vs to drain the store. t1 + tau falls
+  // along s, from +infinity at s(Vs) to Tc at s = Tc.
+  const double Vs = p.sigma > 0.0 ? AerobicSteadySpeed(p.a, p.sigma) : 0.0;
+  const double s_Vs = V0 > Vs ? -GlideDurationToSpeed(p.a, V0, std::max(Vs, 1e-300 * V0))
+                              : FullThrustDurationToSpeed(p.a, p.b, V0, Vs);
+  // When the store runs out before full thrust reaches Vs (a small E0 beside
+  // the supply), no cruise can drain it, for a cruise at or below Vs refills
+  // it: the family is the one member s = Tc, full thrust until E = 0 and then
+  // the boundary arc, which speeds up towards Vs: {1,B}.
+  if (!(s_Vs < f.Tc)) return f;
+  double lo = f.Tc;
+  double gap = f.Tc - s_Vs;
+  do {
+    gap *= 0.5;
+    lo = s_Vs + gap;
+  } while (TimeToExhaust(p, lo, V0) <= tf && gap > 1e-300);
+  f.s_min = Root([&](double x) { return TimeToExhaust(p, x, V0) - tf; }, lo, f.Tc);
+  f.exists = true;
+  return f;
+}
+
+// The optimum of the family at the first arc best_s (Tc when there is no
+// family), its structure named.
+AerobicSolution Assemble(const AerobicParameters& p, double tf, double V0, double Tc,
+                         double best_s) {
   AerobicSolution s;
   s.tf = tf;
   s.V0 = V0;
-  const double Tc = AerobicCriticalTime(p, V0);
   if (tf <= Tc) {  // {1}: the store lasts the whole race
     const ArcEnd<double> full = FullThrust(p.a, p.b, V0, tf);
     s.structure = "1";
     s.distance = full.D;
     s.t1 = s.t2 = tf;
+    s.first_arc = tf;
     s.Vc = s.V_end = full.V;
     s.energy_left = StoreAfterFullThrust(p, tf, V0);
     return s;
   }
-  // The cruise must be faster than Vs to drain the store. The first arc's
-  // signed duration s runs from the longest glide that still leaves a cruise
-  // faster than Vs (or 0 from rest or below Vs) to Tc; t1 + tau falls along
-  // it, from +infinity to Tc.
-  const double Vs = p.sigma > 0.0 ? AerobicSteadySpeed(p.a, p.sigma) : 0.0;
-  const double s_Vs = V0 > Vs ? -GlideDurationToSpeed(p.a, V0, std::max(Vs, 1e-300 * V0))
-                              : FullThrustDurationToSpeed(p.a, p.b, V0, Vs);
-  double best_s = Tc;
-  // When the store runs out before full thrust reaches Vs (a small E0 beside
-  // the supply), no cruise can drain it, for a cruise at or below Vs refills
-  // it: the family is the one member s = Tc, full thrust until E = 0 and then
-  // the boundary arc, which speeds up towards Vs: {1,B}.
-  if (s_Vs < Tc) {
-    // The shortest first arc whose cruise still exhausts the store by tf.
-    double lo = Tc;
-    double gap = Tc - s_Vs;
-    do {
-      gap *= 0.5;
-      lo = s_Vs + gap;
-    } while (TimeToExhaust(p, lo, V0) <= tf && gap > 1e-300);
-    const double s_min = Root([&](double x) { return TimeToExhaust(p, x, V0) - tf; }, lo, Tc);
-
-    // D(s) on [s_min, Tc]; the glide and the full-thrust families
-    // separately, as D may have a kink at s = 0 where they meet.
-    double best_D = Distance(p, tf, Tc, V0);
-    if (s_min < 0.0) {
-      BestOnInterval(p, tf, V0, s_min, 0.0, &best_s, &best_D);
-      BestOnInterval(p, tf, V0, 0.0, Tc, &best_s, &best_D);
-    } else {
-      BestOnInterval(p, tf, V0, s_min, Tc, &best_s, &best_D);
-    }
-  }
-
+  s.first_arc = best_s;
   s.glide_first = best_s < 0.0;
   const ArcEnd<double> first =
       s.glide_first ? Glide(p.a, V0, -best_s) : FullThrust(p.a, p.b, V0, best_s);
@@ -183,6 +198,64 @@ AerobicSolution SolveAerobic(const AerobicParameters& p, double tf, double V0) {
   return s;
 }
 
+// The local maximum of D(s) on [lo, hi] uphill from `from`: steps that grow
+// fourfold until the slope changes sign (then its root) or an end is reached.
+double LocalBest(const AerobicParameters& p, double tf, double V0, double lo, double hi,
+                 double from) {
+  double s = std::clamp(from, lo, hi);
+  double slope = DistanceSlope(p, tf, s, V0);
+  if (slope == 0.0) return s;
+  const double direction = slope > 0.0 ? 1.0 : -1.0;
+  double step = 1e-3 * (hi - lo);
+  for (;;) {
+    const double next = std::clamp(s + direction * step, lo, hi);
+    if (next == s) return s;  // at the end it climbs towards
+    const double next_slope = DistanceSlope(p, tf, next, V0);
+    if (direction * next_slope <= 0.0) {
+      const auto f = [&](double x) { return DistanceSlope(p, tf, x, V0); };
+      return direction > 0.0 ? Root(f, s, next) : Root(f, next, s);
+    }
+    s = next;
+    step *= 4.0;
+  }
+}
+
+}  // namespace
+
+AerobicSolution SolveAerobic(const AerobicParameters& p, double tf, double V0) {
+  RequireValid(p, tf, V0);
+  const Family f = FamilyAt(p, tf, V0);
+  double best_s = f.Tc;
+  if (f.exists) {
+    // D(s) on [s_min, Tc]; the glide and the full-thrust families
+    // separately, as D may have a kink at s = 0 where they meet.
+    double best_D = Distance(p, tf, f.Tc, V0);
+    if (f.s_min < 0.0) {
+      BestOnInterval(p, tf, V0, f.s_min, 0.0, &best_s, &best_D);
+      BestOnInterval(p, tf, V0, 0.0, f.Tc, &best_s, &best_D);
+    } else {
+      BestOnInterval(p, tf, V0, f.s_min, f.Tc, &best_s, &best_D);
+    }
+  }
+  return Assemble(p, tf, V0, f.Tc, best_s);
+}
+
+AerobicSolution RefineAerobic(const AerobicParameters& p, double tf, double V0,
+                              const AerobicSolution& near) {
+  RequireValid(p, tf, V0);
+  const Family f = FamilyAt(p, tf, V0);
+  double best_s = f.Tc;
+  if (f.exists) {
+    // On the side of the kink at s = 0 that `near` lies on.
+    const double from = near.first_arc;
+    const bool glide = f.s_min < 0.0 && from < 0.0;
+    const double lo = glide ? f.s_min : std::max(f.s_min, 0.0);
+    const double hi = glide ? 0.0 : f.Tc;
+    best_s = LocalBest(p, tf, V0, lo, hi, from);
+  }
+  return Assemble(p, tf, V0, f.Tc, best_s);
+}
+
 double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0) {
   if (!(distance > 0.0) || !std::isfinite(distance)) {
     throw std::invalid_argument("aerobic minimum time: the distance must be positive");
@@ -193,28 +266,48 @@ double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0
   // sigma - b*u*V vanishes on every closing arc (on B, u = sigma/(b*V); on
   // the glide, u = 0 and sigma = 0; on {1} the store's costate is 0). Each
   // step is kept inside the bracket [lo, hi] of the root, or bisects it.
-  double lo = FullThrustDurationToDistance(p.a, p.b, V0, distance);
-  double hi = kInfinity;
-  double tf = lo;
-  AerobicSolution s = SolveAerobic(p, tf, V0);
-  if (!(s.distance < distance)) return lo;
-  for (int iteration = 0; iteration < 200; ++iteration) {
-    const double excess = s.distance - distance;
-    if (excess < 0.0)
-      lo = tf;
-    else
-      hi = tf;
-    const double step = -excess / s.V_end;
-    double next = tf + step;
-    if (!(next > lo && next < hi)) next = std::isfinite(hi) ? 0.5 * (lo + hi) : 2.0 * lo;
-    // Converged once the Newton step reaches rounding, or the bracket closes.
-    if (std::abs(step) <= 1e-15 * tf) return tf + step;
-    if (hi - lo <= 4.0 * std::numeric_limits<double>::epsilon() * lo) return 0.5 * (lo + hi);
-    if (!std::isfinite(next)) throw std::invalid_argument("aerobic minimum time: unreachable");
-    tf = next;
-    s = SolveAerobic(p, tf, V0);
+  const double full_thrust = FullThrustDurationToDistance(p.a, p.b, V0, distance);
+  const AerobicSolution first = SolveAerobic(p, full_thrust, V0);
+  if (!(first.distance < distance)) return full_thrust;
+  // The steps move tf a little at a time, so each refines the optimum of
+  // the step before (continuation); the root is then confirmed by a global
+  // solve, and searched again with global solves if that swims farther. The
+  // first solve is global: D over the first arc can have two local maxima
+  // (one at the end of the family, where the store runs out under full
+  // thrust), and a local search from the wrong one stays there.
+  for (bool continuation : {true, false}) {
+    double lo = full_thrust;
+    double hi = kInfinity;
+    double tf = full_thrust;
+    AerobicSolution s = first;
+    double root = 0.5 * (lo + hi);
+    for (int iteration = 0; iteration < 200; ++iteration) {
+      const double excess = s.distance - distance;
+      if (excess < 0.0)
+        lo = tf;
+      else
+        hi = tf;
+      const double step = -excess / s.V_end;
+      double next = tf + step;
+      if (!(next > lo && next < hi)) next = std::isfinite(hi) ? 0.5 * (lo + hi) : 2.0 * lo;
+      // Converged once the Newton step reaches rounding, or the bracket closes.
+      if (std::abs(step) <= 1e-15 * tf) {
+        root = tf + step;
+        break;
+      }
+      if (hi - lo <= 4.0 * std::numeric_limits<double>::epsilon() * lo) {
+        root = 0.5 * (lo + hi);
+        break;
+      }
+      if (!std::isfinite(next)) throw std::invalid_argument("aerobic minimum time: unreachable");
+      tf = next;
+      s = continuation ? RefineAerobic(p, tf, V0, s) : SolveAerobic(p, tf, V0);
+    }
+    if (!continuation) return root;
+    const AerobicSolution global = SolveAerobic(p, tf, V0);
+    if (global.distance <= s.distance * (1.0 + kSameOptimum)) return root;
   }
-  return 0.5 * (lo + hi);
+  return kInfinity;  // not reached: the global pass returns
 }
 
 double AerobicTimeAtDistance(const AerobicParameters& p, const AerobicSolution& s, double x) {

@@ -62,6 +62,7 @@ struct AerobicSolution {
   bool closing = false;      // it ends with the boundary arc (B, or 0 when sigma = 0)
   double distance = 0.0;     // D*(tf) (m)
   double t1 = 0.0;           // end of the first arc: full thrust, or the opening glide (s)
+  double first_arc = 0.0;    // its signed duration s of CruiseBoundaryDistance (s)
   double t2 = 0.0;           // E reaches 0: start of the boundary arc (s; tf if never)
   double Vc = 0.0;           // cruise speed, or the speed at t1 when there is no cruise (m/s)
   double V_end = 0.0;        // speed at tf (m/s)
@@ -109,6 +110,14 @@ T CruiseBoundaryDistance(double a, const T& b, const T& E0, const T& sigma, cons
 // paper's race). Throws std::invalid_argument unless a > 0, b > 0, E0 >= 0,
 // sigma >= 0, tf > 0, 0 <= V0 < Ve, all finite.
 AerobicSolution SolveAerobic(const AerobicParameters& p, double tf, double V0 = 0.0);
+
+// The optimum at tf nearest `near` (a solution at nearby parameters or
+// tf): the local maximum of D over the first arc, uphill from near's, in a
+// few evaluations instead of SolveAerobic's scan of the whole family. For
+// continuation along a fit or a root search, whose end point the caller
+// confirms with SolveAerobic, as the paper's fits do. Throws as SolveAerobic.
+AerobicSolution RefineAerobic(const AerobicParameters& p, double tf, double V0,
+                              const AerobicSolution& near);
 
 // Store left after full thrust from rest for t: E0 + sigma*t - b*D1(t).
 template <typename T>

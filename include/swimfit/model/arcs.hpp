@@ -256,28 +256,41 @@ T BoundaryForce(const T& b, const T& sigma, const T& V) {
 // - sqrt(3) atan((2x + 1)/sqrt(3)) (the integral of x/(1 - x^3)), with
 // -ln|1 - x| written through 1 - x^3 = (1 - x0^3) exp(-w): finite and exact
 // to rounding at any w.
-template <typename T, typename U>
-T BoundarySpeedAtScaledDistance(const U& a, const T& sigma, const T& V0, const T& w) {
+// The two formulas in the scaled speeds, Vs and x0 = V0/Vs given: the speed
+// at w, and the duration to the scaled speed x reached at w. A caller that
+// needs both at many w (the Newton iteration below) computes Vs and each
+// speed once.
+template <typename T>
+T BoundarySpeedFromScaled(const T& Vs, const T& x0, const T& w) {
   using std::cbrt;
   using std::expm1;
-  const T Vs = AerobicSteadySpeed(a, sigma);
-  const T x0 = V0 / Vs;
   const T x0_cubed = x0 * x0 * x0;
   return Vs * cbrt(x0_cubed - (1.0 - x0_cubed) * expm1(-w));
 }
 
 template <typename T, typename U>
-T BoundaryDurationAtScaledDistance(const U& a, const T& sigma, const T& V0, const T& w) {
+T BoundaryDurationFromScaled(const U& a, const T& Vs, const T& x0, const T& x, const T& w) {
   using std::atan;
   using std::log1p;
-  const T Vs = AerobicSteadySpeed(a, sigma);
-  const T x0 = V0 / Vs;
-  const T x = BoundarySpeedAtScaledDistance(a, sigma, V0, w) / Vs;
   const T dx = x - x0;
   const double root3 = std::sqrt(3.0);
   const T sum = w + 1.5 * log1p(dx * (x + x0 + 1.0) / (x0 * x0 + x0 + 1.0)) -
                 root3 * atan(root3 * dx / (2.0 * x * x0 + x + x0 + 2.0));
   return sum / (3.0 * a * Vs);
+}
+
+template <typename T, typename U>
+T BoundarySpeedAtScaledDistance(const U& a, const T& sigma, const T& V0, const T& w) {
+  const T Vs = AerobicSteadySpeed(a, sigma);
+  return BoundarySpeedFromScaled(Vs, T(V0 / Vs), w);
+}
+
+template <typename T, typename U>
+T BoundaryDurationAtScaledDistance(const U& a, const T& sigma, const T& V0, const T& w) {
+  const T Vs = AerobicSteadySpeed(a, sigma);
+  const T x0 = V0 / Vs;
+  const T x = BoundarySpeedFromScaled(Vs, x0, w) / Vs;
+  return BoundaryDurationFromScaled(a, Vs, x0, x, w);
 }
 
 // Distance swum on the boundary arc from V0 to V1:
@@ -321,10 +334,13 @@ template <typename T, typename U>
 T BoundaryDistanceAfterDuration(const U& a, const T& sigma, const T& V0, const T& tau) {
   const double ad = ScalarValue(a);
   const double sd = ScalarValue(sigma), v0 = ScalarValue(V0), td = ScalarValue(tau);
+  const double Vs = AerobicSteadySpeed(ad, sd);
+  const double x0 = v0 / Vs;
   double w = 0.0;
   for (int i = 0; i < 100; ++i) {
-    const double V = BoundarySpeedAtScaledDistance(ad, sd, v0, w);
-    const double step = (BoundaryDurationAtScaledDistance(ad, sd, v0, w) - td) * 3.0 * ad * V;
+    const double V = BoundarySpeedFromScaled(Vs, x0, w);
+    const double t = BoundaryDurationFromScaled(ad, Vs, x0, V / Vs, w);
+    const double step = (t - td) * 3.0 * ad * V;
     w = std::max(0.0, w - step);
     if (!(std::abs(step) > 1e-15 * std::max(1.0, w))) break;
   }
