@@ -321,6 +321,47 @@ TEST(PlotData, PacingFigureIsThePlanAndTheSimulation) {
   EXPECT_NEAR(oD.back(), 200.0, 1e-9);
 }
 
+// A yard course reads in yards: the fit figure's records and curve, the
+// plan's axis, splits and range in a 25 yd pool; the data keep the metres the
+// model computes in beside them. A metre fit has no yard columns.
+TEST(PlotData, AYardCourseReadsInYards) {
+  const RecordSet set = ParseRecords(
+      "distance_yd,time,pool\n50,19.50,SCY\n100,42.50,SCY\n200,1:33.00,SCY\n", "scy.csv");
+  FitSpec spec = DefaultSpec("scy.csv");
+  spec.candidates = {CruiseGlide()};
+  const FitResult fit = Calibrate(spec, set);
+  const Figure fig = FitFigure(fit);
+  const Csv csv = DataOf(fig);
+  EXPECT_EQ(csv.Num("record_distance_yd"), (std::vector<double>{50.0, 100.0, 200.0}));
+  const std::vector<std::string> labels(csv.Text("record").begin(), csv.Text("record").begin() + 3);
+  EXPECT_EQ(labels, (std::vector<std::string>{"50 yd", "100 yd", "200 yd"}));
+  const auto metres = csv.Num("curve_distance_m");
+  const auto yards = csv.Num("curve_distance_yd");
+  ASSERT_EQ(yards.size(), metres.size());
+  for (std::size_t i = 0; i < yards.size(); i += 37) {
+    ExpectClose(yards[i], metres[i] / kMetresPerYard, "curve in yards");
+  }
+  EXPECT_NE(fig.body.find("distance D (yd)"), std::string::npos) << fig.body;
+  EXPECT_EQ(fig.body.find("_distance_m\""), std::string::npos) << fig.body;
+
+  const RacePlan plan = MinimumTimePlan(fit.model, 100.0 * kMetresPerYard, *ParsePool("25yd"));
+  const Figure plan_fig = PlanFigure(plan, "test");
+  const Csv plan_csv = DataOf(plan_fig);
+  const auto splits = plan_csv.Num("split_distance_yd");
+  ASSERT_EQ(splits.size(), 4u);
+  for (std::size_t i = 0; i < splits.size(); ++i) {
+    EXPECT_NEAR(splits[i], 25.0 * static_cast<double>(i + 1), 1e-12);
+  }
+  EXPECT_NE(plan_fig.body.find("set xrange [0:100]"), std::string::npos) << plan_fig.body;
+  EXPECT_NE(plan_fig.body.find("distance (yd)"), std::string::npos) << plan_fig.body;
+  EXPECT_NE(plan_fig.body.find("using \"distance_yd\""), std::string::npos) << plan_fig.body;
+  EXPECT_NE(plan_fig.body.find("set arrow from 25, graph 0"), std::string::npos) << plan_fig.body;
+
+  const Figure paper = FitFigure(WangFit());
+  EXPECT_FALSE(DataOf(paper).Has("record_distance_yd"));
+  EXPECT_NE(paper.body.find("distance D (m)"), std::string::npos) << paper.body;
+}
+
 TEST(PlotData, CsvPadsShortColumnsAndQuotes) {
   CsvTable t;
   t.AddColumn("x", {1.0, 2.5, NAN});

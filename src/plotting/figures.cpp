@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "swimfit/io/records.hpp"
+
 namespace swimfit {
 namespace {
 
@@ -52,18 +54,26 @@ std::string ModelLine(const FitResult& fit) {
 }
 
 // Columns t, D, V, u, E of a sampled trajectory, each prefixed.
+// The distance column a figure plots against: distance_m, or for a yard
+// course distance_yd beside it (the data keep both).
+std::string DistanceColumn(const std::string& prefix, const Pool& pool) {
+  return prefix + (pool.unit == "yd" ? "distance_yd" : "distance_m");
+}
+
 void AddTrajectory(CsvTable& table, const std::string& prefix,
-                   const std::vector<TrajectorySample>& samples) {
-  std::vector<double> t, D, V, u, E;
+                   const std::vector<TrajectorySample>& samples, const Pool& pool) {
+  std::vector<double> t, D, D_course, V, u, E;
   for (const auto& s : samples) {
     t.push_back(s.t);
     D.push_back(s.D);
+    D_course.push_back(s.D / pool.unit_m);
     V.push_back(s.V);
     u.push_back(s.u);
     E.push_back(s.E);
   }
   table.AddColumn(prefix + "t_s", t);
   table.AddColumn(prefix + "distance_m", D);
+  if (pool.unit == "yd") table.AddColumn(prefix + "distance_yd", D_course);
   table.AddColumn(prefix + "speed_m_per_s", V);
   table.AddColumn(prefix + "force_u", u);
   table.AddColumn(prefix + "energy_J_per_kg", E);
@@ -88,7 +98,7 @@ std::string SwitchTimeArrows(const CandidateSolution& s) {
 }
 
 // Vertical dashed lines at the splits, with their cumulative times.
-std::string SplitMarks(const std::vector<Split>& splits, bool labels) {
+std::string SplitMarks(const std::vector<Split>& splits, bool labels, double unit_m) {
   std::string out;
   // One label per split would overlap beyond a dozen: label every k-th.
   const std::size_t every = std::max<std::size_t>(1, (splits.size() + 9) / 10);
@@ -102,12 +112,12 @@ std::string SplitMarks(const std::vector<Split>& splits, bool labels) {
     out += fmt::format(
         "set arrow from {0:.12g}, graph 0 to {0:.12g}, graph 1 nohead dt 3 "
         "lc rgb \"#606060\"\n",
-        s.distance_m);
+        s.distance_m / unit_m);
     if (labels && labelled) {
       out += fmt::format(
           "set label \"{:.2f} s\" at {:.12g}, graph 0.92 right offset -0.5,0 "
           "font \",11\" tc rgb \"#404040\"\n",
-          s.time, s.distance_m);
+          s.time, s.distance_m / unit_m);
     }
   }
   return out;
@@ -385,7 +395,8 @@ Figure ProfileFigure(const FitResult& fit, const FigureOptions& options, bool fo
                               force ? "normalised force u*(t)" : "speed V*(t)", options.profile_tf,
                               force ? 2 : 3);
   AddTrajectory(f.data, "",
-                SampleArcs(s.arcs, fit.model.a, fit.model.b, options.samples_per_second));
+                SampleArcs(s.arcs, fit.model.a, fit.model.b, options.samples_per_second),
+                options.pool);
   const double Ve = fit.model.Ve();
   std::string body = kStyle;
   body += fmt::format(
@@ -449,24 +460,32 @@ Figure FitFigure(const FitResult& fit, const FigureOptions& options) {
   Figure f;
   f.name = "fit";
   f.description = "records and the fitted model's D*(t), with relative residuals";
-  std::vector<double> ct, cD, rt, rd, rD, rel, stage;
+  // A yard file's records and curve read in yards (the data keep metres too).
+  const bool yards = !fit.record_results.empty() && fit.record_results.front().record.yards;
+  const double unit_m = yards ? kMetresPerYard : 1.0;
+  const char* unit = yards ? "yd" : "m";
+  std::vector<double> ct, cD, cD_course, rt, rd, rd_course, rD, rel, stage;
   std::vector<std::string> labels;
   for (const auto& p : curve) {
     ct.push_back(p.t);
     cD.push_back(p.D);
+    cD_course.push_back(p.D / unit_m);
   }
   for (const auto& r : fit.record_results) {
     rt.push_back(r.record.time_s);
     rd.push_back(r.record.distance_m);
+    rd_course.push_back(CourseDistance(r.record));
     rD.push_back(r.predicted_distance);
     rel.push_back(100.0 * r.relative_error);
     stage.push_back(r.stage);
-    labels.push_back(fmt::format("{:g} m", r.record.distance_m));
+    labels.push_back(DistanceLabel(r.record));
   }
   f.data.AddColumn("curve_t_s", ct);
   f.data.AddColumn("curve_distance_m", cD);
+  if (yards) f.data.AddColumn("curve_distance_yd", cD_course);
   f.data.AddColumn("record_t_s", rt);
   f.data.AddColumn("record_distance_m", rd);
+  if (yards) f.data.AddColumn("record_distance_yd", rd_course);
   f.data.AddColumn("model_distance_m", rD);
   f.data.AddColumn("relative_error_percent", rel);
   f.data.AddColumn("stage", stage);
@@ -483,11 +502,12 @@ Figure FitFigure(const FitResult& fit, const FigureOptions& options) {
   body += fmt::format("set xrange [0:{:.12g}]\n", t_max);
   // The upper panel takes two thirds of the height: the residuals need less.
   body += "set lmargin 10\nset rmargin 3\nset size 1,0.56\nset origin 0,0.32\n";
-  body +=
-      "set ylabel \"distance D (m)\"\nset format x \"\"\nset key top left\n"
+  body += fmt::format(
+      "set ylabel \"distance D ({0})\"\nset format x \"\"\nset key top left\n"
       "set offsets 0,0,graph 0.08,0\n"
-      "plot datafile using \"curve_t_s\":\"curve_distance_m\" with lines lw 2.5 "
-      "lc rgb \"#1f77b4\" title \"model D*(t) at the fitted b, E_0\"";
+      "plot datafile using \"curve_t_s\":\"curve_distance_{0}\" with lines lw 2.5 "
+      "lc rgb \"#1f77b4\" title \"model D*(t) at the fitted b, E_0\"",
+      unit);
   // One point style per role in the fit, listed only when a record has it.
   struct Role {
     int stage;
@@ -500,12 +520,13 @@ Figure FitFigure(const FitResult& fit, const FigureOptions& options) {
     if (std::find(stage.begin(), stage.end(), role.stage) == stage.end()) continue;
     body += fmt::format(
         ", \\\n     datafile using \"record_t_s\":(column(\"stage\") == {} ? "
-        "column(\"record_distance_m\") : NaN) with points {} title \"{}\"",
-        role.stage, role.style, role.title);
+        "column(\"record_distance_{}\") : NaN) with points {} title \"{}\"",
+        role.stage, unit, role.style, role.title);
   }
-  body +=
-      ", \\\n     datafile using \"record_t_s\":\"record_distance_m\":\"record\" with labels "
-      "offset 0,1.3 font \",11\" notitle\n";
+  body += fmt::format(
+      ", \\\n     datafile using \"record_t_s\":\"record_distance_{}\":\"record\" with labels "
+      "offset 0,1.3 font \",11\" notitle\n",
+      unit);
   body += "set offsets 0,0,0,0\nset size 1,0.28\nset origin 0,0.02\n";
   body += fmt::format("set yrange [{:.6g}:{:.6g}]\n", -err_range, err_range);
   body +=
@@ -532,7 +553,7 @@ Figure PlanFigure(const RacePlan& plan, const std::string& label, double samples
   f.name = "plan";
   f.description = "minimum-time plan: speed, force and energy against distance, splits marked";
   const auto samples = SampleArcs(plan.solution.arcs, p.a, p.b, samples_per_second);
-  AddTrajectory(f.data, "", samples);
+  AddTrajectory(f.data, "", samples, plan.pool);
   std::vector<double> sd, st, si;
   for (const auto& s : plan.lap_splits) {
     sd.push_back(s.distance_m);
@@ -540,6 +561,11 @@ Figure PlanFigure(const RacePlan& plan, const std::string& label, double samples
     si.push_back(s.interval);
   }
   f.data.AddColumn("split_distance_m", sd);
+  if (plan.pool.unit == "yd") {
+    std::vector<double> course;
+    for (double d : sd) course.push_back(d / plan.pool.unit_m);
+    f.data.AddColumn("split_distance_yd", course);
+  }
   f.data.AddColumn("split_time_s", st);
   f.data.AddColumn("split_interval_s", si);
 
@@ -556,25 +582,30 @@ Figure PlanFigure(const RacePlan& plan, const std::string& label, double samples
       "set multiplot layout 3,1 margins 0.10,0.96,0.07,0.83 spacing 0,0.035 title {} font "
       "\",14\"\n",
       GnuplotString(Title("Minimum-time race plan", label) + "\n" + summary));
-  body += fmt::format("set xrange [0:{:.12g}]\n", plan.distance_m);
-  body += SplitMarks(plan.lap_splits, true);
+  // Distances in the pool's unit: a yard race reads in yards.
+  const std::string x = DistanceColumn("", plan.pool);
+  body += fmt::format("set xrange [0:{:.12g}]\n", plan.distance_m / plan.pool.unit_m);
+  body += SplitMarks(plan.lap_splits, true, plan.pool.unit_m);
   // Headroom above the fastest speed for the split labels.
   body += fmt::format("set yrange [0:{:.12g}]\n", SpeedTop(samples, {}));
-  body +=
+  body += fmt::format(
       "set format x \"\"\nset ylabel \"speed V (m/s)\"\nset key bottom right\n"
-      "plot datafile using \"distance_m\":\"speed_m_per_s\" with lines lw 2.5 "
-      "lc rgb \"#1f77b4\" title \"speed (dotted lines: splits, cumulative times)\"\n";
-  body +=
+      "plot datafile using \"{}\":\"speed_m_per_s\" with lines lw 2.5 "
+      "lc rgb \"#1f77b4\" title \"speed (dotted lines: splits, cumulative times)\"\n",
+      x);
+  body += fmt::format(
       "unset label\nset yrange [-0.05:1.2]\nset ylabel \"force u\"\nset key bottom right\n"
-      "plot datafile using \"distance_m\":\"force_u\" with lines lw 2.5 lc rgb \"#ff7f0e\" "
-      "title \"normalised force u (1 = maximal thrust)\"\n";
+      "plot datafile using \"{}\":\"force_u\" with lines lw 2.5 lc rgb \"#ff7f0e\" "
+      "title \"normalised force u (1 = maximal thrust)\"\n",
+      x);
   body += fmt::format("set yrange [0:{:.12g}]\n", 1.08 * p.E0);
-  body +=
-      "set format x \"%g\"\nset xlabel \"distance (m)\"\nset ylabel \"energy E (J/kg)\"\n"
+  body += fmt::format(
+      "set format x \"%g\"\nset xlabel \"distance ({})\"\nset ylabel \"energy E (J/kg)\"\n"
       "set key top right\n"
-      "plot datafile using \"distance_m\":\"energy_J_per_kg\" with lines lw 2.5 "
+      "plot datafile using \"{}\":\"energy_J_per_kg\" with lines lw 2.5 "
       "lc rgb \"#2ca02c\" title \"anaerobic energy left\"\n"
-      "unset multiplot\n";
+      "unset multiplot\n",
+      plan.pool.unit, x);
   f.body = body;
   f.height = 850;
   return f;
@@ -587,8 +618,8 @@ Figure PacingFigure(const RacePlan& plan, const SimulationResult& simulated,
   f.name = "pacing";
   f.description = "optimal plan against a simulated pacing strategy (CVODES)";
   const auto optimal = SampleArcs(plan.solution.arcs, p.a, p.b, samples_per_second);
-  AddTrajectory(f.data, "optimal_", optimal);
-  AddTrajectory(f.data, "simulated_", simulated.trajectory);
+  AddTrajectory(f.data, "optimal_", optimal, plan.pool);
+  AddTrajectory(f.data, "simulated_", simulated.trajectory, plan.pool);
 
   const std::string sim_name =
       simulated.description.empty() ? StrategyName(simulated.strategy.kind) : simulated.description;
@@ -607,14 +638,16 @@ Figure PacingFigure(const RacePlan& plan, const SimulationResult& simulated,
            ? fmt::format(" (energy out at {:.1f} m)", simulated.exhaustion_distance)
            : "");
   // Only the top panel has a key: the same two curves are in every panel.
+  // Distances in the pool's unit: a yard race reads in yards.
   auto two = [&](const std::string& y, bool key) {
     return fmt::format(
-        "plot datafile using \"optimal_distance_m\":\"optimal_{0}\" with lines lw 2.5 "
+        "plot datafile using \"{3}\":\"optimal_{0}\" with lines lw 2.5 "
         "lc rgb \"#1f77b4\" {1}, \\\n"
-        "     datafile using \"simulated_distance_m\":\"simulated_{0}\" with lines lw 2.5 dt 2 "
+        "     datafile using \"{4}\":\"simulated_{0}\" with lines lw 2.5 dt 2 "
         "lc rgb \"#d62728\" {2}\n",
         y, key ? "title " + GnuplotString(opt_title) : std::string("notitle"),
-        key ? "title " + GnuplotString(sim_title) : std::string("notitle"));
+        key ? "title " + GnuplotString(sim_title) : std::string("notitle"),
+        DistanceColumn("optimal_", plan.pool), DistanceColumn("simulated_", plan.pool));
   };
   std::string body = kStyle;
   body += fmt::format(
@@ -622,8 +655,8 @@ Figure PacingFigure(const RacePlan& plan, const SimulationResult& simulated,
       "\",14\"\n",
       GnuplotString(Title("Pacing: the optimal plan against a simulated strategy (CVODES)", label) +
                     "\n" + subtitle));
-  body += fmt::format("set xrange [0:{:.12g}]\n", plan.distance_m);
-  body += SplitMarks(plan.lap_splits, false);
+  body += fmt::format("set xrange [0:{:.12g}]\n", plan.distance_m / plan.pool.unit_m);
+  body += SplitMarks(plan.lap_splits, false, plan.pool.unit_m);
   body += fmt::format("set yrange [0:{:.12g}]\n", SpeedTop(optimal, simulated.trajectory));
   body += "set format x \"\"\nset ylabel \"speed V (m/s)\"\nset key bottom center\n";
   body += two("speed_m_per_s", true);
@@ -632,7 +665,9 @@ Figure PacingFigure(const RacePlan& plan, const SimulationResult& simulated,
   // The simulated energy may end below 0 by the integrator's tolerance.
   body += fmt::format("set yrange [{:.12g}:{:.12g}]\n",
                       std::min(0.0, simulated.energy_left) - 0.04 * p.E0, 1.08 * p.E0);
-  body += "set format x \"%g\"\nset xlabel \"distance (m)\"\nset ylabel \"energy E (J/kg)\"\n";
+  body += fmt::format(
+      "set format x \"%g\"\nset xlabel \"distance ({})\"\nset ylabel \"energy E (J/kg)\"\n",
+      plan.pool.unit);
   body += two("energy_J_per_kg", false);
   body += "unset multiplot\n";
   f.body = body;
