@@ -495,6 +495,12 @@ TEST(OwnRaceFigures, ThePapersForThePaperAndHerOwnForAClubSwimmer) {
     if (f.name != "fig2_force") continue;
     EXPECT_NE(f.body.find("t_f = 65.40 s, \\{1,uc,0\\}"), std::string::npos) << f.body;
   }
+  // Her name is in the titles; the paper's records are by two swimmers, so
+  // its titles name the spec only.
+  EXPECT_NE(FitFigure(club).body.find("Example swimmer"), std::string::npos);
+  const std::string paper_title = FitFigure(paper).body;
+  EXPECT_EQ(paper_title.find("Hoogenband"), std::string::npos) << paper_title;
+  EXPECT_NE(paper_title.find("Sydney 2000"), std::string::npos) << paper_title;
   // At the paper's 48.30 s she could only swim full thrust: the flat {1}.
   FigureOptions at_paper = c;
   at_paper.profile_tf = 48.30;

@@ -152,6 +152,36 @@ TEST(GnuplotSafety, HostileSpecDescriptionsRunNothing) {
   }
 }
 
+// The athlete column of a one-swimmer record file becomes the figures'
+// label too: each hostile text (those a CSV field can hold) as her name.
+TEST(GnuplotSafety, HostileAthleteNamesRunNothing) {
+  TempDir dir;
+  const fs::path marker = dir.path() / "PWNED";
+  int i = 0;
+  for (const std::string& text : HostileTexts(marker.string())) {
+    if (text.find_first_of(std::string("\n\r\0", 3)) != std::string::npos || !IsValidUtf8(text)) {
+      continue;
+    }
+    std::string field = "\"";
+    for (char c : text) field += c == '"' ? std::string("\"\"") : std::string(1, c);
+    field += "\"";
+    const std::string records =
+        dir.Write("swimmer" + std::to_string(i) + ".csv", "distance_m,time,athlete\n50,29.80," +
+                                                              field + "\n100,1:05.40," + field +
+                                                              "\n200,2:22.90," + field + "\n");
+    const fs::path figs = dir.path() / ("figs" + std::to_string(i));
+    const RunResult plot = RunCli({"plot", "--records", records, "--out", figs.string()});
+    EXPECT_EQ(plot.exit_code, 0) << Describe(plot);
+    EXPECT_TRUE(fs::exists(figs / "fit.svg")) << text;
+    EXPECT_FALSE(fs::exists(marker)) << "a command ran for: " << text;
+    for (const auto& name : Tree(figs)) {
+      EXPECT_NE(fs::path(name).filename(), "PWNED") << "a command ran for: " << text;
+    }
+    ++i;
+  }
+  EXPECT_GE(i, 5);
+}
+
 // The file name of a fit JSON becomes the figures' label.
 TEST(GnuplotSafety, HostileFileNamesRunNothing) {
   TempDir dir;

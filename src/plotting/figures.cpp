@@ -40,8 +40,24 @@ std::string Title(const std::string& what, const std::string& label) {
   return label.empty() ? what : what + "\n" + Escape(label);
 }
 
+// The swimmer whose records these are, when every record names the same one
+// (a set of world records by several swimmers has none).
+std::string AthleteOf(const FitResult& fit) {
+  if (fit.record_results.empty()) return "";
+  const std::string& first = fit.record_results.front().record.athlete;
+  for (const RecordResult& r : fit.record_results) {
+    if (r.record.athlete != first) return "";
+  }
+  return first;
+}
+
+// The title's second line: the spec's description (or name), and the swimmer
+// unless the description already names her.
 std::string FitLabel(const FitResult& fit) {
-  return fit.spec.description.empty() ? fit.spec.name : fit.spec.description;
+  const std::string base = fit.spec.description.empty() ? fit.spec.name : fit.spec.description;
+  const std::string athlete = AthleteOf(fit);
+  if (athlete.empty() || base.find(athlete) != std::string::npos) return base;
+  return base.empty() ? athlete : athlete + ": " + base;
 }
 
 std::string Paper(const Structure& s) { return Escape(s.ToPaperString()); }
@@ -53,12 +69,14 @@ std::string ModelLine(const FitResult& fit) {
       fit.model.a, fit.model.b, fit.model.E0, Paper(fit.winner().structure), fit.critical_time);
 }
 
-// Columns t, D, V, u, E of a sampled trajectory, each prefixed.
 // The distance column a figure plots against: distance_m, or for a yard
 // course distance_yd beside it (the data keep both).
 std::string DistanceColumn(const std::string& prefix, const Pool& pool) {
   return prefix + (pool.unit == "yd" ? "distance_yd" : "distance_m");
 }
+
+// Columns t, D, V, u, E of a sampled trajectory, each prefixed (and the
+// distance in yards too for a yard pool).
 
 void AddTrajectory(CsvTable& table, const std::string& prefix,
                    const std::vector<TrajectorySample>& samples, const Pool& pool) {
