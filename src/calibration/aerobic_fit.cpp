@@ -5,10 +5,12 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "swimfit/calibration/baselines.hpp"
@@ -21,18 +23,42 @@
 namespace swimfit {
 namespace {
 
+// A continuation fit's cost and the global solves' cost at its end point
+// that differ by less than this (relative, or absolute near an exact fit,
+// where both are rounding) are the same cost. A race on another local
+// optimum moves its residual by far more.
+constexpr double kSameCost = 1e-9;
+constexpr double kSameCostFloor = 1e-20;
+
 // (D*(T) - d)/d of one record; parameters (b, E0, sigma).
 class AerobicRecordResidual final : public ceres::SizedCostFunction<1, 3> {
  public:
   AerobicRecordResidual(double a, const RaceGeometry& geometry, double distance, double time)
       : a_(a), geometry_(geometry), distance_(distance), time_(time) {}
 
+  // Continuation: solve each race locally from the optimum of the call
+  // before (a fit moves the parameters in small steps), instead of by the
+  // global scan; the fit confirms its end point by GlobalResidual().
+  void set_continuation(bool on) { continuation_ = on; }
+
+  // The residual at x from the global solve of the race.
+  double GlobalResidual(const std::array<double, 3>& x) const {
+    const AerobicParameters p{a_, x[0], x[1], x[2]};
+    const AerobicSolution s = SolveRace(p, geometry_, distance_, time_);
+    return (RaceDistance<double>(geometry_, distance_, s, a_, x[0], x[1], x[2], time_) -
+            distance_) /
+           distance_;
+  }
+
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
     const double* x = parameters[0];
     try {
       const AerobicParameters p{a_, x[0], x[1], x[2]};
-      const AerobicSolution s = SolveRace(p, geometry_, distance_, time_);
+      const AerobicSolution s = continuation_ && last_
+                                    ? RefineRace(p, geometry_, distance_, time_, *last_)
+                                    : SolveRace(p, geometry_, distance_, time_);
+      if (continuation_) last_ = s;
       using J = ceres::Jet<double, 3>;
       const J D = RaceDistance<J>(geometry_, distance_, s, a_, J(x[0], 0), J(x[1], 1), J(x[2], 2),
                                   J(time_));
@@ -50,6 +76,8 @@ class AerobicRecordResidual final : public ceres::SizedCostFunction<1, 3> {
   double a_;
   RaceGeometry geometry_;
   double distance_, time_;
+  bool continuation_ = false;
+  mutable std::optional<AerobicSolution> last_;  // continuation state (single-threaded use)
 };
 
 // b for which full thrust from rest covers the shortest record in its time:
@@ -63,25 +91,53 @@ struct Attempt {
   ceres::Solver::Summary summary;
 };
 
+// With continuation first (a third of the time); if the global solves at
+// the end point give another cost, the continuation followed some race's
+// lower local optimum on the way (its distance over the first arc can have
+// two maxima), and the fit is redone with global solves throughout.
 Attempt Solve(const std::vector<Record>& records, double a,
               const std::vector<RaceGeometry>& geometries, std::array<double, 3> start,
               bool fit_sigma) {
   Attempt out;
-  out.x = start;
-  ceres::Problem problem;
-  for (std::size_t i = 0; i < records.size(); ++i) {
-    problem.AddResidualBlock(
-        new AerobicRecordResidual(a, geometries[i], records[i].distance_m, records[i].time_s),
-        nullptr, out.x.data());
+  for (bool continuation : {true, false}) {
+    out.x = start;
+    ceres::Problem problem;
+    std::vector<const AerobicRecordResidual*> residuals;  // owned by `problem`
+    for (std::size_t i = 0; i < records.size(); ++i) {
+      auto* residual =
+          new AerobicRecordResidual(a, geometries[i], records[i].distance_m, records[i].time_s);
+      residual->set_continuation(continuation);
+      residuals.push_back(residual);
+      problem.AddResidualBlock(residual, nullptr, out.x.data());
+    }
+    problem.SetParameterLowerBound(out.x.data(), 0, kForceRange.lo);
+    problem.SetParameterUpperBound(out.x.data(), 0, kForceRange.hi);
+    problem.SetParameterLowerBound(out.x.data(), 1, kEnergyRange.lo);
+    problem.SetParameterUpperBound(out.x.data(), 1, kEnergyRange.hi);
+    problem.SetParameterLowerBound(out.x.data(), 2, kSupplyRange.lo);
+    problem.SetParameterUpperBound(out.x.data(), 2, kSupplyRange.hi);
+    if (!fit_sigma) problem.SetManifold(out.x.data(), new ceres::SubsetManifold(3, {2}));
+    ceres::Solve(LeastSquaresOptions(), &problem, &out.summary);
+    if (!continuation || !out.summary.IsSolutionUsable()) break;
+    // The cost Ceres reports is that of the races as the continuation solved
+    // them when it accepted x; it stands only if the global solves of every
+    // race at x give the same cost. (Checking each race at x alone would not
+    // do: the continuation's state is that of Ceres' last, possibly rejected,
+    // trial point, not of x.)
+    double global_cost = 0.0;
+    try {
+      for (const AerobicRecordResidual* r : residuals) {
+        const double g = r->GlobalResidual(out.x);
+        global_cost += 0.5 * g * g;
+      }
+    } catch (const std::exception&) {
+      continue;
+    }
+    if (std::abs(global_cost - out.summary.final_cost) <=
+        kSameCost * out.summary.final_cost + kSameCostFloor) {
+      break;
+    }
   }
-  problem.SetParameterLowerBound(out.x.data(), 0, kForceRange.lo);
-  problem.SetParameterUpperBound(out.x.data(), 0, kForceRange.hi);
-  problem.SetParameterLowerBound(out.x.data(), 1, kEnergyRange.lo);
-  problem.SetParameterUpperBound(out.x.data(), 1, kEnergyRange.hi);
-  problem.SetParameterLowerBound(out.x.data(), 2, kSupplyRange.lo);
-  problem.SetParameterUpperBound(out.x.data(), 2, kSupplyRange.hi);
-  if (!fit_sigma) problem.SetManifold(out.x.data(), new ceres::SubsetManifold(3, {2}));
-  ceres::Solve(LeastSquaresOptions(), &problem, &out.summary);
   return out;
 }
 

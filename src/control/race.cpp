@@ -34,13 +34,27 @@ FreeSwim FreeSwimOf(const RaceGeometry& g, double distance) {
   return f;
 }
 
-AerobicSolution SolveRace(const AerobicParameters& p, const RaceGeometry& g, double race_distance,
-                          double time) {
+namespace {
+
+// The free swimming's duration of a race swum in `time`.
+double FreeSwimTime(const RaceGeometry& g, double race_distance, double time) {
   const FreeSwim f = FreeSwimOf(g, race_distance);
   if (!(time > f.fixed_time)) {
     throw std::invalid_argument("the race time does not cover the start and the turns");
   }
-  return SolveAerobic(p, time - f.fixed_time, g.start_speed);
+  return time - f.fixed_time;
+}
+
+}  // namespace
+
+AerobicSolution SolveRace(const AerobicParameters& p, const RaceGeometry& g, double race_distance,
+                          double time) {
+  return SolveAerobic(p, FreeSwimTime(g, race_distance, time), g.start_speed);
+}
+
+AerobicSolution RefineRace(const AerobicParameters& p, const RaceGeometry& g, double race_distance,
+                           double time, const AerobicSolution& near) {
+  return RefineAerobic(p, FreeSwimTime(g, race_distance, time), g.start_speed, near);
 }
 
 double RaceMinimumTime(const AerobicParameters& p, const RaceGeometry& g, double race_distance) {

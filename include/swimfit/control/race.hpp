@@ -92,6 +92,10 @@ T RaceDistance(const RaceGeometry& g, double race_distance, const AerobicSolutio
 // and FreeSwimOf, and when T does not leave time to swim.
 AerobicSolution SolveRace(const AerobicParameters& p, const RaceGeometry& g, double race_distance,
                           double time);
+// SolveRace by RefineAerobic from `near`, a solution of the same race at
+// nearby parameters (continuation).
+AerobicSolution RefineRace(const AerobicParameters& p, const RaceGeometry& g, double race_distance,
+                           double time, const AerobicSolution& near);
 double RaceMinimumTime(const AerobicParameters& p, const RaceGeometry& g, double race_distance);
 
 // The time at which a race of `race_distance` metres, swum as the optimum
