@@ -21,8 +21,8 @@ namespace swimfit {
 namespace {
 
 // A continuation (local) inner solve counts as confirmed when the global
-// solve at the same E0 gives the same residual to this absolute tolerance
-// (1e-9 relative distance error is 0.1 um on 100 m).
+// solves give the same cost to this relative tolerance (or the same residual
+// to it, absolute: 1e-9 relative distance error is 0.1 um on 100 m).
 constexpr double kConfirmTolerance = 1e-9;
 
 SolverStatus StatusOf(const ceres::Solver::Summary& summary) {
@@ -308,12 +308,22 @@ CandidateFit SolveEnergyFrom(const Structure& structure, const ModelParameters& 
     problem.SetParameterLowerBound(&E0, 0, interval.first);
     problem.SetParameterUpperBound(&E0, 0, interval.second);
     ceres::Solve(LeastSquaresOptions(), &problem, &summary);
-    // Structures solved exactly have no continuation to confirm.
-    const bool confirmed =
-        SolvedExactly(structure) ||
-        std::all_of(residuals.begin(), residuals.end(), [&](const OptimalRecordResidual* r) {
-          return std::abs(r->Residual(E0) - r->GlobalResidual(E0)) <= kConfirmTolerance;
-        });
+    // Structures solved exactly have no continuation to confirm. The others:
+    // the cost Ceres reports is that of the inner optima as the continuation
+    // found them when it accepted E0, so it stands only if the global inner
+    // solves at E0 give the same cost (the continuation's state is that of
+    // Ceres' last trial point, which may have been rejected: solving each
+    // record again from it would not tell).
+    bool confirmed = SolvedExactly(structure);
+    if (!confirmed) {
+      double global_cost = 0.0;
+      for (const OptimalRecordResidual* r : residuals) {
+        const double g = r->GlobalResidual(E0);
+        global_cost += 0.5 * g * g;
+      }
+      confirmed = std::abs(global_cost - summary.final_cost) <=
+                  kConfirmTolerance * std::max(summary.final_cost, 1e-12);
+    }
     if (!confirmed && continuation) continue;
     out.status = StatusOf(summary);
     out.cost = summary.final_cost;
