@@ -1,6 +1,7 @@
 // Figures: the data behind each one against the solvers it claims to plot,
 // every file rendered and well-formed, and the failures (no gnuplot, an
 // output "directory" that is a file, a script gnuplot rejects) as user errors.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/control/optimal.hpp"
 #include "swimfit/core/error.hpp"
+#include "swimfit/core/text.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"
 #include "swimfit/model/arcs.hpp"
@@ -292,6 +294,23 @@ TEST(PlotData, PlanFigureIsTheMinimumTimePlan) {
     ExpectClose(V[i], s.V, "V(t)");
     ExpectClose(E[i], s.E, "E(t)");
   }
+}
+
+// Times in the figures read as swimmers read them: seconds under a minute,
+// m:ss.hh from a minute on (the split labels and the plan's time).
+TEST(PlotData, PlanTimesReadAsMinutesAndSeconds) {
+  const FitResult& fit = WangFit();
+  const RacePlan plan = MinimumTimePlan(fit.model, 200.0, *ParsePool("50m"));
+  ASSERT_GT(plan.time, 60.0);
+  const std::string body = PlanFigure(plan, "test").body;
+  EXPECT_NE(body.find(fmt::format("set label \"{:.2f} s\"", plan.lap_splits[0].time)),
+            std::string::npos)
+      << body;
+  EXPECT_NE(body.find("set label \"" + FormatRaceTime(plan.lap_splits[2].time) + "\""),
+            std::string::npos)
+      << body;
+  EXPECT_NE(body.find("T* = " + FormatRaceTime(plan.time) + ","), std::string::npos) << body;
+  EXPECT_NE(FormatRaceTime(plan.time).find(':'), std::string::npos);
 }
 
 TEST(PlotData, PacingFigureIsThePlanAndTheSimulation) {

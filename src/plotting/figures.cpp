@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "swimfit/core/text.hpp"
 #include "swimfit/io/records.hpp"
 
 namespace swimfit {
@@ -116,6 +117,11 @@ std::string SwitchTimeArrows(const CandidateSolution& s) {
 }
 
 // Vertical dashed lines at the splits, with their cumulative times.
+// A race time as swimmers read it: "38.23 s", or m:ss.hh from a minute on.
+std::string RaceTimeLabel(double t) {
+  return t < 60.0 ? fmt::format("{:.2f} s", t) : FormatRaceTime(t);
+}
+
 std::string SplitMarks(const std::vector<Split>& splits, bool labels, double unit_m) {
   std::string out;
   // One label per split would overlap beyond a dozen: label every k-th.
@@ -133,9 +139,9 @@ std::string SplitMarks(const std::vector<Split>& splits, bool labels, double uni
         s.distance_m / unit_m);
     if (labels && labelled) {
       out += fmt::format(
-          "set label \"{:.2f} s\" at {:.12g}, graph 0.92 right offset -0.5,0 "
+          "set label \"{}\" at {:.12g}, graph 0.92 right offset -0.5,0 "
           "font \",11\" tc rgb \"#404040\"\n",
-          s.time, s.distance_m / unit_m);
+          RaceTimeLabel(s.time), s.distance_m / unit_m);
     }
   }
   return out;
@@ -151,9 +157,9 @@ double SpeedTop(const std::vector<TrajectorySample>& a, const std::vector<Trajec
 }
 
 std::string PlanSummary(const RacePlan& plan) {
-  return fmt::format("{:g} {} in a {} pool: T* = {:.2f} s, structure {}",
-                     plan.distance_m / plan.pool.unit_m, plan.pool.unit, plan.pool.name, plan.time,
-                     Paper(plan.structure));
+  return fmt::format("{:g} {} in a {} pool: T* = {}, structure {}",
+                     plan.distance_m / plan.pool.unit_m, plan.pool.unit, plan.pool.name,
+                     RaceTimeLabel(plan.time), Paper(plan.structure));
 }
 
 }  // namespace
@@ -642,13 +648,13 @@ Figure PacingFigure(const RacePlan& plan, const SimulationResult& simulated,
   const std::string sim_name =
       simulated.description.empty() ? StrategyName(simulated.strategy.kind) : simulated.description;
   const std::string sim_result =
-      simulated.finished
-          ? fmt::format("{:.2f} s ({:.2f} s lost)", simulated.finish_time, simulated.seconds_lost)
-          : fmt::format("{:.1f} m reached", simulated.distance_reached);
+      simulated.finished ? fmt::format("{} ({:.2f} s lost)", RaceTimeLabel(simulated.finish_time),
+                                       simulated.seconds_lost)
+                         : fmt::format("{:.1f} m reached", simulated.distance_reached);
   const std::string subtitle =
-      fmt::format("{:g} {} in a {} pool: optimal plan {:.2f} s, simulated {}\nsimulated: {}",
-                  plan.distance_m / plan.pool.unit_m, plan.pool.unit, plan.pool.name, plan.time,
-                  sim_result, Escape(sim_name));
+      fmt::format("{:g} {} in a {} pool: optimal plan {}, simulated {}\nsimulated: {}",
+                  plan.distance_m / plan.pool.unit_m, plan.pool.unit, plan.pool.name,
+                  RaceTimeLabel(plan.time), sim_result, Escape(sim_name));
   const std::string opt_title = fmt::format("optimal plan {}", Paper(plan.structure));
   const std::string sim_title =
       "simulated " + StrategyName(simulated.strategy.kind) +
