@@ -12,16 +12,20 @@
 
 #include "support.hpp"
 #include "swimfit/calibration/aerobic_fit.hpp"
+#include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/control/race.hpp"
+#include "swimfit/control/structure.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/limits.hpp"
 #include "swimfit/core/text.hpp"
 #include "swimfit/io/records.hpp"
+#include "swimfit/io/spec.hpp"
 #include "swimfit/planning/aerobic_plan.hpp"
 #include "swimfit/planning/split_sheet.hpp"
 #include "swimfit/plotting/html_report.hpp"
 #include "swimfit/plotting/svg.hpp"
 #include "swimfit/report/aerobic_report.hpp"
+#include "swimfit/report/report.hpp"
 
 namespace swimfit {
 namespace test_html_report {
@@ -117,6 +121,23 @@ TEST(HtmlReport, SelfContainedWithTheLibrarysNumbers) {
   const SplitSheet s200 = OptimalSplitSheet(p200, p200.predicted_time);
   EXPECT_TRUE(Contains(short_race, "<td>25 m</td><td>" + FormatRaceTime(s200.lengths[0].time)));
   EXPECT_TRUE(Contains(short_race, "<td>175 m</td><td>" + FormatRaceTime(s200.lengths[6].time)));
+}
+
+// A yard file's records read in yards: the table and the speed chart's axis.
+TEST(HtmlReport, AYardFitReadsInYards) {
+  const RecordSet set = ParseRecords(
+      "distance_yd,time,pool\n50,19.50,SCY\n100,42.50,SCY\n200,1:33.00,SCY\n", "scy.csv");
+  FitSpec spec = DefaultSpec("scy.csv");
+  spec.candidates = {CruiseGlide()};
+  const FitResult fit = Calibrate(spec, set);
+  HtmlReportOptions options;
+  options.pool = *ParsePool("25yd");
+  const std::string html = HtmlReport(FormatJson(fit, CompareWithSpec(fit)), "scy.json", options);
+  EXPECT_TRUE(Contains(html, "<tr><td>50 yd</td>")) << html;
+  EXPECT_TRUE(Contains(html, "<tr><td>200 yd</td>")) << html;
+  EXPECT_FALSE(Contains(html, "<tr><td>45.72 m</td>")) << html;
+  EXPECT_TRUE(Contains(html, "race distance (yd)")) << html;
+  EXPECT_FALSE(Contains(html, "race distance (m)")) << html;
 }
 
 TEST(HtmlReport, AGoalTimeScalesTheSheetAndUserTextIsEscaped) {

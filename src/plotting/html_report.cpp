@@ -15,6 +15,7 @@
 #include "swimfit/core/limits.hpp"
 #include "swimfit/core/text.hpp"
 #include "swimfit/io/fit_json.hpp"
+#include "swimfit/io/records.hpp"
 #include "swimfit/planning/aerobic_plan.hpp"
 #include "swimfit/planning/split_sheet.hpp"
 #include "swimfit/plotting/svg.hpp"
@@ -80,7 +81,9 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
   struct Row {
     double distance_m, time, model;
     std::string pool, athlete;
-    double pool_length_m;  // NaN when the fit did not swim it in a pool
+    double pool_length_m;     // NaN when the fit did not swim it in a pool
+    double course;            // the distance as the record file gave it
+    std::string course_unit;  // "m", or "yd" for a distance_yd file
   };
   std::vector<Row> records;
   std::set<std::string> athletes;
@@ -93,7 +96,15 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
               std::nan(""),
               "",
               "",
-              std::nan("")};
+              std::nan(""),
+              r["distance_m"].get<double>(),
+              "m"};
+      // Yards stay yards: the fit's JSON gives each record's own distance.
+      if (r.contains("distance") && r["distance"].is_number() && r.contains("unit") &&
+          r["unit"] == "yd") {
+        row.course = r["distance"].get<double>();
+        row.course_unit = "yd";
+      }
       if (r.contains("predicted_time") && r["predicted_time"].is_number()) {
         row.model = r["predicted_time"].get<double>();
       }
@@ -192,7 +203,8 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
   for (const Row& r : records) {
     const double diff = r.model - r.time;
     html += fmt::format(
-        "<tr><td>{:g} m</td>{}<td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", r.distance_m,
+        "<tr><td>{:g} {}</td>{}<td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n", r.course,
+        r.course_unit,
         named ? "<td class=\"words\">" + XmlEscape(r.athlete) + "</td>" : std::string(),
         r.pool.empty() ? "-" : XmlEscape(r.pool), FormatRaceTime(r.time),
         std::isfinite(r.model) ? FormatRaceTime(r.model) : "-",
@@ -204,12 +216,17 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
     SvgChart chart;
     chart.id = "speed-distance";
     chart.title = subject + ": mean speed of each race";
-    chart.x_label = "race distance (m)";
+    // A yard file's races on a yard axis (the speeds stay in m/s).
+    const bool yards =
+        !records.empty() && std::all_of(records.begin(), records.end(),
+                                        [](const Row& r) { return r.course_unit == "yd"; });
+    const double axis_m = yards ? kMetresPerYard : 1.0;
+    chart.x_label = yards ? "race distance (yd)" : "race distance (m)";
     chart.y_label = "mean speed (m/s)";
     double max_m = 0.0;
     SvgSeries recs{"records", {}, {}, "#c0392b", false, true};
     for (const Row& r : records) {
-      recs.x.push_back(r.distance_m);
+      recs.x.push_back(yards ? r.course : r.distance_m);
       recs.y.push_back(r.distance_m / r.time);
       max_m = std::max(max_m, r.distance_m);
     }
@@ -226,7 +243,7 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
         }
       }
     }
-    const double upper = std::ceil(1.05 * max_m / 100.0) * 100.0;
+    const double upper = std::ceil(1.05 * max_m / axis_m / 100.0) * 100.0;  // axis units
     chart.x_range = std::make_pair(0.0, upper);
     for (std::size_t k = 0; k < pools.size(); ++k) {
       const RaceGeometry g =
@@ -239,8 +256,9 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
       curve.dashed = k > 0;
       const int n = 80;
       for (int i = 0; i <= n; ++i) {
-        const double d = 50.0 + (upper - 50.0) * i / n;
-        curve.x.push_back(d);
+        const double x = 50.0 + (upper - 50.0) * i / n;  // axis units
+        const double d = x * axis_m;
+        curve.x.push_back(x);
         curve.y.push_back(d / RaceMinimumTime(p, g, d));
       }
       chart.series.push_back(curve);
