@@ -26,6 +26,7 @@
 #include "swimfit/plotting/svg.hpp"
 #include "swimfit/report/aerobic_report.hpp"
 #include "swimfit/report/report.hpp"
+#include "yard_swimmer.hpp"
 
 namespace swimfit {
 namespace test_html_report {
@@ -125,11 +126,7 @@ TEST(HtmlReport, SelfContainedWithTheLibrarysNumbers) {
 
 // A yard file's records read in yards: the table and the speed chart's axis.
 TEST(HtmlReport, AYardFitReadsInYards) {
-  const RecordSet set = ParseRecords(
-      "distance_yd,time,pool\n50,19.50,SCY\n100,42.50,SCY\n200,1:33.00,SCY\n", "scy.csv");
-  FitSpec spec = DefaultSpec("scy.csv");
-  spec.candidates = {CruiseGlide()};
-  const FitResult fit = Calibrate(spec, set);
+  const FitResult fit = testing_support::YardSwimmerFit();
   HtmlReportOptions options;
   options.pool = *ParsePool("25yd");
   const std::string html = HtmlReport(FormatJson(fit, CompareWithSpec(fit)), "scy.json", options);

@@ -27,6 +27,7 @@
 #include "swimfit/planning/simulate.hpp"
 #include "swimfit/plotting/figures.hpp"
 #include "swimfit/plotting/gnuplot.hpp"
+#include "yard_swimmer.hpp"
 
 namespace swimfit {
 namespace test_plot {
@@ -344,11 +345,7 @@ TEST(PlotData, PacingFigureIsThePlanAndTheSimulation) {
 // plan's axis, splits and range in a 25 yd pool; the data keep the metres the
 // model computes in beside them. A metre fit has no yard columns.
 TEST(PlotData, AYardCourseReadsInYards) {
-  const RecordSet set = ParseRecords(
-      "distance_yd,time,pool\n50,19.50,SCY\n100,42.50,SCY\n200,1:33.00,SCY\n", "scy.csv");
-  FitSpec spec = DefaultSpec("scy.csv");
-  spec.candidates = {CruiseGlide()};
-  const FitResult fit = Calibrate(spec, set);
+  const FitResult fit = testing_support::YardSwimmerFit();
   const Figure fig = FitFigure(fit);
   const Csv csv = DataOf(fig);
   EXPECT_EQ(csv.Num("record_distance_yd"), (std::vector<double>{50.0, 100.0, 200.0}));

@@ -280,7 +280,8 @@ double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0
     double hi = kInfinity;
     double tf = full_thrust;
     AerobicSolution s = first;
-    double root = 0.5 * (lo + hi);
+    bool converged = false;
+    double root = 0.0;
     for (int iteration = 0; iteration < 200; ++iteration) {
       const double excess = s.distance - distance;
       if (excess < 0.0)
@@ -293,16 +294,19 @@ double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0
       // Converged once the Newton step reaches rounding, or the bracket closes.
       if (std::abs(step) <= 1e-15 * tf) {
         root = tf + step;
+        converged = true;
         break;
       }
       if (hi - lo <= 4.0 * std::numeric_limits<double>::epsilon() * lo) {
         root = 0.5 * (lo + hi);
+        converged = true;
         break;
       }
       if (!std::isfinite(next)) throw std::invalid_argument("aerobic minimum time: unreachable");
       tf = next;
       s = continuation ? RefineAerobic(p, tf, V0, s) : SolveAerobic(p, tf, V0);
     }
+    if (!converged) root = 0.5 * (lo + hi);  // out of iterations: the bracket's middle
     if (!continuation) return root;
     const AerobicSolution global = SolveAerobic(p, tf, V0);
     if (global.distance <= s.distance * (1.0 + kSameOptimum)) return root;
