@@ -17,12 +17,14 @@
 #include "support.hpp"
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/control/optimal.hpp"
+#include "swimfit/control/trajectory.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/text.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"
 #include "swimfit/model/arcs.hpp"
 #include "swimfit/ode/cvodes_integrator.hpp"
+#include "swimfit/planning/compare_splits.hpp"
 #include "swimfit/planning/plan.hpp"
 #include "swimfit/planning/simulate.hpp"
 #include "swimfit/plotting/figures.hpp"
@@ -378,6 +380,120 @@ TEST(PlotData, AYardCourseReadsInYards) {
   EXPECT_NE(paper.body.find("distance D (m)"), std::string::npos) << paper.body;
 }
 
+// The pacing figure's last panel: the strategy's time minus the plan's at
+// each distance. It starts at 0 and ends at the seconds lost that Simulate
+// reports (its finish time minus MinimumRaceTime); between the two ends it
+// is the plan's split time at each sample's distance.
+TEST(PlotData, PacingFigureShowsTheTimeBehindThePlan) {
+  const FitResult& fit = WangFit();
+  FigureOptions options;
+  options.race_distance_m = 200.0;
+  const auto figures = RaceFigures(fit.model, "test", options);
+  const Csv csv = DataOf(figures[1]);
+  const auto delta = csv.Num("delta_time_s");
+  const auto st = csv.Num("simulated_t_s");
+  const auto sD = csv.Num("simulated_distance_m");
+  ASSERT_EQ(delta.size(), st.size());
+  SimulationOptions sim;
+  sim.distance_m = 200.0;
+  sim.resolution = 1.0 / options.samples_per_second;
+  const SimulationResult want = Simulate(fit.model, options.comparison, sim);
+  ASSERT_TRUE(want.finished);
+  EXPECT_EQ(delta.front(), 0.0);
+  EXPECT_NEAR(delta.back(), want.seconds_lost, 1e-9);
+  EXPECT_GT(delta.back(), 0.1);  // even pace at the optimal time loses
+  // The plan's split at 100 m, from the plan itself.
+  const RacePlan plan = MinimumTimePlan(fit.model, 200.0, options.pool);
+  const Split& half = plan.fifty_splits[1];
+  ASSERT_EQ(half.distance_m, 100.0);
+  std::size_t i = 0;
+  while (sD[i + 1] < 100.0) ++i;
+  // Between two samples the strategy's time is linear in distance to
+  // O(dt^2); the plan's is exact.
+  const double t_sim = st[i] + (st[i + 1] - st[i]) * (100.0 - sD[i]) / (sD[i + 1] - sD[i]);
+  const double d_at = delta[i] + (delta[i + 1] - delta[i]) * (100.0 - sD[i]) / (sD[i + 1] - sD[i]);
+  EXPECT_NEAR(d_at, t_sim - half.time, 1e-4);
+  EXPECT_NE(figures[1].body.find("\"delta_time_s\""), std::string::npos);
+  EXPECT_NE(figures[1].body.find(fmt::format("{:+.2f} s at the finish", want.seconds_lost)),
+            std::string::npos);
+}
+
+// All out over 50 m is the optimum ({1}: below Tc full thrust is optimal),
+// so the CVODES run never falls behind the closed-form plan.
+TEST(PlotData, AllOutOverASprintStaysOnThePlan) {
+  const FitResult& fit = WangFit();
+  FigureOptions options;
+  options.race_distance_m = 50.0;
+  options.comparison.kind = StrategyKind::kAllOut;
+  const RacePlan plan = MinimumTimePlan(fit.model, 50.0, options.pool);
+  ASSERT_EQ(plan.structure.ToString(), Structure({ArcKind::kFull}).ToString());
+  const auto figures = RaceFigures(fit.model, "test", options);
+  const auto delta = DataOf(figures[1]).Num("delta_time_s");
+  ASSERT_GT(delta.size(), 100u);
+  for (double d : delta) EXPECT_NEAR(d, 0.0, 1e-6);
+}
+
+// The plan labels each lap with its lap time, centred in the lap: the
+// difference of the plan's split times at the lap's two walls.
+TEST(PlotData, PlanLabelsEveryLapTime) {
+  const FitResult& fit = WangFit();
+  const RacePlan plan = MinimumTimePlan(fit.model, 200.0, *ParsePool("25m"));
+  ASSERT_EQ(plan.lap_splits.size(), 8u);
+  const std::string body = PlanFigure(plan, "test").body;
+  double previous = 0.0;
+  for (int lap = 1; lap <= 8; ++lap) {
+    const double end = TimeAtDistance(plan.solution.arcs, fit.model.a, fit.model.b, 25.0 * lap);
+    const std::string label = fmt::format("set label \"{:.2f}\" at {:.12g}, graph 0.845",
+                                          end - previous, 25.0 * lap - 12.5);
+    EXPECT_NE(body.find(label), std::string::npos) << label << "\n" << body;
+    previous = end;
+  }
+}
+
+// The real-splits figure holds the comparison's rows: the real and model
+// intervals, the model's scaled to the real final time (which sum to it), and
+// the level and shape errors.
+TEST(PlotData, SplitFigureIsTheComparison) {
+  const FitResult& fit = WangFit();
+  const std::string file = kSource + "/records/cielo2009_men_100free_lcm.csv";
+  const RecordSet records = ReadRecords(file);
+  std::vector<RaceSplitComparison> comparisons;
+  for (const Record& r : records.records) {
+    if (!r.splits_s.empty()) comparisons.push_back(CompareSplits(fit.model, r, file, std::nullopt));
+  }
+  ASSERT_EQ(comparisons.size(), 1u);
+  const RaceSplitComparison& c = comparisons.front();
+  const auto figures = SplitComparisonFigures(comparisons, "test");
+  ASSERT_EQ(figures.size(), 1u);
+  EXPECT_EQ(figures[0].name, "splits");
+  const Csv csv = DataOf(figures[0]);
+  const auto d = csv.Num("split_distance_m");
+  const auto real = csv.Num("real_interval_s");
+  const auto model = csv.Num("model_interval_s");
+  const auto scaled = csv.Num("scaled_model_interval_s");
+  const auto level = csv.Num("level_error_s");
+  ASSERT_EQ(d.size(), c.rows.size());
+  ASSERT_GE(d.size(), 2u);
+  double real_sum = 0.0, scaled_sum = 0.0;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    EXPECT_EQ(d[i], c.rows[i].distance_m);
+    EXPECT_EQ(real[i], c.rows[i].real_interval);
+    EXPECT_EQ(model[i], c.rows[i].model_interval);
+    EXPECT_EQ(level[i], c.rows[i].level_error);
+    real_sum += real[i];
+    scaled_sum += scaled[i];
+  }
+  EXPECT_NEAR(real_sum, c.record.time_s, 1e-9);
+  EXPECT_NEAR(scaled_sum, c.record.time_s, 1e-9);
+  EXPECT_NEAR(level.back(), c.final_error, 1e-9);
+  EXPECT_NE(figures[0].body.find("Cesar Cielo"), std::string::npos);
+  // Two comparisons get numbered names.
+  const auto two = SplitComparisonFigures({c, c}, "test");
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[0].name, "splits_1_100m");
+  EXPECT_EQ(two[1].name, "splits_2_100m");
+}
+
 TEST(PlotData, CsvPadsShortColumnsAndQuotes) {
   CsvTable t;
   t.AddColumn("x", {1.0, 2.5, NAN});
@@ -425,6 +541,56 @@ TEST(PlotRender, EveryFigureOfAFitRenders) {
   EXPECT_TRUE(NoTemporaries(dir.path()));
   // The titles made it into the SVG (text, not paths, with `dynamic`).
   EXPECT_NE(ReadFile(dir.path() / "fig1_switch_times.svg").find("Fig. 1"), std::string::npos);
+}
+
+// A PNG's size from its IHDR chunk (bytes 16-23, big-endian).
+std::pair<int, int> PngDimensions(const fs::path& png) {
+  const std::string bytes = ReadFile(png);
+  EXPECT_GE(bytes.size(), 24u) << png;
+  EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;
+  if (bytes.size() < 24) return {0, 0};
+  const auto be32 = [&](std::size_t at) {
+    int v = 0;
+    for (std::size_t k = 0; k < 4; ++k) v = v * 256 + static_cast<unsigned char>(bytes[at + k]);
+    return v;
+  };
+  return {be32(16), be32(20)};
+}
+
+// At 192 dpi a figure has twice the pixels each way and its text and lines
+// twice as thick; a given PNG size is taken as it is. The SVG keeps the
+// figure's own size either way.
+TEST(PlotRender, PngSizeAndDpi) {
+  TempDir dir;
+  const Figure figure = ForceFigure(WangFit());
+  RenderOptions options;
+  RenderFigures({figure}, (dir.path() / "screen").string(), options);
+  EXPECT_EQ(PngDimensions(dir.path() / "screen" / "fig2_force.png"),
+            std::make_pair(figure.width, figure.height));
+  options.dpi = 192;
+  RenderFigures({figure}, (dir.path() / "print").string(), options);
+  EXPECT_EQ(PngDimensions(dir.path() / "print" / "fig2_force.png"),
+            std::make_pair(2 * figure.width, 2 * figure.height));
+  const std::string gp = ReadFile(dir.path() / "print" / "fig2_force.gp");
+  EXPECT_NE(gp.find("fontscale 2 linewidth 2 pointscale 2"), std::string::npos) << gp;
+  EXPECT_NE(gp.find(fmt::format("set terminal svg size {},{}", figure.width, figure.height)),
+            std::string::npos);
+  options.png_width = 640;
+  options.png_height = 480;
+  RenderFigures({figure}, (dir.path() / "given").string(), options);
+  EXPECT_EQ(PngDimensions(dir.path() / "given" / "fig2_force.png"), std::make_pair(640, 480));
+  // Beyond the limits: a usage error before anything is written.
+  options.png_width = 20000;
+  try {
+    RenderFigures({figure}, (dir.path() / "huge").string(), options);
+    ADD_FAILURE() << "a 20000-pixel PNG was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+  }
+  EXPECT_FALSE(fs::exists(dir.path() / "huge"));
+  options = RenderOptions{};
+  options.dpi = 600;  // 1000 px at 600 dpi: 6250, within the limit
+  EXPECT_EQ(PngSize(figure, options).first, 6250);
 }
 
 TEST(PlotRender, TheScriptReplotsFromItsDirectory) {
@@ -616,6 +782,46 @@ TEST(PlotCli, FitAndPlanTakePlots) {
   ExpectRendered(dir.path() / "plan", "plan");
   ExpectRendered(dir.path() / "plan", "pacing");
   EXPECT_FALSE(fs::exists(dir.path() / "plan" / "fit.png"));
+}
+
+// simulate --plots draws the plan and the strategy against it; plan
+// --compare-splits --plots adds the real splits; --png-size and --dpi reach
+// every PNG, and are refused without --plots or out of their limits.
+TEST(PlotCli, SimulateAndCompareSplitsTakePlots) {
+  TempDir dir;
+  const std::string sim = (dir.path() / "sim").string();
+  const RunResult r = RunCliLine("simulate --spec " + kOneCandidateSpec +
+                                 " --distance 100 --strategy negative-split --percent 3 --plots '" +
+                                 sim + "' --dpi 144");
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  ExpectRendered(sim, "plan");
+  ExpectRendered(sim, "pacing");
+  EXPECT_EQ(PngDimensions(fs::path(sim) / "plan.png"), std::make_pair(1500, 1275));
+  EXPECT_TRUE(Csv(ReadFile(fs::path(sim) / "pacing.csv")).Has("delta_time_s"));
+  const std::string cmp = (dir.path() / "cmp").string();
+  const RunResult c =
+      RunCliLine("plan --spec " + kOneCandidateSpec +
+                 " --compare-splits records/cielo2009_men_100free_lcm.csv --plots '" + cmp +
+                 "' --png-size 800x600");
+  ASSERT_EQ(c.exit_code, 0) << Describe(c);
+  ExpectRendered(cmp, "splits");
+  ExpectRendered(cmp, "plan");
+  EXPECT_EQ(PngDimensions(fs::path(cmp) / "splits.png"), std::make_pair(800, 600));
+  EXPECT_NE(ReadFile(fs::path(cmp) / "splits.svg").find("Real splits against the model"),
+            std::string::npos);
+  for (const std::string& bad : {std::string("simulate --spec ") + kOneCandidateSpec +
+                                     " --distance 100 --strategy even --dpi 200",
+                                 std::string("plot ") + kOneCandidateSpec + " --out '" +
+                                     (dir.path() / "x").string() + "' --png-size 800",
+                                 std::string("plot ") + kOneCandidateSpec + " --out '" +
+                                     (dir.path() / "x").string() + "' --png-size 50x50",
+                                 std::string("plot ") + kOneCandidateSpec + " --out '" +
+                                     (dir.path() / "x").string() + "' --dpi 5000"}) {
+    const RunResult e = RunCliLine(bad);
+    EXPECT_EQ(e.exit_code, kExitUsage) << bad << "\n" << Describe(e);
+    EXPECT_EQ(e.out, "") << bad;
+  }
+  EXPECT_FALSE(fs::exists(dir.path() / "x"));
 }
 
 }  // namespace

@@ -13,9 +13,8 @@
 
 namespace swimfit {
 struct FitResult;
-struct ModelParameters;
-struct Pool;
 class OutputSet;
+struct RenderOptions;
 }  // namespace swimfit
 
 namespace swimfit::cli {
@@ -41,12 +40,8 @@ Command AddReportCommand(CLI::App& app);      // report_command.cpp
 
 // Renders every figure of a fit into `dir` as part of `outputs`
 // (plot_command.cpp), for `fit --plots`.
-void StageFitPlots(const FitResult& result, const std::string& dir, OutputSet& outputs);
-// Renders the plan and pacing-comparison figures of one race into `dir` as
-// part of `outputs`, for `plan --plots`. `label` names the model's source in
-// the titles.
-void StagePlanPlots(const ModelParameters& model, const std::string& label, double distance_m,
-                    const Pool& pool, const std::string& dir, OutputSet& outputs);
+void StageFitPlots(const FitResult& result, const std::string& dir, OutputSet& outputs,
+                   const RenderOptions& render);
 
 }  // namespace swimfit::cli
 

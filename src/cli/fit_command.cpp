@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "figure_options.hpp"
 #include "model_source.hpp"
 #include "swimfit/calibration/aerobic_fit.hpp"
 #include "swimfit/calibration/calibrate.hpp"
@@ -39,6 +40,7 @@ struct FitOptions {
   std::optional<std::string> csv_path;   // --csv: the records table
   std::optional<std::string> plots_dir;  // --plots: render the fit's figures here
   UncertaintyCliOptions uncertainty;     // --monte-carlo, --sweep-drag
+  FigureCliOptions figure;               // --png-size, --dpi (with --plots)
   std::string model = "wang2006";        // --model wang2006 | aerobic | aerobic-turns
   std::optional<double> sigma;           // --sigma: hold the aerobic supply (aerobic models)
   TurnsOptions turns;                    // --turn-gain, --start-time, --start-speed
@@ -109,6 +111,7 @@ int RunAerobicFit(const FitOptions& o) {
     throw Error(ErrorKind::kUsage, "", 0,
                 "--model " + o.model + " takes --records FILE.csv, not a spec");
   }
+  RenderOptionsFromCli(o.figure, false);  // no figures: --png-size and --dpi are errors
   if (!o.residual.empty() || o.plots_dir || o.uncertainty.monte_carlo != 0 ||
       !o.uncertainty.sweep_drag.empty()) {
     throw Error(ErrorKind::kUsage, "", 0,
@@ -176,6 +179,7 @@ int RunFit(const FitOptions& o) {
                 "--sigma, --turn-gain, --start-time, --start-speed and --fit-start are for the "
                 "aerobic models");
   }
+  const RenderOptions render = RenderOptionsFromCli(o.figure, o.plots_dir.has_value());
   const FitSpec spec = LoadSpec(o);
   const RecordSet records = ReadRecords(spec.records_path);
   const FitResult result = Calibrate(spec, records);
@@ -193,7 +197,7 @@ int RunFit(const FitOptions& o) {
     outputs.Add((fs::path(*o.out_dir) / "report.txt").string(), report);
     outputs.Add((fs::path(*o.out_dir) / "fit.json").string(), json);
   }
-  if (o.plots_dir) StageFitPlots(result, *o.plots_dir, outputs);
+  if (o.plots_dir) StageFitPlots(result, *o.plots_dir, outputs, render);
   outputs.Commit();
   WriteStdout(o.json ? json : report);
   return kExitOk;
@@ -263,6 +267,7 @@ Command AddFitCommand(CLI::App& app) {
   cmd->add_option("--out", o->out_dir, "also write report.txt and fit.json into this directory");
   cmd->add_option("--csv", o->csv_path, "also write the records against the fit to this CSV file");
   cmd->add_option("--plots", o->plots_dir, "also render the fit's figures into this directory");
+  AddFigureOptions(cmd, &o->figure);
   AddUncertaintyOptions(cmd, &o->uncertainty, /*sweep=*/true);
   cmd->add_option("--model", o->model,
                   "wang2006 (the paper's model, default), aerobic (b, E0 and the aerobic "

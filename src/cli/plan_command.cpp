@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "figure_options.hpp"
 #include "model_source.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/json.hpp"
@@ -19,6 +20,8 @@
 #include "swimfit/planning/compare_splits.hpp"
 #include "swimfit/planning/plan.hpp"
 #include "swimfit/planning/plan_format.hpp"
+#include "swimfit/plotting/figures.hpp"
+#include "swimfit/plotting/gnuplot.hpp"
 
 namespace swimfit::cli {
 namespace {
@@ -31,10 +34,12 @@ struct PlanCommandOptions {
   std::optional<std::string> csv_path;
   double resolution = 0.1;
   std::string compare_path;
-  std::optional<std::string> plots_dir;  // --plots (plot_command.cpp): plan and pacing figures
+  std::optional<std::string> plots_dir;  // --plots: plan, pacing and real-splits figures
+  FigureCliOptions figure;
 };
 
 int RunPlan(const PlanCommandOptions& o) {
+  const RenderOptions render = RenderOptionsFromCli(o.figure, o.plots_dir.has_value());
   const LoadedModel loaded = LoadModel(o.model);
   RequireInRange(kResolutionRange, o.resolution, "--resolution");
   PlanOptions options;
@@ -45,6 +50,7 @@ int RunPlan(const PlanCommandOptions& o) {
   nlohmann::json doc;
   std::string csv;
   std::optional<std::pair<double, Pool>> plot_race;  // --plots: the race to draw
+  std::vector<Figure> split_figures;                 // --plots --compare-splits
   if (!o.compare_path.empty()) {
     // Real splits beside the model's, for every record of the file that has
     // them (or only the one at --distance).
@@ -76,6 +82,7 @@ int RunPlan(const PlanCommandOptions& o) {
     }
     if (o.csv_path) csv = TrajectoryCsv(comparisons.front().plan.trajectory);
     plot_race = std::make_pair(comparisons.front().plan.distance_m, comparisons.front().pool);
+    if (o.plots_dir) split_figures = SplitComparisonFigures(comparisons, loaded.description);
   } else {
     if (!o.distance) {
       throw Error(ErrorKind::kUsage, "", 0,
@@ -94,8 +101,12 @@ int RunPlan(const PlanCommandOptions& o) {
   OutputSet outputs;
   if (o.csv_path) outputs.Add(*o.csv_path, csv);
   if (o.plots_dir && plot_race) {
-    StagePlanPlots(loaded.model, loaded.description, plot_race->first, plot_race->second,
-                   *o.plots_dir, outputs);
+    FigureOptions race;
+    race.race_distance_m = plot_race->first;
+    race.pool = plot_race->second;
+    std::vector<Figure> figures = RaceFigures(loaded.model, loaded.description, race);
+    for (Figure& f : split_figures) figures.push_back(std::move(f));
+    StageFigures(figures, *o.plots_dir, outputs, render);
   }
   outputs.Commit();
   WriteStdout(o.json ? DumpJson(doc, 2) : text);
@@ -120,7 +131,9 @@ Command AddPlanCommand(CLI::App& app) {
   cmd->add_option("--compare-splits", o->compare_path,
                   "record file with a splits column: the model's splits beside the real ones");
   cmd->add_option("--plots", o->plots_dir,
-                  "also render the plan and pacing-comparison figures into this directory");
+                  "also render the plan and pacing-comparison figures into this directory (with "
+                  "--compare-splits, the real splits against the model's too)");
+  AddFigureOptions(cmd, &o->figure);
   return {cmd, [o] { return RunPlan(*o); }};
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "figure_options.hpp"
 #include "model_source.hpp"
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/core/error.hpp"
@@ -35,6 +36,7 @@ struct PlotOptions {
   std::optional<std::string> pool;
   std::optional<double> profile_tf;
   bool all_candidates = false;
+  FigureCliOptions figure;
 };
 
 // Checks the options before the fit; applies them over the fit's own.
@@ -100,6 +102,7 @@ FitResult RefitFromJson(const std::string& fit_path) {
 
 int RunPlot(const PlotOptions& o) {
   CheckPlotOptions(o);  // bad options fail before the fit
+  const RenderOptions render = RenderOptionsFromCli(o.figure, true);
   const FitResult result = [&] {
     if (!o.fit_path.empty()) return RefitFromJson(o.fit_path);
     const FitSpec spec = o.spec_path.empty() ? DefaultSpec(o.records_path) : ReadSpec(o.spec_path);
@@ -107,7 +110,7 @@ int RunPlot(const PlotOptions& o) {
   }();
   const std::vector<Figure> figures = FitFigures(result, ToFigureOptions(o, result));
   OutputSet outputs;
-  StageFigures(figures, o.out_dir, outputs);
+  StageFigures(figures, o.out_dir, outputs, render);
   outputs.Commit();
   PrintWritten(figures, o.out_dir);
   return kExitOk;
@@ -115,16 +118,9 @@ int RunPlot(const PlotOptions& o) {
 
 }  // namespace
 
-void StageFitPlots(const FitResult& result, const std::string& dir, OutputSet& outputs) {
-  StageFigures(FitFigures(result, FigureOptionsFor(result)), dir, outputs);
-}
-
-void StagePlanPlots(const ModelParameters& model, const std::string& label, double distance_m,
-                    const Pool& pool, const std::string& dir, OutputSet& outputs) {
-  FigureOptions options;
-  options.race_distance_m = distance_m;
-  options.pool = pool;
-  StageFigures(RaceFigures(model, label, options), dir, outputs);
+void StageFitPlots(const FitResult& result, const std::string& dir, OutputSet& outputs,
+                   const RenderOptions& render) {
+  StageFigures(FitFigures(result, FigureOptionsFor(result)), dir, outputs, render);
 }
 
 Command AddPlotCommand(CLI::App& app) {
@@ -149,6 +145,7 @@ Command AddPlotCommand(CLI::App& app) {
                   "the shortest stage-2 record's time)");
   cmd->add_flag("--all-candidates", o->all_candidates,
                 "Figure 1: solve every candidate structure at each tf (slower)");
+  AddFigureOptions(cmd, &o->figure);
   return {cmd, [o] { return RunPlot(*o); }};
 }
 

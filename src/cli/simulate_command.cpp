@@ -1,5 +1,6 @@
 // `swimfit simulate`: a pacing strategy or profile integrated by CVODES, and
-// what it costs against the optimal plan.
+// what it costs against the optimal plan (--plots: the plan and the pacing
+// figure, whose last panel is the time behind the plan along the race).
 #include <fmt/format.h>
 
 #include <cmath>
@@ -8,12 +9,16 @@
 #include <string>
 
 #include "commands.hpp"
+#include "figure_options.hpp"
 #include "model_source.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/json.hpp"
 #include "swimfit/core/output.hpp"
+#include "swimfit/planning/plan.hpp"
 #include "swimfit/planning/plan_format.hpp"
 #include "swimfit/planning/simulate.hpp"
+#include "swimfit/plotting/figures.hpp"
+#include "swimfit/plotting/gnuplot.hpp"
 
 namespace swimfit::cli {
 namespace {
@@ -30,9 +35,15 @@ struct SimulateCommandOptions {
   bool json = false;
   std::optional<std::string> csv_path;
   double resolution = 0.1;
+  std::optional<std::string> plots_dir;
+  FigureCliOptions figure;
 };
 
+// The figures' samples per second along the simulated trajectory.
+constexpr double kFigureSamplesPerSecond = 20.0;
+
 int RunSimulate(const SimulateCommandOptions& o) {
+  const RenderOptions render = RenderOptionsFromCli(o.figure, o.plots_dir.has_value());
   // The strategy first: a bad one is reported before any calibration runs.
   std::string name = o.strategy;
   if (name.empty()) name = o.profile_path.empty() ? "" : "profile";
@@ -103,6 +114,21 @@ int RunSimulate(const SimulateCommandOptions& o) {
                   {"source", loaded.description}};
   OutputSet outputs;
   if (o.csv_path) outputs.Add(*o.csv_path, TrajectoryCsv(result.trajectory));
+  if (o.plots_dir) {
+    // The figure samples the strategy as finely as the plan; the table's
+    // run is reused when it already does.
+    SimulationOptions fine = options;
+    fine.resolution = 1.0 / kFigureSamplesPerSecond;
+    const SimulationResult drawn =
+        options.resolution == fine.resolution ? result : Simulate(loaded.model, strategy, fine);
+    PlanOptions plan_options;
+    plan_options.resolution = 0.0;  // the figures sample the arcs themselves
+    const RacePlan plan =
+        MinimumTimePlan(loaded.model, options.distance_m, options.pool, plan_options);
+    StageFigures({PlanFigure(plan, loaded.description, kFigureSamplesPerSecond),
+                  PacingFigure(plan, drawn, loaded.description, kFigureSamplesPerSecond)},
+                 *o.plots_dir, outputs, render);
+  }
   outputs.Commit();
   WriteStdout(o.json ? DumpJson(doc, 2) : text);
   return kExitOk;
@@ -135,6 +161,10 @@ Command AddSimulateCommand(CLI::App& app) {
       "--csv", o->csv_path,
       "write the trajectory (t_s, distance_m, speed_mps, u, energy_jpkg) to this CSV file");
   cmd->add_option("--resolution", o->resolution, "seconds between trajectory samples (0.1)");
+  cmd->add_option("--plots", o->plots_dir,
+                  "also render the plan and the pacing figure (speed, force, energy and the time "
+                  "behind the plan against distance) into this directory");
+  AddFigureOptions(cmd, &o->figure);
   return {cmd, [o] { return RunSimulate(*o); }};
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "figure_options.hpp"
 #include "model_source.hpp"
 #include "swimfit/control/verify.hpp"
 #include "swimfit/core/error.hpp"
@@ -35,9 +36,11 @@ struct VerifyCommandOptions {
   bool json = false;
   std::optional<std::string> csv_path;   // --csv: the races table
   std::optional<std::string> plots_dir;  // --plots: the structure map with the races on it
+  FigureCliOptions figure;
 };
 
 int RunVerify(const VerifyCommandOptions& o) {
+  const RenderOptions render = RenderOptionsFromCli(o.figure, o.plots_dir.has_value());
   const LoadedModel loaded = LoadModel(o.model, /*aerobic=*/true);
   const double sigma = o.sigma.value_or(loaded.sigma);
   RequireInRange(kSupplyRange, sigma, "--sigma");
@@ -150,7 +153,7 @@ int RunVerify(const VerifyCommandOptions& o) {
     tf_max = 1.2 * std::max(tf_max, 2.0 * Tc_dry);
     const double sigma_max = std::max(3.0, 1.5 * p.sigma);
     StageFigures({StructureMapFigure(p, sigma_max, tf_max, marked, loaded.description)},
-                 *o.plots_dir, outputs);
+                 *o.plots_dir, outputs, render);
   }
   outputs.Commit();
   WriteStdout(out);
@@ -178,6 +181,7 @@ Command AddVerifyCommand(CLI::App& app) {
   sub->add_option("--plots", o->plots_dir,
                   "render the structure map over (sigma, tf) with the races on it into this "
                   "directory");
+  AddFigureOptions(sub, &o->figure);
   return Command{sub, [o] { return RunVerify(*o); }};
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "swimfit/control/trajectory.hpp"
 #include "swimfit/core/text.hpp"
 #include "swimfit/io/records.hpp"
 
@@ -103,6 +104,25 @@ CandidateSolution ProfileSolution(const FitResult& fit, const FigureOptions& opt
   return SolveOptimal(FitCandidates(fit), fit.model, options.profile_tf, options.solver).winner();
 }
 
+// `text` broken into lines of at most `width` characters at spaces (a word
+// longer than that stays whole), for titles a figure's width must hold.
+std::string Wrap(const std::string& text, std::size_t width) {
+  std::string out, line;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find(' ', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string word = text.substr(start, end - start);
+    if (!line.empty() && line.size() + 1 + word.size() > width) {
+      out += line + "\n";
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + word;
+    start = end + 1;
+  }
+  return out + line;
+}
+
 // Vertical dashed lines at a solution's switch times.
 std::string SwitchTimeArrows(const CandidateSolution& s) {
   std::string out;
@@ -143,6 +163,24 @@ std::string SplitMarks(const std::vector<Split>& splits, bool labels, double uni
           "font \",11\" tc rgb \"#404040\"\n",
           RaceTimeLabel(s.time), s.distance_m / unit_m);
     }
+  }
+  return out;
+}
+
+// The lap times, centred in their laps just below the cumulative times
+// (SplitMarks), in the speed curve's colour. Beyond 20 laps only every k-th.
+std::string LapTimeLabels(const std::vector<Split>& splits, double unit_m) {
+  std::string out;
+  const std::size_t every = std::max<std::size_t>(1, (splits.size() + 19) / 20);
+  double start = 0.0;
+  for (std::size_t i = 0; i < splits.size(); ++i) {
+    const Split& s = splits[i];
+    const double middle = 0.5 * (start + s.distance_m) / unit_m;
+    start = s.distance_m;
+    if (!std::isfinite(s.interval) || i % every != every - 1) continue;
+    out += fmt::format(
+        "set label \"{}\" at {:.12g}, graph 0.845 center font \",10\" tc rgb \"#1f5f9f\"\n",
+        s.interval < 60.0 ? fmt::format("{:.2f}", s.interval) : FormatRaceTime(s.interval), middle);
   }
   return out;
 }
@@ -610,12 +648,14 @@ Figure PlanFigure(const RacePlan& plan, const std::string& label, double samples
   const std::string x = DistanceColumn("", plan.pool);
   body += fmt::format("set xrange [0:{:.12g}]\n", plan.distance_m / plan.pool.unit_m);
   body += SplitMarks(plan.lap_splits, true, plan.pool.unit_m);
+  body += LapTimeLabels(plan.lap_splits, plan.pool.unit_m);
   // Headroom above the fastest speed for the split labels.
   body += fmt::format("set yrange [0:{:.12g}]\n", SpeedTop(samples, {}));
   body += fmt::format(
       "set format x \"\"\nset ylabel \"speed V (m/s)\"\nset key bottom right\n"
       "plot datafile using \"{}\":\"speed_m_per_s\" with lines lw 2.5 "
-      "lc rgb \"#1f77b4\" title \"speed (dotted lines: splits, cumulative times)\"\n",
+      "lc rgb \"#1f77b4\" title \"speed; at each split its time, in each lap its lap time "
+      "(blue)\"\n",
       x);
   body += fmt::format(
       "unset label\nset yrange [-0.05:1.2]\nset ylabel \"force u\"\nset key bottom right\n"
@@ -644,6 +684,16 @@ Figure PacingFigure(const RacePlan& plan, const SimulationResult& simulated,
   const auto optimal = SampleArcs(plan.solution.arcs, p.a, p.b, samples_per_second);
   AddTrajectory(f.data, "optimal_", optimal, plan.pool);
   AddTrajectory(f.data, "simulated_", simulated.trajectory, plan.pool);
+  // How far behind the plan the strategy is at each distance it reaches:
+  // its time there minus the plan's (TimeAtDistance, the arcs' closed-form
+  // inverses). It ends at the seconds lost. At the wall both are at t = 0
+  // (where the full-thrust inverse from rest is 0/0).
+  std::vector<double> delta;
+  for (const TrajectorySample& s : simulated.trajectory) {
+    const double d = std::min(s.D, plan.distance_m);
+    delta.push_back(d > 0.0 ? s.t - TimeAtDistance(plan.solution.arcs, p.a, p.b, d) : s.t);
+  }
+  f.data.AddColumn("delta_time_s", delta);
 
   const std::string sim_name =
       simulated.description.empty() ? StrategyName(simulated.strategy.kind) : simulated.description;
@@ -652,9 +702,9 @@ Figure PacingFigure(const RacePlan& plan, const SimulationResult& simulated,
                                        simulated.seconds_lost)
                          : fmt::format("{:.1f} m reached", simulated.distance_reached);
   const std::string subtitle =
-      fmt::format("{:g} {} in a {} pool: optimal plan {}, simulated {}\nsimulated: {}",
+      fmt::format("{:g} {} in a {} pool: optimal plan {}, simulated {}\n{}",
                   plan.distance_m / plan.pool.unit_m, plan.pool.unit, plan.pool.name,
-                  RaceTimeLabel(plan.time), sim_result, Escape(sim_name));
+                  RaceTimeLabel(plan.time), sim_result, Escape(Wrap("simulated: " + sim_name, 90)));
   const std::string opt_title = fmt::format("optimal plan {}", Paper(plan.structure));
   const std::string sim_title =
       "simulated " + StrategyName(simulated.strategy.kind) +
@@ -675,7 +725,7 @@ Figure PacingFigure(const RacePlan& plan, const SimulationResult& simulated,
   };
   std::string body = kStyle;
   body += fmt::format(
-      "set multiplot layout 3,1 margins 0.10,0.96,0.07,0.82 spacing 0,0.035 title {} font "
+      "set multiplot layout 4,1 margins 0.10,0.96,0.06,0.85 spacing 0,0.03 title {} font "
       "\",14\"\n",
       GnuplotString(Title("Pacing: the optimal plan against a simulated strategy (CVODES)", label) +
                     "\n" + subtitle));
@@ -689,14 +739,150 @@ Figure PacingFigure(const RacePlan& plan, const SimulationResult& simulated,
   // The simulated energy may end below 0 by the integrator's tolerance.
   body += fmt::format("set yrange [{:.12g}:{:.12g}]\n",
                       std::min(0.0, simulated.energy_left) - 0.04 * p.E0, 1.08 * p.E0);
-  body += fmt::format(
-      "set format x \"%g\"\nset xlabel \"distance ({})\"\nset ylabel \"energy E (J/kg)\"\n",
-      plan.pool.unit);
+  body += "set ylabel \"energy E (J/kg)\"\n";
   body += two("energy_J_per_kg", false);
+  // The gap to the plan, from 0 (or below, where the strategy starts faster
+  // than the plan's full thrust cannot) to its largest, with the zero line.
+  double lo = 0.0, hi = 0.0;
+  for (double d : delta) {
+    if (!std::isfinite(d)) continue;
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
+  }
+  // Headroom above the curve for the key.
+  const double pad = std::max(0.08 * (hi - lo), 0.01);
+  body += fmt::format("set yrange [{:.12g}:{:.12g}]\n", lo - pad, hi + 4.0 * pad);
+  body += fmt::format(
+      "set format x \"%g\"\nset xlabel \"distance ({})\"\n"
+      "set ylabel \"behind the plan (s)\"\nset key top left\n"
+      "plot 0 with lines lw 1 lc rgb \"#808080\" notitle, \\\n"
+      "     datafile using \"{}\":\"delta_time_s\" with lines lw 2.5 lc rgb \"#9467bd\" "
+      "title {}\n",
+      plan.pool.unit, DistanceColumn("simulated_", plan.pool),
+      GnuplotString(simulated.finished
+                        ? fmt::format("time behind the optimal plan: {:+.2f} s at the finish",
+                                      simulated.seconds_lost)
+                        : std::string("time behind the optimal plan at the same distance")));
   body += "unset multiplot\n";
   f.body = body;
-  f.height = 850;
+  f.height = 1050;
   return f;
+}
+
+Figure SplitComparisonFigure(const RaceSplitComparison& c, const std::string& name,
+                             const std::string& label) {
+  const Pool& pool = c.pool;
+  const Record& r = c.record;
+  Figure f;
+  f.name = name;
+  f.description = "real splits against the model's (plan --compare-splits)";
+  std::vector<double> d, d_unit, real, model, real_lap, model_lap, scaled_lap, level, shape;
+  double previous_scaled = 0.0;
+  for (const SplitComparisonRow& row : c.rows) {
+    d.push_back(row.distance_m);
+    d_unit.push_back(row.distance_in_unit);
+    real.push_back(row.real_time);
+    model.push_back(row.model_time);
+    real_lap.push_back(row.real_interval);
+    model_lap.push_back(row.model_interval);
+    scaled_lap.push_back(row.scaled_model_time - previous_scaled);
+    previous_scaled = row.scaled_model_time;
+    level.push_back(row.level_error);
+    shape.push_back(row.shape_error);
+  }
+  f.data.AddColumn("split_distance_m", d);
+  if (pool.unit == "yd") f.data.AddColumn("split_distance_yd", d_unit);
+  f.data.AddColumn("real_time_s", real);
+  f.data.AddColumn("model_time_s", model);
+  f.data.AddColumn("real_interval_s", real_lap);
+  f.data.AddColumn("model_interval_s", model_lap);
+  f.data.AddColumn("scaled_model_interval_s", scaled_lap);
+  f.data.AddColumn("level_error_s", level);
+  f.data.AddColumn("shape_error_s", shape);
+
+  const std::string x = pool.unit == "yd" ? "split_distance_yd" : "split_distance_m";
+  const double every = c.split_every_m / pool.unit_m;
+  // The record's own text is the user's: escaped for enhanced text.
+  const std::string who = r.athlete.empty() ? std::string() : Escape(r.athlete) + ", ";
+  const std::string stroke = r.stroke.empty() ? std::string() : " " + Escape(r.stroke);
+  const std::string subtitle = fmt::format(
+      "{}{:g} {}{} in a {} pool: real {}, model T* = {} ({:+.2f} s)\nsplits every {:g} {}; "
+      "the model has no dive and no turns",
+      who, r.distance_m / pool.unit_m, pool.unit, stroke, pool.name, RaceTimeLabel(r.time_s),
+      RaceTimeLabel(c.plan.time), c.final_error, every, pool.unit);
+  std::string body = kStyle;
+  body += fmt::format(
+      "set multiplot layout 2,1 margins 0.10,0.96,0.09,0.80 spacing 0,0.05 title {} font "
+      "\",14\"\n",
+      GnuplotString(Title("Real splits against the model", label) + "\n" + subtitle));
+  body +=
+      fmt::format("set xrange [0:{:.12g}]\nset xtics {:.12g}\n", r.distance_m / pool.unit_m, every);
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  for (const auto* list : {&real_lap, &model_lap, &scaled_lap}) {
+    for (double v : *list) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  const double pad = std::max(0.25 * (hi - lo), 0.2);
+  body += fmt::format("set yrange [{:.12g}:{:.12g}]\n", lo - pad, hi + 1.6 * pad);
+  // Each split's interval at the split's end; the real ones labelled.
+  if (c.rows.size() <= 16) {
+    for (const SplitComparisonRow& row : c.rows) {
+      body += fmt::format(
+          "set label \"{:.2f}\" at {:.12g}, {:.12g} center offset 0,1.1 font \",10\" "
+          "tc rgb \"#202020\"\n",
+          row.real_interval, row.distance_in_unit, row.real_interval);
+    }
+  }
+  body += fmt::format(
+      "set format x \"\"\nset ylabel \"split interval (s)\"\nset key top center horizontal width "
+      "-3\n"
+      "plot datafile using \"{0}\":\"real_interval_s\" with linespoints lw 2.5 pt 7 ps 1.2 "
+      "lc rgb \"#202020\" title \"real\", \\\n"
+      "     datafile using \"{0}\":\"model_interval_s\" with linespoints lw 2.5 pt 5 "
+      "lc rgb \"#1f77b4\" title \"model\", \\\n"
+      "     datafile using \"{0}\":\"scaled_model_interval_s\" with linespoints lw 2 dt 2 "
+      "pt 4 lc rgb \"#ff7f0e\" title \"model, scaled (shape)\"\n",
+      x);
+  body += "unset label\n";
+  lo = 0.0;
+  hi = 0.0;
+  for (const auto* list : {&level, &shape}) {
+    for (double v : *list) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  const double pad2 = std::max(0.1 * (hi - lo), 0.05);
+  body += fmt::format("set yrange [{:.12g}:{:.12g}]\n", lo - pad2, hi + 2.5 * pad2);
+  body += fmt::format(
+      "set format x \"%g\"\nset xlabel \"distance ({1})\"\n"
+      "set ylabel \"model - real, cumulative (s)\"\nset key top center horizontal width -3\n"
+      "plot 0 with lines lw 1 lc rgb \"#808080\" notitle, \\\n"
+      "     datafile using \"{0}\":\"level_error_s\" with linespoints lw 2.5 pt 5 "
+      "lc rgb \"#1f77b4\" title \"model\", \\\n"
+      "     datafile using \"{0}\":\"shape_error_s\" with linespoints lw 2 dt 2 pt 4 "
+      "lc rgb \"#ff7f0e\" title \"model, scaled to the real final time\"\n"
+      "unset multiplot\n",
+      x, pool.unit);
+  f.body = body;
+  f.height = 800;
+  return f;
+}
+
+std::vector<Figure> SplitComparisonFigures(const std::vector<RaceSplitComparison>& comparisons,
+                                           const std::string& label) {
+  std::vector<Figure> out;
+  for (std::size_t i = 0; i < comparisons.size(); ++i) {
+    const RaceSplitComparison& c = comparisons[i];
+    const std::string name = comparisons.size() == 1
+                                 ? std::string("splits")
+                                 : fmt::format("splits_{}_{:g}{}", i + 1,
+                                               c.record.distance_m / c.pool.unit_m, c.pool.unit);
+    out.push_back(SplitComparisonFigure(c, name, label));
+  }
+  return out;
 }
 
 std::vector<Figure> RaceFigures(const ModelParameters& p, const std::string& label,

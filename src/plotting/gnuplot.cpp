@@ -402,9 +402,12 @@ std::string GnuplotScript(const Figure& figure, const RenderOptions& options) {
       figure.width, figure.height, font);
   s += "    set output svgout\n";
   s += "  } else {\n";
+  const double scale = static_cast<double>(options.dpi) / RenderOptions::kScreenDpi;
+  const auto [png_width, png_height] = PngSize(figure, options);
   s += fmt::format(
-      "    set terminal pngcairo size {},{} enhanced font {} background rgb \"white\"\n",
-      figure.width, figure.height, font);
+      "    set terminal pngcairo size {},{} enhanced font {} fontscale {:.6g} linewidth {:.6g} "
+      "pointscale {:.6g} background rgb \"white\"\n",
+      png_width, png_height, font, scale, scale, scale);
   s += "    set output pngout\n";
   s += "  }\n";
   s += "  set datafile separator comma\n";
@@ -421,8 +424,41 @@ std::string GnuplotScript(const Figure& figure, const RenderOptions& options) {
   return s;
 }
 
+std::pair<int, int> PngSize(const Figure& figure, const RenderOptions& options) {
+  if (options.png_width > 0 && options.png_height > 0) {
+    return {options.png_width, options.png_height};
+  }
+  const double scale = static_cast<double>(options.dpi) / RenderOptions::kScreenDpi;
+  return {static_cast<int>(std::lround(figure.width * scale)),
+          static_cast<int>(std::lround(figure.height * scale))};
+}
+
+void CheckRenderOptions(const RenderOptions& options, const std::string& what) {
+  const auto check = [&](int value, int lo, int hi, const char* name, bool zero_ok) {
+    if ((value == 0 && zero_ok) || (value >= lo && value <= hi)) return;
+    throw Error(ErrorKind::kUsage, "", 0,
+                fmt::format("{}: {} {} is outside [{}, {}]", what, name, value, lo, hi));
+  };
+  check(options.png_width, kMinPngPixels, kMaxPngPixels, "PNG width", true);
+  check(options.png_height, kMinPngPixels, kMaxPngPixels, "PNG height", true);
+  check(options.dpi, kMinDpi, kMaxDpi, "dpi", false);
+  if ((options.png_width == 0) != (options.png_height == 0)) {
+    throw Error(ErrorKind::kUsage, "", 0, what + ": give both the PNG width and height");
+  }
+}
+
 void StageFigures(const std::vector<Figure>& figures, const std::string& dir, OutputSet& outputs,
                   const RenderOptions& options) {
+  CheckRenderOptions(options, "figure options");
+  for (const Figure& f : figures) {
+    const auto [w, h] = PngSize(f, options);
+    if (w > kMaxPngPixels || h > kMaxPngPixels) {
+      throw Error(ErrorKind::kUsage, "", 0,
+                  fmt::format("figure {} would be {}x{} pixels at {} dpi, more than {} a side: "
+                              "lower the dpi or give the PNG size",
+                              f.name, w, h, options.dpi, kMaxPngPixels));
+    }
+  }
   const std::string gnuplot = FindGnuplot(options);
   EnsureDirectory(dir);
   const fs::path out(dir);

@@ -15,6 +15,7 @@
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/control/aerobic.hpp"
 #include "swimfit/control/optimal.hpp"
+#include "swimfit/planning/compare_splits.hpp"
 #include "swimfit/planning/plan.hpp"
 #include "swimfit/planning/simulate.hpp"
 #include "swimfit/plotting/gnuplot.hpp"
@@ -85,7 +86,7 @@ std::vector<CurvePoint> FitCurve(const FitResult& fit, double t_max, int points,
 const std::vector<Structure>& FitCandidates(const FitResult& fit);
 
 // Figure builders. Names (file stems): "fig1_switch_times", "fig2_force",
-// "fig3_speed", "fit", "plan", "pacing".
+// "fig3_speed", "fit", "plan", "pacing", "splits".
 // The structure map of the aerobic model over (sigma, tf), from rest: for
 // each sigma, the critical time Tc(sigma) below which the optimum is {1}, and
 // the race time where the cruise appears ({1,B} lies between the two, {1,uc,B}
@@ -112,8 +113,22 @@ Figure SpeedFigure(const FitResult& fit, const FigureOptions& options = {});
 Figure FitFigure(const FitResult& fit, const FigureOptions& options = {});
 // `label` names the swimmer or fit in the title (may be empty).
 Figure PlanFigure(const RacePlan& plan, const std::string& label, double samples_per_second = 20.0);
+// The plan's lap times are labelled in the laps, its cumulative times at the
+// splits. The pacing figure's fourth panel is the strategy's time minus the
+// plan's at each distance it reaches (column delta_time_s).
 Figure PacingFigure(const RacePlan& plan, const SimulationResult& simulated,
                     const std::string& label, double samples_per_second = 20.0);
+
+// Real splits against the model's, for one record with splits: the split
+// intervals (real, the model's, and the model's scaled to the real final
+// time), then the cumulative errors (level and shape, compare_splits.hpp)
+// against distance. `name` is the file stem.
+Figure SplitComparisonFigure(const RaceSplitComparison& comparison, const std::string& name,
+                             const std::string& label);
+// One figure per comparison: "splits" when there is one, else
+// "splits_<k>_<distance><unit>" (splits_2_200m) in the file's order.
+std::vector<Figure> SplitComparisonFigures(const std::vector<RaceSplitComparison>& comparisons,
+                                           const std::string& label);
 
 // The plan and the comparison for options.race_distance_m in options.pool:
 // MinimumTimePlan, then Simulate(options.comparison) (even pace by default).

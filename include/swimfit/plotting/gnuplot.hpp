@@ -17,6 +17,7 @@
 
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace swimfit {
@@ -56,7 +57,31 @@ struct RenderOptions {
   // environment variable SWIMFIT_GNUPLOT if set, else "gnuplot".
   std::string gnuplot;
   std::string font = "DejaVu Sans,13";
+  // The PNG's size in pixels; 0: the figure's own size scaled by dpi / 96.
+  int png_width = 0;
+  int png_height = 0;
+  // The resolution the PNG is meant for (dots per inch). A figure's own size
+  // is laid out for a 96 dpi screen; at D dpi its PNG has D / 96 times the
+  // pixels, and its text, lines and points are D / 96 times as thick, so that
+  // it prints at the same physical size and looks the same, only sharper.
+  // With png_width and png_height, only the text and lines scale. The SVG is
+  // vector art and keeps the figure's own size.
+  int dpi = kScreenDpi;
+  static constexpr int kScreenDpi = 96;
 };
+
+// The PNG size and resolution limits (RenderOptions), as [lo, hi].
+inline constexpr int kMinPngPixels = 200, kMaxPngPixels = 10000;
+inline constexpr int kMinDpi = 48, kMaxDpi = 600;
+
+// Throws Error(kUsage) naming `what` unless options' PNG size and dpi are
+// within the limits above (a size of 0 is the default; width and height come
+// together). StageFigures also refuses a figure whose scaled PNG would exceed
+// kMaxPngPixels a side.
+void CheckRenderOptions(const RenderOptions& options, const std::string& what);
+
+// The PNG size of `figure` under `options`: {width, height} in pixels.
+std::pair<int, int> PngSize(const Figure& figure, const RenderOptions& options);
 
 // The complete script for `figure` (what RenderFigures writes as NAME.gp).
 std::string GnuplotScript(const Figure& figure, const RenderOptions& options = {});
