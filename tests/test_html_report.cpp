@@ -135,6 +135,34 @@ TEST(HtmlReport, AYardFitReadsInYards) {
   EXPECT_FALSE(Contains(html, "<tr><td>45.72 m</td>")) << html;
   EXPECT_TRUE(Contains(html, "race distance (yd)")) << html;
   EXPECT_FALSE(Contains(html, "race distance (m)")) << html;
+  // Both speed charts carry the pace per 100 yd on their right.
+  std::size_t charts = 0;
+  for (std::size_t at = 0; (at = html.find("pace per 100 yd</text>", at)) != std::string::npos;
+       ++at) {
+    ++charts;
+  }
+  EXPECT_EQ(charts, 2u) << html;
+}
+
+// The round paces beside a speed axis: each at the speed that swims 100 of
+// the unit in that time, the fastest first, none crowding the one above it.
+TEST(HtmlReport, PaceTicksSitAtTheirSpeeds) {
+  for (const double per : {100.0, 100.0 * kMetresPerYard}) {
+    const std::vector<PaceTick> ticks = PaceTicks(0.9, 1.8, per);
+    ASSERT_GE(ticks.size(), 3u);
+    for (std::size_t i = 0; i < ticks.size(); ++i) {
+      EXPECT_NEAR(ticks[i].speed * ticks[i].pace, per, 1e-9);
+      EXPECT_GE(ticks[i].speed, 0.9);
+      EXPECT_LE(ticks[i].speed, 1.8);
+      if (i > 0) EXPECT_GE(ticks[i - 1].speed - ticks[i].speed, 0.1 * 0.9 - 1e-12);
+    }
+  }
+  // 41.7 s to 1:23.3 per 100 m: every 10 s, but 1:10 (1.43 m/s) would sit
+  // within 10 % of the axis (0.24 m/s) of 1:00 (1.67 m/s).
+  std::vector<std::string> labels;
+  for (const PaceTick& t : PaceTicks(0.0, 2.4, 100.0)) labels.push_back(t.label);
+  EXPECT_EQ(labels, (std::vector<std::string>{"50", "1:00", "1:20"}));
+  EXPECT_TRUE(PaceTicks(0.0, 0.0, 100.0).empty());
 }
 
 TEST(HtmlReport, AGoalTimeScalesTheSheetAndUserTextIsEscaped) {

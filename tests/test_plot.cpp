@@ -494,6 +494,49 @@ TEST(PlotData, SplitFigureIsTheComparison) {
   EXPECT_EQ(two[1].name, "splits_2_100m");
 }
 
+// The pace per 100 beside every speed: the right axis of each speed panel
+// has its tics at round paces, each at the speed that swims 100 of the
+// pool's unit in that time; the cruise speed in a title carries its pace.
+TEST(PlotData, PaceBesideEverySpeed) {
+  const FitResult& fit = WangFit();
+  for (const char* pool_name : {"50m", "25yd"}) {
+    const Pool pool = *ParsePool(pool_name);
+    const RacePlan plan = MinimumTimePlan(fit.model, 200.0 * pool.unit_m, pool);
+    ASSERT_TRUE(plan.has_cruise);
+    FigureOptions options;
+    options.pool = pool;
+    options.race_distance_m = plan.distance_m;
+    for (const Figure& f : {PlanFigure(plan, "test"), RaceFigures(fit.model, "test", options)[1],
+                            SpeedFigure(fit, options)}) {
+      const std::string& body = f.body;
+      EXPECT_NE(body.find("set y2label \"pace per 100 " + pool.unit + "\""), std::string::npos)
+          << f.name;
+      const std::size_t at = body.find("set y2tics (");
+      ASSERT_NE(at, std::string::npos) << f.name;
+      std::istringstream tics(body.substr(at + 12, body.find(')', at) - at - 12));
+      int count = 0;
+      for (std::string item; std::getline(tics, item, ',');) {
+        const std::size_t q1 = item.find('"'), q2 = item.rfind('"');
+        const std::string label = item.substr(q1 + 1, q2 - q1 - 1);
+        const double speed = std::stod(item.substr(q2 + 1));
+        const std::size_t colon = label.find(':');
+        const double pace = colon == std::string::npos ? std::stod(label)
+                                                       : 60.0 * std::stod(label.substr(0, colon)) +
+                                                             std::stod(label.substr(colon + 1));
+        EXPECT_NEAR(speed * pace, 100.0 * pool.unit_m, 1e-9) << f.name << ": " << item;
+        ++count;
+      }
+      EXPECT_GE(count, 2) << f.name;
+      // The panels below a speed panel have none; Figure 3 is one panel.
+      EXPECT_EQ(body.find("unset y2tics") != std::string::npos, f.name != "fig3_speed") << f.name;
+    }
+    const std::string pace =
+        fmt::format("{:.3f} m/s ({} per 100 {})", plan.cruise_speed,
+                    FormatRaceTime(100.0 * pool.unit_m / plan.cruise_speed), pool.unit);
+    EXPECT_NE(PlanFigure(plan, "test").body.find("cruise at " + pace), std::string::npos) << pace;
+  }
+}
+
 TEST(PlotData, CsvPadsShortColumnsAndQuotes) {
   CsvTable t;
   t.AddColumn("x", {1.0, 2.5, NAN});

@@ -318,12 +318,13 @@ void InstallInterruptCleanup() {
       int sig = 0;
       while (sigwait(&set, &sig) != 0) {
       }
-      {
-        std::lock_guard<std::mutex> lock(Registry().mutex);
-        for (pid_t pid : Registry().children) ::kill(pid, SIGKILL);
-        for (const std::string& path : Registry().temporaries) ::unlink(path.c_str());
-        Registry().temporaries.clear();
-      }
+      // The lock is held until the process is gone: a thread that sees a
+      // child die of the SIGKILL below (UntrackChild takes the lock) must
+      // not go on to report that as a failure of its own and exit first.
+      Registry().mutex.lock();
+      for (pid_t pid : Registry().children) ::kill(pid, SIGKILL);
+      for (const std::string& path : Registry().temporaries) ::unlink(path.c_str());
+      Registry().temporaries.clear();
       // Die by the signal, as the shell expects of an interrupted command.
       ::signal(sig, SIG_DFL);
       sigset_t one;

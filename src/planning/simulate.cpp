@@ -293,8 +293,14 @@ struct StrategyLaw {
 
 // Even pace and the split shapes: the first half's target speed V1 for the
 // target time, or without one the fastest whose energy lasts to the finish.
+// "1.6303 m/s, 1:01.34 per 100 m": a target speed and its pace.
+std::string TargetSpeed(double V, const Pool& pool) {
+  return fmt::format("{:.4f} m/s, {} per 100 {}", V, FormatRaceTime(100.0 * pool.unit_m / V),
+                     pool.unit);
+}
+
 StrategyLaw ShapedLaw(const ModelParameters& p, const Strategy& strategy, double D,
-                      double optimal_time) {
+                      double optimal_time, const Pool& pool) {
   const std::string& src = strategy.source;
   const double Ve = p.Ve();
   if (!(strategy.split_percent >= 0.0 && strategy.split_percent < 100.0)) {
@@ -350,17 +356,18 @@ StrategyLaw ShapedLaw(const ModelParameters& p, const Strategy& strategy, double
   StrategyLaw out;
   out.law.speed_targets = ShapeTargets(V1, ratio, D);
   if (ratio == 1.0) {
-    out.description = fmt::format("even pace at {:.4f} m/s ({})", V1, aim);
+    out.description = fmt::format("even pace at {} ({})", TargetSpeed(V1, pool), aim);
   } else {
-    out.description = fmt::format("{} {:g}%: {:.4f} m/s, then {:.4f} m/s from {:g} m ({})",
-                                  StrategyName(strategy.kind), strategy.split_percent, V1,
-                                  ratio * V1, 0.5 * D, aim);
+    out.description =
+        fmt::format("{} {:g}%: {}, then {} from {:g} {} ({})", StrategyName(strategy.kind),
+                    strategy.split_percent, TargetSpeed(V1, pool), TargetSpeed(ratio * V1, pool),
+                    0.5 * D / pool.unit_m, pool.unit, aim);
   }
   return out;
 }
 
-StrategyLaw LawOf(const ModelParameters& p, const Strategy& strategy, double D,
-                  double optimal_time) {
+StrategyLaw LawOf(const ModelParameters& p, const Strategy& strategy, double D, double optimal_time,
+                  const Pool& pool) {
   const std::string& src = strategy.source;
   StrategyLaw out;
   switch (strategy.kind) {
@@ -390,7 +397,7 @@ StrategyLaw LawOf(const ModelParameters& p, const Strategy& strategy, double D,
     case StrategyKind::kEvenPace:
     case StrategyKind::kNegativeSplit:
     case StrategyKind::kPositiveSplit:
-      out = ShapedLaw(p, strategy, D, optimal_time);
+      out = ShapedLaw(p, strategy, D, optimal_time, pool);
       break;
   }
   return out;
@@ -466,7 +473,7 @@ SimulationResult Simulate(const ModelParameters& p, const Strategy& strategy,
   r.strategy = strategy;
   r.optimal_time = MinimumRaceTime(p, D);
   const std::string& src = strategy.source;
-  const StrategyLaw strategy_law = LawOf(p, strategy, D, r.optimal_time);
+  const StrategyLaw strategy_law = LawOf(p, strategy, D, r.optimal_time, options.pool);
   const PacingLaw& law = strategy_law.law;
   r.description = strategy_law.description;
   r.targets = law.speed_targets;

@@ -11,6 +11,7 @@
 #include "swimfit/control/trajectory.hpp"
 #include "swimfit/core/text.hpp"
 #include "swimfit/io/records.hpp"
+#include "swimfit/plotting/svg.hpp"
 
 namespace swimfit {
 namespace {
@@ -183,6 +184,29 @@ std::string LapTimeLabels(const std::vector<Split>& splits, double unit_m) {
         s.interval < 60.0 ? fmt::format("{:.2f}", s.interval) : FormatRaceTime(s.interval), middle);
   }
   return out;
+}
+
+// The pace per 100 (in the pool's unit) on the right of a speed axis that
+// spans [0, top] m/s: tics at round paces (PaceTicks), each at its speed.
+std::string PaceAxis(double top, const Pool& pool) {
+  std::string tics;
+  for (const PaceTick& t : PaceTicks(0.0, top, 100.0 * pool.unit_m)) {
+    tics += fmt::format("{}\"{}\" {:.12g}", tics.empty() ? "" : ", ", t.label, t.speed);
+  }
+  if (tics.empty()) return "";  // slower than 10 minutes per 100: no round pace
+  return fmt::format(
+      "set ytics nomirror\nset y2range [0:{:.12g}]\nset y2tics ({}) nomirror\n"
+      "set y2label \"pace per 100 {}\"\n",
+      top, tics, pool.unit);
+}
+
+// The panels below a speed panel have no pace axis.
+const char* const kNoPaceAxis = "unset y2tics\nunset y2label\nset ytics mirror\n";
+
+// "1.661 m/s (1:00.21 per 100 m)": a speed and its pace in the pool's unit.
+std::string SpeedAndPace(double V, const Pool& pool) {
+  return fmt::format("{:.3f} m/s ({} per 100 {})", V, FormatRaceTime(100.0 * pool.unit_m / V),
+                     pool.unit);
 }
 
 // Top of a speed axis: room above the fastest sample for labels and keys.
@@ -471,7 +495,8 @@ Figure ProfileFigure(const FitResult& fit, const FigureOptions& options, bool fo
                     "\n" + ModelLine(fit)));
   body += fmt::format("set xrange [0:{:.12g}]\n", options.profile_tf);
   body += force ? std::string("set yrange [-0.05:1.2]\n")
-                : fmt::format("set yrange [0:{:.12g}]\n", 1.18 * Ve);
+                : fmt::format("set yrange [0:{:.12g}]\n", 1.18 * Ve) +
+                      PaceAxis(1.18 * Ve, options.pool);
   body += "set xlabel \"time t (s)\"\n";
   body += force ? "set ylabel \"normalised force u (1 = maximal thrust b)\"\n"
                 : "set ylabel \"speed V (m/s)\"\n";
@@ -486,18 +511,18 @@ Figure ProfileFigure(const FitResult& fit, const FigureOptions& options, bool fo
   std::string legend = (force ? "u*(t), " : "V*(t), ") + Paper(s.effective);
   if (s.CruiseSpeed() > 0.0) {
     legend += force ? fmt::format(": cruise force u_c = {:.3f}", s.CruiseForce())
-                    : fmt::format(": cruise speed V_c = {:.3f} m/s", s.CruiseSpeed());
+                    : ": V_c = " + SpeedAndPace(s.CruiseSpeed(), options.pool);
   }
   if (!force) legend += fmt::format(", D* = {:.2f} m", s.distance);
-  body += "set key center center\n";
+  // The speed's key below the cruise, clear of the pace axis.
+  body += force ? "set key center center\n" : "set key bottom right\n";
   body += fmt::format(
       "plot datafile using \"t_s\":\"{}\" with lines lw 2.5 lc rgb \"#1f77b4\" "
       "title {}",
       force ? "force_u" : "speed_m_per_s", GnuplotString(legend));
   if (!force) {
-    body += fmt::format(
-        ", \\\n     {:.12g} with lines dt 2 lw 1.5 lc rgb \"#d62728\" title {}", Ve,
-        GnuplotString(fmt::format("terminal speed V_e = {:.3f} m/s (full thrust forever)", Ve)));
+    body += fmt::format(", \\\n     {:.12g} with lines dt 2 lw 1.5 lc rgb \"#d62728\" title {}", Ve,
+                        GnuplotString("terminal speed V_e = " + SpeedAndPace(Ve, options.pool)));
   }
   body += "\n";
   f.body = body;
@@ -633,15 +658,17 @@ Figure PlanFigure(const RacePlan& plan, const std::string& label, double samples
 
   std::string summary = PlanSummary(plan);
   if (plan.has_cruise) {
+    const Pool& pool = plan.pool;  // distances in its unit
     summary += fmt::format(
-        "\nfull thrust to {:.1f} m ({:.2f} s), cruise at {:.3f} m/s "
-        "(u_c = {:.3f}), energy out at {:.1f} m, glide {:.2f} s",
-        plan.full_thrust_end_distance, plan.full_thrust_end_time, plan.cruise_speed,
-        plan.cruise_force, plan.exhaustion_distance, plan.glide_duration);
+        "\nfull thrust to {:.1f} {} ({:.2f} s), cruise at {} (u_c = {:.3f}),\n"
+        "energy out at {:.1f} {}, glide {:.2f} s",
+        plan.full_thrust_end_distance / pool.unit_m, pool.unit, plan.full_thrust_end_time,
+        SpeedAndPace(plan.cruise_speed, pool), plan.cruise_force,
+        plan.exhaustion_distance / pool.unit_m, pool.unit, plan.glide_duration);
   }
   std::string body = kStyle;
   body += fmt::format(
-      "set multiplot layout 3,1 margins 0.10,0.96,0.07,0.83 spacing 0,0.035 title {} font "
+      "set multiplot layout 3,1 margins 0.10,0.90,0.07,0.83 spacing 0,0.035 title {} font "
       "\",14\"\n",
       GnuplotString(Title("Minimum-time race plan", label) + "\n" + summary));
   // Distances in the pool's unit: a yard race reads in yards.
@@ -650,7 +677,9 @@ Figure PlanFigure(const RacePlan& plan, const std::string& label, double samples
   body += SplitMarks(plan.lap_splits, true, plan.pool.unit_m);
   body += LapTimeLabels(plan.lap_splits, plan.pool.unit_m);
   // Headroom above the fastest speed for the split labels.
-  body += fmt::format("set yrange [0:{:.12g}]\n", SpeedTop(samples, {}));
+  const double plan_top = SpeedTop(samples, {});
+  body += fmt::format("set yrange [0:{:.12g}]\n", plan_top);
+  body += PaceAxis(plan_top, plan.pool);
   body += fmt::format(
       "set format x \"\"\nset ylabel \"speed V (m/s)\"\nset key bottom right\n"
       "plot datafile using \"{}\":\"speed_m_per_s\" with lines lw 2.5 "
@@ -658,10 +687,10 @@ Figure PlanFigure(const RacePlan& plan, const std::string& label, double samples
       "(blue)\"\n",
       x);
   body += fmt::format(
-      "unset label\nset yrange [-0.05:1.2]\nset ylabel \"force u\"\nset key bottom right\n"
+      "unset label\n{}set yrange [-0.05:1.2]\nset ylabel \"force u\"\nset key bottom right\n"
       "plot datafile using \"{}\":\"force_u\" with lines lw 2.5 lc rgb \"#ff7f0e\" "
       "title \"normalised force u (1 = maximal thrust)\"\n",
-      x);
+      kNoPaceAxis, x);
   body += fmt::format("set yrange [0:{:.12g}]\n", 1.08 * p.E0);
   body += fmt::format(
       "set format x \"%g\"\nset xlabel \"distance ({})\"\nset ylabel \"energy E (J/kg)\"\n"
@@ -709,7 +738,8 @@ Figure PacingFigure(const RacePlan& plan, const SimulationResult& simulated,
   const std::string sim_title =
       "simulated " + StrategyName(simulated.strategy.kind) +
       (simulated.energy_ran_out
-           ? fmt::format(" (energy out at {:.1f} m)", simulated.exhaustion_distance)
+           ? fmt::format(" (energy out at {:.1f} {})",
+                         simulated.exhaustion_distance / plan.pool.unit_m, plan.pool.unit)
            : "");
   // Only the top panel has a key: the same two curves are in every panel.
   // Distances in the pool's unit: a yard race reads in yards.
@@ -725,16 +755,19 @@ Figure PacingFigure(const RacePlan& plan, const SimulationResult& simulated,
   };
   std::string body = kStyle;
   body += fmt::format(
-      "set multiplot layout 4,1 margins 0.10,0.96,0.06,0.85 spacing 0,0.03 title {} font "
+      "set multiplot layout 4,1 margins 0.10,0.90,0.06,0.85 spacing 0,0.03 title {} font "
       "\",14\"\n",
       GnuplotString(Title("Pacing: the optimal plan against a simulated strategy (CVODES)", label) +
                     "\n" + subtitle));
   body += fmt::format("set xrange [0:{:.12g}]\n", plan.distance_m / plan.pool.unit_m);
   body += SplitMarks(plan.lap_splits, false, plan.pool.unit_m);
-  body += fmt::format("set yrange [0:{:.12g}]\n", SpeedTop(optimal, simulated.trajectory));
+  const double pacing_top = SpeedTop(optimal, simulated.trajectory);
+  body += fmt::format("set yrange [0:{:.12g}]\n", pacing_top);
+  body += PaceAxis(pacing_top, plan.pool);
   body += "set format x \"\"\nset ylabel \"speed V (m/s)\"\nset key bottom center\n";
   body += two("speed_m_per_s", true);
-  body += "unset key\nset yrange [-0.05:1.2]\nset ylabel \"force u\"\n";
+  body +=
+      std::string("unset key\n") + kNoPaceAxis + "set yrange [-0.05:1.2]\nset ylabel \"force u\"\n";
   body += two("force_u", false);
   // The simulated energy may end below 0 by the integrator's tolerance.
   body += fmt::format("set yrange [{:.12g}:{:.12g}]\n",

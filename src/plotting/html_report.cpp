@@ -223,6 +223,8 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
     const double axis_m = yards ? kMetresPerYard : 1.0;
     chart.x_label = yards ? "race distance (yd)" : "race distance (m)";
     chart.y_label = "mean speed (m/s)";
+    chart.pace_metres = 100.0 * axis_m;
+    chart.pace_unit = yards ? "yd" : "m";
     double max_m = 0.0;
     SvgSeries recs{"records", {}, {}, "#c0392b", false, true};
     for (const Row& r : records) {
@@ -316,6 +318,8 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
     chart.title = fmt::format("{}: {:g} {}, speed of each length", subject, sheet.distance, unit);
     chart.x_label = fmt::format("distance ({})", unit);
     chart.y_label = "mean speed over the length (m/s)";
+    chart.pace_metres = 100.0 * pool.unit_m;
+    chart.pace_unit = pool.unit;
     SvgSeries laps{"at the goal time", {}, {}, "#1f5fbf"};
     laps.steps = true;
     double from = 0.0;

@@ -116,6 +116,29 @@ std::vector<double> NiceTicks(double lo, double hi, int count) {
   return ticks;
 }
 
+std::vector<PaceTick> PaceTicks(double v_lo, double v_hi, double metres_per_100) {
+  std::vector<PaceTick> out;
+  if (!(v_hi > 0.0) || !std::isfinite(v_hi) || !(metres_per_100 > 0.0)) return out;
+  const double bottom = std::max(v_lo, v_hi / 2.0);
+  const double fastest = metres_per_100 / v_hi, slowest = metres_per_100 / bottom;
+  double step = 1.0;
+  for (const double s : {1.0, 2.0, 5.0, 10.0, 15.0, 20.0, 30.0, 60.0, 120.0, 300.0, 600.0}) {
+    step = s;
+    if (std::floor(slowest / s) - std::ceil(fastest / s) + 1.0 <= 6.0) break;
+  }
+  double previous = std::numeric_limits<double>::infinity();
+  for (double k = std::ceil(fastest / step); k * step <= slowest; k += 1.0) {
+    const double pace = k * step, speed = metres_per_100 / pace;
+    if (previous - speed < 0.1 * (v_hi - v_lo)) continue;
+    previous = speed;
+    const auto whole = static_cast<long>(std::lround(pace));
+    out.push_back(
+        {pace, speed,
+         whole < 60 ? fmt::format("{}", whole) : fmt::format("{}:{:02d}", whole / 60, whole % 60)});
+  }
+  return out;
+}
+
 std::string RenderSvg(const SvgChart& chart) {
   const double w = chart.width, h = chart.height;
   // The id as [a-z0-9-] only: it goes into an attribute and a url().
@@ -126,8 +149,14 @@ std::string RenderSvg(const SvgChart& chart) {
   if (id.empty()) id = "chart";
   const bool legend = std::any_of(chart.series.begin(), chart.series.end(),
                                   [](const SvgSeries& s) { return !s.label.empty(); });
-  PlotFrame f{64.0, w - 18.0, chart.title.empty() ? 16.0 : 40.0, h - (legend ? 70.0 : 48.0), 0, 1,
-              0,    1};
+  PlotFrame f{64.0,
+              w - (chart.pace_metres ? 58.0 : 18.0),
+              chart.title.empty() ? 16.0 : 40.0,
+              h - (legend ? 70.0 : 48.0),
+              0,
+              1,
+              0,
+              1};
   const auto xr = chart.x_range ? chart.x_range : DataExtent(chart.series, true);
   const auto yr = chart.y_range ? chart.y_range : DataExtent(chart.series, false);
   std::string out = fmt::format(
@@ -174,6 +203,18 @@ std::string RenderSvg(const SvgChart& chart) {
         "<line x1=\"{1:.1f}\" y1=\"{0:.1f}\" x2=\"{2:.1f}\" y2=\"{0:.1f}\" stroke=\"#ddd\"/>"
         "<text x=\"{3:.1f}\" y=\"{4:.1f}\" text-anchor=\"end\">{5}</text>\n",
         f.Y(t), f.left, f.right, f.left - 6.0, f.Y(t) + 4.0, TickLabel(t, ystep, chart.y_ticks));
+  }
+  if (chart.pace_metres) {
+    for (const PaceTick& t : PaceTicks(f.y0, f.y1, *chart.pace_metres)) {
+      out += fmt::format(
+          "<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"#444\"/>"
+          "<text x=\"{3:.1f}\" y=\"{4:.1f}\" text-anchor=\"start\" class=\"pace\">{5}</text>\n",
+          f.Y(t.speed), f.right, f.right + 5.0, f.right + 7.0, f.Y(t.speed) + 4.0, t.label);
+    }
+    out += fmt::format(
+        "<text transform=\"translate({:.1f} {:.1f}) rotate(90)\" text-anchor=\"middle\">pace per "
+        "100 {}</text>\n",
+        w - 10.0, (f.top + f.bottom) / 2.0, XmlEscape(chart.pace_unit));
   }
   out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n",
                      (f.left + f.right) / 2.0, f.bottom + 36.0, XmlEscape(chart.x_label));
