@@ -1,7 +1,9 @@
 // swimfit plan: the minimum-time plan, its inverse problems, splits, pools,
 // real-split comparison and the CLI end to end.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +15,7 @@
 
 #include "support.hpp"
 #include "swimfit/core/error.hpp"
+#include "swimfit/core/text.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/planning/compare_splits.hpp"
 #include "swimfit/planning/plan.hpp"
@@ -238,6 +241,70 @@ TEST(PlanCli, PacePerHundredBesideTheSpeeds) {
   const RunResult text = RunCli({"plan", "--fit", fit, "--distance", "100", "--pool", "25m"});
   EXPECT_TRUE(Contains(text.out, "per 100 m), structure")) << text.out;
   EXPECT_TRUE(Contains(text.out, "lap   per 100")) << text.out;
+}
+
+// The split table for a spreadsheet: one header row with units, a row per
+// length then per 50, each the JSON's split rounded to the hundredth (and the
+// speed to the mm/s), with the times also as m:ss.hh. In yards, per 100 yd.
+// The real splits against the model's likewise, the athlete's name as text.
+TEST(PlanCli, SplitTablesForSpreadsheets) {
+  const std::string fit = FitJson();
+  for (const std::string pool : {"25m", "25yd"}) {
+    const std::string csv = TempPath("splits_" + pool + ".csv").string();
+    const RunResult r = RunCli(
+        {"plan", "--fit", fit, "--distance", "200", "--pool", pool, "--json", "--splits-csv", csv});
+    ASSERT_EQ(r.exit_code, kExitOk) << Describe(r);
+    const json doc = json::parse(r.out);
+    const std::string unit = pool == "25m" ? "m" : "yd";
+    std::istringstream in(ReadFile(csv));
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line, "every,distance_" + unit + ",cumulative_s,lap_s,pace_per_100" + unit +
+                        "_s,speed_mps,cumulative,lap");
+    std::vector<json> want;
+    for (const auto& lap : doc["splits"]["laps"]) want.push_back(lap);
+    for (const auto& fifty : doc["splits"]["fifties"]) want.push_back(fifty);
+    std::size_t row = 0;
+    for (; std::getline(in, line); ++row) {
+      ASSERT_LT(row, want.size()) << line;
+      const json& w = want[row];
+      const double t = w["time"].get<double>(), lap = w["interval"].get<double>();
+      EXPECT_EQ(line, fmt::format("{},{:g},{:.2f},{:.2f},{:.2f},{:.3f},{},{}",
+                                  row < doc["splits"]["laps"].size() ? "length" : "50",
+                                  w["distance"].get<double>(), t, lap,
+                                  w["pace_per_100"].get<double>(), w["speed"].get<double>(),
+                                  t < 60.0 ? fmt::format("0:{:05.2f}", t) : FormatRaceTime(t),
+                                  FormatRaceTime(lap)));
+    }
+    EXPECT_EQ(row, 12u);  // 8 lengths and 4 fifties
+  }
+  // Real against model.
+  const std::string records = WriteTemp("hostile_splits.csv",
+                                        "distance_m,time,athlete,pool,splits\n"
+                                        "100,47.00,\"=HYPERLINK(\"\"x\"\"),y\",LCM,22.50;47.00\n");
+  const std::string csv = TempPath("compare.csv").string();
+  const RunResult c =
+      RunCli({"plan", "--fit", fit, "--compare-splits", records, "--json", "--splits-csv", csv});
+  ASSERT_EQ(c.exit_code, kExitOk) << Describe(c);
+  const json doc = json::parse(c.out);
+  const json& rows = doc["comparisons"][0]["rows"];
+  const std::string text = ReadFile(csv);
+  EXPECT_EQ(text.rfind("athlete,distance_m,real_s,model_s,model_minus_real_s,real_lap_s,"
+                       "model_lap_s,scaled_model_s,shape_error_s\n",
+                       0),
+            0u)
+      << text;
+  // The name starts with '=': kept as text, quoted for its comma and quotes.
+  EXPECT_TRUE(Contains(text, "\n\"'=HYPERLINK(\"\"x\"\"),y\",50,22.50,")) << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + static_cast<long>(rows.size()));
+  EXPECT_TRUE(
+      Contains(text, fmt::format(",100,47.00,{:.2f},", rows[1]["model_time"].get<double>())))
+      << text << "\n"
+      << rows.dump();
+  // --splits-csv wants a finish.
+  ExpectUserError(RunCli({"simulate", "--fit", fit, "--distance", "100", "--strategy", "even",
+                          "--time", "40", "--splits-csv", csv}),
+                  kExitUsage, "<command line>", "--splits-csv needs a race to the finish");
 }
 
 TEST(PlanCli, FromSpecAndCompareSplits) {

@@ -16,22 +16,18 @@
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/json.hpp"
 #include "swimfit/core/parallel.hpp"
+#include "swimfit/core/text.hpp"
 
 namespace swimfit {
 namespace {
 
-// RFC 4180: quote a field holding a comma, quote or line break.
+// RFC 4180 (CsvCell): quote a field holding a comma, quote or line break.
 void AppendCsvField(fmt::memory_buffer& out, std::string_view s) {
   if (s.find_first_of(",\"\r\n") == std::string_view::npos) {
     out.append(s);
     return;
   }
-  out.push_back('"');
-  for (char c : s) {
-    if (c == '"') out.push_back('"');
-    out.push_back(c);
-  }
-  out.push_back('"');
+  out.append(CsvCell(s));
 }
 
 // Shortest text that reads back as the same double: output stays diffable

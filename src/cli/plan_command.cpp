@@ -32,6 +32,7 @@ struct PlanCommandOptions {
   std::string pool = "50m";
   bool json = false;
   std::optional<std::string> csv_path;
+  std::optional<std::string> splits_csv_path;  // the split table, for a spreadsheet
   double resolution = 0.1;
   std::string compare_path;
   std::optional<std::string> plots_dir;  // --plots: plan, pacing and real-splits figures
@@ -49,6 +50,7 @@ int RunPlan(const PlanCommandOptions& o) {
   std::string text;
   nlohmann::json doc;
   std::string csv;
+  std::string splits_csv;
   std::optional<std::pair<double, Pool>> plot_race;  // --plots: the race to draw
   std::vector<Figure> split_figures;                 // --plots --compare-splits
   if (!o.compare_path.empty()) {
@@ -81,6 +83,7 @@ int RunPlan(const PlanCommandOptions& o) {
       doc["comparisons"].push_back(SplitComparisonJson(c, o.compare_path));
     }
     if (o.csv_path) csv = TrajectoryCsv(comparisons.front().plan.trajectory);
+    splits_csv = SplitComparisonCsv(comparisons);
     plot_race = std::make_pair(comparisons.front().plan.distance_m, comparisons.front().pool);
     if (o.plots_dir) split_figures = SplitComparisonFigures(comparisons, loaded.description);
   } else {
@@ -95,11 +98,13 @@ int RunPlan(const PlanCommandOptions& o) {
     doc = RacePlanJson(plan);
     doc["model"]["source"] = loaded.description;
     if (o.csv_path) csv = TrajectoryCsv(plan.trajectory);
+    splits_csv = SplitsCsv(plan.lap_splits, plan.fifty_splits, plan.pool);
     plot_race = std::make_pair(plan.distance_m, pool);
   }
   // Everything is computed before anything is written: no partial output.
   OutputSet outputs;
   if (o.csv_path) outputs.Add(*o.csv_path, csv);
+  if (o.splits_csv_path) outputs.Add(*o.splits_csv_path, splits_csv);
   if (o.plots_dir && plot_race) {
     FigureOptions race;
     race.race_distance_m = plot_race->first;
@@ -127,6 +132,9 @@ Command AddPlanCommand(CLI::App& app) {
   cmd->add_option(
       "--csv", o->csv_path,
       "write the trajectory (t_s, distance_m, speed_mps, u, energy_jpkg) to this CSV file");
+  cmd->add_option("--splits-csv", o->splits_csv_path,
+                  "write the split table (per length and per 50; with --compare-splits, the real "
+                  "splits against the model's) to this CSV file");
   cmd->add_option("--resolution", o->resolution, "seconds between trajectory samples (0.1)");
   cmd->add_option("--compare-splits", o->compare_path,
                   "record file with a splits column: the model's splits beside the real ones");

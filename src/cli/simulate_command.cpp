@@ -34,6 +34,7 @@ struct SimulateCommandOptions {
   std::string time_limit;
   bool json = false;
   std::optional<std::string> csv_path;
+  std::optional<std::string> splits_csv_path;  // the split table, for a spreadsheet
   double resolution = 0.1;
   std::optional<std::string> plots_dir;
   FigureCliOptions figure;
@@ -98,6 +99,10 @@ int RunSimulate(const SimulateCommandOptions& o) {
   options.distance_m = *o.distance * pool->unit_m;
   options.resolution = !o.csv_path && !o.json ? 0.0 : o.resolution;
   if (!o.time_limit.empty()) {
+    if (o.splits_csv_path) {
+      throw Error(ErrorKind::kUsage, "", 0,
+                  "--splits-csv needs a race to the finish: it goes with --distance, not --time");
+    }
     options.time_limit = ParseTimeOption(o.time_limit, "--time");
     RequireInRange(kRaceTimeRange, *options.time_limit, "--time");
   }
@@ -114,6 +119,9 @@ int RunSimulate(const SimulateCommandOptions& o) {
                   {"source", loaded.description}};
   OutputSet outputs;
   if (o.csv_path) outputs.Add(*o.csv_path, TrajectoryCsv(result.trajectory));
+  if (o.splits_csv_path) {
+    outputs.Add(*o.splits_csv_path, SplitsCsv(result.lap_splits, result.fifty_splits, *pool));
+  }
   if (o.plots_dir) {
     // The figure samples the strategy as finely as the plan; the table's
     // run is reused when it already does.
@@ -160,6 +168,8 @@ Command AddSimulateCommand(CLI::App& app) {
   cmd->add_option(
       "--csv", o->csv_path,
       "write the trajectory (t_s, distance_m, speed_mps, u, energy_jpkg) to this CSV file");
+  cmd->add_option("--splits-csv", o->splits_csv_path,
+                  "write the split table (per length and per 50) to this CSV file");
   cmd->add_option("--resolution", o->resolution, "seconds between trajectory samples (0.1)");
   cmd->add_option("--plots", o->plots_dir,
                   "also render the plan and the pacing figure (speed, force, energy and the time "

@@ -184,4 +184,22 @@ std::string ToPrintableText(std::string_view text) {
   return out;
 }
 
+std::string CsvCell(std::string_view cell) {
+  if (cell.find_first_of(",\"\n\r") == std::string_view::npos) return std::string(cell);
+  std::string out = "\"";
+  for (const char c : cell) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string SpreadsheetTextCell(std::string_view text) {
+  std::string line = ToPrintableLine(text);
+  if (!line.empty() && (line[0] == '=' || line[0] == '+' || line[0] == '-' || line[0] == '@')) {
+    line.insert(0, "'");
+  }
+  return CsvCell(line);
+}
+
 }  // namespace swimfit

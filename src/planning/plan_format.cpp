@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "swimfit/core/text.hpp"
+#include "swimfit/planning/split_sheet.hpp"
 
 namespace swimfit {
 namespace {
@@ -326,6 +328,54 @@ std::string TrajectoryCsv(const std::vector<TrajectorySample>& samples) {
   std::string out = "t_s,distance_m,speed_mps,u,energy_jpkg\n";
   for (const auto& s : samples) {
     out += fmt::format("{:.6f},{:.9g},{:.9g},{:.9g},{:.9g}\n", s.t, s.D, s.V, s.u, s.E);
+  }
+  return out;
+}
+
+}  // namespace swimfit
+
+namespace swimfit {
+
+std::string SplitsCsv(const std::vector<Split>& laps, const std::vector<Split>& fifties,
+                      const Pool& pool) {
+  const std::string& unit = pool.unit;
+  std::string out = fmt::format(
+      "every,distance_{},cumulative_s,lap_s,pace_per_100{}_s,speed_mps,cumulative,lap\n", unit,
+      unit);
+  const auto rows = [&](const std::vector<Split>& splits, const char* every) {
+    double previous = 0.0;
+    for (const Split& s : splits) {
+      const double length = s.distance_in_unit - previous;
+      previous = s.distance_in_unit;
+      out += fmt::format("{},{:g},{:.2f},{:.2f},{:.2f},{:.3f},{},{}\n", every, s.distance_in_unit,
+                         s.time, s.interval, 100.0 * s.interval / length, s.speed,
+                         SheetClock(s.time), FormatRaceTime(s.interval));
+    }
+  };
+  rows(laps, "length");
+  rows(fifties, "50");
+  return out;
+}
+
+std::string SplitComparisonCsv(const std::vector<RaceSplitComparison>& comparisons) {
+  // One unit for the file: the first race's (a file mixing pools says so in
+  // its rows' distances in metres).
+  const bool same_unit = std::all_of(
+      comparisons.begin(), comparisons.end(),
+      [&](const RaceSplitComparison& c) { return c.pool.unit == comparisons.front().pool.unit; });
+  const std::string unit = same_unit && !comparisons.empty() ? comparisons.front().pool.unit : "m";
+  std::string out = fmt::format(
+      "athlete,distance_{},real_s,model_s,model_minus_real_s,real_lap_s,model_lap_s,"
+      "scaled_model_s,shape_error_s\n",
+      unit);
+  for (const RaceSplitComparison& c : comparisons) {
+    for (const SplitComparisonRow& r : c.rows) {
+      out += fmt::format("{},{:g},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f}\n",
+                         SpreadsheetTextCell(c.record.athlete),
+                         unit == "m" ? r.distance_m : r.distance_in_unit, r.real_time, r.model_time,
+                         r.level_error, r.real_interval, r.model_interval, r.scaled_model_time,
+                         r.shape_error);
+    }
   }
   return out;
 }

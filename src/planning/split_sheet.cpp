@@ -44,12 +44,11 @@ void FillSheet(const std::vector<double>& cumulative, SplitSheet* sheet) {
   }
 }
 
-// m:ss.hh, with the minutes always shown (a split sheet's cumulative column).
+}  // namespace
+
 std::string SheetClock(double t) {
   return t < 60.0 ? fmt::format("0:{:05.2f}", t) : FormatRaceTime(t);
 }
-
-}  // namespace
 
 std::vector<GoalSplit> SplitsEvery(const std::vector<GoalSplit>& lengths, double every) {
   std::vector<GoalSplit> out;

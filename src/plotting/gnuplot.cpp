@@ -57,17 +57,6 @@ std::string GnuplotComment(std::string_view text) {
   return line;
 }
 
-// Quotes a CSV cell only when it needs it (RFC 4180).
-std::string CsvCell(const std::string& cell) {
-  if (cell.find_first_of(",\"\n\r") == std::string::npos) return cell;
-  std::string out = "\"";
-  for (char c : cell) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
 // The gnuplot executable, resolved here rather than by execvp() in the child
 // so that "not installed" is told apart from "failed" before anything runs.
 std::string FindGnuplot(const RenderOptions& options) {

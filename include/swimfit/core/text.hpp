@@ -67,6 +67,15 @@ std::string ToPrintableLine(std::string_view text);
 // The same, but line breaks and tabs are kept: for messages on a terminal.
 std::string ToPrintableText(std::string_view text);
 
+// A CSV cell, quoted only when it needs it (RFC 4180: a comma, a quote or a
+// line break inside; quotes doubled).
+std::string CsvCell(std::string_view cell);
+
+// A cell of user text (an athlete's name) in a CSV meant for a spreadsheet:
+// one printable line, and a text that a spreadsheet would run as a formula
+// (starting with = + - @) is kept as text by a leading apostrophe.
+std::string SpreadsheetTextCell(std::string_view text);
+
 }  // namespace swimfit
 
 #endif  // SWIMFIT_CORE_TEXT_HPP_

@@ -30,6 +30,19 @@ nlohmann::json SimulationJson(const SimulationResult& r, const SimulationOptions
 // Header t_s,distance_m,speed_mps,u,energy_jpkg; one row per sample.
 std::string TrajectoryCsv(const std::vector<TrajectorySample>& samples);
 
+// The split table of a plan or a simulation, as the split sheet's CSV has it
+// (SplitSheetCsv): a row per length, then a row per 50, with
+// every,distance_<unit>,cumulative_s,lap_s,pace_per_100<unit>_s,speed_mps,
+// cumulative,lap (the last two as m:ss.hh); times to the hundredth as
+// official results give them, the speed at the split to the mm/s.
+std::string SplitsCsv(const std::vector<Split>& laps, const std::vector<Split>& fifties,
+                      const Pool& pool);
+
+// The real splits against the model's, every comparison's rows one after
+// the other: athlete,distance_<unit>,real_s,model_s,model_minus_real_s,
+// real_lap_s,model_lap_s,scaled_model_s,shape_error_s.
+std::string SplitComparisonCsv(const std::vector<RaceSplitComparison>& comparisons);
+
 }  // namespace swimfit
 
 #endif  // SWIMFIT_PLANNING_PLAN_FORMAT_HPP_

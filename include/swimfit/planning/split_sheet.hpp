@@ -75,6 +75,10 @@ void RequireSwimmableTarget(double target, double distance, const Pool& pool);
 // RequireSwimmableTarget first), the laps in the plan's proportions.
 SplitSheet OptimalSplitSheet(const AerobicRacePlan& plan, double target);
 
+// m:ss.hh with the minutes always shown ("0:29.80"): a split sheet's
+// cumulative column, which a spreadsheet reads as a time.
+std::string SheetClock(double t);
+
 // The sheet as a coach reads it: per length and per 50, cumulative (m:ss.hh)
 // and lap, with the pace per 100.
 std::string FormatSplitSheet(const SplitSheet& sheet);
