@@ -26,8 +26,8 @@ void AddFigureOptions(CLI::App* cmd, FigureCliOptions* o) {
                   "PNG size in pixels, WIDTHxHEIGHT (default: the figure's own, 1000 wide, "
                   "scaled by --dpi/96)");
   cmd->add_option("--dpi", o->dpi,
-                  fmt::format("PNG resolution: text and lines scale by DPI/96, so a figure "
-                              "prints the same size, sharper ({}-{}; default {})",
+                  fmt::format("PNG resolution: pixels, text and lines scale by DPI/96, so "
+                              "that printed at DPI a figure keeps its size ({}-{}; default {})",
                               kMinDpi, kMaxDpi, RenderOptions::kScreenDpi));
 }
 

@@ -168,6 +168,14 @@ std::string SplitMarks(const std::vector<Split>& splits, bool labels, double uni
   return out;
 }
 
+// "margins L,R,B,T spacing 0,S" for a multiplot laid out at the figure's
+// own size, in fractions of it, kept in pixels on a PNG of another size
+// (the script's mx and my).
+std::string MultiplotMargins(double left, double right, double bottom, double top, double spacing) {
+  return fmt::format("margins {:g}*mx,1-{:g}*mx,{:g}*my,1-{:g}*my spacing 0,{:g}*my", left,
+                     1.0 - right, bottom, 1.0 - top, spacing);
+}
+
 // The lap times, centred in their laps just below the cumulative times
 // (SplitMarks), in the speed curve's colour. Beyond 20 laps only every k-th.
 std::string LapTimeLabels(const std::vector<Split>& splits, double unit_m) {
@@ -402,12 +410,13 @@ Figure SwitchTimesFigure(const FitResult& fit, const FigureOptions& options) {
 
   const double Tc = fit.critical_time;
   std::string body = kStyle;
-  body += fmt::format(
-      "set multiplot layout 2,1 margins 0.10,0.96,0.09,0.84 spacing 0,0.07 title {} font \",14\"\n",
-      GnuplotString(Title("Optimal switch times t_1^*, t_2^* against the race time t_f "
-                          "(after Wang \\& Wang 2006, Fig. 1)",
-                          FitLabel(fit)) +
-                    "\n" + ModelLine(fit)));
+  body +=
+      fmt::format("set multiplot layout 2,1 {} title {} font \",14\"\n",
+                  MultiplotMargins(0.10, 0.96, 0.09, 0.84, 0.07),
+                  GnuplotString(Title("Optimal switch times t_1^*, t_2^* against the race time t_f "
+                                      "(after Wang \\& Wang 2006, Fig. 1)",
+                                      FitLabel(fit)) +
+                                "\n" + ModelLine(fit)));
   body += fmt::format("set xrange [{:.12g}:{:.12g}]\n", options.switch_tf_lo, options.switch_tf_hi);
   // Where the winner is not {1,uc,0} ({1} below Tc, {1,0} just above it),
   // shade and name the band: the paper's Figure 1 shows {1,uc,0} only. t1*
@@ -668,8 +677,9 @@ Figure PlanFigure(const RacePlan& plan, const std::string& label, double samples
   }
   std::string body = kStyle;
   body += fmt::format(
-      "set multiplot layout 3,1 margins 0.10,0.90,0.07,0.83 spacing 0,0.035 title {} font "
+      "set multiplot layout 3,1 {} title {} font "
       "\",14\"\n",
+      MultiplotMargins(0.10, 0.90, 0.07, 0.83, 0.035),
       GnuplotString(Title("Minimum-time race plan", label) + "\n" + summary));
   // Distances in the pool's unit: a yard race reads in yards.
   const std::string x = DistanceColumn("", plan.pool);
@@ -755,8 +765,9 @@ Figure PacingFigure(const RacePlan& plan, const SimulationResult& simulated,
   };
   std::string body = kStyle;
   body += fmt::format(
-      "set multiplot layout 4,1 margins 0.10,0.90,0.06,0.85 spacing 0,0.03 title {} font "
+      "set multiplot layout 4,1 {} title {} font "
       "\",14\"\n",
+      MultiplotMargins(0.10, 0.90, 0.06, 0.85, 0.03),
       GnuplotString(Title("Pacing: the optimal plan against a simulated strategy (CVODES)", label) +
                     "\n" + subtitle));
   body += fmt::format("set xrange [0:{:.12g}]\n", plan.distance_m / plan.pool.unit_m);
@@ -845,8 +856,9 @@ Figure SplitComparisonFigure(const RaceSplitComparison& c, const std::string& na
       RaceTimeLabel(c.plan.time), c.final_error, every, pool.unit);
   std::string body = kStyle;
   body += fmt::format(
-      "set multiplot layout 2,1 margins 0.10,0.96,0.09,0.80 spacing 0,0.05 title {} font "
+      "set multiplot layout 2,1 {} title {} font "
       "\",14\"\n",
+      MultiplotMargins(0.10, 0.96, 0.09, 0.80, 0.05),
       GnuplotString(Title("Real splits against the model", label) + "\n" + subtitle));
   body +=
       fmt::format("set xrange [0:{:.12g}]\nset xtics {:.12g}\n", r.distance_m / pool.unit_m, every);

@@ -390,6 +390,7 @@ std::string GnuplotScript(const Figure& figure, const RenderOptions& options) {
       "    set terminal svg size {},{} dynamic enhanced font {} background rgb \"white\"\n",
       figure.width, figure.height, font);
   s += "    set output svgout\n";
+  s += "    mx = 1\n    my = 1\n";
   s += "  } else {\n";
   const double scale = static_cast<double>(options.dpi) / RenderOptions::kScreenDpi;
   const auto [png_width, png_height] = PngSize(figure, options);
@@ -398,6 +399,10 @@ std::string GnuplotScript(const Figure& figure, const RenderOptions& options) {
       "pointscale {:.6g} background rgb \"white\"\n",
       png_width, png_height, font, scale, scale, scale);
   s += "    set output pngout\n";
+  // A PNG of another size or shape keeps the figure's margins in (scaled)
+  // pixels, so that titles and axis labels are not clipped.
+  s += fmt::format("    mx = {:.9g}\n    my = {:.9g}\n", figure.width * scale / png_width,
+                   figure.height * scale / png_height);
   s += "  }\n";
   s += "  set datafile separator comma\n";
   s += "  set datafile columnheaders\n";

@@ -47,6 +47,9 @@ struct Figure {
   // gnuplot commands that draw the figure on the current terminal, reading
   // the CSV through the variable `datafile` (columns by their header names).
   // Run once per terminal after `reset`, so they must set everything they use.
+  // The variables mx and my are the figure's size over the terminal's (in
+  // pixels scaled by the dpi): margins given as fractions of the figure,
+  // times them, stay the same in pixels on a PNG of another size.
   std::string body;
   int width = 1000;  // pixels (PNG) and SVG user units
   int height = 650;
