@@ -244,8 +244,10 @@ TEST(PlanCli, PacePerHundredBesideTheSpeeds) {
 }
 
 // The split table for a spreadsheet: one header row with units, a row per
-// length then per 50, each the JSON's split rounded to the hundredth (and the
-// speed to the mm/s), with the times also as m:ss.hh. In yards, per 100 yd.
+// length then per 50, each the JSON's split rounded to the hundredth, each
+// lap the difference of the rounded cumulative times (so that the laps add
+// up to the final time, as in results), the speed to the mm/s, the times also
+// as m:ss.hh. In yards, per 100 yd.
 // The real splits against the model's likewise, the athlete's name as text.
 TEST(PlanCli, SplitTablesForSpreadsheets) {
   const std::string fit = FitJson();
@@ -265,18 +267,26 @@ TEST(PlanCli, SplitTablesForSpreadsheets) {
     for (const auto& lap : doc["splits"]["laps"]) want.push_back(lap);
     for (const auto& fifty : doc["splits"]["fifties"]) want.push_back(fifty);
     std::size_t row = 0;
+    double previous_time = 0.0, previous_distance = 0.0, lap_sum = 0.0;
     for (; std::getline(in, line); ++row) {
       ASSERT_LT(row, want.size()) << line;
+      if (row == doc["splits"]["laps"].size()) previous_time = previous_distance = 0.0;
       const json& w = want[row];
-      const double t = w["time"].get<double>(), lap = w["interval"].get<double>();
+      const double t = std::round(100.0 * w["time"].get<double>()) / 100.0;
+      const double lap = std::round(100.0 * (t - previous_time)) / 100.0;
+      const double d = w["distance"].get<double>();
+      EXPECT_NEAR(lap, w["interval"].get<double>(), 0.0100001) << line;
       EXPECT_EQ(line, fmt::format("{},{:g},{:.2f},{:.2f},{:.2f},{:.3f},{},{}",
-                                  row < doc["splits"]["laps"].size() ? "length" : "50",
-                                  w["distance"].get<double>(), t, lap,
-                                  w["pace_per_100"].get<double>(), w["speed"].get<double>(),
+                                  row < doc["splits"]["laps"].size() ? "length" : "50", d, t, lap,
+                                  100.0 * lap / (d - previous_distance), w["speed"].get<double>(),
                                   t < 60.0 ? fmt::format("0:{:05.2f}", t) : FormatRaceTime(t),
                                   FormatRaceTime(lap)));
+      if (row < doc["splits"]["laps"].size()) lap_sum += lap;
+      previous_time = t;
+      previous_distance = d;
     }
     EXPECT_EQ(row, 12u);  // 8 lengths and 4 fifties
+    EXPECT_NEAR(lap_sum, std::round(100.0 * doc["time"].get<double>()) / 100.0, 1e-9);
   }
   // Real against model.
   const std::string records = WriteTemp("hostile_splits.csv",

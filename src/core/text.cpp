@@ -202,4 +202,10 @@ std::string SpreadsheetTextCell(std::string_view text) {
   return CsvCell(line);
 }
 
+double RoundToHundredth(double seconds) { return std::round(seconds * 100.0) / 100.0; }
+
+double LapToHundredth(double time, double previous_time) {
+  return RoundToHundredth(RoundToHundredth(time) - RoundToHundredth(previous_time));
+}
+
 }  // namespace swimfit

@@ -48,21 +48,28 @@ json TrajectoryJson(const std::vector<TrajectorySample>& samples) {
 
 // One table: a row per pool length, with the 50 (pool unit) split where one
 // falls. In a 50 m pool the two coincide and the last column is left out.
+// As results print them: each lap the difference of the cumulative times to
+// the hundredth (LapToHundredth), its pace per 100 from that lap, and the
+// speed as the swimmer reaches the wall.
 std::string SplitTable(const std::vector<Split>& laps, const std::vector<Split>& fifties,
                        const Pool& pool) {
   const bool both = pool.length_in_unit() < 50.0 - 1e-9;
   std::string out = fmt::format("  {:>9}  {:>9}  {:>7}  {:>8}  {:>8}", "distance", "time", "lap",
-                                "per 100", "speed");
+                                "per 100", "V (wall)");
   out += both ? fmt::format("  {:>8}\n", "per 50") : "\n";
-  double previous = 0.0;
+  double previous_distance = 0.0, previous_time = 0.0, previous_fifty = 0.0;
   for (const auto& lap : laps) {
-    out += fmt::format("  {:>9}  {:>9}  {:>7.2f}  {:>8}  {:>8.3f}", Dist(lap.distance_m, pool),
-                       Clock(lap.time), lap.interval, Clock(PacePer100(lap, previous)), lap.speed);
-    previous = lap.distance_in_unit;
+    const double shown = LapToHundredth(lap.time, previous_time);
+    out += fmt::format(
+        "  {:>9}  {:>9}  {:>7.2f}  {:>8}  {:>8.3f}", Dist(lap.distance_m, pool), Clock(lap.time),
+        shown, Clock(100.0 * shown / (lap.distance_in_unit - previous_distance)), lap.speed);
+    previous_distance = lap.distance_in_unit;
+    previous_time = lap.time;
     if (both) {
       for (const auto& f : fifties) {
         if (std::fabs(f.distance_m - lap.distance_m) < 1e-9 * std::max(1.0, lap.distance_m)) {
-          out += fmt::format("  {:>8.2f}", f.interval);
+          out += fmt::format("  {:>8.2f}", LapToHundredth(f.time, previous_fifty));
+          previous_fifty = f.time;
         }
       }
     }
@@ -343,13 +350,15 @@ std::string SplitsCsv(const std::vector<Split>& laps, const std::vector<Split>& 
       "every,distance_{},cumulative_s,lap_s,pace_per_100{}_s,speed_mps,cumulative,lap\n", unit,
       unit);
   const auto rows = [&](const std::vector<Split>& splits, const char* every) {
-    double previous = 0.0;
+    double previous = 0.0, previous_time = 0.0;
     for (const Split& s : splits) {
       const double length = s.distance_in_unit - previous;
+      const double lap = LapToHundredth(s.time, previous_time);
       previous = s.distance_in_unit;
+      previous_time = s.time;
       out += fmt::format("{},{:g},{:.2f},{:.2f},{:.2f},{:.3f},{},{}\n", every, s.distance_in_unit,
-                         s.time, s.interval, 100.0 * s.interval / length, s.speed,
-                         SheetClock(s.time), FormatRaceTime(s.interval));
+                         RoundToHundredth(s.time), lap, 100.0 * lap / length, s.speed,
+                         SheetClock(RoundToHundredth(s.time)), FormatRaceTime(lap));
     }
   };
   rows(laps, "length");

@@ -12,8 +12,6 @@
 namespace swimfit {
 namespace {
 
-double ToHundredth(double t) { return std::round(t * 100.0) / 100.0; }
-
 // The number of lengths of a race; throws unless it is a positive whole number.
 int LengthCount(double distance, const Pool& pool) {
   const std::optional<int> n = WholeLengths(distance, pool);
@@ -31,8 +29,8 @@ void FillSheet(const std::vector<double>& cumulative, SplitSheet* sheet) {
   for (int i = 1; i <= n; ++i) {
     GoalSplit s;
     s.distance = i == n ? sheet->distance : i * length;
-    s.time = ToHundredth(i == n ? sheet->target : cumulative[static_cast<std::size_t>(i - 1)]);
-    s.lap = ToHundredth(s.time - previous);
+    s.time = RoundToHundredth(i == n ? sheet->target : cumulative[static_cast<std::size_t>(i - 1)]);
+    s.lap = RoundToHundredth(s.time - previous);
     s.pace_per_100 = 100.0 * s.lap / length;
     previous = s.time;
     sheet->lengths.push_back(s);
@@ -40,7 +38,7 @@ void FillSheet(const std::vector<double>& cumulative, SplitSheet* sheet) {
   sheet->fifties = SplitsEvery(sheet->lengths, 50.0);
   if (n % 2 == 0) {
     sheet->front_half = sheet->lengths[static_cast<std::size_t>(n / 2 - 1)].time;
-    sheet->back_half = ToHundredth(sheet->lengths.back().time - *sheet->front_half);
+    sheet->back_half = RoundToHundredth(sheet->lengths.back().time - *sheet->front_half);
   }
 }
 
@@ -57,7 +55,7 @@ std::vector<GoalSplit> SplitsEvery(const std::vector<GoalSplit>& lengths, double
     const double k = lengths[i].distance / every;
     if (i + 1 != lengths.size() && std::abs(k - std::round(k)) > 1e-9) continue;
     GoalSplit s = lengths[i];
-    s.lap = ToHundredth(s.time - previous_time);
+    s.lap = RoundToHundredth(s.time - previous_time);
     s.pace_per_100 = 100.0 * s.lap / (s.distance - previous_distance);
     previous_time = s.time;
     previous_distance = s.distance;

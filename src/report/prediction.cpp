@@ -389,9 +389,9 @@ std::string FitPredictionCsv(const AerobicRacePlan& plan) {
   std::string out = fmt::format("distance_{},time_s,lap_s,time,lap\n", plan.pool.unit);
   double previous = 0.0;
   for (const AerobicSplit& s : plan.splits) {
-    const double time = std::round(s.time * 100.0) / 100.0;
-    const double lap = std::round((time - previous) * 100.0) / 100.0;
-    previous = time;
+    const double time = RoundToHundredth(s.time);
+    const double lap = LapToHundredth(s.time, previous);
+    previous = s.time;
     out += fmt::format("{:g},{:.2f},{:.2f},{},{}\n", s.distance, time, lap, FormatRaceTime(time),
                        FormatRaceTime(lap));
   }
@@ -447,9 +447,11 @@ std::string FormatFitPrediction(const AerobicRacePlan& plan, const FitModel& fit
                      plan.distance, unit, pool.name, FormatRaceTime(plan.predicted_time),
                      FormatRaceTime(plan.pace_per_100), unit, plan.optimum.structure);
   out += fmt::format("  {:>10}  {:>10}  {:>8}\n", "distance", "time", "split");
+  double previous = 0.0;
   for (const auto& sp : plan.splits) {
     out += fmt::format("  {:>7g} {:<2}  {:>10}  {:>8.2f}\n", sp.distance, unit,
-                       FormatRaceTime(sp.time), sp.lap);
+                       FormatRaceTime(sp.time), LapToHundredth(sp.time, previous));
+    previous = sp.time;
   }
   const std::string opening =
       fit.start ? fmt::format("dives to 15 m in {:.2f} s and swims on from {:.2f} m/s",

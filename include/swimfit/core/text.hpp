@@ -56,6 +56,13 @@ std::size_t EditDistance(std::string_view a, std::string_view b);
 // its digits).
 std::string FormatSpread(double x);
 
+// A time to the hundredth of a second, as race timing gives it.
+double RoundToHundredth(double seconds);
+
+// A lap as results print it: the difference of the two cumulative times to
+// the hundredth (so that printed laps add up to the printed final time).
+double LapToHundredth(double time, double previous_time);
+
 // A race time as swimmers write it and ParseTime reads it back: 47.61,
 // 1:45.35 or 1:02:03.50 (to the hundredth); "never" when not finite.
 std::string FormatRaceTime(double seconds);

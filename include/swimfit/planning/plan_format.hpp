@@ -34,7 +34,8 @@ std::string TrajectoryCsv(const std::vector<TrajectorySample>& samples);
 // (SplitSheetCsv): a row per length, then a row per 50, with
 // every,distance_<unit>,cumulative_s,lap_s,pace_per_100<unit>_s,speed_mps,
 // cumulative,lap (the last two as m:ss.hh); times to the hundredth as
-// official results give them, the speed at the split to the mm/s.
+// official results give them, each lap the difference of the rounded
+// cumulative times (LapToHundredth), the speed at the split to the mm/s.
 std::string SplitsCsv(const std::vector<Split>& laps, const std::vector<Split>& fifties,
                       const Pool& pool);
 
