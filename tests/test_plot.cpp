@@ -622,6 +622,12 @@ TEST(PlotRender, PngSizeAndDpi) {
   options.png_height = 480;
   RenderFigures({figure}, (dir.path() / "given").string(), options);
   EXPECT_EQ(PngDimensions(dir.path() / "given" / "fig2_force.png"), std::make_pair(640, 480));
+  // The multiplots' margins stay in pixels: mx and my are the figure's size
+  // over the PNG's (1 for the SVG).
+  const std::string given = ReadFile(dir.path() / "given" / "fig2_force.gp");
+  EXPECT_NE(given.find(fmt::format("mx = {:.9g}\n", figure.width / 640.0)), std::string::npos)
+      << given;
+  EXPECT_NE(given.find(fmt::format("my = {:.9g}\n", figure.height / 480.0)), std::string::npos);
   // Beyond the limits: a usage error before anything is written.
   options.png_width = 20000;
   try {
@@ -865,6 +871,31 @@ TEST(PlotCli, SimulateAndCompareSplitsTakePlots) {
     EXPECT_EQ(e.out, "") << bad;
   }
   EXPECT_FALSE(fs::exists(dir.path() / "x"));
+}
+
+// From her fit file, the plan's and the pacing figure's titles name the
+// swimmer whose records it was fitted to; the paper's two-swimmer records
+// name none.
+TEST(PlotCli, PlanFiguresFromAFitFileNameTheSwimmer) {
+  TempDir dir;
+  const RunResult fit = RunCliLine("fit --records records/example_club_swimmer_scm.csv --json");
+  ASSERT_EQ(fit.exit_code, 0) << Describe(fit);
+  const std::string her = dir.Write("her.json", fit.out);
+  const fs::path figs = dir.path() / "figs";
+  const RunResult r =
+      RunCliLine("simulate --fit '" + her +
+                 "' --distance 100 --pool 25m --strategy even --plots '" + figs.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << Describe(r);
+  for (const char* name : {"plan.gp", "pacing.gp"}) {
+    EXPECT_NE(ReadFile(figs / name).find("Example swimmer ("), std::string::npos) << name;
+  }
+  const RunResult paper =
+      RunCliLine("plan --spec " + kOneCandidateSpec + " --distance 100 --plots '" +
+                 (dir.path() / "p").string() + "'");
+  ASSERT_EQ(paper.exit_code, 0) << Describe(paper);
+  const std::string gp = ReadFile(dir.path() / "p" / "plan.gp");
+  EXPECT_NE(gp.find("(calibrated on records/sydney2000"), std::string::npos) << gp;
+  EXPECT_EQ(gp.find("Hoogenband ("), std::string::npos) << gp;
 }
 
 }  // namespace

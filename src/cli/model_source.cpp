@@ -51,6 +51,9 @@ LoadedModel LoadModel(const ModelSource& s, bool aerobic) {
     const FitResult fit = Calibrate(quick, ReadRecords(spec.records_path));
     out.model = fit.model;
     out.description = s.spec_path + " (calibrated on " + spec.records_path + ")";
+    std::vector<std::string> names;
+    for (const RecordResult& r : fit.record_results) names.push_back(r.record.athlete);
+    out.athlete = CommonText(names);
     out.inputs = {spec.path, spec.records_path};
   } else if (!s.fit_path.empty()) {
     const FitModel fit = ReadFitModelWithSupply(s.fit_path);
@@ -62,6 +65,7 @@ LoadedModel LoadModel(const ModelSource& s, bool aerobic) {
     out.model = fit.model;
     out.sigma = fit.sigma;
     out.description = s.fit_path;
+    out.athlete = fit.athlete;
     out.inputs = {s.fit_path};
   } else {
     if (!s.b || !s.E0) {

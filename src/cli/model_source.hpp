@@ -27,7 +27,13 @@ struct LoadedModel {
   ModelParameters model;
   double sigma = 0.0;               // the aerobic supply of an aerobic fit file, else 0
   std::string description;          // "fits/wang2006.toml (calibrated)", ...
+  std::string athlete;              // the swimmer of every record of the fit, or ""
   std::vector<std::string> inputs;  // files read, never to be overwritten
+
+  // A figure title's second line: the swimmer, then where the model is from.
+  std::string FigureLabel() const {
+    return athlete.empty() ? description : athlete + " (" + description + ")";
+  }
 };
 
 // Adds --spec, --fit, --a, --b, --E0 to `cmd`.

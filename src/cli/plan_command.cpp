@@ -85,7 +85,7 @@ int RunPlan(const PlanCommandOptions& o) {
     if (o.csv_path) csv = TrajectoryCsv(comparisons.front().plan.trajectory);
     splits_csv = SplitComparisonCsv(comparisons);
     plot_race = std::make_pair(comparisons.front().plan.distance_m, comparisons.front().pool);
-    if (o.plots_dir) split_figures = SplitComparisonFigures(comparisons, loaded.description);
+    if (o.plots_dir) split_figures = SplitComparisonFigures(comparisons, loaded.FigureLabel());
   } else {
     if (!o.distance) {
       throw Error(ErrorKind::kUsage, "", 0,
@@ -109,7 +109,7 @@ int RunPlan(const PlanCommandOptions& o) {
     FigureOptions race;
     race.race_distance_m = plot_race->first;
     race.pool = plot_race->second;
-    std::vector<Figure> figures = RaceFigures(loaded.model, loaded.description, race);
+    std::vector<Figure> figures = RaceFigures(loaded.model, loaded.FigureLabel(), race);
     for (Figure& f : split_figures) figures.push_back(std::move(f));
     StageFigures(figures, *o.plots_dir, outputs, render);
   }

@@ -133,8 +133,8 @@ int RunSimulate(const SimulateCommandOptions& o) {
     plan_options.resolution = 0.0;  // the figures sample the arcs themselves
     const RacePlan plan =
         MinimumTimePlan(loaded.model, options.distance_m, options.pool, plan_options);
-    StageFigures({PlanFigure(plan, loaded.description, kFigureSamplesPerSecond),
-                  PacingFigure(plan, drawn, loaded.description, kFigureSamplesPerSecond)},
+    StageFigures({PlanFigure(plan, loaded.FigureLabel(), kFigureSamplesPerSecond),
+                  PacingFigure(plan, drawn, loaded.FigureLabel(), kFigureSamplesPerSecond)},
                  *o.plots_dir, outputs, render);
   }
   outputs.Commit();

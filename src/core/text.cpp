@@ -208,4 +208,12 @@ double LapToHundredth(double time, double previous_time) {
   return RoundToHundredth(RoundToHundredth(time) - RoundToHundredth(previous_time));
 }
 
+std::string CommonText(const std::vector<std::string>& texts) {
+  if (texts.empty()) return "";
+  for (const std::string& t : texts) {
+    if (t != texts.front()) return "";
+  }
+  return texts.front();
+}
+
 }  // namespace swimfit

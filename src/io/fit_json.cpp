@@ -7,6 +7,7 @@
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/input_file.hpp"
 #include "swimfit/core/limits.hpp"
+#include "swimfit/core/text.hpp"
 
 namespace swimfit {
 
@@ -55,6 +56,14 @@ FitModel ParseFitModelWithSupply(std::string_view text, const std::string& path)
   const std::string model_name =
       name != model.end() && name->is_string() ? name->get<std::string>() : "";
   out.aerobic = model_name == "aerobic" || model_name == "aerobic-turns";
+  if (const auto records = doc.find("records"); records != doc.end() && records->is_array()) {
+    std::vector<std::string> names;
+    for (const auto& r : *records) {
+      const auto name = r.is_object() ? r.find("athlete") : r.end();
+      names.push_back(name != r.end() && name->is_string() ? name->get<std::string>() : "");
+    }
+    out.athlete = CommonText(names);
+  }
   if (model_name == "aerobic-turns") {
     const auto gain = model.find("turn_gain_m");
     if (gain == model.end() || !gain->is_number()) {

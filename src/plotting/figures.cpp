@@ -46,12 +46,9 @@ std::string Title(const std::string& what, const std::string& label) {
 // The swimmer whose records these are, when every record names the same one
 // (a set of world records by several swimmers has none).
 std::string AthleteOf(const FitResult& fit) {
-  if (fit.record_results.empty()) return "";
-  const std::string& first = fit.record_results.front().record.athlete;
-  for (const RecordResult& r : fit.record_results) {
-    if (r.record.athlete != first) return "";
-  }
-  return first;
+  std::vector<std::string> names;
+  for (const RecordResult& r : fit.record_results) names.push_back(r.record.athlete);
+  return CommonText(names);
 }
 
 // The title's second line: the spec's description (or name), and the swimmer

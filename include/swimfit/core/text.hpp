@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace swimfit {
 
@@ -55,6 +56,10 @@ std::size_t EditDistance(std::string_view a, std::string_view b);
 // digits, never in exponent form: 44, 4.4, 0.044, 563 (a whole number keeps
 // its digits).
 std::string FormatSpread(double x);
+
+// The text every one of `texts` is, or "" when they differ or there are none
+// (the swimmer of a record set, when one swimmer swam them all).
+std::string CommonText(const std::vector<std::string>& texts);
 
 // A time to the hundredth of a second, as race timing gives it.
 double RoundToHundredth(double seconds);

@@ -35,6 +35,7 @@ struct FitModel {
   bool aerobic = false;             // model.name is "aerobic" or "aerobic-turns"
   std::optional<double> turn_gain;  // m per wall: "aerobic-turns"
   std::optional<RaceStart> start;   // model.start of an aerobic-turns fit, when it has one
+  std::string athlete;  // records[].athlete when every record names the same swimmer, else ""
 };
 FitModel ParseFitModelWithSupply(std::string_view text, const std::string& path);
 FitModel ReadFitModelWithSupply(const std::string& path);
