@@ -622,12 +622,14 @@ TEST(PlotRender, PngSizeAndDpi) {
   options.png_height = 480;
   RenderFigures({figure}, (dir.path() / "given").string(), options);
   EXPECT_EQ(PngDimensions(dir.path() / "given" / "fig2_force.png"), std::make_pair(640, 480));
-  // The multiplots' margins stay in pixels: mx and my are the figure's size
-  // over the PNG's (1 for the SVG).
+  // The multiplots' margins stay in (dpi-scaled) pixels: mx and my are the
+  // figure's size at 192 dpi over the PNG's, and 1 for the SVG.
   const std::string given = ReadFile(dir.path() / "given" / "fig2_force.gp");
-  EXPECT_NE(given.find(fmt::format("mx = {:.9g}\n", figure.width / 640.0)), std::string::npos)
+  EXPECT_NE(given.find(fmt::format("mx = {:.9g}\n", 2.0 * figure.width / 640.0)), std::string::npos)
       << given;
-  EXPECT_NE(given.find(fmt::format("my = {:.9g}\n", figure.height / 480.0)), std::string::npos);
+  EXPECT_NE(given.find(fmt::format("my = {:.9g}\n", 2.0 * figure.height / 480.0)),
+            std::string::npos);
+  EXPECT_NE(given.find("mx = 1\n    my = 1\n"), std::string::npos);
   // Beyond the limits: a usage error before anything is written.
   options.png_width = 20000;
   try {
