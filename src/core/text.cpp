@@ -216,4 +216,8 @@ std::string CommonText(const std::vector<std::string>& texts) {
   return texts.front();
 }
 
+std::string FormatPacePer100(double speed, double unit_m, std::string_view unit) {
+  return FormatRaceTime(100.0 * unit_m / speed) + " per 100 " + std::string(unit);
+}
+
 }  // namespace swimfit

@@ -295,8 +295,7 @@ struct StrategyLaw {
 // target time, or without one the fastest whose energy lasts to the finish.
 // "1.6303 m/s, 1:01.34 per 100 m": a target speed and its pace.
 std::string TargetSpeed(double V, const Pool& pool) {
-  return fmt::format("{:.4f} m/s, {} per 100 {}", V, FormatRaceTime(100.0 * pool.unit_m / V),
-                     pool.unit);
+  return fmt::format("{:.4f} m/s, {}", V, FormatPacePer100(V, pool.unit_m, pool.unit));
 }
 
 StrategyLaw ShapedLaw(const ModelParameters& p, const Strategy& strategy, double D,

@@ -210,8 +210,7 @@ const char* const kNoPaceAxis = "unset y2tics\nunset y2label\nset ytics mirror\n
 
 // "1.661 m/s (1:00.21 per 100 m)": a speed and its pace in the pool's unit.
 std::string SpeedAndPace(double V, const Pool& pool) {
-  return fmt::format("{:.3f} m/s ({} per 100 {})", V, FormatRaceTime(100.0 * pool.unit_m / V),
-                     pool.unit);
+  return fmt::format("{:.3f} m/s ({})", V, FormatPacePer100(V, pool.unit_m, pool.unit));
 }
 
 // Top of a speed axis: room above the fastest sample for labels and keys.

@@ -30,15 +30,19 @@ std::string FormatAerobicReport(const AerobicFitResult& fit, const std::string& 
       "{}\n\n",
       fit.turn_gain ? ", with turns," : "", ToPrintableLine(records_path));
   out += fmt::format("  a      = {} /m (fixed)\n", FormatNumber(m.a));
-  out +=
-      fmt::format("  b      = {} N/kg (maximal propulsive force; terminal speed Ve = {:.4f} m/s)\n",
-                  WithError(m.b, fit, 0, "{:.5f}"), TerminalSpeed(m.a, m.b));
+  out += fmt::format(
+      "  b      = {} N/kg (maximal propulsive force; terminal speed Ve = {:.4f} m/s, "
+      "{})\n",
+      WithError(m.b, fit, 0, "{:.5f}"), TerminalSpeed(m.a, m.b),
+      FormatPacePer100(TerminalSpeed(m.a, m.b), 1.0, "m"));
   out += fmt::format("  E0     = {} J/kg (anaerobic store)\n", WithError(m.E0, fit, 1, "{:.2f}"));
   if (fit.sigma_fitted) {
     out += fmt::format(
-        "  sigma  = {} W/kg (aerobic supply; steady speed (sigma/a)^(1/3) = {:.4f} m/s)\n",
+        "  sigma  = {} W/kg (aerobic supply; steady speed (sigma/a)^(1/3) = {:.4f} m/s{})\n",
         WithError(m.sigma, fit, 2, "{:.4f}"),
-        m.sigma > 0.0 ? AerobicSteadySpeed(m.a, m.sigma) : 0.0);
+        m.sigma > 0.0 ? AerobicSteadySpeed(m.a, m.sigma) : 0.0,
+        m.sigma > 0.0 ? ", " + FormatPacePer100(AerobicSteadySpeed(m.a, m.sigma), 1.0, "m")
+                      : std::string());
   } else {
     out += fmt::format("  sigma  = {} W/kg (held, not fitted)\n", FormatNumber(m.sigma));
   }
@@ -112,7 +116,11 @@ std::string FormatAerobicJson(const AerobicFitResult& fit, const std::string& re
                   {"sigma", m.sigma},
                   {"sigma_fitted", fit.sigma_fitted},
                   {"Ve", TerminalSpeed(m.a, m.b)},
-                  {"steady_speed", m.sigma > 0.0 ? AerobicSteadySpeed(m.a, m.sigma) : 0.0}};
+                  {"Ve_pace_per_100", 100.0 / TerminalSpeed(m.a, m.b)},
+                  {"steady_speed", m.sigma > 0.0 ? AerobicSteadySpeed(m.a, m.sigma) : 0.0},
+                  {"steady_speed_pace_per_100",
+                   m.sigma > 0.0 ? nlohmann::json(100.0 / AerobicSteadySpeed(m.a, m.sigma))
+                                 : nlohmann::json(nullptr)}};
   if (fit.turn_gain) {
     doc["model"]["turn_gain_m"] = *fit.turn_gain;
     doc["model"]["start"] = RaceStartJson(fit.start);

@@ -467,7 +467,10 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
                      Labels(r.records, r.stage1.distances));
   out += fmt::format("  b  = {:.6f} N/kg  [{}]\n", r.stage1.b.value,
                      SpreadText(r.stage1.b, "N/kg", 0.0));
-  out += fmt::format("  Ve = sqrt(b/a)   = {:.6f} m/s\n", r.stage1.Ve);
+  const bool yards = !r.records.records.empty() && r.records.records.front().yards;
+  out +=
+      fmt::format("  Ve = sqrt(b/a)   = {:.6f} m/s ({})\n", r.stage1.Ve,
+                  FormatPacePer100(r.stage1.Ve, yards ? kMetresPerYard : 1.0, yards ? "yd" : "m"));
   out += fmt::format("  r  = 2 sqrt(a b) = {:.6f} /s\n", r.stage1.r);
   out +=
       fmt::format("  solver: {} after {} iterations, cost {:.3e}\n\n", r.stage1.status.termination,
@@ -577,11 +580,13 @@ std::string FormatJson(const FitResult& r, const Comparisons& c) {
   j["records_file"] = r.records.path;
   // The course's unit: distances given in yards are reported in yards too
   // (records[].distance), beside their conversion (distance_m).
-  j["unit"] = !r.records.records.empty() && r.records.records.front().yards ? "yd" : "m";
+  const bool yards = !r.records.records.empty() && r.records.records.front().yards;
+  j["unit"] = yards ? "yd" : "m";
   j["ignored_columns"] = r.records.ignored_columns;
   j["model"] = {{"a", r.model.a},
                 {"b", r.model.b},
                 {"Ve", r.stage1.Ve},
+                {"Ve_pace_per_100", 100.0 * (yards ? kMetresPerYard : 1.0) / r.stage1.Ve},
                 {"r", r.stage1.r},
                 {"E0", r.model.E0}};
   j["E0_interval"] = {r.E0_interval.first, r.E0_interval.second};

@@ -61,6 +61,10 @@ std::string FormatSpread(double x);
 // (the swimmer of a record set, when one swimmer swam them all).
 std::string CommonText(const std::vector<std::string>& texts);
 
+// The pace of `speed` (m/s) per 100 of a unit of `unit_m` metres named
+// `unit`, as swimmers read it: "57.12 per 100 m", "1:02.50 per 100 yd".
+std::string FormatPacePer100(double speed, double unit_m, std::string_view unit);
+
 // A time to the hundredth of a second, as race timing gives it.
 double RoundToHundredth(double seconds);
 
