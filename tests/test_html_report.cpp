@@ -188,6 +188,42 @@ TEST(HtmlReport, AGoalTimeScalesTheSheetAndUserTextIsEscaped) {
 // Over the corners of the valid parameter box, with and without the aerobic
 // supply and the turns: a page, or a clear rejection of the race, never a
 // crash, a hang or a non-finite number on the page.
+// A club swimmer's short-course bests: the page is for her pool unless told
+// otherwise, gives the 50s beside the lengths, and says how far the model
+// is from her records (+14.8 % at 200 m), though the fit raised no warning.
+TEST(HtmlReport, HerOwnPoolAndHowFarTheModelIsFromHer) {
+  const RunResult fit =
+      RunCli({"fit", "--records", "records/example_club_swimmer_scm.csv", "--json"});
+  ASSERT_EQ(fit.exit_code, kExitOk) << Describe(fit);
+  const nlohmann::json doc = nlohmann::json::parse(fit.out);
+  ASSERT_TRUE(doc["warnings"].empty());
+  double worst = 0.0;
+  for (const auto& r : doc["records"]) {
+    const double e =
+        (r["predicted_time"].get<double>() - r["time"].get<double>()) / r["time"].get<double>();
+    if (std::abs(e) > std::abs(worst)) worst = e;
+  }
+  const std::string html = HtmlReport(fit.out, "her.json");
+  EXPECT_TRUE(Contains(html, "predictions for a 25 m pool")) << html;
+  EXPECT_TRUE(Contains(html, fmt::format("misses her records by up to {:+.1f} %", 100.0 * worst)))
+      << html;
+  EXPECT_FALSE(Contains(html, "None: the fit raised no warning")) << html;
+  EXPECT_TRUE(Contains(html, "<th>every 50 m</th>")) << html;
+  HtmlReportOptions options;
+  options.pool = *ParsePool("50m");
+  const std::string lcm = HtmlReport(fit.out, "her.json", options);
+  EXPECT_TRUE(Contains(lcm, "predictions for a 50 m pool"));
+  EXPECT_FALSE(Contains(lcm, "<th>every 50 m</th>"));
+  // The paper's records fit within 3 % nowhere either: the note is there too,
+  // and a fit that meets its records has none (the women's, from rest, with
+  // the aerobic model).
+  const RunResult aerobic = RunCli({"fit", "--records", "records/wr2025_women_freestyle_lcm.csv",
+                                    "--model", "aerobic", "--json"});
+  ASSERT_EQ(aerobic.exit_code, kExitOk) << Describe(aerobic);
+  const std::string close = HtmlReport(aerobic.out, "women.json");
+  EXPECT_FALSE(Contains(close, "misses her records")) << close;
+}
+
 TEST(HtmlReport, EveryCornerOfTheParameterBoxGivesAPage) {
   int pages = 0;
   for (const double a : {kDragRange.lo, 0.32, kDragRange.hi}) {

@@ -26,7 +26,7 @@ namespace {
 struct ReportCommandOptions {
   std::string input;  // FIT.json, or SPEC.toml (calibrated here)
   std::string html_path;
-  std::string pool = "50m";
+  std::optional<std::string> pool;  // default: the records' own pool
   std::optional<double> distance;
   std::string target;
 };
@@ -39,10 +39,12 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 int RunReport(const ReportCommandOptions& o) {
   if (o.html_path.empty()) throw Error(ErrorKind::kUsage, "", 0, "give --html OUT.html");
   HtmlReportOptions options;
-  const std::optional<Pool> pool = PoolOption(o.pool);
-  options.pool = *pool;
+  if (o.pool) options.pool = PoolOption(*o.pool);
   if (o.distance) {
-    RequireInRange(kDistanceRange, *o.distance * pool->unit_m, "--distance (in metres)");
+    // In the pool's unit: yards only with a yard pool asked for (a yard
+    // fit's own pool is checked by the report, whose distance it is).
+    const double unit_m = options.pool ? options.pool->unit_m : 1.0;
+    RequireInRange(kDistanceRange, *o.distance * unit_m, "--distance (in metres)");
     options.distance = *o.distance;
   }
   if (!o.target.empty()) {
@@ -84,7 +86,8 @@ Command AddReportCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--html", o->html_path, "the HTML file to write")->required();
   cmd->add_option("--pool", o->pool,
-                  "pool of the predictions and the race: 50m (default), 25m, 25yd");
+                  "pool of the predictions and the race: 50m, 25m, 25yd (default: the pool "
+                  "every record was swum in, else 50m)");
   cmd->add_option("--distance", o->distance,
                   "the race of the split sheet, in the pool's unit (default: the longest record)");
   cmd->add_option("--target", o->target,

@@ -24,6 +24,10 @@
 namespace swimfit {
 namespace {
 
+// A model this far from a record (percent of its time) gets a note beside
+// the warnings: the page's times are the model's, not the swimmer's.
+constexpr double kMisfitNotePercent = 3.0;
+
 // Inline, so that the page needs nothing else. Each section prints on its
 // own A4 page; on a phone the tables scroll sideways rather than shrink.
 constexpr const char* kPageStyle = R"css(
@@ -64,7 +68,30 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
                        const HtmlReportOptions& options) {
   const FitModel fit = ParseFitModelWithSupply(fit_json, path);
   const nlohmann::json doc = nlohmann::json::parse(fit_json);
-  const Pool& pool = options.pool;
+  const Pool pool = [&] {
+    if (options.pool) return *options.pool;
+    // The pool code of each record (the paper's model's fit), else the
+    // length of the pool the aerobic model with turns swam it in.
+    std::vector<std::string> codes;
+    if (doc.contains("records") && doc["records"].is_array()) {
+      for (const auto& r : doc["records"]) {
+        const auto code = r.is_object() ? r.find("pool") : r.end();
+        const auto length = r.is_object() ? r.find("pool_length_m") : r.end();
+        if (code != r.end() && code->is_string()) {
+          codes.push_back(code->get<std::string>());
+        } else if (length != r.end() && length->is_number()) {
+          const double m = length->get<double>();
+          codes.push_back(m == 50.0                                    ? "50m"
+                          : m == 25.0                                  ? "25m"
+                          : std::abs(m - 25.0 * kMetresPerYard) < 1e-9 ? "25yd"
+                                                                       : "");
+        } else {
+          codes.push_back("");
+        }
+      }
+    }
+    return ParsePool(CommonText(codes)).value_or(*ParsePool("50m"));
+  }();
   const std::string unit = pool.unit;
   const AerobicParameters p{fit.model.a, fit.model.b, fit.model.E0, fit.sigma};
   const bool paper = !fit.aerobic;
@@ -352,6 +379,19 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
                         FormatRaceTime(s.pace_per_100));
   }
   html += "</table></div>\n";
+  // In a short-course pool, the 50s as well, while the page has room.
+  if (every < 50.0 && sheet.fifties.size() > 1 && sheet.lengths.size() <= 8) {
+    html += fmt::format(
+        "<div class=\"scroll\"><table>\n<tr><th>every 50 {0}</th><th>cumulative</th>"
+        "<th>split</th><th>pace per 100 {0}</th></tr>\n",
+        XmlEscape(unit));
+    for (const GoalSplit& s : sheet.fifties) {
+      html += fmt::format("<tr><td>{:g} {}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                          s.distance, XmlEscape(unit), FormatRaceTime(s.time),
+                          FormatRaceTime(s.lap), FormatRaceTime(s.pace_per_100));
+    }
+    html += "</table></div>\n";
+  }
   html += fit.turn_gain && fit.start
               ? "<p class=\"note\">With the dive and the turns of the fit.</p>\n"
               : "<p class=\"note\">The model starts from rest with no dive, so its first split is "
@@ -372,6 +412,27 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
                           XmlEscape(message));
       any = true;
     }
+  }
+  // How far the model is from her records: no warning says the fit is bad,
+  // but a reader must not take the model's times for hers.
+  const Row* worst = nullptr;
+  for (const Row& r : records) {
+    if (!std::isfinite(r.model)) continue;
+    if (!worst ||
+        std::abs(r.model - r.time) / r.time > std::abs(worst->model - worst->time) / worst->time) {
+      worst = &r;
+    }
+  }
+  const double misfit = worst ? 100.0 * (worst->model - worst->time) / worst->time : 0.0;
+  if (std::abs(misfit) >= kMisfitNotePercent) {
+    html += fmt::format(
+        "<p class=\"warning\"><strong>misfit</strong>: the model misses her records by up to "
+        "{:+.1f} % ({} {}: {} against {}). Its times on this page are the model's best races, "
+        "not hers: read them as the model's shape of her pacing, not as predictions to the "
+        "hundredth.</p>\n",
+        misfit, FormatNumber(worst->course), XmlEscape(worst->course_unit),
+        FormatRaceTime(worst->model), FormatRaceTime(worst->time));
+    any = true;
   }
   if (!any) html += "<p>None: the fit raised no warning.</p>\n";
   html += "<h2>What the model leaves out</h2>\n<ul>\n";

@@ -241,6 +241,7 @@ nlohmann::json RecordsJson(const std::vector<RecordResult>& results) {
                         {"time_text", rr.record.time_text},
                         {"line", rr.record.line},
                         {"athlete", rr.record.athlete},
+                        {"pool", rr.record.pool},
                         {"stage", rr.stage},
                         {"predicted_distance", rr.predicted_distance},
                         {"relative_error", rr.relative_error},

@@ -15,7 +15,9 @@
 namespace swimfit {
 
 struct HtmlReportOptions {
-  Pool pool = {"50m", 50.0, 1.0, "m"};  // of the predictions and the race
+  // Of the predictions and the race; by default the pool every record names
+  // (records[].pool: LCM, SCM, SCY), else 50 m.
+  std::optional<Pool> pool;
   // The race shown, in the pool's unit: by default the longest record that
   // is a whole number of lengths (and at most 1500 m).
   std::optional<double> distance;
