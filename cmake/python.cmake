@@ -64,7 +64,15 @@ print(sysconfig.get_path('platlib') if p == '/usr/local' else
   if(NOT swimfit_python_rc EQUAL 0)
     message(FATAL_ERROR "cannot ask ${PYTHON_EXECUTABLE} for its site directory")
   endif()
-  set(SWIMFIT_PYTHON_INSTALL_DIR ${swimfit_python_site} CACHE PATH "where the swimfit Python package is installed")
+  # Relative to the prefix, so that `cmake --install --prefix P` moves it
+  # along (P/lib/python3.11/dist-packages) instead of keeping this one.
+  string(LENGTH "${CMAKE_INSTALL_PREFIX}/" swimfit_prefix_length)
+  string(SUBSTRING "${swimfit_python_site}" 0 ${swimfit_prefix_length} swimfit_site_head)
+  if(swimfit_site_head STREQUAL "${CMAKE_INSTALL_PREFIX}/")
+    string(SUBSTRING "${swimfit_python_site}" ${swimfit_prefix_length} -1 swimfit_python_site)
+  endif()
+  set(SWIMFIT_PYTHON_INSTALL_DIR ${swimfit_python_site} CACHE PATH
+      "where the swimfit Python package is installed (relative: under the install prefix)")
 endif()
 install(TARGETS swimfit_python LIBRARY DESTINATION ${SWIMFIT_PYTHON_INSTALL_DIR}/swimfit)
 install(FILES ${swimfit_python_sources} DESTINATION ${SWIMFIT_PYTHON_INSTALL_DIR}/swimfit)

@@ -216,8 +216,10 @@ std::string SimulateRace(const std::string& fit_json, const std::string& name, d
   RequireIn(kResolutionRange, resolution, "resolution");
   const auto kind = ParseStrategyKind(strategy_name);
   if (!kind || *kind == StrategyKind::kTimeProfile || *kind == StrategyKind::kSpeedProfile) {
-    throw Usage("strategy must be all-out, even, negative-split or positive-split, not '" +
-                strategy_name + "'");
+    // A strategy that cannot be swum, as the CLI says it (exit 9).
+    throw Error(ErrorKind::kProfile, "", 0,
+                "strategy must be all-out, even, negative-split or positive-split, not '" +
+                    strategy_name + "'");
   }
   Strategy strategy;
   strategy.kind = *kind;
@@ -289,8 +291,12 @@ std::string Splits(double distance, const std::string& pool_name, double target,
     throw Usage("strategy must be optimal, even, negative or positive, not '" + strategy_name +
                 "'");
   }
-  if ((*strategy == SplitStrategy::kOptimal) != fit_json.has_value()) {
-    throw Usage("the strategy optimal, and only it, takes a fit (the swimmer's own shape)");
+  if (*strategy == SplitStrategy::kOptimal && !fit_json) {
+    throw Usage("the strategy optimal needs fit=...: it scales the swimmer's own optimal race");
+  }
+  if (*strategy != SplitStrategy::kOptimal && fit_json) {
+    throw Usage("a fit goes with the strategy optimal only; " + strategy_name +
+                " is the same for every swimmer");
   }
   const bool split = *strategy == SplitStrategy::kNegative || *strategy == SplitStrategy::kPositive;
   if (percent && !split) throw Usage("percent goes with the strategy negative or positive");

@@ -170,6 +170,12 @@ def test_errors_carry_the_kind_the_exit_code_and_the_line():
         swimfit.splits(110, 60, pool="25m")  # not a whole number of lengths
     with pytest.raises(swimfit.UsageError):
         swimfit.splits(100, "1:0x")
+    with pytest.raises(swimfit.Error) as bogus:  # as the CLI: a strategy that cannot be swum
+        swimfit.simulate(swimfit.fit(SYDNEY), 100, "bogus")
+    assert (bogus.value.kind, bogus.value.exit_code) == ("profile", 9)
+    with pytest.raises(swimfit.UsageError) as optimal:
+        swimfit.splits(200, "2:10", strategy="optimal")
+    assert "needs fit=" in str(optimal.value)
     with pytest.raises(swimfit.Error) as aerobic:
         swimfit.plan(swimfit.fit(WOMEN, model="aerobic"), 100)
     assert aerobic.value.kind == "spec" and "sigma" in aerobic.value.reason
@@ -187,6 +193,9 @@ def test_install_puts_the_module_where_debian_python_finds_it(tmp_path):
                   if l.startswith("CMAKE_INSTALL_PREFIX:"))
     site = next(l.split("=", 1)[1] for l in cache.splitlines()
                 if l.startswith("SWIMFIT_PYTHON_INSTALL_DIR:"))
+    relative = not os.path.isabs(site)  # under the prefix, which --prefix moves
+    if relative:
+        site = os.path.join(prefix, site)
     if prefix == "/usr/local" and os.path.exists("/usr/bin/python3"):
         paths = subprocess.run(["/usr/bin/python3", "-c", "import sys; print('\\n'.join(sys.path))"],
                                capture_output=True, text=True, check=True).stdout.split()
@@ -204,6 +213,13 @@ def test_install_puts_the_module_where_debian_python_finds_it(tmp_path):
     assert r.returncode == 0, r.stderr
     assert r.stdout.splitlines()[0].startswith(staged)
     assert round(float(r.stdout.splitlines()[1]), 2) == 176.32
+    # Another prefix at install time takes the package along.
+    if relative:
+        other = tmp_path / "opt"
+        subprocess.run(["cmake", "--install", build, "--component", "Unspecified", "--prefix",
+                        str(other)], check=True, capture_output=True)
+        moved = os.path.join(str(other), os.path.relpath(site, prefix), "swimfit", "__init__.py")
+        assert os.path.exists(moved), moved
 
 
 def test_bad_arguments_are_usage_errors_with_the_cli_fields():
