@@ -726,7 +726,8 @@ TEST(OwnRaceFigures, ThePapersForThePaperAndHerOwnForAClubSwimmer) {
   c.switch_tf_step = 1.0;
   for (const Figure& f : FitFigures(club, c)) {
     if (f.name != "fig2_force") continue;
-    EXPECT_NE(f.body.find("t_f = 65.40 s, \\{1,uc,0\\}"), std::string::npos) << f.body;
+    // Her race time as swimmers write it, m:ss.hh from a minute on.
+    EXPECT_NE(f.body.find("t_f = 1:05.40, \\{1,uc,0\\}"), std::string::npos) << f.body;
   }
   // Her name is in the titles; the paper's records are by two swimmers, so
   // its titles name the spec only.

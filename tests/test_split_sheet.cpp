@@ -13,6 +13,7 @@
 #include "support.hpp"
 #include "swimfit/control/aerobic.hpp"
 #include "swimfit/core/error.hpp"
+#include "swimfit/core/text.hpp"
 #include "swimfit/planning/aerobic_plan.hpp"
 #include "swimfit/planning/plan.hpp"
 #include "swimfit/planning/simulate.hpp"
@@ -37,6 +38,32 @@ void ExpectLapsAddUp(const std::vector<GoalSplit>& rows, double target) {
     EXPECT_NEAR(r.lap * 100.0, std::round(r.lap * 100.0), 1e-6) << "to the hundredth";
   }
   EXPECT_NEAR(rows.back().time, std::round(target * 100.0) / 100.0, 1e-9);
+}
+
+// Times as results print them: to the hundredth, each lap the difference of
+// the printed cumulative times (so 44.2436 then 58.7576 gives 44.24 and a
+// lap of 14.52, not the 14.51 of the raw difference); no "-0.000".
+TEST(TimesAsPrinted, LapsAreDifferencesOfTheRoundedTimes) {
+  EXPECT_DOUBLE_EQ(RoundToHundredth(44.2436), 44.24);
+  EXPECT_DOUBLE_EQ(LapToHundredth(58.7576, 44.2436), 14.52);
+  EXPECT_NEAR(58.7576 - 44.2436, 14.514, 1e-12);
+  double sum = 0.0, previous = 0.0;
+  for (const double t : {15.5614, 29.9049, 44.2436, 58.7576}) {
+    sum += LapToHundredth(t, previous);
+    previous = t;
+  }
+  EXPECT_NEAR(sum, 58.76, 1e-9);
+  EXPECT_EQ(FormatFixed(-0.0001, 3), "0.000");
+  EXPECT_EQ(FormatFixed(-0.0006, 3), "-0.001");
+  EXPECT_EQ(FormatFixed(7.5692, 3), "7.569");
+  EXPECT_EQ(CommonText({"Example swimmer", "Example swimmer"}), "Example swimmer");
+  EXPECT_EQ(CommonText({"Gary Hall Jr.", "Pieter van den Hoogenband"}), "");
+  EXPECT_EQ(CommonText({}), "");
+  EXPECT_EQ(FormatPacePer100(100.0 / 57.36, 1.0, "m"), "57.36 per 100 m");
+  EXPECT_EQ(FormatPacePer100(91.44 / 62.5, 0.9144, "yd"), "1:02.50 per 100 yd");
+  EXPECT_EQ(SpreadsheetTextCell("=HYPERLINK(\"x\")"), "\"'=HYPERLINK(\"\"x\"\")\"");
+  EXPECT_EQ(SpreadsheetTextCell("Zoé Müller"), "Zoé Müller");
+  EXPECT_EQ(SpreadsheetTextCell("-1"), "'-1");
 }
 
 TEST(SplitSheet, EvenPaceCutsTheTargetIntoEqualLengths) {

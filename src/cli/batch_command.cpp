@@ -38,6 +38,7 @@ struct BatchCliOptions {
   std::string candidates;
   std::string format = "csv";
   std::optional<std::string> out;
+  std::optional<std::string> csv;  // --csv FILE: --out FILE in CSV
   int threads = 0;
   long long chunk = 16;  // signed: "-1" is an error
   bool no_progress = false;
@@ -85,6 +86,9 @@ BatchOptions MakeOptions(const BatchCliOptions& o) {
   } else if (b.spec.candidates.empty()) {
     // The batch default: the paper's winner only, ~10x faster than all ten.
     b.spec.candidates = {CruiseGlide()};
+  }
+  if (o.csv && (o.out || o.format != "csv")) {
+    throw Usage("--csv FILE is --out FILE in CSV: give one of them, and no --format");
   }
   if (o.format == "csv") {
     b.format = BatchFormat::kCsv;
@@ -138,7 +142,7 @@ int RunBatchCommand(const BatchCliOptions& o) {
   // Written under a unique temporary name and renamed at the end: a reader
   // never sees half a result file, and a failed run leaves the old one.
   std::optional<StreamedOutput> file;
-  if (o.out) file.emplace(*o.out);
+  if (o.out || o.csv) file.emplace(o.out ? *o.out : *o.csv);
   std::FILE* out = file ? file->file() : stdout;
   ProgressBar bar;
   const bool show = !o.no_progress && isatty(fileno(stderr));
@@ -216,6 +220,7 @@ Command AddBatchCommand(CLI::App& app) {
                   "1,uc,0 only, for speed (the spec's list if it has one)");
   cmd->add_option("--format", o->format, "output: csv (default) or jsonl (one JSON object a line)");
   cmd->add_option("--out", o->out, "write the results to this file instead of stdout");
+  cmd->add_option("--csv", o->csv, "write the results as CSV to this file (--out FILE, CSV)");
   cmd->add_option("--threads", o->threads, "calibration threads, default 0 = all cores");
   cmd->add_option("--chunk", o->chunk, "record sets per work unit, default 16");
   cmd->add_flag("--no-progress", o->no_progress,

@@ -220,4 +220,12 @@ std::string FormatPacePer100(double speed, double unit_m, std::string_view unit)
   return FormatRaceTime(100.0 * unit_m / speed) + " per 100 " + std::string(unit);
 }
 
+std::string FormatFixed(double x, int decimals) {
+  std::string out = fmt::format("{:.{}f}", x, decimals);
+  if (!out.empty() && out[0] == '-' && out.find_first_not_of("0.", 1) == std::string::npos) {
+    out.erase(0, 1);
+  }
+  return out;
+}
+
 }  // namespace swimfit

@@ -490,14 +490,15 @@ Figure ProfileFigure(const FitResult& fit, const FigureOptions& options, bool fo
                 options.pool);
   const double Ve = fit.model.Ve();
   std::string body = kStyle;
-  body += fmt::format(
-      "set title {} font \",14\"\n",
-      GnuplotString(Title(fmt::format("Optimal {} at t_f = {:.2f} s, {} (after Wang \\& Wang "
-                                      "2006, Fig. {})",
-                                      force ? "force u*(t)" : "speed V*(t)", options.profile_tf,
-                                      Paper(s.effective), force ? 2 : 3),
-                          FitLabel(fit)) +
-                    "\n" + ModelLine(fit)));
+  body +=
+      fmt::format("set title {} font \",14\"\n",
+                  GnuplotString(Title(fmt::format("Optimal {} at t_f = {}, {} (after Wang \\& Wang "
+                                                  "2006, Fig. {})",
+                                                  force ? "force u*(t)" : "speed V*(t)",
+                                                  RaceTimeLabel(options.profile_tf),
+                                                  Paper(s.effective), force ? 2 : 3),
+                                      FitLabel(fit)) +
+                                "\n" + ModelLine(fit)));
   body += fmt::format("set xrange [0:{:.12g}]\n", options.profile_tf);
   body += force ? std::string("set yrange [-0.05:1.2]\n")
                 : fmt::format("set yrange [0:{:.12g}]\n", 1.18 * Ve) +
@@ -621,8 +622,11 @@ Figure FitFigure(const FitResult& fit, const FigureOptions& options) {
       unit);
   body += "set offsets 0,0,0,0\nset size 1,0.28\nset origin 0,0.02\n";
   body += fmt::format("set yrange [{:.6g}:{:.6g}]\n", -err_range, err_range);
+  // Race times as swimmers read them: in seconds under a minute, m:ss
+  // tics beyond.
+  body += t_max < 60.0 ? "set format x \"%g\"\nset xlabel \"time t (s)\"\n"
+                       : "set xtics time format \"%tM:%02.0tS\"\nset xlabel \"time t (m:ss)\"\n";
   body +=
-      "set format x \"%g\"\nset xlabel \"time t (s)\"\n"
       "set ylabel \"(D* - D)/D (%)\"\nset key bottom left\n"
       "plot 0 with lines lc rgb \"#404040\" notitle, \\\n"
       "     datafile using \"record_t_s\":\"relative_error_percent\" with impulses lw 3 "

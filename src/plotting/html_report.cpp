@@ -29,7 +29,8 @@ namespace {
 constexpr double kMisfitNotePercent = 3.0;
 
 // Inline, so that the page needs nothing else. Each section prints on its
-// own A4 page; on a phone the tables scroll sideways rather than shrink.
+// own A4 page; on a phone the tables are set tighter, and scroll sideways
+// rather than shrink when they still do not fit.
 constexpr const char* kPageStyle = R"css(
 body { font-family: "DejaVu Sans", Verdana, sans-serif; color: #111; line-height: 1.45;
        max-width: 50rem; margin: 0 auto; padding: 0.8rem; }
@@ -46,6 +47,11 @@ svg.chart { width: 100%; height: auto; display: block; margin: 0.4rem 0; }
 .warning { background: #fff4d6; border-left: 4px solid #d18b00; padding: 0.3rem 0.6rem; margin: 0.4rem 0; }
 .note { color: #444; font-size: 0.92rem; }
 footer { color: #666; font-size: 0.85rem; margin-top: 1rem; }
+@media (max-width: 30rem) {
+  body { padding: 0.5rem; }
+  table { font-size: 0.86rem; }
+  th, td { padding: 0.15rem 0.25rem; }
+}
 @page { size: A4; margin: 14mm; }
 @media print {
   body { max-width: none; padding: 0; font-size: 10.5pt; }

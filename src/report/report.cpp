@@ -430,11 +430,12 @@ std::string RecordsCsv(const FitResult& r) {
       "distance_m,time_s,stage,predicted_distance_m,distance_error_pct,predicted_time_s,"
       "time_error_pct,structure\n";
   for (const auto& rr : r.record_results) {
-    out += fmt::format("{:g},{:.2f},{},{:.4f},{:.3f},{:.3f},{:.3f},\"{}\"\n", rr.record.distance_m,
-                       rr.record.time_s, rr.stage, rr.predicted_distance, 100.0 * rr.relative_error,
-                       rr.predicted_time,
-                       100.0 * (rr.predicted_time - rr.record.time_s) / rr.record.time_s,
-                       rr.plan ? rr.plan->effective.ToString() : "");
+    out += fmt::format(
+        "{:g},{:.2f},{},{:.4f},{},{:.3f},{},\"{}\"\n", rr.record.distance_m, rr.record.time_s,
+        rr.stage, rr.predicted_distance, FormatFixed(100.0 * rr.relative_error, 3),
+        rr.predicted_time,
+        FormatFixed(100.0 * (rr.predicted_time - rr.record.time_s) / rr.record.time_s, 3),
+        rr.plan ? rr.plan->effective.ToString() : "");
   }
   return out;
 }

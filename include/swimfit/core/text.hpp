@@ -65,6 +65,10 @@ std::string CommonText(const std::vector<std::string>& texts);
 // `unit`, as swimmers read it: "57.12 per 100 m", "1:02.50 per 100 yd".
 std::string FormatPacePer100(double speed, double unit_m, std::string_view unit);
 
+// `x` with `decimals` digits after the point, never "-0.000" (a value that
+// rounds to zero prints as zero): for tables a spreadsheet reads.
+std::string FormatFixed(double x, int decimals);
+
 // A time to the hundredth of a second, as race timing gives it.
 double RoundToHundredth(double seconds);
 
