@@ -127,6 +127,30 @@ TEST(Records, QuotedFieldsCommentsAndMinutes) {
   EXPECT_EQ(rs.Find(400.0), nullptr);
 }
 
+// Dates come out as ISO 8601 wherever the file leaves no doubt; one that
+// could be day or month first stays as written; a recognised form that is
+// no calendar date is an error on its line.
+TEST(Records, DatesReadAsIso) {
+  std::string text = "set,distance_m,time,date\n";
+  const std::vector<std::string> given = {"2009-07-28", "28.07.2009", "1.8.2009",   "2009/07/28",
+                                          "28/07/2009", "07/28/2009", "07/08/2009", "2009",
+                                          "",           "29.02.2024"};
+  for (std::size_t i = 0; i < given.size(); ++i) {
+    text += "s" + std::to_string(i) + ",50,25.00," + given[i] + "\n";
+  }
+  const RecordSet rs = ParseRecords(text, "mem.csv");
+  std::vector<std::string> dates;
+  for (const Record& r : rs.records) dates.push_back(r.date);
+  EXPECT_EQ(dates, (std::vector<std::string>{"2009-07-28", "2009-07-28", "2009-08-01", "2009-07-28",
+                                             "2009-07-28", "2009-07-28", "07/08/2009", "2009", "",
+                                             "2024-02-29"}));
+  ExpectRecordsError("distance_m,time,date\n50,25.00,2009-07-28\n100,55.00,31.02.2009\n", 3,
+                     "date '31.02.2009' is not a calendar date");
+  ExpectRecordsError("distance_m,time,date\n50,25.00,29.02.2023\n", 2, "not a calendar date");
+  ExpectRecordsError("distance_m,time,date\n50,25.00,2009-13-01\n", 2, "not a calendar date");
+  ExpectRecordsError("distance_m,time,date\n50,25.00,13/13/2009\n", 2, "not a calendar date");
+}
+
 TEST(Records, AQuotedFieldIsOneLine) {
   // Commas and doubled quotes inside quotes are data...
   const RecordSet rs = ParseRecords(

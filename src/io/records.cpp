@@ -30,6 +30,57 @@
 namespace swimfit {
 namespace {
 
+// A race date as ISO 8601 (2009-07-28), read from the forms spreadsheets
+// write without doubt: 2009-07-28, 2009/07/28, and day first with dots,
+// 28.07.2009 or 28.7.2009. A date with slashes and a year last is day first
+// when its first number is above 12, month first when its second is; one
+// that could be either (07/08/2009), a bare year or any other text stays as
+// given. A recognised form that is no calendar date (31.02.2009) is an error
+// on its line: `fail` builds it.
+template <typename Fail>
+std::string IsoDate(const std::string& text, const Fail& fail) {
+  std::vector<int> parts;
+  std::vector<char> separators;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    std::size_t j = i;
+    while (j < text.size() && text[j] >= '0' && text[j] <= '9') ++j;
+    if (j == i || j - i > 4) return text;
+    parts.push_back(std::stoi(text.substr(i, j - i)));
+    if (j == text.size()) break;
+    separators.push_back(text[j]);
+    i = j + 1;
+    if (i == text.size()) return text;
+  }
+  if (parts.size() != 3 || separators[0] != separators[1]) return text;
+  const char sep = separators[0];
+  int y = 0, m = 0, d = 0;
+  const bool year_first = text.find_first_of("-./") == 4;
+  if (year_first && (sep == '-' || sep == '/')) {
+    y = parts[0], m = parts[1], d = parts[2];
+  } else if (!year_first && text.size() - text.find_last_of(sep) == 5 && sep == '.') {
+    d = parts[0], m = parts[1], y = parts[2];
+  } else if (!year_first && text.size() - text.find_last_of(sep) == 5 && sep == '/') {
+    if (parts[0] > 12 && parts[1] <= 12) {
+      d = parts[0], m = parts[1], y = parts[2];
+    } else if (parts[1] > 12 && parts[0] <= 12) {
+      m = parts[0], d = parts[1], y = parts[2];
+    } else if (parts[0] <= 12 && parts[1] <= 12) {
+      return text;  // day or month first: not ours to guess
+    } else {
+      throw fail("date '" + ToPrintableLine(text) + "' is not a calendar date");
+    }
+  } else {
+    return text;
+  }
+  static const int kDays[] = {31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+  if (y < 1800 || m < 1 || m > 12 || d < 1 || d > kDays[m - 1] || (m == 2 && d == 29 && !leap)) {
+    throw fail("date '" + ToPrintableLine(text) + "' is not a calendar date");
+  }
+  return fmt::format("{:04d}-{:02d}-{:02d}", y, m, d);
+}
+
 constexpr double kMaxDistanceM = 10000.0;
 constexpr double kMaxSpeed = kMeanRaceSpeedRange.hi;  // m/s: faster than any human swimmer
 constexpr double kMinSpeed = kMeanRaceSpeedRange.lo;  // m/s: slower than any race
@@ -585,7 +636,7 @@ Record RecordRowParser::Parse(const CsvRow& row) const {
   rec.stroke = field(Column::kStroke);
   rec.sex = field(Column::kSex);
   rec.competition = field(Column::kCompetition);
-  rec.date = field(Column::kDate);
+  rec.date = IsoDate(field(Column::kDate), fail);
   rec.source = field(Column::kSource);
   rec.set = field(Column::kSet);
   const std::string pool = field(Column::kPool);
