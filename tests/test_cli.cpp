@@ -483,6 +483,51 @@ TEST(CliCheck, MovedValueFails) {
   EXPECT_EQ(b_row.substr(b_row.size() - 3), " ok") << Describe(r);
 }
 
+// Every table the fit prints reaches a CSV: the candidates of stage 2 and
+// the drag sweep, each row the JSON's numbers at the report's precision.
+TEST(FitCli, CandidatesAndSweepTablesAsCsv) {
+  TempDir dir;
+  const std::string cand = (dir.path() / "candidates.csv").string();
+  const std::string sweep = (dir.path() / "sweep.csv").string();
+  const RunResult r = RunCli({"fit", kOneCandidateSpec, "--json", "--candidates-csv", cand,
+                              "--sweep-drag", "0.30:0.34:0.02", "--sweep-csv", sweep});
+  ASSERT_EQ(r.exit_code, kExitOk) << Describe(r);
+  const json doc = json::parse(r.out);
+  std::istringstream c(ReadFile(cand));
+  std::string line;
+  std::getline(c, line);
+  EXPECT_EQ(
+      line.rfind("candidate,E0_jpkg,E0_bound,cost,best,structure_at_100m,structure_at_200m", 0), 0u)
+      << line;
+  std::size_t rows = 0;
+  for (; std::getline(c, line); ++rows) {
+    const json& want = doc["candidates"][rows];
+    EXPECT_EQ(line.rfind(fmt::format("\"{}\",{:.4f},", want["structure"].get<std::string>(),
+                                     want["E0"]["value"].get<double>()),
+                         0),
+              0u)
+        << line;
+  }
+  EXPECT_EQ(rows, doc["candidates"].size());
+  std::istringstream w(ReadFile(sweep));
+  std::getline(w, line);
+  EXPECT_EQ(line.rfind("a_per_m,status,b_npkg,", 0), 0u) << line;
+  rows = 0;
+  for (; std::getline(w, line); ++rows) {
+    const json& want = doc["drag_sweep"][rows];
+    EXPECT_EQ(line.rfind(fmt::format("{:.4f},ok,{:.6f},{:.5f},{:.4f},", want["a"].get<double>(),
+                                     want["b"].get<double>(), want["Ve"].get<double>(),
+                                     want["E0"].get<double>()),
+                         0),
+              0u)
+        << line;
+  }
+  EXPECT_EQ(rows, 3u);
+  // --sweep-csv wants a sweep.
+  ExpectUserError(RunCli({"fit", kOneCandidateSpec, "--sweep-csv", sweep}), kExitUsage,
+                  "<command line>", "--sweep-csv goes with --sweep-drag");
+}
+
 }  // namespace
 }  // namespace test_cli
 }  // namespace swimfit

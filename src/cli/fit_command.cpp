@@ -37,15 +37,17 @@ struct FitOptions {
   std::string residual;
   bool json = false;
   std::optional<std::string> out_dir;
-  std::optional<std::string> csv_path;   // --csv: the records table
-  std::optional<std::string> plots_dir;  // --plots: render the fit's figures here
-  UncertaintyCliOptions uncertainty;     // --monte-carlo, --sweep-drag
-  FigureCliOptions figure;               // --png-size, --dpi (with --plots)
-  std::string model = "wang2006";        // --model wang2006 | aerobic | aerobic-turns
-  std::optional<double> sigma;           // --sigma: hold the aerobic supply (aerobic models)
-  TurnsOptions turns;                    // --turn-gain, --start-time, --start-speed
-  bool fit_start = false;                // --fit-start: the start time from the splits
-  bool strict = false;                   // --strict: a warning is an error (exit 5)
+  std::optional<std::string> csv_path;             // --csv: the records table
+  std::optional<std::string> candidates_csv_path;  // --candidates-csv: stage 2's table
+  std::optional<std::string> sweep_csv_path;       // --sweep-csv: the drag sweep's table
+  std::optional<std::string> plots_dir;            // --plots: render the fit's figures here
+  UncertaintyCliOptions uncertainty;               // --monte-carlo, --sweep-drag
+  FigureCliOptions figure;                         // --png-size, --dpi (with --plots)
+  std::string model = "wang2006";                  // --model wang2006 | aerobic | aerobic-turns
+  std::optional<double> sigma;  // --sigma: hold the aerobic supply (aerobic models)
+  TurnsOptions turns;           // --turn-gain, --start-time, --start-speed
+  bool fit_start = false;       // --fit-start: the start time from the splits
+  bool strict = false;          // --strict: a warning is an error (exit 5)
 };
 
 // --strict: a warning as an error, before anything is written: the first
@@ -112,6 +114,11 @@ int RunAerobicFit(const FitOptions& o) {
                 "--model " + o.model + " takes --records FILE.csv, not a spec");
   }
   RenderOptionsFromCli(o.figure, false);  // no figures: --png-size and --dpi are errors
+  if (o.candidates_csv_path || o.sweep_csv_path) {
+    throw Error(ErrorKind::kUsage, "", 0,
+                "--candidates-csv and --sweep-csv are for --model wang2006 (the aerobic fit has "
+                "no candidates table; its records table is --csv)");
+  }
   if (!o.residual.empty() || o.plots_dir || o.uncertainty.monte_carlo != 0 ||
       !o.uncertainty.sweep_drag.empty()) {
     throw Error(ErrorKind::kUsage, "", 0,
@@ -180,6 +187,9 @@ int RunFit(const FitOptions& o) {
                 "aerobic models");
   }
   const RenderOptions render = RenderOptionsFromCli(o.figure, o.plots_dir.has_value());
+  if (o.sweep_csv_path && o.uncertainty.sweep_drag.empty()) {
+    throw Error(ErrorKind::kUsage, "", 0, "--sweep-csv goes with --sweep-drag FROM:TO:STEP");
+  }
   const FitSpec spec = LoadSpec(o);
   const RecordSet records = ReadRecords(spec.records_path);
   const FitResult result = Calibrate(spec, records);
@@ -189,9 +199,12 @@ int RunFit(const FitOptions& o) {
   std::string report = FormatReport(result, comparisons);
   std::string json = FormatJson(result, comparisons);
   // Monte Carlo and the drag sweep, appended to the report and the JSON.
-  AppendUncertainty(o.uncertainty, spec, records, &report, &json);
+  std::string sweep_csv;
+  AppendUncertainty(o.uncertainty, spec, records, &report, &json, &sweep_csv);
   OutputSet outputs;  // report, JSON and figures change together
   if (o.csv_path) outputs.Add(*o.csv_path, RecordsCsv(result));
+  if (o.candidates_csv_path) outputs.Add(*o.candidates_csv_path, CandidatesCsv(result));
+  if (o.sweep_csv_path) outputs.Add(*o.sweep_csv_path, sweep_csv);
   if (o.out_dir) {
     EnsureDirectory(*o.out_dir);
     outputs.Add((fs::path(*o.out_dir) / "report.txt").string(), report);
@@ -266,6 +279,10 @@ Command AddFitCommand(CLI::App& app) {
   cmd->add_flag("--json", o->json, "print one JSON document instead of the report");
   cmd->add_option("--out", o->out_dir, "also write report.txt and fit.json into this directory");
   cmd->add_option("--csv", o->csv_path, "also write the records against the fit to this CSV file");
+  cmd->add_option("--candidates-csv", o->candidates_csv_path,
+                  "also write stage 2's candidates table to this CSV file");
+  cmd->add_option("--sweep-csv", o->sweep_csv_path,
+                  "with --sweep-drag, also write the sweep's table to this CSV file");
   cmd->add_option("--plots", o->plots_dir, "also render the fit's figures into this directory");
   AddFigureOptions(cmd, &o->figure);
   AddUncertaintyOptions(cmd, &o->uncertainty, /*sweep=*/true);

@@ -86,7 +86,8 @@ std::optional<MonteCarloOptions> MonteCarloFromCli(const UncertaintyCliOptions& 
 }
 
 void AppendUncertainty(const UncertaintyCliOptions& o, const FitSpec& spec,
-                       const RecordSet& records, std::string* report, std::string* json) {
+                       const RecordSet& records, std::string* report, std::string* json,
+                       std::string* sweep_csv) {
   const std::optional<MonteCarloOptions> mc = MonteCarloFromCli(o);
   std::vector<double> drags;
   if (!o.sweep_drag.empty()) {
@@ -107,6 +108,7 @@ void AppendUncertainty(const UncertaintyCliOptions& o, const FitSpec& spec,
     const std::vector<DragSweepPoint> points = SweepDrag(spec, records, drags, {}, 0);
     *report += FormatDragSweepReport(points);
     doc["drag_sweep"] = nlohmann::json::parse(DragSweepJson(points));
+    if (sweep_csv) *sweep_csv = DragSweepCsv(points);
   }
   *json = DumpJson(doc, 2);
 }

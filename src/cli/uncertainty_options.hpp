@@ -31,10 +31,11 @@ void AddUncertaintyOptions(CLI::App* cmd, UncertaintyCliOptions* o, bool sweep);
 std::optional<MonteCarloOptions> MonteCarloFromCli(const UncertaintyCliOptions& o);
 
 // For `fit`: runs what was asked and appends it to the report text and to the
-// JSON document ("monte_carlo", "drag_sweep" keys). No-op when nothing was
-// asked.
+// JSON document ("monte_carlo", "drag_sweep" keys); the sweep's table as CSV
+// into `sweep_csv` when it is given. No-op when nothing was asked.
 void AppendUncertainty(const UncertaintyCliOptions& o, const FitSpec& spec,
-                       const RecordSet& records, std::string* report, std::string* json);
+                       const RecordSet& records, std::string* report, std::string* json,
+                       std::string* sweep_csv = nullptr);
 
 }  // namespace swimfit::cli
 

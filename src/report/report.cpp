@@ -440,6 +440,23 @@ std::string RecordsCsv(const FitResult& r) {
   return out;
 }
 
+std::string CandidatesCsv(const FitResult& r) {
+  std::string out = "candidate,E0_jpkg,E0_bound,cost,best";
+  for (const double d : r.stage2_distances) out += fmt::format(",structure_at_{:g}m", d);
+  out += "\n";
+  for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+    const CandidateFit& f = r.candidates[i];
+    out += fmt::format("\"{}\",{:.4f},{},{:.6e},{}", f.structure.ToString(), f.E0.value,
+                       f.E0.on_lower_bound   ? "lower"
+                       : f.E0.on_upper_bound ? "upper"
+                                             : "",
+                       f.cost, i == r.best ? 1 : 0);
+    for (const Structure& e : f.effective) out += fmt::format(",\"{}\"", e.ToString());
+    out += "\n";
+  }
+  return out;
+}
+
 nlohmann::json WarningsJson(const std::vector<FitWarning>& warnings) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& w : warnings) {

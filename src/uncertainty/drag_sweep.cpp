@@ -8,6 +8,7 @@
 
 #include "swimfit/core/json.hpp"
 #include "swimfit/core/parallel.hpp"
+#include "swimfit/core/text.hpp"
 
 namespace swimfit {
 
@@ -82,6 +83,23 @@ std::string FormatDragSweepReport(const std::vector<DragSweepPoint>& points) {
         "  {:>8.4f} {:>10.6f} {:>9.5f} {:>11.4f} {:>23} {:>12.5e} {:>9.3f}  {{{}}}{}\n", p.a,
         p.fit.b, p.fit.Ve, p.fit.E0, fmt::format("({:.3f}, {:.3f})", p.fit.E0_lo, p.fit.E0_hi),
         p.fit.cost, p.fit.critical_time, p.fit.structure, p.fit.E0_on_bound ? " on a bound" : "");
+  }
+  return out;
+}
+
+std::string DragSweepCsv(const std::vector<DragSweepPoint>& points) {
+  std::string out =
+      "a_per_m,status,b_npkg,Ve_mps,E0_jpkg,E0_lo_jpkg,E0_hi_jpkg,E0_on_bound,cost,Tc_s,structure,"
+      "reason\n";
+  for (const auto& p : points) {
+    if (!p.ok) {
+      out += fmt::format("{:.4f},failed,,,,,,,,,,{}\n", p.a, CsvCell(ToPrintableLine(p.reason)));
+      continue;
+    }
+    out += fmt::format("{:.4f},ok,{:.6f},{:.5f},{:.4f},{:.3f},{:.3f},{},{:.6e},{:.3f},\"{}\",\n",
+                       p.a, p.fit.b, p.fit.Ve, p.fit.E0, p.fit.E0_lo, p.fit.E0_hi,
+                       p.fit.E0_on_bound ? "true" : "false", p.fit.cost, p.fit.critical_time,
+                       p.fit.structure);
   }
   return out;
 }

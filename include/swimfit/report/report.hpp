@@ -74,6 +74,12 @@ std::string FormatJson(const FitResult& result, const Comparisons& comparisons);
 // report's precision.
 std::string RecordsCsv(const FitResult& result);
 
+// The stage-2 candidates table, as the report prints it, for a spreadsheet:
+// candidate,E0_jpkg,E0_bound (lower, upper or empty),cost,best (1 for the
+// winner) and one column per stage-2 record, structure_at_<d>m, with what
+// the candidate is there.
+std::string CandidatesCsv(const FitResult& result);
+
 // A fit's warnings as the JSON lists them: {code, record and line (or
 // null), message}.
 nlohmann::json WarningsJson(const std::vector<FitWarning>& warnings);

@@ -40,6 +40,9 @@ std::vector<DragSweepPoint> SweepDrag(const FitSpec& spec, const RecordSet& reco
 
 std::string FormatDragSweepReport(const std::vector<DragSweepPoint>& points);
 std::string DragSweepJson(const std::vector<DragSweepPoint>& points);  // a JSON array as text
+// The sweep as its report prints it, for a spreadsheet: a_per_m,status,b_npkg,
+// Ve_mps,E0_jpkg,E0_lo_jpkg,E0_hi_jpkg,E0_on_bound,cost,Tc_s,structure,reason.
+std::string DragSweepCsv(const std::vector<DragSweepPoint>& points);
 
 }  // namespace swimfit
 
