@@ -489,8 +489,10 @@ TEST(FitCli, CandidatesAndSweepTablesAsCsv) {
   TempDir dir;
   const std::string cand = (dir.path() / "candidates.csv").string();
   const std::string sweep = (dir.path() / "sweep.csv").string();
+  const std::string mc = (dir.path() / "mc.csv").string();
   const RunResult r = RunCli({"fit", kOneCandidateSpec, "--json", "--candidates-csv", cand,
-                              "--sweep-drag", "0.30:0.34:0.02", "--sweep-csv", sweep});
+                              "--sweep-drag", "0.30:0.34:0.02", "--sweep-csv", sweep,
+                              "--monte-carlo", "20", "--monte-carlo-csv", mc});
   ASSERT_EQ(r.exit_code, kExitOk) << Describe(r);
   const json doc = json::parse(r.out);
   std::istringstream c(ReadFile(cand));
@@ -523,6 +525,15 @@ TEST(FitCli, CandidatesAndSweepTablesAsCsv) {
         << line;
   }
   EXPECT_EQ(rows, 3u);
+  const std::string mc_text = ReadFile(mc);
+  EXPECT_EQ(mc_text.rfind("quantity,unit,p2_5,p50,p97_5,std,n\nb,N/kg,", 0), 0u) << mc_text;
+  const json& E0 = doc["monte_carlo"]["E0"];
+  EXPECT_TRUE(
+      Contains(mc_text, fmt::format("\nE0,J/kg,{:.9g},{:.9g},{:.9g},", E0["p2.5"].get<double>(),
+                                    E0["p50"].get<double>(), E0["p97.5"].get<double>())))
+      << mc_text << "\n"
+      << E0.dump();
+  EXPECT_TRUE(Contains(mc_text, "\nT_200m,s,")) << mc_text;
   // --sweep-csv wants a sweep.
   ExpectUserError(RunCli({"fit", kOneCandidateSpec, "--sweep-csv", sweep}), kExitUsage,
                   "<command line>", "--sweep-csv goes with --sweep-drag");

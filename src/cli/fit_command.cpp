@@ -37,13 +37,14 @@ struct FitOptions {
   std::string residual;
   bool json = false;
   std::optional<std::string> out_dir;
-  std::optional<std::string> csv_path;             // --csv: the records table
-  std::optional<std::string> candidates_csv_path;  // --candidates-csv: stage 2's table
-  std::optional<std::string> sweep_csv_path;       // --sweep-csv: the drag sweep's table
-  std::optional<std::string> plots_dir;            // --plots: render the fit's figures here
-  UncertaintyCliOptions uncertainty;               // --monte-carlo, --sweep-drag
-  FigureCliOptions figure;                         // --png-size, --dpi (with --plots)
-  std::string model = "wang2006";                  // --model wang2006 | aerobic | aerobic-turns
+  std::optional<std::string> csv_path;              // --csv: the records table
+  std::optional<std::string> candidates_csv_path;   // --candidates-csv: stage 2's table
+  std::optional<std::string> sweep_csv_path;        // --sweep-csv: the drag sweep's table
+  std::optional<std::string> monte_carlo_csv_path;  // --monte-carlo-csv: its table
+  std::optional<std::string> plots_dir;             // --plots: render the fit's figures here
+  UncertaintyCliOptions uncertainty;                // --monte-carlo, --sweep-drag
+  FigureCliOptions figure;                          // --png-size, --dpi (with --plots)
+  std::string model = "wang2006";                   // --model wang2006 | aerobic | aerobic-turns
   std::optional<double> sigma;  // --sigma: hold the aerobic supply (aerobic models)
   TurnsOptions turns;           // --turn-gain, --start-time, --start-speed
   bool fit_start = false;       // --fit-start: the start time from the splits
@@ -114,10 +115,10 @@ int RunAerobicFit(const FitOptions& o) {
                 "--model " + o.model + " takes --records FILE.csv, not a spec");
   }
   RenderOptionsFromCli(o.figure, false);  // no figures: --png-size and --dpi are errors
-  if (o.candidates_csv_path || o.sweep_csv_path) {
+  if (o.candidates_csv_path || o.sweep_csv_path || o.monte_carlo_csv_path) {
     throw Error(ErrorKind::kUsage, "", 0,
-                "--candidates-csv and --sweep-csv are for --model wang2006 (the aerobic fit has "
-                "no candidates table; its records table is --csv)");
+                "--candidates-csv, --sweep-csv and --monte-carlo-csv are for --model wang2006 (the "
+                "aerobic fit's records table is --csv)");
   }
   if (!o.residual.empty() || o.plots_dir || o.uncertainty.monte_carlo != 0 ||
       !o.uncertainty.sweep_drag.empty()) {
@@ -190,6 +191,9 @@ int RunFit(const FitOptions& o) {
   if (o.sweep_csv_path && o.uncertainty.sweep_drag.empty()) {
     throw Error(ErrorKind::kUsage, "", 0, "--sweep-csv goes with --sweep-drag FROM:TO:STEP");
   }
+  if (o.monte_carlo_csv_path && o.uncertainty.monte_carlo == 0) {
+    throw Error(ErrorKind::kUsage, "", 0, "--monte-carlo-csv goes with --monte-carlo N");
+  }
   const FitSpec spec = LoadSpec(o);
   const RecordSet records = ReadRecords(spec.records_path);
   const FitResult result = Calibrate(spec, records);
@@ -199,12 +203,13 @@ int RunFit(const FitOptions& o) {
   std::string report = FormatReport(result, comparisons);
   std::string json = FormatJson(result, comparisons);
   // Monte Carlo and the drag sweep, appended to the report and the JSON.
-  std::string sweep_csv;
-  AppendUncertainty(o.uncertainty, spec, records, &report, &json, &sweep_csv);
+  std::string sweep_csv, monte_carlo_csv;
+  AppendUncertainty(o.uncertainty, spec, records, &report, &json, &monte_carlo_csv, &sweep_csv);
   OutputSet outputs;  // report, JSON and figures change together
   if (o.csv_path) outputs.Add(*o.csv_path, RecordsCsv(result));
   if (o.candidates_csv_path) outputs.Add(*o.candidates_csv_path, CandidatesCsv(result));
   if (o.sweep_csv_path) outputs.Add(*o.sweep_csv_path, sweep_csv);
+  if (o.monte_carlo_csv_path) outputs.Add(*o.monte_carlo_csv_path, monte_carlo_csv);
   if (o.out_dir) {
     EnsureDirectory(*o.out_dir);
     outputs.Add((fs::path(*o.out_dir) / "report.txt").string(), report);
@@ -283,6 +288,8 @@ Command AddFitCommand(CLI::App& app) {
                   "also write stage 2's candidates table to this CSV file");
   cmd->add_option("--sweep-csv", o->sweep_csv_path,
                   "with --sweep-drag, also write the sweep's table to this CSV file");
+  cmd->add_option("--monte-carlo-csv", o->monte_carlo_csv_path,
+                  "with --monte-carlo, also write its table to this CSV file");
   cmd->add_option("--plots", o->plots_dir, "also render the fit's figures into this directory");
   AddFigureOptions(cmd, &o->figure);
   AddUncertaintyOptions(cmd, &o->uncertainty, /*sweep=*/true);

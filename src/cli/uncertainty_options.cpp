@@ -87,7 +87,7 @@ std::optional<MonteCarloOptions> MonteCarloFromCli(const UncertaintyCliOptions& 
 
 void AppendUncertainty(const UncertaintyCliOptions& o, const FitSpec& spec,
                        const RecordSet& records, std::string* report, std::string* json,
-                       std::string* sweep_csv) {
+                       std::string* monte_carlo_csv, std::string* sweep_csv) {
   const std::optional<MonteCarloOptions> mc = MonteCarloFromCli(o);
   std::vector<double> drags;
   if (!o.sweep_drag.empty()) {
@@ -103,6 +103,7 @@ void AppendUncertainty(const UncertaintyCliOptions& o, const FitSpec& spec,
     const MonteCarloResult result = RunMonteCarlo(spec, records, *mc);
     *report += FormatMonteCarloReport(result);
     doc["monte_carlo"] = nlohmann::json::parse(MonteCarloJson(result));
+    if (monte_carlo_csv) *monte_carlo_csv = MonteCarloCsv(result);
   }
   if (!drags.empty()) {
     const std::vector<DragSweepPoint> points = SweepDrag(spec, records, drags, {}, 0);

@@ -31,11 +31,12 @@ void AddUncertaintyOptions(CLI::App* cmd, UncertaintyCliOptions* o, bool sweep);
 std::optional<MonteCarloOptions> MonteCarloFromCli(const UncertaintyCliOptions& o);
 
 // For `fit`: runs what was asked and appends it to the report text and to the
-// JSON document ("monte_carlo", "drag_sweep" keys); the sweep's table as CSV
-// into `sweep_csv` when it is given. No-op when nothing was asked.
+// JSON document ("monte_carlo", "drag_sweep" keys); the tables as CSV into
+// `monte_carlo_csv` and `sweep_csv` when they are given. No-op when nothing
+// was asked.
 void AppendUncertainty(const UncertaintyCliOptions& o, const FitSpec& spec,
                        const RecordSet& records, std::string* report, std::string* json,
-                       std::string* sweep_csv = nullptr);
+                       std::string* monte_carlo_csv = nullptr, std::string* sweep_csv = nullptr);
 
 }  // namespace swimfit::cli
 

@@ -183,6 +183,23 @@ std::string FormatMonteCarloReport(const MonteCarloResult& mc) {
   return out;
 }
 
+std::string MonteCarloCsv(const MonteCarloResult& mc) {
+  std::string out = "quantity,unit,p2_5,p50,p97_5,std,n\n";
+  const auto row = [&](const std::string& name, const char* unit, const Distribution& d) {
+    out += fmt::format("{},{},{:.9g},{:.9g},{:.9g},{:.4g},{}\n", name, unit, d.p2_5, d.p50, d.p97_5,
+                       d.std, d.n);
+  };
+  if (mc.options.drag_rel_sigma > 0.0) row("a", "1/m", mc.a);
+  row("b", "N/kg", mc.b);
+  row("Ve", "m/s", mc.Ve);
+  row("r", "1/s", mc.r);
+  row("E0", "J/kg", mc.E0);
+  for (std::size_t j = 0; j < mc.distances.size(); ++j) {
+    row(fmt::format("T_{:g}m", mc.distances[j]), "s", mc.predicted_time[j]);
+  }
+  return out;
+}
+
 std::string MonteCarloJson(const MonteCarloResult& mc) {
   nlohmann::json j;
   j["samples"] = mc.samples;

@@ -82,6 +82,10 @@ std::string DescribeMonteCarlo(const MonteCarloOptions& options);
 // batch's JSON lines.
 std::string FormatMonteCarloReport(const MonteCarloResult& result);
 std::string MonteCarloJson(const MonteCarloResult& result);
+// The report's table for a spreadsheet: quantity,unit,p2_5,p50,p97_5,std,n,
+// a row per quantity (a only when the drag was drawn too), then T* of each
+// record (quantity T_<d>m, unit s).
+std::string MonteCarloCsv(const MonteCarloResult& result);
 
 }  // namespace swimfit
 
