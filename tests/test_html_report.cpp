@@ -154,7 +154,9 @@ TEST(HtmlReport, PaceTicksSitAtTheirSpeeds) {
       EXPECT_NEAR(ticks[i].speed * ticks[i].pace, per, 1e-9);
       EXPECT_GE(ticks[i].speed, 0.9);
       EXPECT_LE(ticks[i].speed, 1.8);
-      if (i > 0) EXPECT_GE(ticks[i - 1].speed - ticks[i].speed, 0.1 * 0.9 - 1e-12);
+      if (i > 0) {
+        EXPECT_GE(ticks[i - 1].speed - ticks[i].speed, 0.1 * 0.9 - 1e-12);
+      }
     }
   }
   // 41.7 s to 1:23.3 per 100 m: every 10 s, but 1:10 (1.43 m/s) would sit

@@ -59,8 +59,9 @@ FitModel ParseFitModelWithSupply(std::string_view text, const std::string& path)
   if (const auto records = doc.find("records"); records != doc.end() && records->is_array()) {
     std::vector<std::string> names;
     for (const auto& r : *records) {
-      const auto name = r.is_object() ? r.find("athlete") : r.end();
-      names.push_back(name != r.end() && name->is_string() ? name->get<std::string>() : "");
+      const auto athlete = r.is_object() ? r.find("athlete") : r.end();
+      names.push_back(athlete != r.end() && athlete->is_string() ? athlete->get<std::string>()
+                                                                 : "");
     }
     out.athlete = CommonText(names);
   }
