@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <string>
 #include <vector>
@@ -211,6 +212,26 @@ const char* const kNoPaceAxis = "unset y2tics\nunset y2label\nset ytics mirror\n
 // "1.661 m/s (1:00.21 per 100 m)": a speed and its pace in the pool's unit.
 std::string SpeedAndPace(double V, const Pool& pool) {
   return fmt::format("{:.3f} m/s ({})", V, FormatPacePer100(V, pool.unit_m, pool.unit));
+}
+
+// "set yrange [lo - pad : hi + headroom * pad]" over the finite values of
+// `lists`, from zero when `from_zero` (a gap or an error, with its zero
+// line), pad = max(pad_fraction * (hi - lo), min_pad); the headroom leaves
+// the key above the curves.
+std::string PaddedYRange(std::initializer_list<const std::vector<double>*> lists, bool from_zero,
+                         double pad_fraction, double min_pad, double headroom) {
+  double lo = from_zero ? 0.0 : std::numeric_limits<double>::infinity();
+  double hi = from_zero ? 0.0 : -std::numeric_limits<double>::infinity();
+  for (const auto* list : lists) {
+    for (const double v : *list) {
+      if (!std::isfinite(v)) continue;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  if (!(lo <= hi)) lo = hi = 0.0;
+  const double pad = std::max(pad_fraction * (hi - lo), min_pad);
+  return fmt::format("set yrange [{:.12g}:{:.12g}]\n", lo - pad, hi + headroom * pad);
 }
 
 // Top of a speed axis: room above the fastest sample for labels and keys.
@@ -785,17 +806,9 @@ Figure PacingFigure(const RacePlan& plan, const SimulationResult& simulated,
                       std::min(0.0, simulated.energy_left) - 0.04 * p.E0, 1.08 * p.E0);
   body += "set ylabel \"energy E (J/kg)\"\n";
   body += two("energy_J_per_kg", false);
-  // The gap to the plan, from 0 (or below, where the strategy starts faster
-  // than the plan's full thrust cannot) to its largest, with the zero line.
-  double lo = 0.0, hi = 0.0;
-  for (double d : delta) {
-    if (!std::isfinite(d)) continue;
-    lo = std::min(lo, d);
-    hi = std::max(hi, d);
-  }
-  // Headroom above the curve for the key.
-  const double pad = std::max(0.08 * (hi - lo), 0.01);
-  body += fmt::format("set yrange [{:.12g}:{:.12g}]\n", lo - pad, hi + 4.0 * pad);
+  // The gap to the plan, from 0 (or below, where the strategy is ahead) to
+  // its largest, with the zero line.
+  body += PaddedYRange({&delta}, true, 0.08, 0.01, 4.0);
   body += fmt::format(
       "set format x \"%g\"\nset xlabel \"distance ({})\"\n"
       "set ylabel \"behind the plan (s)\"\nset key top left\n"
@@ -862,15 +875,7 @@ Figure SplitComparisonFigure(const RaceSplitComparison& c, const std::string& na
       GnuplotString(Title("Real splits against the model", label) + "\n" + subtitle));
   body +=
       fmt::format("set xrange [0:{:.12g}]\nset xtics {:.12g}\n", r.distance_m / pool.unit_m, every);
-  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
-  for (const auto* list : {&real_lap, &model_lap, &scaled_lap}) {
-    for (double v : *list) {
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-    }
-  }
-  const double pad = std::max(0.25 * (hi - lo), 0.2);
-  body += fmt::format("set yrange [{:.12g}:{:.12g}]\n", lo - pad, hi + 1.6 * pad);
+  body += PaddedYRange({&real_lap, &model_lap, &scaled_lap}, false, 0.25, 0.2, 1.6);
   // Each split's interval at the split's end; the real ones labelled.
   if (c.rows.size() <= 16) {
     for (const SplitComparisonRow& row : c.rows) {
@@ -891,16 +896,7 @@ Figure SplitComparisonFigure(const RaceSplitComparison& c, const std::string& na
       "pt 4 lc rgb \"#ff7f0e\" title \"model, scaled (shape)\"\n",
       x);
   body += "unset label\n";
-  lo = 0.0;
-  hi = 0.0;
-  for (const auto* list : {&level, &shape}) {
-    for (double v : *list) {
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-    }
-  }
-  const double pad2 = std::max(0.1 * (hi - lo), 0.05);
-  body += fmt::format("set yrange [{:.12g}:{:.12g}]\n", lo - pad2, hi + 2.5 * pad2);
+  body += PaddedYRange({&level, &shape}, true, 0.1, 0.05, 2.5);
   body += fmt::format(
       "set format x \"%g\"\nset xlabel \"distance ({1})\"\n"
       "set ylabel \"model - real, cumulative (s)\"\nset key top center horizontal width -3\n"
