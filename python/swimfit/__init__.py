@@ -167,6 +167,22 @@ def _frame(rows, first):
 
 
 _SPLIT_COLUMNS = ["distance", "distance_m", "time", "lap", "pace_per_100"]
+_PLAN_SPLIT_COLUMNS = ["distance", "distance_m", "time", "interval", "pace_per_100", "speed"]
+
+
+class _SplitTables:
+    """laps and fifties of a plan or a simulation, as DataFrames."""
+
+    @property
+    def laps(self):
+        """A row per pool length: distance (pool unit), distance_m, time,
+        interval, pace_per_100, speed (at the wall)."""
+        return _frame(self._doc.get("splits", {}).get("laps", []), _PLAN_SPLIT_COLUMNS)
+
+    @property
+    def fifties(self):
+        """A row per 50 (pool unit), as laps."""
+        return _frame(self._doc.get("splits", {}).get("fifties", []), _PLAN_SPLIT_COLUMNS)
 
 
 def _trajectory(doc):
@@ -202,10 +218,11 @@ class Fit(_Result):
         return f"{self.model}: b = {self.b:.4f} N/kg, E0 = {self.E0:.2f} J/kg, sigma = {self.sigma:.4f} W/kg"
 
 
-class Plan(_Result):
+class Plan(_SplitTables, _Result):
     """The minimum-time plan of a race: `swimfit plan --json`. Attributes:
-    time, structure, splits (the laps and the 50s), trajectory (numpy arrays
-    t, D, V, u, E)."""
+    time, structure, splits (the laps and the 50s as the JSON has them), laps
+    and fifties (the same as DataFrames), trajectory (numpy arrays t, D, V,
+    u, E)."""
 
     time = property(lambda self: self._doc["time"])
     structure = property(lambda self: self._doc["structure"])
@@ -216,10 +233,11 @@ class Plan(_Result):
         return f"{self.time:.2f} s, {{{self.structure}}}"
 
 
-class Simulation(_Result):
+class Simulation(_SplitTables, _Result):
     """A pacing strategy integrated by CVODES: `swimfit simulate --json`.
     Attributes: finish_time, optimal_time, seconds_lost, energy_ran_out,
-    trajectory (numpy arrays t, D, V, u, E)."""
+    laps and fifties (DataFrames; empty against a time limit), trajectory
+    (numpy arrays t, D, V, u, E)."""
 
     finish_time = property(lambda self: self._doc.get("finish_time"))
     optimal_time = property(lambda self: self._doc.get("optimal_time"))

@@ -92,6 +92,13 @@ def test_plan_is_the_cli_document_with_numpy_trajectories(tmp_path):
     assert numpy.all(numpy.diff(traj["t"]) > 0)
     assert traj["D"][-1] == pytest.approx(100.0, abs=1e-6)
     assert traj["t"][-1] == pytest.approx(plan.time, abs=1e-9)
+    # The split tables as DataFrames, row for row the document's.
+    laps, fifties = plan.laps, plan.fifties
+    assert list(laps.columns[:6]) == ["distance", "distance_m", "time", "interval",
+                                      "pace_per_100", "speed"]
+    assert list(laps["time"]) == [s["time"] for s in plan.splits["laps"]]
+    assert list(laps["distance"]) == [25, 50, 75, 100]
+    assert list(fifties["distance"]) == [50, 100]
 
 
 def test_simulate_is_the_cli_document(tmp_path):
@@ -103,6 +110,8 @@ def test_simulate_is_the_cli_document(tmp_path):
                                      "--target-time", "2:05", "--json")
     assert sim.finish_time > sim.optimal_time
     assert isinstance(sim.trajectory["V"], numpy.ndarray)
+    assert list(sim.laps["distance"]) == [50, 100, 150, 200]
+    assert sim.laps["time"].iloc[-1] == pytest.approx(sim.finish_time, abs=1e-6)
 
 
 def test_predict_from_a_fit_is_the_cli_document(tmp_path):
