@@ -172,11 +172,28 @@ TEST(GlobalEnergyFit, TheLowerMinimumOnTheBoundWinsOverTheMidpointsLocalOne) {
   }
   EXPECT_NEAR(cost, w.cost, 1e-9 * w.cost);
   const std::vector<std::string> notes = Stage2Notes(r);
-  ASSERT_EQ(notes.size(), 2u);
+  ASSERT_EQ(notes.size(), 3u);
   EXPECT_NE(notes[0].find("2 local minima"), std::string::npos) << notes[0];
   EXPECT_NE(notes[0].find("on the upper bound"), std::string::npos) << notes[0];
   EXPECT_NE(notes[1].find("stopped at the local minimum E0 = 210.6889"), std::string::npos)
       << notes[1];
+  // The singular families, fitted locally, stop at the same interior minimum
+  // from the midpoint; started again from {1,uc,0}'s global E0 they reach
+  // the bound too, at its cost (each holds {1,uc,0} as a face), and say so.
+  std::size_t singular = 0;
+  for (const CandidateFit& c : r.candidates) {
+    // The singular families: a cruise among free arcs ({1,0,1,0} has no
+    // cruise, and reaches the bound from the midpoint already).
+    if (c.search || c.structure.ToString().find("uc") == std::string::npos) continue;
+    ++singular;
+    ASSERT_TRUE(c.restarted_from_local.has_value()) << c.structure.ToString();
+    EXPECT_NEAR(*c.restarted_from_local, 210.6889, 5e-5) << c.structure.ToString();
+    EXPECT_NEAR(c.E0.value, r.E0_interval.second, 1e-6) << c.structure.ToString();
+    EXPECT_NEAR(c.cost, w.cost, 1e-6 * w.cost) << c.structure.ToString();
+  }
+  EXPECT_EQ(singular, 5u);
+  EXPECT_NE(notes[2].find("started again from the global E0"), std::string::npos) << notes[2];
+  EXPECT_NE(notes[2].find("{1,uc,1,0} (from 210.6889)"), std::string::npos) << notes[2];
 }
 
 // Absolute residuals do not run onto the upper bound in general: Tokyo 2020

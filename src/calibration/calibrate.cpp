@@ -233,6 +233,30 @@ void FitCandidates(const std::vector<Structure>& candidates, const std::vector<R
       out.best = out.candidates.size() - 1;
     }
   }
+  // The singular families' fits are local (their inner solve is a numerical
+  // search, too dear to scan). Where the best structure solved exactly found
+  // its global E0 elsewhere, each starts again from there and keeps the lower
+  // cost, so that the table does not set a family's local minimum beside a
+  // global one it contains as a face ({1,uc,0} is one of its controls).
+  const CandidateFit* exact = nullptr;
+  for (const CandidateFit& c : out.candidates) {
+    if (c.search && (!exact || c.cost < exact->cost)) exact = &c;
+  }
+  if (!exact) return;
+  const double exact_E0 = exact->E0.value;
+  const double same = 1e-6 * (out.E0_interval.second - out.E0_interval.first);
+  for (CandidateFit& c : out.candidates) {
+    if (c.search || std::abs(c.E0.value - exact_E0) <= same) continue;
+    CandidateFit again = FitEnergy(c.structure, out.model, longer, kind, out.E0_interval, options,
+                                   standard_errors, false, exact_E0);
+    if (again.status.usable && again.cost < c.cost * (1.0 - 1e-9)) {
+      again.restarted_from_local = c.E0.value;
+      c = std::move(again);
+    }
+  }
+  for (std::size_t i = 0; i < out.candidates.size(); ++i) {
+    if (out.candidates[i].cost < out.candidates[out.best].cost * (1.0 - 1e-9)) out.best = i;
+  }
 }
 
 std::vector<RecordResult> EvaluateRecords(const RecordSet& records, const Stages& stages,
@@ -349,10 +373,10 @@ EnergyMinimum MinimumOf(const CandidateFit& fit) {
 CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
                        const std::vector<Record>& records, ResidualKind kind,
                        std::pair<double, double> interval, const SolverOptions& options,
-                       bool standard_errors, bool global_search) {
+                       bool standard_errors, bool global_search, std::optional<double> start) {
   const auto [lo, hi] = interval;
   CandidateFit out = SolveEnergyFrom(structure, model, records, kind, interval, options,
-                                     0.5 * (lo + hi), standard_errors);
+                                     start.value_or(0.5 * (lo + hi)), standard_errors);
   if (!out.status.usable) return out;
   // The scan needs a global inner solve at each sample: affordable where the
   // structure is solved exactly, about a millisecond a record for the

@@ -312,6 +312,20 @@ std::vector<std::string> Stage2Notes(const FitResult& r) {
                             s.monotone ? "was undefined" : "turned back (not monotone in E0)"));
     }
   }
+  std::string restarted;
+  for (const CandidateFit& c : r.candidates) {
+    if (c.restarted_from_local) {
+      restarted += fmt::format("{}{} (from {:.4f})", restarted.empty() ? "" : ", ",
+                               c.structure.ToPaperString(), *c.restarted_from_local);
+    }
+  }
+  if (!restarted.empty()) {
+    notes.push_back(fmt::format(
+        "the singular families are fitted locally; these stopped from the midpoint at a higher "
+        "local minimum and were started again from the global E0 of the best structure solved "
+        "exactly: {}",
+        restarted));
+  }
   // The time residual of a record stops depending on E0 where the store
   // covers the whole record at full thrust (T* is then the full-thrust
   // time): on the upper bound that is why the cost keeps falling there.

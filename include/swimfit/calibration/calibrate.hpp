@@ -95,6 +95,10 @@ struct CandidateFit {
   // Absent when the fit was local only (FitEnergy's `global_search` off, or a
   // singular family).
   std::optional<GlobalEnergySearch> search;
+  // A singular family's local fit started again from the global E0 of the
+  // best structure solved exactly, because that start found a lower cost:
+  // the E0 of the first, midpoint start it replaced.
+  std::optional<double> restarted_from_local;
 };
 
 struct GridFit {
@@ -218,11 +222,13 @@ Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind
 // found). A fit that the midpoint start already finds global is returned as
 // it was. The search runs for the structures solved exactly ({1,uc,0} and
 // those with no free arc); the singular families, whose inner problem is a
-// numerical search, keep the local fit (search absent).
+// numerical search, keep the local fit (search absent). `start` replaces the
+// midpoint as Ceres' first start.
 CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
                        const std::vector<Record>& records, ResidualKind kind,
                        std::pair<double, double> interval, const SolverOptions& options = {},
-                       bool standard_errors = true, bool global_search = true);
+                       bool standard_errors = true, bool global_search = true,
+                       std::optional<double> start = std::nullopt);
 
 // The paper's grid method: every E0 = k*step in [lo, hi], every candidate.
 // Throws Error(kSpec, spec_path) when the grid has no point or more
