@@ -300,13 +300,16 @@ TEST(PlanCli, SplitTablesForSpreadsheets) {
   const json doc = json::parse(c.out);
   const json& rows = doc["comparisons"][0]["rows"];
   const std::string text = ReadFile(csv);
-  EXPECT_EQ(text.rfind("athlete,date,distance_m,real_s,model_s,model_minus_real_s,real_lap_s,"
-                       "model_lap_s,scaled_model_s,shape_error_s\n",
-                       0),
-            0u)
+  EXPECT_EQ(
+      text.rfind(
+          "athlete,date,race_m,pool,line,distance_m,real_s,model_s,model_minus_real_s,real_lap_s,"
+          "model_lap_s,scaled_model_s,shape_error_s\n",
+          0),
+      0u)
       << text;
   // The name starts with '=': kept as text, quoted for its comma and quotes.
-  EXPECT_TRUE(Contains(text, "\n\"'=HYPERLINK(\"\"x\"\"),y\",2009-07-28,50,22.50,")) << text;
+  EXPECT_TRUE(Contains(text, "\n\"'=HYPERLINK(\"\"x\"\"),y\",2009-07-28,100,50m,2,50,22.50,"))
+      << text;
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + static_cast<long>(rows.size()));
   EXPECT_TRUE(
       Contains(text, fmt::format(",100,47.00,{:.2f},", rows[1]["model_time"].get<double>())))

@@ -434,7 +434,8 @@ TEST(PlotData, AllOutOverASprintStaysOnThePlan) {
 }
 
 // The plan labels each lap with its lap time, centred in the lap: the
-// difference of the plan's split times at the lap's two walls.
+// difference of the plan's split times at the lap's two walls, each to the
+// hundredth, as the split table prints it.
 TEST(PlotData, PlanLabelsEveryLapTime) {
   const FitResult& fit = WangFit();
   const RacePlan plan = MinimumTimePlan(fit.model, 200.0, *ParsePool("25m"));
@@ -443,8 +444,10 @@ TEST(PlotData, PlanLabelsEveryLapTime) {
   double previous = 0.0;
   for (int lap = 1; lap <= 8; ++lap) {
     const double end = TimeAtDistance(plan.solution.arcs, fit.model.a, fit.model.b, 25.0 * lap);
-    const std::string label = fmt::format("set label \"{:.2f}\" at {:.12g}, graph 0.845",
-                                          end - previous, 25.0 * lap - 12.5);
+    // As results print a lap: the difference of the rounded cumulative times.
+    const double shown = std::round(100.0 * end) / 100.0 - std::round(100.0 * previous) / 100.0;
+    const std::string label =
+        fmt::format("set label \"{:.2f}\" at {:.12g}, graph 0.845", shown, 25.0 * lap - 12.5);
     EXPECT_NE(body.find(label), std::string::npos) << label << "\n" << body;
     previous = end;
   }
@@ -618,17 +621,17 @@ TEST(PlotRender, PngSizeAndDpi) {
   EXPECT_NE(gp.find("fontscale 2 linewidth 2 pointscale 2"), std::string::npos) << gp;
   EXPECT_NE(gp.find(fmt::format("set terminal svg size {},{}", figure.width, figure.height)),
             std::string::npos);
+  options.dpi = RenderOptions::kScreenDpi;
   options.png_width = 640;
   options.png_height = 480;
   RenderFigures({figure}, (dir.path() / "given").string(), options);
   EXPECT_EQ(PngDimensions(dir.path() / "given" / "fig2_force.png"), std::make_pair(640, 480));
   // The multiplots' margins stay in (dpi-scaled) pixels: mx and my are the
-  // figure's size at 192 dpi over the PNG's, and 1 for the SVG.
+  // figure's size at its dpi over the PNG's, and 1 for the SVG.
   const std::string given = ReadFile(dir.path() / "given" / "fig2_force.gp");
-  EXPECT_NE(given.find(fmt::format("mx = {:.9g}\n", 2.0 * figure.width / 640.0)), std::string::npos)
+  EXPECT_NE(given.find(fmt::format("mx = {:.9g}\n", figure.width / 640.0)), std::string::npos)
       << given;
-  EXPECT_NE(given.find(fmt::format("my = {:.9g}\n", 2.0 * figure.height / 480.0)),
-            std::string::npos);
+  EXPECT_NE(given.find(fmt::format("my = {:.9g}\n", figure.height / 480.0)), std::string::npos);
   EXPECT_NE(given.find("mx = 1\n    my = 1\n"), std::string::npos);
   // Beyond the limits: a usage error before anything is written.
   options.png_width = 20000;
@@ -639,6 +642,20 @@ TEST(PlotRender, PngSizeAndDpi) {
     EXPECT_EQ(e.kind(), ErrorKind::kUsage);
   }
   EXPECT_FALSE(fs::exists(dir.path() / "huge"));
+  // A PNG far smaller than the figure's layout at its dpi would leave the
+  // panels no room between margins kept in pixels: refused too.
+  options.png_width = 1000;
+  options.png_height = 650;
+  options.dpi = 600;
+  try {
+    RenderFigures({figure}, (dir.path() / "cramped").string(), options);
+    ADD_FAILURE() << "a 1000x650 PNG at 600 dpi was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kUsage);
+    EXPECT_NE(e.reason().find("is too small for figure fig2_force at 600 dpi"), std::string::npos)
+        << e.reason();
+  }
+  EXPECT_FALSE(fs::exists(dir.path() / "cramped"));
   options = RenderOptions{};
   options.dpi = 600;  // 1000 px at 600 dpi: 6250, within the limit
   EXPECT_EQ(PngSize(figure, options).first, 6250);

@@ -149,6 +149,7 @@ TEST(Records, DatesReadAsIso) {
   ExpectRecordsError("distance_m,time,date\n50,25.00,29.02.2023\n", 2, "not a calendar date");
   ExpectRecordsError("distance_m,time,date\n50,25.00,2009-13-01\n", 2, "not a calendar date");
   ExpectRecordsError("distance_m,time,date\n50,25.00,13/13/2009\n", 2, "not a calendar date");
+  ExpectRecordsError("distance_m,time,date\n50,25.00,0/5/2009\n", 2, "not a calendar date");
 }
 
 TEST(Records, AQuotedFieldIsOneLine) {

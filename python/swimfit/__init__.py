@@ -18,7 +18,8 @@ trajectories as numpy arrays and tables as DataFrames.
 
 Errors are ``swimfit.Error`` (with ``kind``, ``exit_code`` (the CLI's),
 ``file``, ``line`` and ``reason``); a bad argument is ``swimfit.UsageError``,
-which is also a ``ValueError``.
+which is also a ``ValueError`` (an unknown pacing strategy is, as on the
+command line, a ``profile`` error, exit code 9).
 """
 
 import copy

@@ -87,7 +87,7 @@ Command AddReportCommand(CLI::App& app) {
   cmd->add_option("--html", o->html_path, "the HTML file to write")->required();
   cmd->add_option("--pool", o->pool,
                   "pool of the predictions and the race: 50m, 25m, 25yd (default: the pool "
-                  "every record was swum in, else 50m)");
+                  "every record names in a wang2006 or aerobic-turns fit, else 50m)");
   cmd->add_option("--distance", o->distance,
                   "the race of the split sheet, in the pool's unit (default: the longest record)");
   cmd->add_option("--target", o->target,

@@ -65,7 +65,7 @@ std::string IsoDate(const std::string& text, const Fail& fail) {
       d = parts[0], m = parts[1], y = parts[2];
     } else if (parts[1] > 12 && parts[0] <= 12) {
       m = parts[0], d = parts[1], y = parts[2];
-    } else if (parts[0] <= 12 && parts[1] <= 12) {
+    } else if (parts[0] <= 12 && parts[1] <= 12 && parts[0] > 0 && parts[1] > 0) {
       return text;  // day or month first: not ours to guess
     } else {
       throw fail("date '" + ToPrintableLine(text) + "' is not a calendar date");

@@ -374,16 +374,19 @@ std::string SplitComparisonCsv(const std::vector<RaceSplitComparison>& compariso
       [&](const RaceSplitComparison& c) { return c.pool.unit == comparisons.front().pool.unit; });
   const std::string unit = same_unit && !comparisons.empty() ? comparisons.front().pool.unit : "m";
   std::string out = fmt::format(
-      "athlete,date,distance_{},real_s,model_s,model_minus_real_s,real_lap_s,model_lap_s,"
+      "athlete,date,race_{0},pool,line,distance_{0},real_s,model_s,model_minus_real_s,real_lap_s,"
+      "model_lap_s,"
       "scaled_model_s,shape_error_s\n",
       unit);
   for (const RaceSplitComparison& c : comparisons) {
     for (const SplitComparisonRow& r : c.rows) {
-      out += fmt::format("{},{},{:g},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f}\n",
+      const double in_unit = unit == "m" ? 1.0 : c.pool.unit_m;
+      out += fmt::format("{},{},{:g},{},{},{:g},{:.2f},{:.2f},{},{:.2f},{:.2f},{:.2f},{}\n",
                          SpreadsheetTextCell(c.record.athlete), SpreadsheetTextCell(c.record.date),
-                         unit == "m" ? r.distance_m : r.distance_in_unit, r.real_time, r.model_time,
-                         r.level_error, r.real_interval, r.model_interval, r.scaled_model_time,
-                         r.shape_error);
+                         c.record.distance_m / in_unit, c.pool.name, c.record.line,
+                         r.distance_m / in_unit, r.real_time, r.model_time,
+                         FormatFixed(r.level_error, 2), r.real_interval, r.model_interval,
+                         r.scaled_model_time, FormatFixed(r.shape_error, 2));
     }
   }
   return out;

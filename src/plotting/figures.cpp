@@ -175,19 +175,22 @@ std::string MultiplotMargins(double left, double right, double bottom, double to
 }
 
 // The lap times, centred in their laps just below the cumulative times
-// (SplitMarks), in the speed curve's colour. Beyond 20 laps only every k-th.
+// (SplitMarks), in the speed curve's colour, as the split table prints them
+// (LapToHundredth). Beyond 20 laps only every k-th.
 std::string LapTimeLabels(const std::vector<Split>& splits, double unit_m) {
   std::string out;
   const std::size_t every = std::max<std::size_t>(1, (splits.size() + 19) / 20);
-  double start = 0.0;
+  double start = 0.0, previous_time = 0.0;
   for (std::size_t i = 0; i < splits.size(); ++i) {
     const Split& s = splits[i];
     const double middle = 0.5 * (start + s.distance_m) / unit_m;
+    const double lap = LapToHundredth(s.time, previous_time);
     start = s.distance_m;
-    if (!std::isfinite(s.interval) || i % every != every - 1) continue;
+    previous_time = s.time;
+    if (!std::isfinite(lap) || i % every != every - 1) continue;
     out += fmt::format(
         "set label \"{}\" at {:.12g}, graph 0.845 center font \",10\" tc rgb \"#1f5f9f\"\n",
-        s.interval < 60.0 ? fmt::format("{:.2f}", s.interval) : FormatRaceTime(s.interval), middle);
+        lap < 60.0 ? fmt::format("{:.2f}", lap) : FormatRaceTime(lap), middle);
   }
   return out;
 }
@@ -199,7 +202,7 @@ std::string PaceAxis(double top, const Pool& pool) {
   for (const PaceTick& t : PaceTicks(0.0, top, 100.0 * pool.unit_m)) {
     tics += fmt::format("{}\"{}\" {:.12g}", tics.empty() ? "" : ", ", t.label, t.speed);
   }
-  if (tics.empty()) return "";  // slower than 10 minutes per 100: no round pace
+  if (tics.empty()) return "";  // no round pace in the range (a speed of 0)
   return fmt::format(
       "set ytics nomirror\nset y2range [0:{:.12g}]\nset y2tics ({}) nomirror\n"
       "set y2label \"pace per 100 {}\"\n",
@@ -643,7 +646,7 @@ Figure FitFigure(const FitResult& fit, const FigureOptions& options) {
       unit);
   body += "set offsets 0,0,0,0\nset size 1,0.28\nset origin 0,0.02\n";
   body += fmt::format("set yrange [{:.6g}:{:.6g}]\n", -err_range, err_range);
-  // Race times as swimmers read them: in seconds under a minute, m:ss
+  // Race times as swimmers read them: in seconds under a minute, mm:ss
   // tics beyond.
   body += t_max < 60.0 ? "set format x \"%g\"\nset xlabel \"time t (s)\"\n"
                        : "set xtics time format \"%tM:%02.0tS\"\nset xlabel \"time t (m:ss)\"\n";
@@ -758,9 +761,11 @@ Figure PacingFigure(const RacePlan& plan, const SimulationResult& simulated,
   const std::string sim_name =
       simulated.description.empty() ? StrategyName(simulated.strategy.kind) : simulated.description;
   const std::string sim_result =
-      simulated.finished ? fmt::format("{} ({:.2f} s lost)", RaceTimeLabel(simulated.finish_time),
-                                       simulated.seconds_lost)
-                         : fmt::format("{:.1f} m reached", simulated.distance_reached);
+      simulated.finished
+          ? fmt::format("{} ({:.2f} s lost)", RaceTimeLabel(simulated.finish_time),
+                        simulated.seconds_lost)
+          : fmt::format("{:.1f} {} reached", simulated.distance_reached / plan.pool.unit_m,
+                        plan.pool.unit);
   const std::string subtitle =
       fmt::format("{:g} {} in a {} pool: optimal plan {}, simulated {}\n{}",
                   plan.distance_m / plan.pool.unit_m, plan.pool.unit, plan.pool.name,

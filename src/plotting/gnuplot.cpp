@@ -452,6 +452,17 @@ void StageFigures(const std::vector<Figure>& figures, const std::string& dir, Ou
                               "lower the dpi or give the PNG size",
                               f.name, w, h, options.dpi, kMaxPngPixels));
     }
+    // Margins kept in pixels (mx, my) leave the panels no room on a PNG
+    // much smaller than the figure's layout at that dpi.
+    const double scale = static_cast<double>(options.dpi) / RenderOptions::kScreenDpi;
+    const int min_w = static_cast<int>(std::ceil(f.width * scale / kMaxMarginScale));
+    const int min_h = static_cast<int>(std::ceil(f.height * scale / kMaxMarginScale));
+    if (w < min_w || h < min_h) {
+      throw Error(ErrorKind::kUsage, "", 0,
+                  fmt::format("--png-size {}x{} is too small for figure {} at {} dpi: its titles "
+                              "and labels need at least {}x{} (or a lower --dpi)",
+                              w, h, f.name, options.dpi, min_w, min_h));
+    }
   }
   const std::string gnuplot = FindGnuplot(options);
   EnsureDirectory(dir);

@@ -215,8 +215,11 @@ std::string SimulateRace(const std::string& fit_json, const std::string& name, d
   RequireIn(kDistanceRange, distance * pool.unit_m, "distance (in metres)");
   RequireIn(kResolutionRange, resolution, "resolution");
   const auto kind = ParseStrategyKind(strategy_name);
-  if (!kind || *kind == StrategyKind::kTimeProfile || *kind == StrategyKind::kSpeedProfile) {
-    // A strategy that cannot be swum, as the CLI says it (exit 9).
+  if (kind && (*kind == StrategyKind::kTimeProfile || *kind == StrategyKind::kSpeedProfile)) {
+    throw Usage("a profile strategy takes a profile file: swimfit simulate --profile FILE.csv");
+  }
+  if (!kind) {
+    // A strategy that does not exist, as the CLI says it (exit 9).
     throw Error(ErrorKind::kProfile, "", 0,
                 "strategy must be all-out, even, negative-split or positive-split, not '" +
                     strategy_name + "'");

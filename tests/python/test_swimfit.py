@@ -182,6 +182,8 @@ def test_errors_carry_the_kind_the_exit_code_and_the_line():
     with pytest.raises(swimfit.Error) as bogus:  # as the CLI: a strategy that cannot be swum
         swimfit.simulate(swimfit.fit(SYDNEY), 100, "bogus")
     assert (bogus.value.kind, bogus.value.exit_code) == ("profile", 9)
+    with pytest.raises(swimfit.UsageError):  # a profile needs a file: the CLI's --profile
+        swimfit.simulate(swimfit.fit(SYDNEY), 100, "profile")
     with pytest.raises(swimfit.UsageError) as optimal:
         swimfit.splits(200, "2:10", strategy="optimal")
     assert "needs fit=" in str(optimal.value)

@@ -41,6 +41,7 @@ std::string SplitsCsv(const std::vector<Split>& laps, const std::vector<Split>& 
 
 // The real splits against the model's, every comparison's rows one after
 // the other: athlete,date (ISO 8601 as the record file's reader gives it),
+// race_<unit>,pool,line (the race's distance, pool and line in its file),
 // distance_<unit>,real_s,model_s,model_minus_real_s,
 // real_lap_s,model_lap_s,scaled_model_s,shape_error_s.
 std::string SplitComparisonCsv(const std::vector<RaceSplitComparison>& comparisons);

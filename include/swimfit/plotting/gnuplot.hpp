@@ -76,11 +76,14 @@ struct RenderOptions {
 // The PNG size and resolution limits (RenderOptions), as [lo, hi].
 inline constexpr int kMinPngPixels = 200, kMaxPngPixels = 10000;
 inline constexpr int kMinDpi = 48, kMaxDpi = 600;
+// A PNG at most this many times smaller each way than the figure's layout at
+// its dpi (the script's mx, my), so that margins kept in pixels leave room.
+inline constexpr double kMaxMarginScale = 2.0;
 
 // Throws Error(kUsage) naming `what` unless options' PNG size and dpi are
 // within the limits above (a size of 0 is the default; width and height come
 // together). StageFigures also refuses a figure whose scaled PNG would exceed
-// kMaxPngPixels a side.
+// kMaxPngPixels a side, or a PNG size below its layout over kMaxMarginScale.
 void CheckRenderOptions(const RenderOptions& options, const std::string& what);
 
 // The PNG size of `figure` under `options`: {width, height} in pixels.
