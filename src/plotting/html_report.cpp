@@ -86,11 +86,14 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
         if (code != r.end() && code->is_string()) {
           codes.push_back(code->get<std::string>());
         } else if (length != r.end() && length->is_number()) {
-          const double m = length->get<double>();
-          codes.push_back(m == 50.0                                    ? "50m"
-                          : m == 25.0                                  ? "25m"
-                          : std::abs(m - 25.0 * kMetresPerYard) < 1e-9 ? "25yd"
-                                                                       : "");
+          // The pool of that length (ParsePool's own lengths).
+          std::string name;
+          for (const char* pool_name : {"50m", "25m", "25yd"}) {
+            if (std::abs(ParsePool(pool_name)->length_m - length->get<double>()) < 1e-9) {
+              name = pool_name;
+            }
+          }
+          codes.push_back(name);
         } else {
           codes.push_back("");
         }

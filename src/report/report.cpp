@@ -158,6 +158,18 @@ void AppendPlan(std::string& out, const CandidateSolution& plan, const ModelPara
   }
 }
 
+// The course's unit of a fit's records: "m", or "yd" for a distance_yd file,
+// and its length in metres.
+struct Course {
+  const char* unit = "m";
+  double unit_m = 1.0;
+};
+Course CourseOf(const RecordSet& records) {
+  if (records.records.empty()) return {};
+  const Record& first = records.records.front();
+  return {CourseUnit(first), first.yards ? kMetresPerYard : 1.0};
+}
+
 // Distances in the records' own unit: a yard file's report reads in yards.
 void AppendRecords(std::string& out, const std::vector<RecordResult>& results) {
   const bool yards = !results.empty() && results.front().record.yards;
@@ -500,10 +512,9 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
                      Labels(r.records, r.stage1.distances));
   out += fmt::format("  b  = {:.6f} N/kg  [{}]\n", r.stage1.b.value,
                      SpreadText(r.stage1.b, "N/kg", 0.0));
-  const bool yards = !r.records.records.empty() && r.records.records.front().yards;
-  out +=
-      fmt::format("  Ve = sqrt(b/a)   = {:.6f} m/s ({})\n", r.stage1.Ve,
-                  FormatPacePer100(r.stage1.Ve, yards ? kMetresPerYard : 1.0, yards ? "yd" : "m"));
+  const Course course = CourseOf(r.records);
+  out += fmt::format("  Ve = sqrt(b/a)   = {:.6f} m/s ({})\n", r.stage1.Ve,
+                     FormatPacePer100(r.stage1.Ve, course.unit_m, course.unit));
   out += fmt::format("  r  = 2 sqrt(a b) = {:.6f} /s\n", r.stage1.r);
   out +=
       fmt::format("  solver: {} after {} iterations, cost {:.3e}\n\n", r.stage1.status.termination,
@@ -613,15 +624,12 @@ std::string FormatJson(const FitResult& r, const Comparisons& c) {
   j["records_file"] = r.records.path;
   // The course's unit: distances given in yards are reported in yards too
   // (records[].distance), beside their conversion (distance_m).
-  const bool yards = !r.records.records.empty() && r.records.records.front().yards;
-  j["unit"] = yards ? "yd" : "m";
+  const Course course = CourseOf(r.records);
+  j["unit"] = course.unit;
   j["ignored_columns"] = r.records.ignored_columns;
-  j["model"] = {{"a", r.model.a},
-                {"b", r.model.b},
-                {"Ve", r.stage1.Ve},
-                {"Ve_pace_per_100", 100.0 * (yards ? kMetresPerYard : 1.0) / r.stage1.Ve},
-                {"r", r.stage1.r},
-                {"E0", r.model.E0}};
+  j["model"] = {{"a", r.model.a},    {"b", r.model.b},
+                {"Ve", r.stage1.Ve}, {"Ve_pace_per_100", 100.0 * course.unit_m / r.stage1.Ve},
+                {"r", r.stage1.r},   {"E0", r.model.E0}};
   j["E0_interval"] = {r.E0_interval.first, r.E0_interval.second};
   j["structure"] = r.winner().structure.ToString();
   j["critical_time"] = r.critical_time;
