@@ -144,6 +144,30 @@ TEST(AerobicArcs, BoundaryDerivativesMatchFiniteDifferences) {
   }
 }
 
+// dD/dV0 at a fixed duration in closed form (the one the optimum's slope
+// uses) against the Jet of BoundaryDistanceAfterDuration, which reaches it by
+// the implicit-function step instead; and on arcs that start a hair from
+// the steady speed, where f(V0) and V - V0 both vanish and the closed form's
+// cancellation of 1 - x0^3 is what keeps it finite.
+TEST(AerobicArcs, StartSensitivityIsTheJetsDerivative) {
+  using Jet1 = ceres::Jet<double, 1>;
+  std::vector<BoundaryCase> cases(std::begin(kCases), std::end(kCases));
+  const double Vs = AerobicSteadySpeed(kA, 0.9);
+  for (double x0 : {1.0 - 1e-9, 1.0, 1.0 + 1e-9}) cases.push_back({0.9, x0 * Vs, 30.0});
+  for (const auto& c : cases) {
+    SCOPED_TRACE(::testing::Message()
+                 << "sigma " << c.sigma << ", V0 " << c.V0 << ", tau " << c.tau);
+    const double w = BoundaryScaledDistanceAfterDuration(kA, c.sigma, c.V0, c.tau);
+    const double vs = AerobicSteadySpeed(kA, c.sigma);
+    const double x = BoundarySpeedFromScaled(vs, c.V0 / vs, w) / vs;
+    const double closed = BoundaryDistanceStartSensitivity(kA, vs, c.V0 / vs, x, w);
+    const Jet1 jet = BoundaryDistanceAfterDuration(kA, Jet1(c.sigma), Jet1(c.V0, 0), Jet1(c.tau));
+    EXPECT_TRUE(std::isfinite(closed));
+    EXPECT_TRUE(RelNear(closed, jet.v[0], 1e-10));
+    EXPECT_TRUE(RelNear(w / (3.0 * kA), jet.a, 1e-13));  // the T step re-rounds
+  }
+}
+
 TEST(AerobicArcs, SteadySpeedBalancesTheSupply) {
   for (double sigma : {0.3, 0.9, 1.2}) {
     const double Vs = AerobicSteadySpeed(kA, sigma);

@@ -166,6 +166,38 @@ TEST(AerobicOptimal, AStoreThatRunsOutBelowTheSteadySpeedIsFullThrustThenBoundar
   EXPECT_NEAR(SolveAerobic(p, AerobicMinimumTime(p, 100.0)).distance, 100.0, 1e-9);
 }
 
+// The slope of D over the first arc in closed form, whose roots the optimum
+// is found at, against the Jet of CruiseBoundaryDistance: opening with full
+// thrust and with a glide from a fast start, closing with the boundary arc
+// and (sigma = 0) with the glide, at first arcs of the family (the cruise
+// and the closing arc both of positive length).
+TEST(AerobicOptimal, TheFamilysSlopeIsTheJetsSlope) {
+  using J = ceres::Jet<double, 1>;
+  int checked = 0;
+  for (double sigma : {0.0, 0.5, 1.5}) {
+    for (double V0 : {0.0, 1.0, 2.3}) {
+      for (double tf : {60.0, 235.0, 900.0}) {
+        for (double s : {-2.0, -0.5, 0.5, 3.0, 10.0}) {
+          if (s < 0.0 && V0 == 0.0) continue;
+          const AerobicParameters p{0.32, 6.0, 300.0, sigma};
+          const ArcEnd<double> first = s >= 0.0 ? FullThrust(p.a, p.b, V0, s) : Glide(p.a, V0, -s);
+          const double E1 = s >= 0.0 ? p.E0 + sigma * s - p.b * first.D : p.E0 - sigma * s;
+          const double tau = E1 / (CruisePower(p.a, first.V) - sigma);
+          if (!(tau > 0.0) || !(tf - std::abs(s) - tau > 0.0)) continue;  // not in the family
+          SCOPED_TRACE(::testing::Message()
+                       << "sigma " << sigma << ", V0 " << V0 << ", tf " << tf << ", s " << s);
+          const J D =
+              CruiseBoundaryDistance<J>(p.a, J(p.b), J(p.E0), J(p.sigma), J(tf), J(s, 0), J(V0));
+          EXPECT_NEAR(CruiseBoundaryDistanceSlope(p, tf, s, V0), D.v[0],
+                      1e-11 * std::max(1.0, std::abs(D.v[0])));
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_GE(checked, 40);
+}
+
 // The envelope theorem: at the optimal t1 held fixed, the Jet derivatives of
 // CruiseBoundaryDistance are those of D*; dD*/dE0 is beta = 1/(3*a*Vc^2).
 TEST(AerobicOptimal, DerivativesAtFixedT1AreThoseOfTheOptimum) {

@@ -49,11 +49,14 @@ class AerobicRecordResidual final : public ceres::SizedCostFunction<1, 3, 1, 1> 
   // global scan; the fit confirms its end point by GlobalResidual().
   void set_continuation(bool on) { continuation_ = on; }
 
-  // The residual at (x, a, gain) from the global solve of the race.
+  // The residual at (x, a, gain) from the global solve of the race; that
+  // solve becomes the continuation's state, so that a fit resumed at x
+  // follows the race's global optimum from there.
   double GlobalResidual(const std::array<double, 3>& x, double a, double gain) const {
     const RaceGeometry g = Geometry(gain);
     const AerobicParameters p{a, x[0], x[1], x[2]};
     const AerobicSolution s = SolveRace(p, g, distance_, time_);
+    last_ = s;
     return (RaceDistance<double>(g, distance_, s, a, x[0], x[1], x[2], time_) - distance_) /
            distance_;
   }
@@ -156,25 +159,38 @@ struct Freed {
   bool turns_model = false;
 };
 
-// With continuation first (a third of the time); if the global solves at
+// With continuation first (a third of the time). If the global solves at
 // the end point give another cost, the continuation followed some race's
 // lower local optimum on the way (its distance over the first arc can have
-// two maxima), and the fit is redone with global solves throughout.
+// two maxima): the fit resumes from that point with every race on its
+// global optimum, and after kResumes such resumes it is redone with global
+// solves throughout.
+constexpr int kResumes = 3;
+
 Attempt Solve(const std::vector<Record>& records, const std::vector<RaceGeometry>& geometries,
               const Attempt& start, const Freed& freed) {
   Attempt out;
-  for (bool continuation : {true, false}) {
-    out.x = start.x;
-    out.a = start.a;
-    out.gain = start.gain;
-    ceres::Problem problem;
-    std::vector<const AerobicRecordResidual*> residuals;  // owned by `problem`
-    for (std::size_t i = 0; i < records.size(); ++i) {
-      auto* residual = new AerobicRecordResidual(geometries[i], records[i].distance_m,
-                                                 records[i].time_s, freed.turns_model);
+  out.x = start.x;
+  out.a = start.a;
+  out.gain = start.gain;
+  std::vector<std::unique_ptr<AerobicRecordResidual>> residuals;
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    residuals.push_back(std::make_unique<AerobicRecordResidual>(
+        geometries[i], records[i].distance_m, records[i].time_s, freed.turns_model));
+  }
+  for (int pass = 0; pass <= kResumes + 1; ++pass) {
+    const bool continuation = pass <= kResumes;
+    if (!continuation) {
+      out.x = start.x;
+      out.a = start.a;
+      out.gain = start.gain;
+    }
+    ceres::Problem::Options problem_options;
+    problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(problem_options);
+    for (auto& residual : residuals) {
       residual->set_continuation(continuation);
-      residuals.push_back(residual);
-      problem.AddResidualBlock(residual, nullptr, out.x.data(), &out.a, &out.gain);
+      problem.AddResidualBlock(residual.get(), nullptr, out.x.data(), &out.a, &out.gain);
     }
     problem.SetParameterLowerBound(out.x.data(), 0, kForceRange.lo);
     problem.SetParameterUpperBound(out.x.data(), 0, kForceRange.hi);
@@ -210,11 +226,12 @@ Attempt Solve(const std::vector<Record>& records, const std::vector<RaceGeometry
     // trial point, not of x.)
     double global_cost = prior_cost;
     try {
-      for (const AerobicRecordResidual* r : residuals) {
+      for (const auto& r : residuals) {
         const double g = r->GlobalResidual(out.x, out.a, out.gain);
         global_cost += 0.5 * g * g;
       }
     } catch (const std::exception&) {
+      pass = kResumes;  // redo with global solves throughout
       continue;
     }
     if (std::abs(global_cost - out.summary.final_cost) <=

@@ -50,12 +50,6 @@ double Distance(const AerobicParameters& p, double tf, double s, double V0) {
   return CruiseBoundaryDistance<double>(p.a, p.b, p.E0, p.sigma, tf, s, V0);
 }
 
-// dD/ds of {1,uc,B}, by a Jet in s.
-double DistanceSlope(const AerobicParameters& p, double tf, double s, double V0) {
-  using J = ceres::Jet<double, 1>;
-  return CruiseBoundaryDistance<J>(p.a, J(p.b), J(p.E0), J(p.sigma), J(tf), J(s, 0), J(V0)).v[0];
-}
-
 // The closing arc from V0 for the duration g: the boundary arc, or the glide
 // when sigma = 0. Distance and end speed.
 std::pair<double, double> ClosingArc(const AerobicParameters& p, double V0, double g) {
@@ -82,12 +76,13 @@ void BestOnInterval(const AerobicParameters& p, double tf, double V0, double lo,
   consider(lo);
   consider(hi);
   double s_prev = lo;
-  double slope_prev = DistanceSlope(p, tf, lo, V0);
+  double slope_prev = CruiseBoundaryDistanceSlope(p, tf, lo, V0);
   for (int i = 1; i <= kScan; ++i) {
     const double s = i == kScan ? hi : lo + (hi - lo) * i / kScan;
-    const double slope = DistanceSlope(p, tf, s, V0);
+    const double slope = CruiseBoundaryDistanceSlope(p, tf, s, V0);
     if (slope_prev > 0.0 && slope <= 0.0) {
-      consider(Root([&](double x) { return DistanceSlope(p, tf, x, V0); }, s_prev, s));
+      consider(
+          Root([&](double x) { return CruiseBoundaryDistanceSlope(p, tf, x, V0); }, s_prev, s));
     }
     s_prev = s;
     slope_prev = slope;
@@ -95,6 +90,50 @@ void BestOnInterval(const AerobicParameters& p, double tf, double V0, double lo,
 }
 
 }  // namespace
+
+double CruiseBoundaryDistanceSlope(const AerobicParameters& p, double tf, double s, double V0) {
+  const double a = p.a, b = p.b, sigma = p.sigma;
+  // The first arc: its end speed Vc and store E1, and their rates in s.
+  double Vc = 0.0, E1 = 0.0, Vc_s = 0.0, D1_s = 0.0, E1_s = 0.0, duration_s = 0.0;
+  if (s >= 0.0) {
+    const ArcEnd<double> full = FullThrust(a, b, V0, s);
+    Vc = full.V;
+    E1 = p.E0 + sigma * s - b * full.D;
+    Vc_s = b - a * Vc * Vc;  // eq. 2 at u = 1
+    D1_s = Vc;
+    E1_s = sigma - b * Vc;
+    duration_s = 1.0;
+  } else {
+    const ArcEnd<double> glide = Glide(a, V0, -s);
+    Vc = glide.V;
+    E1 = p.E0 - sigma * s;
+    Vc_s = a * Vc * Vc;  // the glide's deceleration, run backwards
+    D1_s = -Vc;
+    E1_s = -sigma;
+    duration_s = -1.0;
+  }
+  // The cruise until E = 0, and what is left of tf for the closing arc.
+  const double P = CruisePower(a, Vc) - sigma;
+  const double tau = E1 / P;
+  const double tau_s = (E1_s - tau * 3.0 * a * Vc * Vc * Vc_s) / P;
+  const double g = tf - std::abs(s) - tau;
+  const double g_s = -duration_s - tau_s;
+  // The closing arc's distance in its start speed and its duration.
+  double V_end = 0.0, closing_V = 0.0;
+  if (sigma > 0.0) {
+    const double Vs = AerobicSteadySpeed(a, sigma);
+    const double x0 = Vc / Vs;
+    const double w = BoundaryScaledDistanceAfterDuration(a, sigma, Vc, g);
+    const double x = BoundarySpeedFromScaled(Vs, x0, w) / Vs;
+    V_end = Vs * x;
+    closing_V = BoundaryDistanceStartSensitivity(a, Vs, x0, x, w);
+  } else {  // the glide: D = log1p(a*Vc*g)/a
+    const double q = 1.0 + a * Vc * g;
+    V_end = Vc / q;
+    closing_V = g / q;
+  }
+  return D1_s + Vc_s * tau + Vc * tau_s + closing_V * Vc_s + V_end * g_s;
+}
 
 double AerobicCriticalTime(const AerobicParameters& p, double V0) {
   const double Ve = TerminalSpeed(p.a, p.b);
@@ -131,9 +170,11 @@ struct Family {
   double s_min = 0.0;
 };
 
-Family FamilyAt(const AerobicParameters& p, double tf, double V0) {
+// Tc: AerobicCriticalTime(p, V0), which does not depend on tf (a caller
+// that moves tf alone computes it once).
+Family FamilyAt(const AerobicParameters& p, double tf, double V0, double Tc) {
   Family f;
-  f.Tc = AerobicCriticalTime(p, V0);
+  f.Tc = Tc;
   if (tf <= f.Tc) return f;
   // The cruise must be faster than Vs to drain the store. t1 + tau falls
   // along s, from +infinity at s(Vs) to Tc at s = Tc.
@@ -203,16 +244,16 @@ AerobicSolution Assemble(const AerobicParameters& p, double tf, double V0, doubl
 double LocalBest(const AerobicParameters& p, double tf, double V0, double lo, double hi,
                  double from) {
   double s = std::clamp(from, lo, hi);
-  double slope = DistanceSlope(p, tf, s, V0);
+  double slope = CruiseBoundaryDistanceSlope(p, tf, s, V0);
   if (slope == 0.0) return s;
   const double direction = slope > 0.0 ? 1.0 : -1.0;
   double step = 1e-3 * (hi - lo);
   for (;;) {
     const double next = std::clamp(s + direction * step, lo, hi);
     if (next == s) return s;  // at the end it climbs towards
-    const double next_slope = DistanceSlope(p, tf, next, V0);
+    const double next_slope = CruiseBoundaryDistanceSlope(p, tf, next, V0);
     if (direction * next_slope <= 0.0) {
-      const auto f = [&](double x) { return DistanceSlope(p, tf, x, V0); };
+      const auto f = [&](double x) { return CruiseBoundaryDistanceSlope(p, tf, x, V0); };
       return direction > 0.0 ? Root(f, s, next) : Root(f, next, s);
     }
     s = next;
@@ -220,11 +261,9 @@ double LocalBest(const AerobicParameters& p, double tf, double V0, double lo, do
   }
 }
 
-}  // namespace
-
-AerobicSolution SolveAerobic(const AerobicParameters& p, double tf, double V0) {
-  RequireValid(p, tf, V0);
-  const Family f = FamilyAt(p, tf, V0);
+// SolveAerobic and RefineAerobic with the critical time Tc given.
+AerobicSolution SolveAt(const AerobicParameters& p, double tf, double V0, double Tc) {
+  const Family f = FamilyAt(p, tf, V0, Tc);
   double best_s = f.Tc;
   if (f.exists) {
     // D(s) on [s_min, Tc]; the glide and the full-thrust families
@@ -240,10 +279,9 @@ AerobicSolution SolveAerobic(const AerobicParameters& p, double tf, double V0) {
   return Assemble(p, tf, V0, f.Tc, best_s);
 }
 
-AerobicSolution RefineAerobic(const AerobicParameters& p, double tf, double V0,
-                              const AerobicSolution& near) {
-  RequireValid(p, tf, V0);
-  const Family f = FamilyAt(p, tf, V0);
+AerobicSolution RefineAt(const AerobicParameters& p, double tf, double V0, double Tc,
+                         const AerobicSolution& near) {
+  const Family f = FamilyAt(p, tf, V0, Tc);
   double best_s = f.Tc;
   if (f.exists) {
     // On the side of the kink at s = 0 that `near` lies on.
@@ -254,6 +292,19 @@ AerobicSolution RefineAerobic(const AerobicParameters& p, double tf, double V0,
     best_s = LocalBest(p, tf, V0, lo, hi, from);
   }
   return Assemble(p, tf, V0, f.Tc, best_s);
+}
+
+}  // namespace
+
+AerobicSolution SolveAerobic(const AerobicParameters& p, double tf, double V0) {
+  RequireValid(p, tf, V0);
+  return SolveAt(p, tf, V0, AerobicCriticalTime(p, V0));
+}
+
+AerobicSolution RefineAerobic(const AerobicParameters& p, double tf, double V0,
+                              const AerobicSolution& near) {
+  RequireValid(p, tf, V0);
+  return RefineAt(p, tf, V0, AerobicCriticalTime(p, V0), near);
 }
 
 double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0) {
@@ -267,7 +318,8 @@ double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0
   // the glide, u = 0 and sigma = 0; on {1} the store's costate is 0). Each
   // step is kept inside the bracket [lo, hi] of the root, or bisects it.
   const double full_thrust = FullThrustDurationToDistance(p.a, p.b, V0, distance);
-  const AerobicSolution first = SolveAerobic(p, full_thrust, V0);
+  const AerobicSolution first = SolveAerobic(p, full_thrust, V0);  // checks p and V0
+  const double Tc = AerobicCriticalTime(p, V0);
   if (!(first.distance < distance)) return full_thrust;
   // The steps move tf a little at a time, so each refines the optimum of
   // the step before (continuation); the root is then confirmed by a global
@@ -304,11 +356,11 @@ double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0
       }
       if (!std::isfinite(next)) throw std::invalid_argument("aerobic minimum time: unreachable");
       tf = next;
-      s = continuation ? RefineAerobic(p, tf, V0, s) : SolveAerobic(p, tf, V0);
+      s = continuation ? RefineAt(p, tf, V0, Tc, s) : SolveAt(p, tf, V0, Tc);
     }
     if (!converged) root = 0.5 * (lo + hi);  // out of iterations: the bracket's middle
     if (!continuation) return root;
-    const AerobicSolution global = SolveAerobic(p, tf, V0);
+    const AerobicSolution global = SolveAt(p, tf, V0, Tc);
     if (global.distance <= s.distance * (1.0 + kSameOptimum)) return root;
   }
   return kInfinity;  // not reached: the global pass returns

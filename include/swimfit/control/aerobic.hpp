@@ -106,6 +106,13 @@ T CruiseBoundaryDistance(const A& a, const T& b, const T& E0, const T& sigma, co
   return D1 + Vc * tau + closing;
 }
 
+// dD/ds of CruiseBoundaryDistance, in closed form (the chain rule through
+// the first arc, the cruise's length and the closing arc's start speed and
+// duration; BoundaryDistanceStartSensitivity for the last): the slope whose
+// root is the optimal first arc, in two thirds of a Jet's time (measured).
+double CruiseBoundaryDistanceSlope(const AerobicParameters& p, double tf, double s,
+                                   double V0 = 0.0);
+
 // D*(tf) and its structure, from the speed V0 at t = 0 (0: from rest, the
 // paper's race). Throws std::invalid_argument unless a > 0, b > 0, E0 >= 0,
 // sigma >= 0, tf > 0, 0 <= V0 < Ve, all finite.

@@ -326,28 +326,61 @@ T BoundaryDurationToDistance(const U& a, const T& sigma, const T& V0, const T& d
 
 // Distance swum on the boundary arc from V0 in the duration tau >= 0. The
 // duration has no closed-form inverse: Newton on it in w (dt/dw =
-// 1/(3*a*V), and t(w) is concave while accelerating, convex while easing
-// down, so Newton from w = 0 converges, monotonically after the first step)
-// in double; then one Newton step in T, exact at the converged point, to
-// carry the derivatives (implicit function theorem).
-template <typename T, typename U>
-T BoundaryDistanceAfterDuration(const U& a, const T& sigma, const T& V0, const T& tau) {
-  const double ad = ScalarValue(a);
-  const double sd = ScalarValue(sigma), v0 = ScalarValue(V0), td = ScalarValue(tau);
-  const double Vs = AerobicSteadySpeed(ad, sd);
-  const double x0 = v0 / Vs;
-  double w = 0.0;
+// 1/(3*a*V)) in double, for the scaled distance w = 3*a*D; then
+// (BoundaryDistanceAfterDuration) one Newton step in T, exact at the
+// converged point, to carry the derivatives (implicit function theorem).
+//  * The start is the nearer of two bounds on the same side of the root.
+//    One is the distance at the arc's first speed, w = 3*a*V0*tau. The other
+//    is the duration's limit for x -> 1: 3*a*Vs*tau = w + C(x0), with C(x0)
+//    = (3/2) ln(3/(x0^2 + x0 + 1)) - sqrt(3) atan(sqrt(3)(1 - x0)/(3(1 + x0))).
+//    Its error falls as exp(-w), so a long arc starts at the root to
+//    rounding.
+//  * Both bounds lie below the root while the arc accelerates (x0 < 1),
+//    where t(w) is concave, and above it while the arc eases down, where
+//    t(w) is convex: Newton from there moves monotonically to the root.
+inline double BoundaryScaledDistanceAfterDuration(double a, double sigma, double V0, double tau) {
+  const double Vs = AerobicSteadySpeed(a, sigma);
+  const double x0 = V0 / Vs;
+  const double root3 = std::sqrt(3.0);
+  const double limit = 1.5 * std::log(3.0 / (x0 * x0 + x0 + 1.0)) -
+                       root3 * std::atan(root3 * (1.0 - x0) / (3.0 * (1.0 + x0)));
+  const double w_first = 3.0 * a * V0 * tau;
+  const double w_limit = 3.0 * a * Vs * tau - limit;
+  double w = std::max(0.0, x0 < 1.0 ? std::max(w_first, w_limit) : std::min(w_first, w_limit));
   for (int i = 0; i < 100; ++i) {
     const double V = BoundarySpeedFromScaled(Vs, x0, w);
-    const double t = BoundaryDurationFromScaled(ad, Vs, x0, V / Vs, w);
-    const double step = (t - td) * 3.0 * ad * V;
+    const double t = BoundaryDurationFromScaled(a, Vs, x0, V / Vs, w);
+    const double step = (t - tau) * 3.0 * a * V;
     w = std::max(0.0, w - step);
     if (!(std::abs(step) > 1e-15 * std::max(1.0, w))) break;
   }
+  return w;
+}
+
+template <typename T, typename U>
+T BoundaryDistanceAfterDuration(const U& a, const T& sigma, const T& V0, const T& tau) {
+  const double w = BoundaryScaledDistanceAfterDuration(ScalarValue(a), ScalarValue(sigma),
+                                                       ScalarValue(V0), ScalarValue(tau));
+  // The step in T: the steady speed and the speed at w once each.
+  const T Vs = AerobicSteadySpeed(a, sigma);
+  const T x0 = V0 / Vs;
   const T wt = T(w);
-  const T V = BoundarySpeedAtScaledDistance(a, sigma, V0, wt);
-  const T wn = wt - (BoundaryDurationAtScaledDistance(a, sigma, V0, wt) - tau) * 3.0 * a * V;
+  const T V = BoundarySpeedFromScaled(Vs, x0, wt);
+  const T t = BoundaryDurationFromScaled(a, Vs, x0, T(V / Vs), wt);
+  const T wn = wt - (t - tau) * 3.0 * a * V;
   return wn / (3.0 * a);
+}
+
+// d/dV0 of the distance swum on the boundary arc from V0 in a fixed
+// duration, given the arc's scaled distance w and end speed x = V/Vs. For
+// the autonomous dV/dt = f(V) = sigma/V - a*V^2 a change of V0 moves the
+// whole arc, dV(t)/dV0 = f(V(t))/f(V0), so dD/dV0 = (V - V0)/f(V0). With
+// x^3 - x0^3 = -(1 - x0^3) expm1(-w) the factor 1 - x0^3 of f(V0) cancels:
+//   dD/dV0 = -expm1(-w) x0 / (a Vs (x^2 + x x0 + x0^2)),
+// finite and exact to rounding as V0 -> Vs, where both f(V0) and V - V0
+// vanish.
+inline double BoundaryDistanceStartSensitivity(double a, double Vs, double x0, double x, double w) {
+  return -std::expm1(-w) * x0 / (a * Vs * (x * x + x * x0 + x0 * x0));
 }
 
 // The boundary arc for a duration tau from V0: the energy spent on
