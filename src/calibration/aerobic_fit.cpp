@@ -19,6 +19,7 @@
 #include "swimfit/calibration/residuals.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/limits.hpp"
+#include "swimfit/core/parallel.hpp"
 
 namespace swimfit {
 namespace {
@@ -360,25 +361,33 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
   Freed held;
   held.sigma = out.sigma_fitted;
   held.turns_model = turns_model;
+  // The starts are independent fits, run as tasks of the caller's threads
+  // (all cores from the command line, one inside a fit that is itself one
+  // of many run in parallel); the best is taken in the starts' order, so the
+  // fit is the same however they ran.
+  constexpr double kEnergyScales[] = {1.0, 0.5, 2.0};
+  constexpr double kForceScales[] = {1.0, 1.05};
+  std::vector<Attempt> attempts(std::size(kEnergyScales) * std::size(kForceScales));
+  ParallelForWithin(attempts.size(), [&](std::size_t k) {
+    Attempt start;
+    start.x = {b0 * kForceScales[k % 2], E0_start * kEnergyScales[k / 2], sigma_start};
+    start.a = options.a;
+    start.gain = gain_start;
+    attempts[k] = Solve(records, geometries, start, held);
+  });
   Attempt best;
   bool have = false;
-  for (double scale : {1.0, 0.5, 2.0}) {
-    for (double b_scale : {1.0, 1.05}) {
-      Attempt start;
-      start.x = {b0 * b_scale, E0_start * scale, sigma_start};
-      start.a = options.a;
-      start.gain = gain_start;
-      Attempt attempt = Solve(records, geometries, start, held);
-      if (!attempt.summary.IsSolutionUsable()) continue;
-      if (!have || attempt.summary.final_cost < best.summary.final_cost) {
-        best = std::move(attempt);
-        have = true;
-      }
+  for (Attempt& attempt : attempts) {
+    if (!attempt.summary.IsSolutionUsable()) continue;
+    if (!have || attempt.summary.final_cost < best.summary.final_cost) {
+      best = std::move(attempt);
+      have = true;
     }
   }
   if (!have) {
     throw Error(ErrorKind::kSolver, set.path, 0,
-                "the aerobic fit failed from every start: " + best.summary.message);
+                "the aerobic fit failed from every start (the first: " +
+                    attempts.front().summary.message + ")");
   }
   const int n = static_cast<int>(records.size());
   Freed freed = held;

@@ -239,23 +239,43 @@ AerobicSolution Assemble(const AerobicParameters& p, double tf, double V0, doubl
   return s;
 }
 
-// The local maximum of D(s) on [lo, hi] uphill from `from`: steps that grow
-// fourfold until the slope changes sign (then its root) or an end is reached.
+// The local maximum of D(s) on [lo, hi] uphill from `from`. A fit or a root
+// search moves the optimum a little from call to call, so the first probe
+// is where the secant of the slope near `from` puts its root (overshot by a
+// tenth, to bracket it); from there, steps that grow fourfold until the
+// slope changes sign (then its root) or an end is reached.
 double LocalBest(const AerobicParameters& p, double tf, double V0, double lo, double hi,
                  double from) {
+  const auto slope_at = [&](double x) { return CruiseBoundaryDistanceSlope(p, tf, x, V0); };
+  const auto root = [&](double x, double y) {
+    return x < y ? Root(slope_at, x, y) : Root(slope_at, y, x);
+  };
   double s = std::clamp(from, lo, hi);
-  double slope = CruiseBoundaryDistanceSlope(p, tf, s, V0);
+  double slope = slope_at(s);
   if (slope == 0.0) return s;
   const double direction = slope > 0.0 ? 1.0 : -1.0;
   double step = 1e-3 * (hi - lo);
+  // The secant probe.
+  const double h = std::clamp(s + direction * 1e-7 * (hi - lo), lo, hi);
+  if (h != s) {
+    const double slope_h = slope_at(h);
+    if (direction * slope_h <= 0.0) return root(s, h);
+    const double estimate = h - slope_h * (h - s) / (slope_h - slope);
+    if (std::isfinite(estimate) && direction * (estimate - h) > 0.0) {
+      const double probe = std::clamp(h + 1.1 * (estimate - h), lo, hi);
+      const double slope_probe = slope_at(probe);
+      if (direction * slope_probe <= 0.0) return root(h, probe);
+      s = probe;
+      step = std::max(step, 0.1 * std::abs(estimate - h));
+    } else {
+      s = h;
+    }
+  }
   for (;;) {
     const double next = std::clamp(s + direction * step, lo, hi);
     if (next == s) return s;  // at the end it climbs towards
-    const double next_slope = CruiseBoundaryDistanceSlope(p, tf, next, V0);
-    if (direction * next_slope <= 0.0) {
-      const auto f = [&](double x) { return CruiseBoundaryDistanceSlope(p, tf, x, V0); };
-      return direction > 0.0 ? Root(f, s, next) : Root(f, next, s);
-    }
+    const double next_slope = slope_at(next);
+    if (direction * next_slope <= 0.0) return root(s, next);
     s = next;
     step *= 4.0;
   }

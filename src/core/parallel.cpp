@@ -17,11 +17,9 @@ int ResolveThreads(int threads) {
 void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& body) {
   const int t =
       static_cast<int>(std::min<std::size_t>(n, static_cast<std::size_t>(ResolveThreads(threads))));
-  if (t <= 1) {
-    for (std::size_t i = 0; i < n; ++i) body(i);
-    return;
-  }
-  tbb::task_arena arena(t);
+  // One thread too runs in an arena of its own, so that a ParallelForWithin
+  // inside it stays on that thread.
+  tbb::task_arena arena(std::max(t, 1));
   arena.execute([&] {
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, n, 1),
@@ -30,6 +28,15 @@ void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_
         },
         tbb::simple_partitioner());
   });
+}
+
+void ParallelForWithin(std::size_t n, const std::function<void(std::size_t)>& body) {
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, n, 1),
+      [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t i = range.begin(); i != range.end(); ++i) body(i);
+      },
+      tbb::simple_partitioner());
 }
 
 }  // namespace swimfit

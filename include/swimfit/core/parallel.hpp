@@ -15,6 +15,13 @@ int ResolveThreads(int threads);
 // exception a body throws cancels the rest and is rethrown here.
 void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& body);
 
+// Calls body(i) for every i in [0, n) as tasks of the calling thread's
+// threads: inside a ParallelFor on its threads (one, when it runs on one),
+// elsewhere on all cores. For a few independent pieces of work inside a
+// computation that may itself be one of many run in parallel. Exceptions
+// as ParallelFor.
+void ParallelForWithin(std::size_t n, const std::function<void(std::size_t)>& body);
+
 }  // namespace swimfit
 
 #endif  // SWIMFIT_CORE_PARALLEL_HPP_
