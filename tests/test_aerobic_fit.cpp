@@ -539,6 +539,22 @@ TEST(AerobicFitCli, JsonIsTheLibrarysFit) {
   EXPECT_TRUE(doc["standard_errors"].contains("sigma"));
 }
 
+// The JSON's correlations: one per pair of fitted parameters, named in the
+// order b, E0, sigma, a, the turn gain, each the library's and a correlation.
+void ExpectCorrelationsAreTheFits(const nlohmann::json& doc, const AerobicFitResult& fit,
+                                  const std::vector<std::string>& pairs) {
+  ASSERT_TRUE(doc["correlations"].is_object()) << doc["correlations"].dump();
+  EXPECT_EQ(doc["correlations"].size(), pairs.size()) << doc["correlations"].dump();
+  ASSERT_EQ(fit.pair_correlations.size(), pairs.size());
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    EXPECT_EQ(fit.pair_correlations[k].first, pairs[k]);
+    ASSERT_TRUE(doc["correlations"].contains(pairs[k])) << pairs[k];
+    const double r = doc["correlations"][pairs[k]].get<double>();
+    EXPECT_DOUBLE_EQ(r, fit.pair_correlations[k].second) << pairs[k];
+    EXPECT_LE(std::abs(r), 1.0 + 1e-12) << pairs[k];
+  }
+}
+
 TEST(AerobicFitCli, TheDragFittedWithAPriorIsInTheReportAndTheJson) {
   const RunResult r = RunCli({"fit", "--records", kWomen, "--model", "aerobic-turns",
                               "--drag-prior-sd", "0.05", "--json"});
@@ -553,6 +569,7 @@ TEST(AerobicFitCli, TheDragFittedWithAPriorIsInTheReportAndTheJson) {
   EXPECT_DOUBLE_EQ(doc["model"]["a_prior"]["sd"].get<double>(), 0.05);
   EXPECT_DOUBLE_EQ(doc["model"]["a_prior"]["record_scale"].get<double>(), fit.record_sd);
   EXPECT_DOUBLE_EQ(doc["standard_errors"]["a"].get<double>(), *fit.drag_standard_error);
+  ExpectCorrelationsAreTheFits(doc, fit, {"b_E0", "b_sigma", "b_a", "E0_sigma", "E0_a", "sigma_a"});
   const RunResult text =
       RunCli({"fit", "--records", kWomen, "--model", "aerobic-turns", "--drag-prior-sd", "0.05"});
   ASSERT_EQ(text.exit_code, kExitOk) << Describe(text);
@@ -582,6 +599,8 @@ TEST(AerobicFitCli, TheTurnGainFittedToBothPools) {
   EXPECT_DOUBLE_EQ(doc["standard_errors"]["turn_gain_m"].get<double>(),
                    *fit.turn_gain_standard_error);
   EXPECT_EQ(doc["records"][2]["pool_length_m"], 25.0);
+  ExpectCorrelationsAreTheFits(
+      doc, fit, {"b_E0", "b_sigma", "b_turn_gain", "E0_sigma", "E0_turn_gain", "sigma_turn_gain"});
   const RunResult text =
       RunCli({"fit", "--records", path, "--model", "aerobic-turns", "--fit-turn-gain"});
   ASSERT_EQ(text.exit_code, kExitOk) << Describe(text);

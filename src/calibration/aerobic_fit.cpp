@@ -179,6 +179,9 @@ Attempt Solve(const std::vector<Record>& records, const std::vector<RaceGeometry
     residuals.push_back(std::make_unique<AerobicRecordResidual>(
         geometries[i], records[i].distance_m, records[i].time_s, freed.turns_model));
   }
+  // The problems of the passes borrow the cost functions, which live here.
+  std::unique_ptr<DragPriorResidual> prior;
+  if (freed.drag) prior = std::make_unique<DragPriorResidual>(*freed.drag);
   for (int pass = 0; pass <= kResumes + 1; ++pass) {
     const bool continuation = pass <= kResumes;
     if (!continuation) {
@@ -201,7 +204,7 @@ Attempt Solve(const std::vector<Record>& records, const std::vector<RaceGeometry
     problem.SetParameterUpperBound(out.x.data(), 2, kSupplyRange.hi);
     if (!freed.sigma) problem.SetManifold(out.x.data(), new ceres::SubsetManifold(3, {2}));
     if (freed.drag) {
-      problem.AddResidualBlock(new DragPriorResidual(*freed.drag), nullptr, &out.a);
+      problem.AddResidualBlock(prior.get(), nullptr, &out.a);
       problem.SetParameterLowerBound(&out.a, 0, kDragRange.lo);
       problem.SetParameterUpperBound(&out.a, 0, kDragRange.hi);
     } else {
@@ -509,9 +512,14 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
     };
     out.correlations = std::array<double, 3>{held_corr(0, 1), held_corr(0, 2), held_corr(1, 2)};
     const char* names[] = {"b", "E0", "sigma", "the drag a", "the turn gain"};
+    const char* keys[] = {"b", "E0", "sigma", "a", "turn_gain"};
     for (int i = 0; i < p; ++i) {
       for (int j = i + 1; j < p; ++j) {
         const double r = corr(i, j);
+        out.pair_correlations.emplace_back(
+            fmt::format("{}_{}", keys[fitted[static_cast<std::size_t>(i)]],
+                        keys[fitted[static_cast<std::size_t>(j)]]),
+            r);
         if (std::abs(r) > 0.995) {
           out.warnings.push_back(
               {"parameters-correlated", "",

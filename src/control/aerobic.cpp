@@ -327,20 +327,47 @@ AerobicSolution RefineAerobic(const AerobicParameters& p, double tf, double V0,
   return RefineAt(p, tf, V0, AerobicCriticalTime(p, V0), near);
 }
 
+namespace {
+
+// The mean speed v of the steady energy balance a*v^3 = sigma + e*v, e =
+// (E0 + V0^2/2)/d (Keller's long-race limit): no race of d from V0 is faster
+// on average. The work of the thrust pays the drag, integral a*V^3 dt >=
+// a*v^3*T (the mean of V^3 is at least the cube of the mean speed), and the
+// kinetic energy gained, V(T)^2/2 - V0^2/2, out of E0 + sigma*T. Newton from
+// the upper bound (sigma/a)^(1/3) + (e/a)^(1/2), on a cubic that is convex and
+// rising there: monotone to the root. 0 when there is no energy at all.
+double BalanceSpeed(const AerobicParameters& p, double distance, double V0) {
+  const double e = (p.E0 + 0.5 * V0 * V0) / distance;
+  double v = std::cbrt(p.sigma / p.a) + std::sqrt(e / p.a);
+  if (!(v > 0.0)) return 0.0;
+  for (int i = 0; i < 100; ++i) {
+    const double step = (p.a * v * v * v - p.sigma - e * v) / (3.0 * p.a * v * v - e);
+    v -= step;
+    if (!(std::abs(step) > 1e-15 * v)) break;
+  }
+  return v;
+}
+
+}  // namespace
+
 double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0) {
   if (!(distance > 0.0) || !std::isfinite(distance)) {
     throw std::invalid_argument("aerobic minimum time: the distance must be positive");
   }
-  // Full thrust is the fastest any control can go: its time is a lower
-  // bound. From there Newton on D*(tf) = distance, with the exact slope
+  // Two lower bounds on the time: full thrust, the fastest any control can
+  // go, and the steady energy balance (BalanceSpeed). From the larger, Newton
+  // on D*(tf) = distance, with the exact slope
   // dD*/dtf = V(tf): the Hamiltonian at the free end, where the store term
   // sigma - b*u*V vanishes on every closing arc (on B, u = sigma/(b*V); on
   // the glide, u = 0 and sigma = 0; on {1} the store's costate is 0). Each
   // step is kept inside the bracket [lo, hi] of the root, or bisects it.
-  const double full_thrust = FullThrustDurationToDistance(p.a, p.b, V0, distance);
-  const AerobicSolution first = SolveAerobic(p, full_thrust, V0);  // checks p and V0
+  RequireValid(p, 1.0, V0);
+  const double balance = BalanceSpeed(p, distance, V0);
+  const double bound = std::max(FullThrustDurationToDistance(p.a, p.b, V0, distance),
+                                balance > 0.0 ? distance / balance : 0.0);
+  const AerobicSolution first = SolveAerobic(p, bound, V0);
   const double Tc = AerobicCriticalTime(p, V0);
-  if (!(first.distance < distance)) return full_thrust;
+  if (!(first.distance < distance)) return bound;
   // The steps move tf a little at a time, so each refines the optimum of
   // the step before (continuation); the root is then confirmed by a global
   // solve, and searched again with global solves if that swims farther. The
@@ -348,9 +375,9 @@ double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0
   // (one at the end of the family, where the store runs out under full
   // thrust), and a local search from the wrong one stays there.
   for (bool continuation : {true, false}) {
-    double lo = full_thrust;
+    double lo = bound;
     double hi = kInfinity;
-    double tf = full_thrust;
+    double tf = bound;
     AerobicSolution s = first;
     bool converged = false;
     double root = 0.0;

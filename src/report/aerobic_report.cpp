@@ -206,12 +206,8 @@ std::string FormatAerobicJson(const AerobicFitResult& fit, const std::string& re
     doc["standard_errors"] = nullptr;
   }
   if (fit.correlations) {
-    const auto& c = *fit.correlations;
-    doc["correlations"] = {{"b_E0", c[0]}};
-    if (fit.sigma_fitted) {
-      doc["correlations"]["b_sigma"] = c[1];
-      doc["correlations"]["E0_sigma"] = c[2];
-    }
+    doc["correlations"] = nlohmann::json::object();
+    for (const auto& [pair, r] : fit.pair_correlations) doc["correlations"][pair] = r;
   } else {
     doc["correlations"] = nullptr;
   }

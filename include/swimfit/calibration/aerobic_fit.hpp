@@ -23,6 +23,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "swimfit/calibration/fit_warning.hpp"
@@ -127,6 +128,11 @@ struct AerobicFitResult {
   std::optional<std::array<double, 3>> standard_errors;
   // Correlations of the fitted parameters (b-E0, b-sigma, E0-sigma).
   std::optional<std::array<double, 3>> correlations;
+  // The correlation of every fitted pair, named by the JSON's keys: the two
+  // names in the order b, E0, sigma, a, turn_gain ("b_E0", "b_sigma", ...,
+  // "a_turn_gain"), the pairs by their first name, then their second; empty
+  // when there are no standard errors.
+  std::vector<std::pair<std::string, double>> pair_correlations;
   std::vector<FitWarning> warnings;
 };
 
