@@ -327,44 +327,22 @@ AerobicSolution RefineAerobic(const AerobicParameters& p, double tf, double V0,
   return RefineAt(p, tf, V0, AerobicCriticalTime(p, V0), near);
 }
 
-namespace {
-
-// The mean speed v of the steady energy balance a*v^3 = sigma + e*v, e =
-// (E0 + V0^2/2)/d (Keller's long-race limit): no race of d from V0 is faster
-// on average. The work of the thrust pays the drag, integral a*V^3 dt >=
-// a*v^3*T (the mean of V^3 is at least the cube of the mean speed), and the
-// kinetic energy gained, V(T)^2/2 - V0^2/2, out of E0 + sigma*T. Newton from
-// the upper bound (sigma/a)^(1/3) + (e/a)^(1/2), on a cubic that is convex and
-// rising there: monotone to the root. 0 when there is no energy at all.
-double BalanceSpeed(const AerobicParameters& p, double distance, double V0) {
-  const double e = (p.E0 + 0.5 * V0 * V0) / distance;
-  double v = std::cbrt(p.sigma / p.a) + std::sqrt(e / p.a);
-  if (!(v > 0.0)) return 0.0;
-  for (int i = 0; i < 100; ++i) {
-    const double step = (p.a * v * v * v - p.sigma - e * v) / (3.0 * p.a * v * v - e);
-    v -= step;
-    if (!(std::abs(step) > 1e-15 * v)) break;
-  }
-  return v;
-}
-
-}  // namespace
-
 double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0) {
   if (!(distance > 0.0) || !std::isfinite(distance)) {
     throw std::invalid_argument("aerobic minimum time: the distance must be positive");
   }
-  // Two lower bounds on the time: full thrust, the fastest any control can
-  // go, and the steady energy balance (BalanceSpeed). From the larger, Newton
-  // on D*(tf) = distance, with the exact slope
+  // Full thrust is the fastest any control can go: its time is a lower
+  // bound. From there Newton on D*(tf) = distance, with the exact slope
   // dD*/dtf = V(tf): the Hamiltonian at the free end, where the store term
   // sigma - b*u*V vanishes on every closing arc (on B, u = sigma/(b*V); on
   // the glide, u = 0 and sigma = 0; on {1} the store's costate is 0). Each
   // step is kept inside the bracket [lo, hi] of the root, or bisects it.
+  // (The steady energy balance, a*v^3 = sigma + (E0 + V0^2/2)*v/d, bounds
+  // the time from below too, and closer; but a first global solve there
+  // costs more than the Newton steps it saves: 104-117 against 88 us for
+  // the 400 m, measured.)
   RequireValid(p, 1.0, V0);
-  const double balance = BalanceSpeed(p, distance, V0);
-  const double bound = std::max(FullThrustDurationToDistance(p.a, p.b, V0, distance),
-                                balance > 0.0 ? distance / balance : 0.0);
+  const double bound = FullThrustDurationToDistance(p.a, p.b, V0, distance);
   const AerobicSolution first = SolveAerobic(p, bound, V0);
   const double Tc = AerobicCriticalTime(p, V0);
   if (!(first.distance < distance)) return bound;
