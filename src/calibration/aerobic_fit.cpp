@@ -506,11 +506,6 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
     if (drag_column >= 0) out.drag_standard_error = se_of(drag_column);
     if (gain_column >= 0) out.turn_gain_standard_error = se_of(gain_column);
     const auto corr = [&](int i, int j) { return cov(i, j) / std::sqrt(cov(i, i) * cov(j, j)); };
-    const int held_p = out.sigma_fitted ? 3 : 2;
-    const auto held_corr = [&](int i, int j) {
-      return i < held_p && j < held_p ? corr(i, j) : 0.0;
-    };
-    out.correlations = std::array<double, 3>{held_corr(0, 1), held_corr(0, 2), held_corr(1, 2)};
     const char* names[] = {"b", "E0", "sigma", "the drag a", "the turn gain"};
     const char* keys[] = {"b", "E0", "sigma", "a", "turn_gain"};
     for (int i = 0; i < p; ++i) {

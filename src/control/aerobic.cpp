@@ -339,13 +339,11 @@ double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0
   // step is kept inside the bracket [lo, hi] of the root, or bisects it.
   // (The steady energy balance, a*v^3 = sigma + (E0 + V0^2/2)*v/d, bounds
   // the time from below too, and closer; but a first global solve there
-  // costs more than the Newton steps it saves: 104-117 against 88 us for
-  // the 400 m, measured.)
-  RequireValid(p, 1.0, V0);
-  const double bound = FullThrustDurationToDistance(p.a, p.b, V0, distance);
-  const AerobicSolution first = SolveAerobic(p, bound, V0);
+  // costs more than the Newton steps it saves.)
+  const double full_thrust = FullThrustDurationToDistance(p.a, p.b, V0, distance);
+  const AerobicSolution first = SolveAerobic(p, full_thrust, V0);  // checks p and V0
   const double Tc = AerobicCriticalTime(p, V0);
-  if (!(first.distance < distance)) return bound;
+  if (!(first.distance < distance)) return full_thrust;
   // The steps move tf a little at a time, so each refines the optimum of
   // the step before (continuation); the root is then confirmed by a global
   // solve, and searched again with global solves if that swims farther. The
@@ -353,9 +351,9 @@ double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0
   // (one at the end of the family, where the store runs out under full
   // thrust), and a local search from the wrong one stays there.
   for (bool continuation : {true, false}) {
-    double lo = bound;
+    double lo = full_thrust;
     double hi = kInfinity;
-    double tf = bound;
+    double tf = full_thrust;
     AerobicSolution s = first;
     bool converged = false;
     double root = 0.0;

@@ -20,14 +20,7 @@ void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_
   // One thread too runs in an arena of its own, so that a ParallelForWithin
   // inside it stays on that thread.
   tbb::task_arena arena(std::max(t, 1));
-  arena.execute([&] {
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, n, 1),
-        [&](const tbb::blocked_range<std::size_t>& range) {
-          for (std::size_t i = range.begin(); i != range.end(); ++i) body(i);
-        },
-        tbb::simple_partitioner());
-  });
+  arena.execute([&] { ParallelForWithin(n, body); });
 }
 
 void ParallelForWithin(std::size_t n, const std::function<void(std::size_t)>& body) {

@@ -205,7 +205,7 @@ std::string FormatAerobicJson(const AerobicFitResult& fit, const std::string& re
   } else {
     doc["standard_errors"] = nullptr;
   }
-  if (fit.correlations) {
+  if (!fit.pair_correlations.empty()) {
     doc["correlations"] = nlohmann::json::object();
     for (const auto& [pair, r] : fit.pair_correlations) doc["correlations"][pair] = r;
   } else {

@@ -126,8 +126,6 @@ struct AerobicFitResult {
   // the drag fitted, J has its column and the prior's row, and sigma_r is
   // record_sd.
   std::optional<std::array<double, 3>> standard_errors;
-  // Correlations of the fitted parameters (b-E0, b-sigma, E0-sigma).
-  std::optional<std::array<double, 3>> correlations;
   // The correlation of every fitted pair, named by the JSON's keys: the two
   // names in the order b, E0, sigma, a, turn_gain ("b_E0", "b_sigma", ...,
   // "a_turn_gain"), the pairs by their first name, then their second; empty
