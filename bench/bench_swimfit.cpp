@@ -73,6 +73,33 @@ void BM_Calibration(benchmark::State& state) {
 }
 BENCHMARK(BM_Calibration)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
+// The lean calibration of {1,uc,0} (both stages, the predicted times, no
+// standard errors or plans): what batch runs and Monte Carlo do per set.
+// The certified TinySolver fit (calibration/cruise_glide_fit.hpp).
+void BM_CalibrationLean(benchmark::State& state) {
+  FitSpec spec = WangSpec();
+  const RecordSet records = ReadRecords(spec.records_path);
+  spec.grid_step.reset();
+  spec.reference_E0.reset();
+  spec.plan_times.clear();
+  spec.candidates = {CruiseGlide()};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(Calibrate(spec, records, {}, Detail::kLean).model.E0);
+  }
+}
+BENCHMARK(BM_CalibrationLean)->Unit(benchmark::kMicrosecond);
+
+// The lean {1,uc,0} evaluation of one record: D*(tf) and its derivatives.
+void BM_CruiseGlideOptimum(benchmark::State& state) {
+  const ModelParameters p{kA, kB, 176.0};
+  double tf = 48.30;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(tf);
+    benchmark::DoNotOptimize(CruiseGlideOptimum(p, tf).distance);
+  }
+}
+BENCHMARK(BM_CruiseGlideOptimum);
+
 // The paper's grid method (step 1 J/kg) against the continuous fit, {1,uc,0}.
 void BM_GridMethod(benchmark::State& state) {
   const std::vector<Record> records = ReadRecords(WangSpec().records_path).records;

@@ -320,6 +320,31 @@ TEST(ArcsInverse, DurationToSpeed) {
   EXPECT_NEAR(FullThrustDurationToSpeed(kA, kB, 0.0, 2.271), 2.51, 0.01);
 }
 
+// The distance to a speed against long double from V^2 = Ve^2 - (Ve^2 -
+// V0^2) exp(-2 a D), and against the full-thrust arc to the same speed.
+TEST(ArcsInverse, DistanceToSpeed) {
+  const long double ve2 = static_cast<long double>(kB) / kA;
+  for (double z0 : {0.0, 0.3, 0.9}) {
+    for (double z1 : {0.31, 0.5, 0.9, 0.95, 0.999, 0.999999}) {
+      if (z1 <= z0) continue;
+      const double v0 = z0 * Ve();
+      const double v1 = z1 * Ve();
+      const double d = FullThrustDistanceToSpeed(kA, kB, v0, v1);
+      const long double ref = std::log((ve2 - static_cast<long double>(v0) * v0) /
+                                       (ve2 - static_cast<long double>(v1) * v1)) /
+                              (2.0L * kA);
+      // As for the duration: 1 - z1^2 amplifies the rounding of V1.
+      const double amplification = 1.0 / ((1.0 - z1 * z1) * static_cast<double>(kA * ref));
+      EXPECT_TRUE(RelNear(d, ref, 1e-13 + 4e-16 * amplification))
+          << "z0 = " << z0 << ", z1 = " << z1;
+      const double tau = FullThrustDurationToSpeed(kA, kB, v0, v1);
+      EXPECT_TRUE(RelNear(FullThrust(kA, kB, v0, tau).D, d, 1e-12 + 4e-16 * amplification))
+          << "z0 = " << z0 << ", z1 = " << z1;
+    }
+  }
+  EXPECT_EQ(FullThrustDistanceToSpeed(kA, kB, 1.0, 1.0), 0.0);
+}
+
 // ---------------------------------------------------------------------------
 // Glide and cruise
 // ---------------------------------------------------------------------------

@@ -169,10 +169,10 @@ TEST(DragSweep, BAndE0GrowWithDrag) {
     }
     EXPECT_NEAR(points[i].fit.Ve, std::sqrt(points[i].fit.b / points[i].a), 1e-12);
   }
-  // At the paper's a the sweep is the plain fit.
+  // At the paper's a the sweep is the plain fit, lean as the sweep's own.
   const auto at032 = SweepDrag(spec, records, {0.32});
   EXPECT_NEAR(at032[0].fit.b, 1.8024826, 1e-6);
-  EXPECT_NEAR(at032[0].fit.E0, Calibrate(spec, records).model.E0, 1e-9);
+  EXPECT_EQ(at032[0].fit.E0, Calibrate(spec, records, {}, Detail::kLean).model.E0);
   EXPECT_EQ(ParseDragGrid("0.25:0.5:0.01").size(), 26u);
   EXPECT_THROW(ParseDragGrid("0.25:0.5"), std::invalid_argument);
   EXPECT_THROW(ParseDragGrid("0.5:0.25:0.01"), std::invalid_argument);

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "swimfit/calibration/cruise_glide_fit.hpp"
 #include "swimfit/calibration/energy_scan.hpp"
 #include "swimfit/calibration/record_checks.hpp"
 #include "swimfit/calibration/residuals.hpp"
@@ -269,11 +270,74 @@ std::vector<RecordResult> EvaluateRecords(const RecordSet& records, const Stages
   return out;
 }
 
+// The same for {1,uc,0} without the plans, allocation-free inside: a lean
+// calibration keeps only the distances and times.
+std::vector<RecordResult> EvaluateCruiseGlideRecords(const RecordSet& records, const Stages& stages,
+                                                     const ModelParameters& model) {
+  std::vector<RecordResult> out;
+  for (const auto& r : records.records) {
+    RecordResult rr;
+    rr.record = r;
+    rr.stage = stages.StageOf(r.distance_m);
+    rr.predicted_distance = CruiseGlideOptimum(model, r.time_s).distance;
+    rr.relative_error = (rr.predicted_distance - r.distance_m) / r.distance_m;
+    rr.predicted_time = CruiseGlideMinimumTime(model, r.distance_m, r.time_s);
+    out.push_back(std::move(rr));
+  }
+  return out;
+}
+
+// Stage 2 of {1,uc,0} by the certified fit (cruise_glide_fit.hpp) as the
+// one candidate of `out`; false when its certificate does not hold.
+bool FitCruiseGlideCertified(const std::vector<Record>& longer, ResidualKind kind, FitResult& out) {
+  const std::optional<CertifiedEnergyFit> fit =
+      FitCruiseGlideEnergy(out.model.a, out.model.b, longer, kind, out.E0_interval);
+  if (!fit) return false;
+  CandidateFit c;
+  c.structure = CruiseGlide();
+  c.E0.value = fit->E0;
+  c.E0.uncertainty_note = "not computed (a lean fit)";
+  c.cost = fit->cost;
+  c.status.termination = "CONVERGENCE";
+  c.status.message = "TinySolver; the minimum is the only one (convex on its bracket)";
+  c.status.usable = true;
+  c.status.iterations = fit->iterations;
+  c.status.final_cost = fit->cost;
+  // The certificate holds the records on the singular solution throughout.
+  c.effective.assign(longer.size(), CruiseGlide());
+  GlobalEnergySearch search;
+  search.evaluations = static_cast<std::size_t>(fit->evaluations);
+  search.bracket = fit->bracket;
+  search.gap = 0.0;
+  search.local = {fit->E0, fit->cost, false};
+  search.minima = {search.local};
+  c.search = std::move(search);
+  out.candidates.push_back(std::move(c));
+  out.best = 0;
+  return true;
+}
+
 }  // namespace
 
 Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind kind,
                        bool standard_errors) {
   Stage1Result out;
+  for (const auto& r : sprint) out.distances.push_back(r.distance_m);
+  if (!standard_errors) {
+    // Without standard errors no Problem is needed to compute them from:
+    // the allocation-free TinySolver, the same least squares.
+    const SprintFit tiny = FitSprintTiny(a, sprint, kind);
+    if (tiny.converged) {
+      out.status.termination = "CONVERGENCE";
+      out.status.message = "TinySolver";
+      out.status.usable = true;
+      out.status.iterations = tiny.iterations;
+      out.b.value = tiny.b;
+      out.Ve = TerminalSpeed(a, tiny.b);
+      out.r = RateConstant(a, tiny.b);
+      return out;
+    }
+  }
   // Start from the b whose terminal speed is 10 % above the mean speed.
   double b = 0.0;
   for (const auto& r : sprint) {
@@ -282,7 +346,6 @@ Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind
   }
   ceres::Problem problem;
   for (const auto& r : sprint) {
-    out.distances.push_back(r.distance_m);
     problem.AddResidualBlock(SprintResidual::Create(a, r.distance_m, r.time_s, kind), nullptr, &b);
   }
   problem.SetParameterLowerBound(&b, 0, 1e-9);
@@ -548,7 +611,10 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
 
   // Stage 2: E0 for every candidate; the lowest cost wins.
   const std::vector<Structure>& candidates = CandidatesOf(spec);
-  FitCandidates(candidates, stages.longer, full, options, records.path, out);
+  const bool cruise_glide_only = candidates.size() == 1 && candidates.front() == CruiseGlide();
+  if (full || !cruise_glide_only || !FitCruiseGlideCertified(stages.longer, spec.residual, out)) {
+    FitCandidates(candidates, stages.longer, full, options, records.path, out);
+  }
   if (full && spec.grid_step) {
     out.grid = FitEnergyOnGrid(candidates, out.model, stages.longer, spec.residual, out.E0_interval,
                                *spec.grid_step, options, stages.file);
@@ -558,7 +624,9 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
   out.critical_distance = CriticalDistance(out.model);
 
   const Structure& winner = out.winner().structure;
-  out.record_results = EvaluateRecords(records, stages, winner, out.model, options);
+  out.record_results = !full && winner == CruiseGlide()
+                           ? EvaluateCruiseGlideRecords(records, stages, out.model)
+                           : EvaluateRecords(records, stages, winner, out.model, options);
   // A record the model swims in more than ten times its time is a typing
   // slip (1:08.0 for a 200 m), not a result.
   for (const RecordResult& rr : out.record_results) {

@@ -269,53 +269,161 @@ double CandidateSolution::CruiseForce() const {
   return 0.0;
 }
 
-CandidateSolution SolveCruiseGlide(const ModelParameters& p, double tf) {
-  const SolverOptions options;
+namespace {
+
+// The switch of the Pontryagin solution of {1,uc,0}: t1 = Tc for {1} and
+// the degenerate {1,0}; on the singular solution also Vc, the full-thrust
+// arc's distance D1 and the cruise's duration.
+struct Switch {
+  double t1 = 0.0, Tc = 0.0;
+  bool singular = false;
+  double Vc = 0.0, D1 = 0.0, cruise = 0.0;
+};
+
+Switch CruiseGlideSwitch(const ModelParameters& p, double tf) {
   const double Tc = CriticalTime(p);
   if (tf <= Tc) {
     // Energy never binds: full thrust throughout, {1} (section 3, case 1).
-    return Finish(CruiseGlide(), {1.0}, p, tf, "pontryagin", options);
+    return {Tc, Tc};
   }
-  // phi(t1) = glide duration implied by the energy constraint minus the
-  // glide duration 1/(2*a*Vc) that Pontryagin's conditions demand. phi is
-  // strictly increasing in t1 (the cruise gets shorter faster than t1 grows,
-  // since Vc < Ve), so it has at most one root.
-  auto phi = [&](double t1) {
-    const ArcEnd<double> accel = FullThrust(p.a, p.b, 0.0, t1);
-    const double Vc = accel.V;
-    const double cruise_time = (p.E0 - accel.E) / CruisePower(p.a, Vc);
-    return tf - t1 - cruise_time - 1.0 / (2.0 * p.a * Vc);
+  // The singular solution in its cruise speed Vc (the full-thrust arc ends
+  // at V = Vc): phi(Vc) = tf - t1(Vc) - tau_c(Vc) - 1/(2*a*Vc), the time left
+  // for the closing glide minus the 1/(2*a*Vc) that Pontryagin's conditions
+  // demand, with t1 and D1 of full thrust to Vc in closed form and the
+  // cruise tau_c = (E0 - b*D1)/(a*Vc^3) spending the rest (eq. 27). With
+  // t1' = 1/(b - a*Vc^2) and D1' = Vc*t1',
+  //     phi'(Vc) = 3/(2*a*Vc^2) + 3*tau_c/Vc > 0,
+  // so phi has at most one root below V(Tc), where tau_c = 0.
+  auto phi_and_slope = [&](double Vc) {
+    const double t1 = FullThrustDurationToSpeed(p.a, p.b, 0.0, Vc);
+    const double D1 = FullThrustDistanceToSpeed(p.a, p.b, 0.0, Vc);
+    const double cruise_time = (p.E0 - p.b * D1) / CruisePower(p.a, Vc);
+    return std::make_pair(tf - t1 - cruise_time - 1.0 / (2.0 * p.a * Vc),
+                          3.0 / (2.0 * p.a * Vc * Vc) + 3.0 * cruise_time / Vc);
   };
-  const double phi_at_Tc = phi(Tc);
+  // V(Tc) from full thrust's V^2 = Ve^2*(1 - exp(-2*a*D)) at D = E0/b.
+  const double Ve = p.Ve();
+  const double V_Tc = Ve * std::sqrt(-std::expm1(-2.0 * p.a * CriticalDistance(p)));
+  const double phi_at_Tc = tf - Tc - 1.0 / (2.0 * p.a * V_Tc);
   if (!(phi_at_Tc > 0.0)) {
     // No singular solution: the family's best is t1 = Tc, i.e. {1,0}.
-    return Finish(CruiseGlide(), {1.0}, p, tf, "pontryagin", options);
+    return {Tc, Tc};
   }
-  // Safeguarded Newton on phi, with phi' from V' = b - a*V^2 (eq. 5, u = 1)
-  // and D1' = V: tau_c' = -b/(a*V^2) - 3*tau_c*V'/V, so
-  // phi' = -1 - tau_c' + V'/(2*a*V^2) > 0. Start from the cruise speed that
-  // would spend E0 in tf, Vc ~ (E0/(a*tf))^(1/3) (eq. 27 power a*Vc^3).
-  auto phi_and_slope = [&](double t1) {
-    const ArcEnd<double> accel = FullThrust(p.a, p.b, 0.0, t1);
-    const double V = accel.V;
-    const double dV = p.b - p.a * V * V;
-    const double cruise_time = (p.E0 - accel.E) / CruisePower(p.a, V);
-    const double dcruise = -p.b / (p.a * V * V) - 3.0 * cruise_time * dV / V;
-    return std::make_pair(tf - t1 - cruise_time - 1.0 / (2.0 * p.a * V),
-                          -1.0 - dcruise + dV / (2.0 * p.a * V * V));
-  };
-  const double Ve = p.Ve();
-  const double Vc_guess = std::min(std::cbrt(p.E0 / (p.a * tf)), 0.99 * Ve);
-  const double lo = 1e-12 * Tc;
-  const double guess = std::clamp(FullThrustDurationToSpeed(p.a, p.b, 0.0, Vc_guess), 2.0 * lo, Tc);
+  // Safeguarded Newton from the cruise speed that would spend E0 in tf,
+  // Vc ~ (E0/(a*tf))^(1/3) (eq. 27: power a*Vc^3).
+  const double lo = 1e-12 * V_Tc;
+  const double guess = std::clamp(std::cbrt(p.E0 / (p.a * tf)), 2.0 * lo, V_Tc);
   std::uintmax_t max_iter = 100;
-  const double t1 =
-      boost::math::tools::newton_raphson_iterate(phi_and_slope, guess, lo, Tc, 50, max_iter);
-  if (max_iter >= 100 || !(std::abs(phi(t1)) <= 1e-9 * tf)) {
+  const double Vc =
+      boost::math::tools::newton_raphson_iterate(phi_and_slope, guess, lo, V_Tc, 50, max_iter);
+  if (max_iter >= 100 || !(std::abs(phi_and_slope(Vc).first) <= 1e-9 * tf)) {
     throw std::runtime_error("SolveCruiseGlide: Newton did not converge");
   }
+  Switch out;
+  out.t1 = std::min(FullThrustDurationToSpeed(p.a, p.b, 0.0, Vc), Tc);
+  out.Tc = Tc;
+  out.singular = out.t1 < Tc;
+  out.Vc = Vc;
+  out.D1 = FullThrustDistanceToSpeed(p.a, p.b, 0.0, Vc);
+  out.cruise = std::max(0.0, (p.E0 - p.b * out.D1) / CruisePower(p.a, Vc));
+  return out;
+}
+
+// The bracket and Newton search of T*(distance) for any structure:
+// `excess(tf)` is D*(tf) - distance, `excess_and_slope(tf)` the same with
+// dD*/dtf. +infinity when the distance is out of reach, *horizon then the
+// last tf tried. Newton starts from `guess` when it lies in the bracket, else
+// from the bracket's middle.
+template <typename Excess, typename ExcessAndSlope>
+double SearchMinimumTime(const ModelParameters& p, double distance, const Excess& excess,
+                         const ExcessAndSlope& excess_and_slope, double* horizon,
+                         double guess = std::numeric_limits<double>::quiet_NaN()) {
+  if (!(distance > 0.0) || !std::isfinite(distance)) {
+    throw std::invalid_argument("MinimumTime: distance must be positive and finite");
+  }
+  const double Dmax = CriticalDistance(p);
+  if (distance <= Dmax) {
+    // Full thrust reaches `distance` before the energy runs out.
+    return FullThrustDurationToDistance(p.a, p.b, 0.0, distance);
+  }
+  const double Tc = CriticalTime(p);
+  double lo = Tc;
+  double hi = Tc + (distance - Dmax) / (0.5 * p.Ve()) + 1.0;
+  double f_hi = excess(hi);
+  for (int i = 0; i < 60 && f_hi < 0.0; ++i) {
+    lo = hi;
+    hi *= 2.0;
+    f_hi = excess(hi);
+  }
+  if (f_hi < 0.0) {
+    // Structures that end every powered arc early (e.g. {1,0}) glide ever
+    // more slowly, V = V1/(1 + a V1 t): the glide's distance ln(1 + a V1 t)/a
+    // grows without bound, but so slowly (e^(a d)) that a distance past the
+    // horizon searched here, 2^60 times the first bracket, counts as out of
+    // reach.
+    *horizon = hi;
+    return std::numeric_limits<double>::infinity();
+  }
+  // Newton on tf with the exact slope dD*/dtf of the optimal value
+  // (envelope theorem: the Jet of OptimalDistance at the optimal fractions;
+  // 2*Vc/3 for {1,uc,0}, eq. 20), kept inside [lo, hi].
+  std::uintmax_t max_iter = 100;
+  const double start = lo < guess && guess < hi ? guess : lo + (hi - lo) * 0.5;
+  return boost::math::tools::newton_raphson_iterate(excess_and_slope, start, lo, hi, 48, max_iter);
+}
+
+}  // namespace
+
+CandidateSolution SolveCruiseGlide(const ModelParameters& p, double tf) {
+  return Finish(CruiseGlide(), {CruiseGlideFraction(p, tf)}, p, tf, "pontryagin", SolverOptions{});
+}
+
+double CruiseGlideFraction(const ModelParameters& p, double tf) {
+  const Switch at = CruiseGlideSwitch(p, tf);
   // The free fraction of the full-thrust arc is t1 over its longest, Tc.
-  return Finish(CruiseGlide(), {t1 / Tc}, p, tf, "pontryagin", options);
+  return at.t1 == at.Tc ? 1.0 : at.t1 / at.Tc;
+}
+
+CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, double tf) {
+  const Switch at = CruiseGlideSwitch(p, tf);
+  CruiseGlideValue out;
+  if (at.singular) {
+    // Full thrust to Vc, the cruise, and the closing glide of 1/(2*a*Vc)
+    // (header), arc by arc; the sensitivities beta = 1/(3*a*Vc^2) and
+    // V(tf) = 2*Vc/3 of the header.
+    const double glide = 1.0 / (2.0 * p.a * at.Vc);
+    const ArcEnd<double> closing = Glide(p.a, at.Vc, glide);
+    out.distance = at.D1 + Cruise(p.a, at.Vc, at.cruise).D + closing.D;
+    out.dD_dE0 = 1.0 / (3.0 * p.a * at.Vc * at.Vc);
+    out.dD_dtf = closing.V;
+    out.t1 = at.t1;
+    out.Vc = at.Vc;
+    out.cruise = at.cruise;
+    out.singular = true;
+    return out;
+  }
+  // {1} or {1,0}: the Jets of OptimalDistance at the fraction 1.
+  static const Structure structure = CruiseGlide();
+  using Jet2 = ceres::Jet<double, 2>;
+  const Jet2 s(1.0);
+  const Jet2 D = EvaluateStructure(structure, &s, p.a, Jet2(p.b), Jet2(p.E0, 0), Jet2(tf, 1));
+  out.distance = D.a;
+  out.dD_dE0 = D.v[0];
+  out.dD_dtf = D.v[1];
+  out.t1 = std::min(at.Tc, tf);
+  out.Vc = FullThrust(p.a, p.b, 0.0, out.t1).V;
+  return out;
+}
+
+double CruiseGlideMinimumTime(const ModelParameters& p, double distance, double guess) {
+  double horizon = 0.0;
+  return SearchMinimumTime(
+      p, distance, [&](double tf) { return CruiseGlideOptimum(p, tf).distance - distance; },
+      [&](double tf) {
+        const CruiseGlideValue v = CruiseGlideOptimum(p, tf);
+        return std::make_pair(v.distance - distance, v.dD_dtf);
+      },
+      &horizon, guess);
 }
 
 CandidateSolution SolveCandidate(const Structure& structure, const ModelParameters& p, double tf,
@@ -351,50 +459,18 @@ OptimalSolution SolveOptimal(const std::vector<Structure>& candidates, const Mod
 
 double MinimumTime(const Structure& structure, const ModelParameters& p, double distance,
                    const SolverOptions& options, CandidateSolution* at) {
-  if (!(distance > 0.0) || !std::isfinite(distance)) {
-    throw std::invalid_argument("MinimumTime: distance must be positive and finite");
-  }
-  const double Dmax = CriticalDistance(p);
-  double t;
-  if (distance <= Dmax) {
-    // Full thrust reaches `distance` before the energy runs out.
-    t = FullThrustDurationToDistance(p.a, p.b, 0.0, distance);
-  } else {
-    const double Tc = CriticalTime(p);
-    auto excess = [&](double tf) {
-      return SolveCandidate(structure, p, tf, options).distance - distance;
-    };
-    double lo = Tc;
-    double hi = Tc + (distance - Dmax) / (0.5 * p.Ve()) + 1.0;
-    double f_hi = excess(hi);
-    for (int i = 0; i < 60 && f_hi < 0.0; ++i) {
-      lo = hi;
-      hi *= 2.0;
-      f_hi = excess(hi);
-    }
-    if (f_hi < 0.0) {
-      // Structures that end every powered arc early (e.g. {1,0}) glide ever
-      // more slowly, V = V1/(1 + a V1 t): the glide's distance ln(1 + a V1 t)/a
-      // grows without bound, but so slowly (e^(a d)) that a distance past the
-      // horizon searched here, 2^60 times the first bracket, counts as out of
-      // reach.
-      if (at) *at = SolveCandidate(structure, p, hi, options);
-      return std::numeric_limits<double>::infinity();
-    }
-    // Newton on tf with the exact slope dD*/dtf of the optimal value
-    // (envelope theorem: the Jet of OptimalDistance at the optimal fractions;
-    // 2*Vc/3 for {1,uc,0}, eq. 20), kept inside [lo, hi].
-    auto excess_and_slope = [&](double tf) {
-      const CandidateSolution sol = SolveCandidate(structure, p, tf, options);
-      using Jet1 = ceres::Jet<double, 1>;
-      const Jet1 D = OptimalDistance(sol, p.a, Jet1(p.b), Jet1(p.E0), Jet1(tf, 0));
-      return std::make_pair(D.a - distance, D.v[0]);
-    };
-    std::uintmax_t max_iter = 100;
-    const double guess = lo + (hi - lo) * 0.5;
-    t = boost::math::tools::newton_raphson_iterate(excess_and_slope, guess, lo, hi, 48, max_iter);
-  }
-  if (at) *at = SolveCandidate(structure, p, t, options);
+  double horizon = 0.0;
+  const double t = SearchMinimumTime(
+      p, distance,
+      [&](double tf) { return SolveCandidate(structure, p, tf, options).distance - distance; },
+      [&](double tf) {
+        const CandidateSolution sol = SolveCandidate(structure, p, tf, options);
+        using Jet1 = ceres::Jet<double, 1>;
+        const Jet1 D = OptimalDistance(sol, p.a, Jet1(p.b), Jet1(p.E0), Jet1(tf, 0));
+        return std::make_pair(D.a - distance, D.v[0]);
+      },
+      &horizon);
+  if (at) *at = SolveCandidate(structure, p, std::isfinite(t) ? t : horizon, options);
   return t;
 }
 

@@ -23,6 +23,7 @@
 #ifndef SWIMFIT_CONTROL_OPTIMAL_HPP_
 #define SWIMFIT_CONTROL_OPTIMAL_HPP_
 
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -102,6 +103,33 @@ CandidateSolution RefineCandidate(const Structure& structure, const ModelParamet
 
 // The Pontryagin solution of {1,uc,0} (exact up to a 1-D root).
 CandidateSolution SolveCruiseGlide(const ModelParameters& p, double tf);
+
+// The free fraction of {1,uc,0}'s full-thrust arc at the Pontryagin
+// solution: t1/Tc, 1 for {1} (tf <= Tc) and for the degenerate {1,0}. The
+// one root SolveCruiseGlide solves; throws std::runtime_error if it fails.
+double CruiseGlideFraction(const ModelParameters& p, double tf);
+
+// D*(tf) of {1,uc,0} and what a calibration needs of it, without the
+// trajectory: allocation-free, for the inner loop of a fit. The derivatives
+// are those of OptimalDistance at the optimal fraction (envelope theorem):
+// 1/(3*a*Vc^2) and 2*Vc/3 on the singular solution.
+struct CruiseGlideValue {
+  double distance = 0.0;  // D*(tf) (m)
+  double dD_dE0 = 0.0;    // m per J/kg
+  double dD_dtf = 0.0;    // m/s: the finish speed V(tf)
+  double t1 = 0.0;        // end of full thrust (s)
+  double Vc = 0.0;        // speed at t1 (m/s): the cruise speed when there is a cruise
+  double cruise = 0.0;    // the cruise's duration t2 - t1 (s)
+  bool singular = false;  // the cruise exists: tf > Tc + 1/(2*a*V(Tc))
+};
+CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, double tf);
+
+// T*(distance) of {1,uc,0}: MinimumTime(CruiseGlide(), ...) with the
+// allocation-free CruiseGlideOptimum at each step, its Newton iteration
+// started at `guess` (s) when that lies in the search's bracket (a record's
+// own time, in a calibration).
+double CruiseGlideMinimumTime(const ModelParameters& p, double distance,
+                              double guess = std::numeric_limits<double>::quiet_NaN());
 
 struct OptimalSolution {
   std::vector<CandidateSolution> candidates;  // in the order given

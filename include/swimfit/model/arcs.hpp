@@ -172,6 +172,16 @@ T FullThrustDurationToSpeed(const U& a, const T& b, const T& V0, const T& V1) {
   return 0.5 * log1p(2.0 * (z1 - z0) / ((1.0 - z1) * (1.0 + z0))) / k;
 }
 
+// Distance of full thrust from V0 to the speed V1 in [V0, Ve): V' = b - a*V^2
+// and dD = V dt give V^2 = Ve^2 - (Ve^2 - V0^2)*exp(-2*a*D), so
+// D = log1p((V1^2 - V0^2)/(Ve^2 - V1^2))/(2*a).
+template <typename T, typename U>
+T FullThrustDistanceToSpeed(const U& a, const T& b, const T& V0, const T& V1) {
+  using std::log1p;
+  const T Ve2 = b / a;
+  return log1p((V1 - V0) * (V1 + V0) / (Ve2 - V1 * V1)) / (2.0 * a);
+}
+
 // ---------------------------------------------------------------------------
 // Singular cruise, u = uc = a*Vc^2/b (eqs. 26, 27, 34): V stays at Vc.
 // ---------------------------------------------------------------------------

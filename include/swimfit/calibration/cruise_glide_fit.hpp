@@ -1,0 +1,80 @@
+// The calibration of {1,uc,0} alone, in microseconds: for batch runs and
+// Monte Carlo, where it is done thousands of times and only the values are
+// kept. Both stages run on ceres::TinySolver (allocation-free
+// Levenberg-Marquardt); the inner problem is the allocation-free
+// CruiseGlideOptimum. Stage 2's global minimum is proved by a certificate
+// that needs a handful of evaluations instead of the energy scan's dozens.
+//
+// The certificate. Let D_i(E) = D*(t_i; E0 = E) for the stage-2 record i of
+// d_i metres in t_i seconds, r_i = w_i*(D_i - d_i) (w_i = 1/d_i for the
+// relative residual, 1 for the absolute) and C = 1/2 sum r_i^2.
+//  1. Every D_i is non-decreasing in E (a larger store admits every control
+//     of a smaller one). Where all r_i <= 0, C' = sum w_i^2 r_i D_i' <= 0;
+//     where all r_i >= 0, C' >= 0. With z_i the root of r_i, every minimiser
+//     of C over the feasible interval [lo, hi] therefore lies in
+//     [A, B] = [max(lo, min z_i), min(hi, max z_i)], and the fit checks the
+//     signs at A and B rather than trusting the roots.
+//  2. On the singular solution (control/optimal.hpp), with tau_c the
+//     cruise's duration, differentiating the Pontryagin condition
+//     tf = t1 + tau_c + 1/(2*a*Vc), tau_c = (E0 - b*D1(t1))/(a*Vc^3), gives
+//         dVc/dE0 = 2/(3*Vc*(1 + 2*a*Vc*tau_c)) > 0,
+//     and with D' = 1/(3*a*Vc^2)
+//         D'' = -kappa*D'^2,  kappa = 6*a*Vc*dVc/dE0 = 4*a/(1 + 2*a*Vc*tau_c).
+//     So C'' = sum w_i^2 D_i'^2 (1 - kappa_i*(D_i - d_i)): a record swum
+//     short (D_i < d_i) only adds curvature; one overshot by D_i - d_i takes
+//     away at most kappa_i*(D_i - d_i) of its own.
+//  3. On [A, B], D_i - d_i <= D_i(B) - d_i (step 1), Vc rises with E, and
+//     tau_c, whose slope has the sign of b - 3*a*Vc^2, rises and then falls:
+//     its least value on [A, B] is at A or at B. Hence
+//         kappa_i <= 4*a/(1 + 2*a*Vc_i(A)*min(tau_c,i(A), tau_c,i(B))).
+//     If kappa_i bound * (D_i(B) - d_i) < 1 for every record, C is strictly
+//     convex on [A, B] and has one minimum there: the fit's.
+//  4. The singular solution holds on [A, B] if it holds at both ends: the
+//     condition is phi(Tc) = tf - Tc - 1/(2*a*V(Tc)) > 0, concave in Tc,
+//     and Tc rises with E0.
+// Where any of this fails (a record not singular at an end, a bound too
+// loose, the minimum on a bound of [lo, hi], a solve that did not converge)
+// the fit returns nothing and the caller runs the general calibration.
+#ifndef SWIMFIT_CALIBRATION_CRUISE_GLIDE_FIT_HPP_
+#define SWIMFIT_CALIBRATION_CRUISE_GLIDE_FIT_HPP_
+
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "swimfit/io/records.hpp"
+#include "swimfit/io/residual_kind.hpp"
+
+namespace swimfit {
+
+// Stage 1 without standard errors: b by TinySolver over SprintResidual.
+struct SprintFit {
+  double b = 0.0;
+  int iterations = 0;
+  bool converged = false;
+};
+SprintFit FitSprintTiny(double a, const std::vector<Record>& sprint, ResidualKind kind);
+
+// Stage 2 of {1,uc,0}, proved global (header).
+struct CertifiedEnergyFit {
+  double E0 = 0.0;     // J/kg
+  double cost = 0.0;   // 1/2 sum of squared residuals
+  int iterations = 0;  // TinySolver's
+  // [A, B] of the certificate: every minimiser of the cost lies in it.
+  std::pair<double, double> bracket{0.0, 0.0};
+  // min over records of 1 - kappa bound * overshoot at B: > 0 proves C
+  // convex on the bracket.
+  double convexity_margin = 0.0;
+  int evaluations = 0;  // D* evaluations, every record counted
+};
+
+// nullopt when the certificate does not hold or the solve fails (header);
+// also for the time residual, which it does not cover.
+std::optional<CertifiedEnergyFit> FitCruiseGlideEnergy(double a, double b,
+                                                       const std::vector<Record>& records,
+                                                       ResidualKind kind,
+                                                       std::pair<double, double> interval);
+
+}  // namespace swimfit
+
+#endif  // SWIMFIT_CALIBRATION_CRUISE_GLIDE_FIT_HPP_

@@ -1,0 +1,372 @@
+#include "swimfit/calibration/cruise_glide_fit.hpp"
+
+#include <ceres/tiny_solver.h>
+#include <ceres/tiny_solver_autodiff_function.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "swimfit/calibration/residuals.hpp"
+#include "swimfit/control/optimal.hpp"
+
+namespace swimfit {
+namespace {
+
+// Far outside any residual's range: TinySolver rejects a trial step whose
+// residuals come back as this (it reads them whatever the functor returns).
+constexpr double kRejected = 1e100;
+
+// TinySolver stops when a step is below this, relative to E0 or b: the fits
+// converge to about 1e-13, well inside the 1e-10 promised.
+constexpr double kStepTolerance = 1e-13;
+
+// Gauss-Newton steps after Levenberg-Marquardt (FitCruiseGlideEnergy).
+constexpr int kPolishSteps = 8;
+// Levenberg-Marquardt of stage 2 stops at this relative step.
+constexpr double kLocalTolerance = 1e-8;
+
+template <typename Function>
+ceres::TinySolver<Function> Solver() {
+  ceres::TinySolver<Function> solver;
+  solver.options.max_num_iterations = 100;
+  solver.options.parameter_tolerance = kStepTolerance;
+  // Only the step ends a solve: a cost or gradient threshold would stop a
+  // fit that matches its records (cost -> 0) short of 1e-10 in E0.
+  solver.options.gradient_tolerance = 0.0;
+  solver.options.function_tolerance = 0.0;
+  solver.options.cost_threshold = 0.0;
+  return solver;
+}
+
+bool Converged(int status) {
+  using S = ceres::TinySolver<ceres::TinySolverAutoDiffFunction<SprintResidual, 1, 1>>;
+  return status == S::RELATIVE_STEP_SIZE_TOO_SMALL || status == S::GRADIENT_TOO_SMALL ||
+         status == S::COST_TOO_SMALL || status == S::COST_CHANGE_TOO_SMALL;
+}
+
+// Gauss-Newton steps on one parameter x of 1/2 sum r_i(x)^2, from where a
+// trust-region solve stopped. Ceres and TinySolver accept a step by the fall
+// of the cost, which rounding hides once the step is below about
+// sqrt(eps*cost/curvature): 3.5e-8 J/kg on the paper's records, 2e-10 of
+// E0. The gradient sum r_i*r_i' keeps its digits there. `at(x, gradient,
+// curvature)` sets sum r_i*r_i' and sum r_i'^2 and returns false where the
+// residuals are undefined. Stops when a step is below `tolerance` of |x| or
+// after `max_steps`; returns the size of the step left at the final x
+// relative to |x| (+inf when a step failed, x then unchanged).
+template <typename GradientAt>
+double PolishByGaussNewton(double& x, const GradientAt& at, int max_steps, double tolerance) {
+  double y = x;
+  for (int k = 0;; ++k) {
+    double gradient = 0.0, curvature = 0.0;
+    if (!at(y, gradient, curvature) || !(curvature > 0.0)) {
+      return std::numeric_limits<double>::infinity();
+    }
+    const double step = gradient / curvature;
+    const double left = std::abs(step) / std::abs(y);
+    if (!std::isfinite(left)) return std::numeric_limits<double>::infinity();
+    if (left <= tolerance || k == max_steps) {
+      x = y;
+      return left;
+    }
+    y -= step;
+  }
+}
+
+// Stage 1's residuals, one per sprint record.
+struct SprintResiduals {
+  double a;
+  const std::vector<Record>* sprint;
+  ResidualKind kind;
+  int NumResiduals() const { return static_cast<int>(sprint->size()); }
+  template <typename T>
+  bool operator()(const T* b, T* residuals) const {
+    for (std::size_t i = 0; i < sprint->size(); ++i) {
+      const Record& r = (*sprint)[i];
+      SprintResidual{a, r.distance_m, r.time_s, kind}(b, residuals + i);
+    }
+    return true;
+  }
+};
+
+// One stage-2 record at one E0.
+struct RecordValue {
+  double residual = 0.0;  // w*(D - d)
+  double slope = 0.0;     // w*dD/dE0
+  CruiseGlideValue value;
+};
+
+// Stage 2's residuals at E0, every record, with the last point kept:
+// TinySolver evaluates each accepted point twice (without and then with the
+// Jacobian).
+class StageTwoResiduals {
+ public:
+  using Scalar = double;
+  enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = 1 };
+
+  StageTwoResiduals(double a, double b, const std::vector<Record>& records, ResidualKind kind)
+      : a_(a), b_(b), records_(&records), kind_(kind) {
+    values_.resize(records.size());
+  }
+  int NumResiduals() const { return static_cast<int>(records_->size()); }
+  int NumParameters() const { return 1; }
+
+  bool operator()(const double* E0, double* residuals, double* jacobian) const {
+    if (!Evaluate(E0[0])) {
+      for (std::size_t i = 0; i < values_.size(); ++i) residuals[i] = kRejected;
+      if (jacobian) std::fill(jacobian, jacobian + values_.size(), 0.0);
+      return false;
+    }
+    for (std::size_t i = 0; i < values_.size(); ++i) {
+      residuals[i] = values_[i].residual;
+      if (jacobian) jacobian[i] = values_[i].slope;
+    }
+    return true;
+  }
+
+  // Every record at E0 into values(); false where the model is undefined.
+  bool Evaluate(double E0) const {
+    if (E0 == at_ && valid_) return true;
+    at_ = E0;
+    valid_ = false;
+    if (!(E0 > 0.0) || !std::isfinite(E0)) return false;
+    for (std::size_t i = 0; i < values_.size(); ++i) {
+      if (!At(i, E0, values_[i])) return false;
+    }
+    valid_ = true;
+    return true;
+  }
+
+  // Record i alone at E0, into `out`; false where the model is undefined.
+  bool At(std::size_t i, double E0, RecordValue& out) const {
+    const Record& r = (*records_)[i];
+    try {
+      out.value = CruiseGlideOptimum(ModelParameters{a_, b_, E0}, r.time_s);
+    } catch (const std::exception&) {
+      return false;
+    }
+    ++evaluations_;
+    const double w = kind_ == ResidualKind::kRelative ? 1.0 / r.distance_m : 1.0;
+    out.residual = w * (out.value.distance - r.distance_m);
+    out.slope = w * out.value.dD_dE0;
+    return std::isfinite(out.residual) && std::isfinite(out.slope);
+  }
+
+  const std::vector<RecordValue>& values() const { return values_; }
+  int evaluations() const { return evaluations_; }
+
+ private:
+  double a_, b_;
+  const std::vector<Record>* records_;
+  ResidualKind kind_;
+  mutable std::vector<RecordValue> values_;
+  mutable double at_ = std::numeric_limits<double>::quiet_NaN();
+  mutable bool valid_ = false;
+  mutable int evaluations_ = 0;
+};
+
+// The core of the certificate is narrowed at most this many times, and the
+// outer regions are proved with at most this many cells in all.
+constexpr int kNarrowings = 6;
+constexpr int kOuterCells = 32;
+// The core's first half-width, as a fraction of the feasible interval.
+constexpr double kCoreWidth = 1.0 / 8;
+
+// A quadratic c2*x^2 + c1*x + c0 in x = E0 - L.
+struct Quadratic {
+  double c2 = 0.0, c1 = 0.0, c0 = 0.0;
+  // Adds 1/2*(m*x + q)^2.
+  void AddHalfSquare(double m, double q) {
+    c2 += 0.5 * m * m;
+    c1 += m * q;
+    c0 += 0.5 * q * q;
+  }
+  double At(double x) const { return (c2 * x + c1) * x + c0; }
+  double MinimumOn(double x0, double x1) const {
+    double best = std::min(At(x0), At(x1));
+    if (c2 > 0.0) {
+      const double x = -c1 / (2.0 * c2);
+      if (x0 < x && x < x1) best = std::min(best, At(x));
+    }
+    return best;
+  }
+};
+
+// A lower bound of the cost on [L, R] from each residual's value and slope
+// at the ends (step 5 of the header). Every D_i is concave and rising in E0,
+// so on the cell r_i lies between its chord and the lower of its two end
+// tangents, T_i; hence r_i^2 >= max(chord_i, 0)^2 + min(T_i, 0)^2. The sum of
+// those is convex and piecewise quadratic: its least value on the cell,
+// piece by piece, is the bound.
+double CostBound(double L, const std::vector<RecordValue>& left, double R,
+                 const std::vector<RecordValue>& right) {
+  const double width = R - L;
+  // The pieces' ends: where a chord or a tangent crosses zero, and where the
+  // two tangents cross.
+  std::vector<double> ends{0.0, width};
+  const auto add = [&](double x) {
+    if (0.0 < x && x < width && std::isfinite(x)) ends.push_back(x);
+  };
+  for (std::size_t i = 0; i < left.size(); ++i) {
+    const double rL = left[i].residual, rR = right[i].residual;
+    const double sL = left[i].slope, sR = right[i].slope;
+    if (rL != rR) add(-rL * width / (rR - rL));
+    if (sL > 0.0) add(-rL / sL);
+    if (sR > 0.0) add(width - rR / sR);
+    if (sL != sR) add((rR - sR * width - rL) / (sL - sR));
+  }
+  std::sort(ends.begin(), ends.end());
+  double bound = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k + 1 < ends.size(); ++k) {
+    const double x0 = ends[k], x1 = ends[k + 1];
+    if (!(x1 > x0)) continue;
+    const double mid = 0.5 * (x0 + x1);
+    Quadratic q;
+    for (std::size_t i = 0; i < left.size(); ++i) {
+      const double rL = left[i].residual, rR = right[i].residual;
+      const double sL = left[i].slope, sR = right[i].slope;
+      const double chord_slope = (rR - rL) / width;
+      if (rL + chord_slope * mid > 0.0) q.AddHalfSquare(chord_slope, rL);
+      const double tangent_left = rL + sL * mid;
+      const double tangent_right = rR - sR * (width - mid);
+      if (tangent_left <= tangent_right) {
+        if (tangent_left < 0.0) q.AddHalfSquare(sL, rL);
+      } else if (tangent_right < 0.0) {
+        q.AddHalfSquare(sR, rR - sR * width);
+      }
+    }
+    bound = std::min(bound, q.MinimumOn(x0, x1));
+  }
+  return bound;
+}
+
+// Whether the cost is at least `cost` everywhere on [L, R], by bisection of
+// the cells whose bound falls short, `budget` cells at most.
+bool CostStaysAbove(const StageTwoResiduals& f, double L, const std::vector<RecordValue>& left,
+                    double R, const std::vector<RecordValue>& right, double cost, int& budget) {
+  if (CostBound(L, left, R, right) >= cost) return true;
+  if (--budget < 0) return false;
+  const double M = 0.5 * (L + R);
+  std::vector<RecordValue> middle(left.size());
+  for (std::size_t i = 0; i < left.size(); ++i) {
+    if (!f.At(i, M, middle[i])) return false;
+  }
+  return CostStaysAbove(f, L, left, M, middle, cost, budget) &&
+         CostStaysAbove(f, M, middle, R, right, cost, budget);
+}
+
+}  // namespace
+
+SprintFit FitSprintTiny(double a, const std::vector<Record>& sprint, ResidualKind kind) {
+  // The start of the Ceres stage 1: the b whose terminal speed is 10 % above
+  // the mean speed.
+  Eigen::Matrix<double, 1, 1> b;
+  b(0) = 0.0;
+  for (const auto& r : sprint) {
+    const double Ve0 = 1.1 * r.distance_m / r.time_s;
+    b(0) += a * Ve0 * Ve0 / static_cast<double>(sprint.size());
+  }
+  using Function = ceres::TinySolverAutoDiffFunction<SprintResiduals, Eigen::Dynamic, 1>;
+  const SprintResiduals residuals{a, &sprint, kind};
+  const Function f(residuals);  // holds a reference to `residuals`
+  auto solver = Solver<Function>();
+  const auto& summary = solver.Solve(f, &b);
+  SprintFit out;
+  out.b = b(0);
+  out.iterations = summary.iterations;
+  out.converged = Converged(summary.status) && std::isfinite(out.b) && out.b > 1e-9;
+  return out;
+}
+
+std::optional<CertifiedEnergyFit> FitCruiseGlideEnergy(double a, double b,
+                                                       const std::vector<Record>& records,
+                                                       ResidualKind kind,
+                                                       std::pair<double, double> interval) {
+  if (kind == ResidualKind::kTime || records.empty()) return std::nullopt;
+  const auto [lo, hi] = interval;
+  if (!(lo < hi)) return std::nullopt;
+  const StageTwoResiduals f(a, b, records, kind);
+  // The local fit, from the interval's midpoint as the Ceres stage 2.
+  Eigen::Matrix<double, 1, 1> E0;
+  E0(0) = 0.5 * (lo + hi);
+  auto solver = Solver<StageTwoResiduals>();
+  // Only to where rounding begins to hide the fall of the cost: the
+  // Gauss-Newton polish below takes it from there.
+  solver.options.parameter_tolerance = kLocalTolerance;
+  const auto& summary = solver.Solve(f, &E0);
+  if (!Converged(summary.status) || !f.Evaluate(E0(0))) return std::nullopt;
+  CertifiedEnergyFit out;
+  out.E0 = E0(0);
+  out.iterations = summary.iterations;
+  // Levenberg-Marquardt stops where rounding hides the fall of the cost:
+  // Gauss-Newton on the gradient takes E0 the rest of the way, converged
+  // below 1e-13 of E0 and usable only below 1e-10.
+  const double left = PolishByGaussNewton(
+      out.E0,
+      [&](double x, double& gradient, double& curvature) {
+        if (!f.Evaluate(x)) return false;
+        for (const RecordValue& v : f.values()) {
+          gradient += v.residual * v.slope;
+          curvature += v.slope * v.slope;
+        }
+        return true;
+      },
+      kPolishSteps, kStepTolerance);
+  if (!(left <= 1e-10) || !f.Evaluate(out.E0)) return std::nullopt;
+  const std::vector<RecordValue> at = f.values();
+  for (const RecordValue& v : at) out.cost += 0.5 * v.residual * v.residual;
+  // Inside the interval, clear of its bounds (a fit on a bound is the
+  // general calibration's: it marks the bound).
+  const double bound_tolerance = 1e-7 * std::max(1.0, hi - lo);
+  if (!(out.E0 - lo > bound_tolerance && hi - out.E0 > bound_tolerance)) return std::nullopt;
+  // Steps 1 to 3 on a core [A, B] around the minimum, narrowed towards it
+  // where a record leaves the singular solution or the curvature bound is
+  // too loose.
+  const double width = hi - lo;
+  double half = kCoreWidth * width;
+  double A = 0.0, B = 0.0;
+  std::vector<RecordValue> at_A(at.size()), at_B(at.size());
+  bool proved = false;
+  for (int attempt = 0; attempt < kNarrowings && !proved; ++attempt, half *= 0.25) {
+    A = std::max(lo, out.E0 - half);
+    B = std::min(hi, out.E0 + half);
+    bool singular = true;
+    for (std::size_t i = 0; i < at.size() && singular; ++i) {
+      if (!f.At(i, A, at_A[i]) || !f.At(i, B, at_B[i])) return std::nullopt;
+      singular = at_A[i].value.singular && at_B[i].value.singular;
+    }
+    if (!singular) continue;
+    double margin = 1.0;
+    for (std::size_t i = 0; i < at.size(); ++i) {
+      const double overshoot = at_B[i].value.distance - records[i].distance_m;
+      if (overshoot <= 0.0) continue;
+      const double tau = std::min(at_A[i].value.cruise, at_B[i].value.cruise);
+      const double kappa = 4.0 * a / (1.0 + 2.0 * a * at_A[i].value.Vc * tau);
+      margin = std::min(margin, 1.0 - kappa * overshoot);
+    }
+    out.convexity_margin = margin;
+    proved = margin > 0.0;
+  }
+  if (!proved) return std::nullopt;
+  // Steps 4 and 5: on either side of the core the cost stays at or above
+  // the minimum's.
+  int budget = kOuterCells;
+  std::vector<RecordValue> at_end(at.size());
+  if (A > lo) {
+    for (std::size_t i = 0; i < at.size(); ++i) {
+      if (!f.At(i, lo, at_end[i])) return std::nullopt;
+    }
+    if (!CostStaysAbove(f, lo, at_end, A, at_A, out.cost, budget)) return std::nullopt;
+  }
+  if (B < hi) {
+    for (std::size_t i = 0; i < at.size(); ++i) {
+      if (!f.At(i, hi, at_end[i])) return std::nullopt;
+    }
+    if (!CostStaysAbove(f, B, at_B, hi, at_end, out.cost, budget)) return std::nullopt;
+  }
+  out.bracket = {A, B};
+  out.evaluations = f.evaluations();
+  return out;
+}
+
+}  // namespace swimfit

@@ -1,0 +1,252 @@
+// The lean {1,uc,0} calibration (calibration/cruise_glide_fit.hpp) and the
+// allocation-free optimum it runs on (CruiseGlideOptimum, control/optimal.hpp),
+// each against the general code it replaces in batch runs and Monte Carlo:
+//  * CruiseGlideOptimum against SolveCruiseGlide and the Jets of its
+//    trajectory, in all three regimes ({1}, {1,0}, the singular solution);
+//  * the certified stage 2 against the Ceres fit and its energy scan, on the
+//    shipped record sets and on synthetic ones, and its convergence measured
+//    by the Gauss-Newton step left at its E0, computed with the general
+//    residuals;
+//  * the fits it declines: a second, lower minimum on a bound, the time
+//    residual.
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "swimfit/batch/synthetic.hpp"
+#include "swimfit/calibration/calibrate.hpp"
+#include "swimfit/calibration/cruise_glide_fit.hpp"
+#include "swimfit/calibration/residuals.hpp"
+#include "swimfit/control/optimal.hpp"
+#include "swimfit/io/records.hpp"
+#include "swimfit/io/spec.hpp"
+
+namespace swimfit {
+namespace test_cruise_glide_fit {
+namespace {
+
+const std::string kSource = SWIMFIT_SOURCE_DIR;
+constexpr double kA = 0.32;
+constexpr double kB = 1.8024826393679267;  // 50 m at full thrust in 21.98 s
+
+// ---------------------------------------------------------------------------
+// The allocation-free optimum.
+
+TEST(CruiseGlideOptimum, IsTheSolutionOfSolveCruiseGlideInEveryRegime) {
+  int singular = 0, degenerate = 0, full = 0;
+  for (double E0 : {40.0, 90.0, 176.0, 260.0}) {
+    const ModelParameters p{kA, kB, E0};
+    const double Tc = CriticalTime(p);
+    // Below Tc ({1}), just above it ({1,0}: the glide cannot yet be
+    // 1/(2 a Vc) long), and well above it (the singular solution).
+    for (double tf : {0.5 * Tc, Tc + 0.2, Tc + 0.6, 1.2 * Tc + 3.0, 2.0 * Tc, 400.0, 1500.0}) {
+      const CruiseGlideValue v = CruiseGlideOptimum(p, tf);
+      const CandidateSolution s = SolveCruiseGlide(p, tf);
+      using Jet2 = ceres::Jet<double, 2>;
+      const Jet2 D = OptimalDistance(s, kA, Jet2(kB), Jet2(E0, 0), Jet2(tf, 1));
+      const std::string at = "E0 = " + std::to_string(E0) + ", tf = " + std::to_string(tf);
+      EXPECT_NEAR(v.distance, s.distance, 1e-12 * s.distance) << at;
+      EXPECT_NEAR(v.dD_dE0, D.v[0], 1e-10 * std::abs(D.v[0]) + 1e-15) << at;
+      EXPECT_NEAR(v.dD_dtf, D.v[1], 1e-10 * D.v[1]) << at;
+      EXPECT_EQ(v.singular, s.effective == CruiseGlide()) << at << " " << s.effective.ToString();
+      const std::vector<double> switches = s.SwitchTimes();
+      EXPECT_NEAR(v.t1, switches.empty() ? tf : switches[0], 1e-9) << at;
+      if (v.singular) {
+        ++singular;
+        ASSERT_EQ(switches.size(), 2u) << at;
+        EXPECT_NEAR(v.cruise, switches[1] - switches[0], 1e-9) << at;
+        EXPECT_NEAR(v.Vc, s.CruiseSpeed(), 1e-12) << at;
+        // The paper's sensitivities (control/optimal.hpp).
+        EXPECT_NEAR(v.dD_dE0, 1.0 / (3.0 * kA * v.Vc * v.Vc), 1e-12) << at;
+        EXPECT_NEAR(v.dD_dtf, 2.0 * v.Vc / 3.0, 1e-12) << at;
+      } else {
+        EXPECT_EQ(v.cruise, 0.0) << at;
+        ++(tf <= Tc ? full : degenerate);
+      }
+    }
+  }
+  // Every regime was met.
+  EXPECT_GT(singular, 10);
+  EXPECT_GT(degenerate, 2);
+  EXPECT_GT(full, 2);
+}
+
+TEST(CruiseGlideOptimum, MinimumTimeIsTheGeneralMinimumTime) {
+  for (double E0 : {60.0, 176.0, 250.0}) {
+    const ModelParameters p{kA, kB, E0};
+    for (double d : {25.0, 50.0, 100.0, 200.0, 400.0, 1500.0}) {
+      const double general = MinimumTime(CruiseGlide(), p, d);
+      EXPECT_NEAR(CruiseGlideMinimumTime(p, d), general, 1e-9 * general) << E0 << " " << d;
+      // A guess inside the bracket only moves where Newton starts.
+      EXPECT_NEAR(CruiseGlideMinimumTime(p, d, 1.02 * general), general, 1e-9 * general);
+      EXPECT_NEAR(CruiseGlideMinimumTime(p, d, -1.0), general, 1e-9 * general);
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------
+// The certified stage 2.
+
+std::vector<Record> Stage2Records(const RecordSet& set) {
+  return std::vector<Record>(set.records.begin() + 1, set.records.end());
+}
+
+// The Gauss-Newton step of the general residuals at E0, relative to E0: how
+// far E0 is from the stationary point of the cost.
+double StepLeft(double b, const std::vector<Record>& records, ResidualKind kind, double E0) {
+  double gradient = 0.0, curvature = 0.0;
+  for (const Record& r : records) {
+    const OptimalRecordResidual residual(CruiseGlide(), kA, b, r.distance_m, r.time_s, kind);
+    double slope = 0.0;
+    const double value = residual.Residual(E0, &slope);
+    gradient += value * slope;
+    curvature += slope * slope;
+  }
+  return std::abs(gradient / curvature) / E0;
+}
+
+TEST(CertifiedEnergyFit, ThePapersRecordsToTheConvergedOptimum) {
+  const RecordSet set = ReadRecords(kSource + "/records/sydney2000_men_freestyle_lcm.csv");
+  const std::vector<Record> longer = Stage2Records(set);
+  const std::pair<double, double> interval{90.12413197, 202.7187240};
+  const auto fit = FitCruiseGlideEnergy(kA, kB, longer, ResidualKind::kRelative, interval);
+  ASSERT_TRUE(fit.has_value());
+  // Converged to 1e-10 relative, measured with the general residuals.
+  EXPECT_LT(StepLeft(kB, longer, ResidualKind::kRelative, fit->E0), 1e-12);
+  // Ceres stops 3.5e-8 J/kg (2e-10 relative) short of it: rounding hides
+  // the fall of its cost there.
+  const FitResult ceres = Calibrate(ReadSpec(kSource + "/fits/wang2006.toml"), set);
+  EXPECT_NEAR(fit->E0, ceres.model.E0, 1e-9 * fit->E0);
+  EXPECT_GT(StepLeft(kB, longer, ResidualKind::kRelative, ceres.model.E0), 1e-10);
+  EXPECT_NEAR(fit->cost, ceres.winner().cost, 1e-12 * fit->cost);
+  // The certificate: E0 inside its convex core, with room to spare.
+  EXPECT_LT(fit->bracket.first, fit->E0);
+  EXPECT_GT(fit->bracket.second, fit->E0);
+  EXPECT_GT(fit->convexity_margin, 0.5);
+  EXPECT_LT(fit->evaluations, 40);
+}
+
+FitSpec CruiseGlideSpec(const std::string& file, ResidualKind kind) {
+  FitSpec spec = DefaultSpec(kSource + "/records/" + file);
+  spec.candidates = {CruiseGlide()};
+  spec.residual = kind;
+  return spec;
+}
+
+// The lean fit of each shipped record set is the full fit (Ceres and its
+// energy scan), to the full fit's convergence.
+TEST(CertifiedEnergyFit, LeanFitsAreTheFullFitsOnTheShippedRecords) {
+  int certified = 0;
+  for (const char* file : {"sydney2000_men_freestyle_lcm.csv", "london2012_men_freestyle_lcm.csv",
+                           "london2012_women_freestyle_lcm.csv", "rio2016_men_freestyle_lcm.csv",
+                           "rio2016_women_freestyle_lcm.csv", "tokyo2020_men_freestyle_lcm.csv",
+                           "tokyo2020_women_freestyle_lcm.csv", "wr2025_men_freestyle_lcm.csv",
+                           "wr2025_women_freestyle_lcm.csv", "example_club_swimmer_scm.csv"}) {
+    for (ResidualKind kind :
+         {ResidualKind::kRelative, ResidualKind::kAbsolute, ResidualKind::kTime}) {
+      const FitSpec spec = CruiseGlideSpec(file, kind);
+      const RecordSet set = ReadRecords(spec.records_path);
+      const FitResult full = Calibrate(spec, set);
+      const FitResult lean = Calibrate(spec, set, {}, Detail::kLean);
+      const std::string at = std::string(file) + " " + std::string(ToString(kind));
+      const bool tiny = lean.winner().status.message.find("TinySolver") != std::string::npos;
+      certified += tiny;
+      EXPECT_NEAR(lean.model.b, full.model.b, 1e-13 * full.model.b) << at;
+      const bool on_bound = full.winner().E0.on_lower_bound || full.winner().E0.on_upper_bound;
+      if (tiny) {
+        // The certified E0 is converged; Ceres' stops short by about its
+        // own Gauss-Newton step (2e-10 to 1e-9 of E0 here).
+        const std::vector<Record> longer = Stage2Records(set);
+        EXPECT_LT(StepLeft(lean.model.b, longer, kind, lean.model.E0), 1e-12) << at;
+        const double short_by = StepLeft(full.model.b, longer, kind, full.model.E0);
+        EXPECT_NEAR(lean.model.E0, full.model.E0, (1.5 * short_by + 1e-12) * full.model.E0) << at;
+      } else {
+        // The general fit in both, from b's that agree to rounding.
+        EXPECT_NEAR(lean.model.E0, full.model.E0, 1e-12 * full.model.E0) << at;
+      }
+      EXPECT_NEAR(lean.winner().cost, full.winner().cost, 1e-9 * full.winner().cost) << at;
+      // Certified wherever the optimum is interior: the fits on a bound and
+      // the time residual are the general fit's.
+      EXPECT_EQ(tiny, kind != ResidualKind::kTime && !on_bound) << at;
+      ASSERT_EQ(lean.record_results.size(), full.record_results.size()) << at;
+      for (std::size_t i = 0; i < lean.record_results.size(); ++i) {
+        // dT*/dE0 is at most a few hundredths of a second per J/kg here.
+        EXPECT_NEAR(lean.record_results[i].predicted_time, full.record_results[i].predicted_time,
+                    1e-6)
+            << at << " record " << i;
+      }
+      EXPECT_EQ(lean.warnings.size(), full.warnings.size()) << at;
+    }
+  }
+  // Eight of the ten sets have an interior optimum with relative residuals,
+  // Tokyo 2020 men with absolute ones too.
+  EXPECT_EQ(certified, 9);
+}
+
+// Rio 2016 men with absolute residuals: from the midpoint the local fit
+// stops at 210.69 J/kg, but the upper bound costs less
+// (GlobalEnergyFit.TheLowerMinimumOnTheBoundWinsOverTheMidpointsLocalOne).
+// The certificate cannot prove the local minimum global and declines, and
+// the lean calibration then finds the bound as the full one does.
+TEST(CertifiedEnergyFit, DeclinesALocalMinimumWithALowerBoundBeside) {
+  const FitSpec spec = CruiseGlideSpec("rio2016_men_freestyle_lcm.csv", ResidualKind::kAbsolute);
+  const RecordSet set = ReadRecords(spec.records_path);
+  const FitResult full = Calibrate(spec, set);
+  ASSERT_TRUE(full.winner().E0.on_upper_bound);
+  EXPECT_FALSE(FitCruiseGlideEnergy(kA, full.model.b, Stage2Records(set), ResidualKind::kAbsolute,
+                                    full.E0_interval)
+                   .has_value());
+  const FitResult lean = Calibrate(spec, set, {}, Detail::kLean);
+  EXPECT_NEAR(lean.model.E0, full.E0_interval.second, 1e-6);
+  EXPECT_EQ(lean.winner().status.message.find("TinySolver"), std::string::npos);
+}
+
+TEST(CertifiedEnergyFit, LeavesTheTimeResidualToTheGeneralFit) {
+  const RecordSet set = ReadRecords(kSource + "/records/sydney2000_men_freestyle_lcm.csv");
+  EXPECT_FALSE(FitCruiseGlideEnergy(kA, kB, Stage2Records(set), ResidualKind::kTime,
+                                    {90.12413197, 202.7187240})
+                   .has_value());
+}
+
+// Synthetic sets with timing noise, as batch runs fit them: the lean fit is
+// the full fit, and nearly every set is certified.
+TEST(CertifiedEnergyFit, LeanFitsAreTheFullFitsOnSyntheticSets) {
+  SyntheticOptions options;
+  options.time_noise = 0.005;
+  options.seed = 7;
+  FitSpec spec = DefaultSpec("");
+  spec.candidates = {CruiseGlide()};
+  constexpr std::size_t kSets = 120;
+  std::size_t certified = 0;
+  double worst_step = 0.0;
+  for (std::size_t i = 0; i < kSets; ++i) {
+    const SyntheticSet s = MakeSyntheticSet(options, i);
+    RecordSet set;
+    set.path = s.id;
+    set.records = s.records;
+    const FitResult full = Calibrate(spec, set);
+    const FitResult lean = Calibrate(spec, set, {}, Detail::kLean);
+    EXPECT_NEAR(lean.model.b, full.model.b, 1e-13 * full.model.b) << s.id;
+    if (lean.winner().status.message.find("TinySolver") != std::string::npos) {
+      ++certified;
+      const std::vector<Record> longer = Stage2Records(set);
+      worst_step = std::max(worst_step,
+                            StepLeft(lean.model.b, longer, ResidualKind::kRelative, lean.model.E0));
+      const double short_by =
+          StepLeft(full.model.b, longer, ResidualKind::kRelative, full.model.E0);
+      EXPECT_NEAR(lean.model.E0, full.model.E0, (1.5 * short_by + 1e-12) * full.model.E0) << s.id;
+    } else {
+      EXPECT_NEAR(lean.model.E0, full.model.E0, 1e-12 * full.model.E0) << s.id;
+    }
+  }
+  EXPECT_GE(certified, kSets * 95 / 100);
+  EXPECT_LT(worst_step, 1e-12);
+}
+
+}  // namespace
+}  // namespace test_cruise_glide_fit
+}  // namespace swimfit
