@@ -75,6 +75,48 @@ TEST(CruiseGlideOptimum, IsTheSolutionOfSolveCruiseGlideInEveryRegime) {
   EXPECT_GT(full, 2);
 }
 
+// The facts the certificate rests on (cruise_glide_fit.hpp), by central
+// differences in E0 of the exact slope: on the singular solution
+// D'' = -kappa*D'^2 with kappa = 4a/(1 + 2a Vc tau_c), dVc/dE0 =
+// 2/(3 Vc (1 + 2a Vc tau_c)), and the cruise's duration grows with E0
+// exactly where b > 3a Vc^2. Elsewhere D' still falls: D is concave in E0.
+TEST(CruiseGlideOptimum, CurvatureInTheStoreIsWhatTheCertificateUses) {
+  int checked = 0, rising = 0, falling = 0;
+  for (double b : {0.9, kB, 2.6}) {
+    for (double E0 : {30.0, 90.0, 176.0, 260.0}) {
+      for (double tf : {30.0, 48.3, 105.35, 240.0, 900.0}) {
+        const ModelParameters p{kA, b, E0};
+        const CruiseGlideValue v = CruiseGlideOptimum(p, tf);
+        const double h = 1e-4 * E0;
+        const CruiseGlideValue up = CruiseGlideOptimum({kA, b, E0 + h}, tf);
+        const CruiseGlideValue down = CruiseGlideOptimum({kA, b, E0 - h}, tf);
+        const std::string at = "b = " + std::to_string(b) + ", E0 = " + std::to_string(E0) +
+                               ", tf = " + std::to_string(tf);
+        if (up.singular != v.singular || down.singular != v.singular) continue;
+        const double curvature = (up.dD_dE0 - down.dD_dE0) / (2.0 * h);
+        EXPECT_LE(curvature, 1e-9 * v.dD_dE0 / h) << at;  // concave
+        if (!v.singular) continue;
+        ++checked;
+        const double kappa = 4.0 * kA / (1.0 + 2.0 * kA * v.Vc * v.cruise);
+        EXPECT_NEAR(curvature, -kappa * v.dD_dE0 * v.dD_dE0, 1e-5 * kappa * v.dD_dE0 * v.dD_dE0)
+            << at;
+        const double dVc = (up.Vc - down.Vc) / (2.0 * h);
+        EXPECT_NEAR(dVc, 2.0 / (3.0 * v.Vc * (1.0 + 2.0 * kA * v.Vc * v.cruise)), 1e-5 * dVc) << at;
+        const double dcruise = (up.cruise - down.cruise) / (2.0 * h);
+        const double sign = b - 3.0 * kA * v.Vc * v.Vc;
+        if (std::abs(sign) > 1e-3 * b) {
+          EXPECT_EQ(dcruise > 0.0, sign > 0.0) << at << " dtau_c/dE0 = " << dcruise;
+          ++(sign > 0.0 ? rising : falling);
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 20);
+  // Both signs of the cruise's slope were met.
+  EXPECT_GT(rising, 0);
+  EXPECT_GT(falling, 0);
+}
+
 TEST(CruiseGlideOptimum, MinimumTimeIsTheGeneralMinimumTime) {
   for (double E0 : {60.0, 176.0, 250.0}) {
     const ModelParameters p{kA, kB, E0};

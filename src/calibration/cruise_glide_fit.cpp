@@ -107,6 +107,7 @@ class StageTwoResiduals {
   StageTwoResiduals(double a, double b, const std::vector<Record>& records, ResidualKind kind)
       : a_(a), b_(b), records_(&records), kind_(kind) {
     values_.resize(records.size());
+    Vc_.assign(records.size(), std::numeric_limits<double>::quiet_NaN());
   }
   int NumResiduals() const { return static_cast<int>(records_->size()); }
   int NumParameters() const { return 1; }
@@ -141,10 +142,13 @@ class StageTwoResiduals {
   bool At(std::size_t i, double E0, RecordValue& out) const {
     const Record& r = (*records_)[i];
     try {
-      out.value = CruiseGlideOptimum(ModelParameters{a_, b_, E0}, r.time_s);
+      // From the last cruise speed of this record: E0 moves little between
+      // evaluations.
+      out.value = CruiseGlideOptimum(ModelParameters{a_, b_, E0}, r.time_s, Vc_[i]);
     } catch (const std::exception&) {
       return false;
     }
+    Vc_[i] = out.value.singular ? out.value.Vc : std::numeric_limits<double>::quiet_NaN();
     ++evaluations_;
     const double w = kind_ == ResidualKind::kRelative ? 1.0 / r.distance_m : 1.0;
     out.residual = w * (out.value.distance - r.distance_m);
@@ -160,6 +164,7 @@ class StageTwoResiduals {
   const std::vector<Record>* records_;
   ResidualKind kind_;
   mutable std::vector<RecordValue> values_;
+  mutable std::vector<double> Vc_;  // each record's last cruise speed
   mutable double at_ = std::numeric_limits<double>::quiet_NaN();
   mutable bool valid_ = false;
   mutable int evaluations_ = 0;

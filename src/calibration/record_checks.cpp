@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <string>
 
 #include "swimfit/core/error.hpp"
@@ -54,15 +55,21 @@ void RequireOneStrokeAndPool(const RecordSet& records, bool turns) {
 
 std::vector<FitWarning> SpeedOrderWarnings(const RecordSet& records) {
   std::vector<FitWarning> out;
+  // Compared in place: the check runs on every set of a batch, where
+  // building lower-cased copies for each pair of records showed in profiles.
   const auto same_pool = [](const Record& x, const Record& y) {
-    const std::string p = AsciiLower(TrimBlanks(x.pool)), q = AsciiLower(TrimBlanks(y.pool));
-    return p.empty() || q.empty() || p == q;
+    const std::string_view p = TrimBlanks(x.pool), q = TrimBlanks(y.pool);
+    if (p.empty() || q.empty()) return true;
+    return std::equal(p.begin(), p.end(), q.begin(), q.end(), [](char c, char d) {
+      const auto lower = [](char ch) { return ch >= 'A' && ch <= 'Z' ? char(ch - 'A' + 'a') : ch; };
+      return lower(c) == lower(d);
+    });
   };
   const auto time = [](const Record& r) { return FormatRaceTime(r.time_s); };
   for (std::size_t i = 0; i < records.records.size(); ++i) {
     const Record& r = records.records[i];
     const double v = r.distance_m / r.time_s;
-    const std::string label = DistanceLabel(r);
+    const auto label = [&r] { return DistanceLabel(r); };
     // Records are sorted by distance: the shorter ones come first.
     const Record* next_shorter = nullptr;
     for (std::size_t j = 0; j < i; ++j) {
@@ -71,11 +78,11 @@ std::vector<FitWarning> SpeedOrderWarnings(const RecordSet& records) {
       next_shorter = &s;
       if (v > (s.distance_m / s.time_s) * (1.0 + 1e-9)) {
         out.push_back(
-            {"record-faster-than-shorter", label,
+            {"record-faster-than-shorter", label(),
              fmt::format("{} in {} ({:.3f} m/s) is faster per metre than {} "
                          "in {} ({:.3f} m/s): longer races are slower; check both "
                          "times",
-                         label, time(r), v, DistanceLabel(s), time(s), s.distance_m / s.time_s),
+                         label(), time(r), v, DistanceLabel(s), time(s), s.distance_m / s.time_s),
              r.line});
         next_shorter = nullptr;
         break;
@@ -85,10 +92,10 @@ std::vector<FitWarning> SpeedOrderWarnings(const RecordSet& records) {
       const double shorter_v = next_shorter->distance_m / next_shorter->time_s;
       if (v < (1.0 - kSpeedDropLimit) * shorter_v) {
         out.push_back(
-            {"record-much-slower-than-shorter", label,
+            {"record-much-slower-than-shorter", label(),
              fmt::format("{} in {} ({:.3f} m/s) is {:.0f} % slower per metre than {} in "
                          "{} ({:.3f} m/s), where bests drop 3 to 12 %: check the time (m:ss.hh)",
-                         label, time(r), v, 100.0 * (1.0 - v / shorter_v),
+                         label(), time(r), v, 100.0 * (1.0 - v / shorter_v),
                          DistanceLabel(*next_shorter), time(*next_shorter), shorter_v),
              r.line});
       }

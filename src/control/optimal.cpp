@@ -280,7 +280,8 @@ struct Switch {
   double Vc = 0.0, D1 = 0.0, cruise = 0.0;
 };
 
-Switch CruiseGlideSwitch(const ModelParameters& p, double tf) {
+Switch CruiseGlideSwitch(const ModelParameters& p, double tf,
+                         double Vc_guess = std::numeric_limits<double>::quiet_NaN()) {
   const double Tc = CriticalTime(p);
   if (tf <= Tc) {
     // Energy never binds: full thrust throughout, {1} (section 3, case 1).
@@ -294,12 +295,13 @@ Switch CruiseGlideSwitch(const ModelParameters& p, double tf) {
   // t1' = 1/(b - a*Vc^2) and D1' = Vc*t1',
   //     phi'(Vc) = 3/(2*a*Vc^2) + 3*tau_c/Vc > 0,
   // so phi has at most one root below V(Tc), where tau_c = 0.
+  double last_phi = std::numeric_limits<double>::infinity();
   auto phi_and_slope = [&](double Vc) {
     const double t1 = FullThrustDurationToSpeed(p.a, p.b, 0.0, Vc);
     const double D1 = FullThrustDistanceToSpeed(p.a, p.b, 0.0, Vc);
     const double cruise_time = (p.E0 - p.b * D1) / CruisePower(p.a, Vc);
-    return std::make_pair(tf - t1 - cruise_time - 1.0 / (2.0 * p.a * Vc),
-                          3.0 / (2.0 * p.a * Vc * Vc) + 3.0 * cruise_time / Vc);
+    last_phi = tf - t1 - cruise_time - 1.0 / (2.0 * p.a * Vc);
+    return std::make_pair(last_phi, 3.0 / (2.0 * p.a * Vc * Vc) + 3.0 * cruise_time / Vc);
   };
   // V(Tc) from full thrust's V^2 = Ve^2*(1 - exp(-2*a*D)) at D = E0/b.
   const double Ve = p.Ve();
@@ -309,14 +311,20 @@ Switch CruiseGlideSwitch(const ModelParameters& p, double tf) {
     // No singular solution: the family's best is t1 = Tc, i.e. {1,0}.
     return {Tc, Tc};
   }
-  // Safeguarded Newton from the cruise speed that would spend E0 in tf,
-  // Vc ~ (E0/(a*tf))^(1/3) (eq. 27: power a*Vc^3).
+  // Safeguarded Newton from the caller's guess, or else from the cruise
+  // speed that would spend E0 in tf, Vc ~ (E0/(a*tf))^(1/3) (eq. 27: power
+  // a*Vc^3). Converged when phi is small at the last iterate evaluated (the
+  // result is a step closer), or, where the iteration ended otherwise (at
+  // the bracket's end), at the result itself.
   const double lo = 1e-12 * V_Tc;
-  const double guess = std::clamp(std::cbrt(p.E0 / (p.a * tf)), 2.0 * lo, V_Tc);
+  const double guess = 2.0 * lo < Vc_guess && Vc_guess < V_Tc
+                           ? Vc_guess
+                           : std::clamp(std::cbrt(p.E0 / (p.a * tf)), 2.0 * lo, V_Tc);
   std::uintmax_t max_iter = 100;
   const double Vc =
       boost::math::tools::newton_raphson_iterate(phi_and_slope, guess, lo, V_Tc, 50, max_iter);
-  if (max_iter >= 100 || !(std::abs(phi_and_slope(Vc).first) <= 1e-9 * tf)) {
+  if (max_iter >= 100 ||
+      !(std::abs(last_phi) <= 1e-9 * tf || std::abs(phi_and_slope(Vc).first) <= 1e-9 * tf)) {
     throw std::runtime_error("SolveCruiseGlide: Newton did not converge");
   }
   Switch out;
@@ -384,8 +392,8 @@ double CruiseGlideFraction(const ModelParameters& p, double tf) {
   return at.t1 == at.Tc ? 1.0 : at.t1 / at.Tc;
 }
 
-CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, double tf) {
-  const Switch at = CruiseGlideSwitch(p, tf);
+CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, double tf, double Vc_guess) {
+  const Switch at = CruiseGlideSwitch(p, tf, Vc_guess);
   CruiseGlideValue out;
   if (at.singular) {
     // Full thrust to Vc, the cruise, and the closing glide of 1/(2*a*Vc)
@@ -417,10 +425,17 @@ CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, double tf) {
 
 double CruiseGlideMinimumTime(const ModelParameters& p, double distance, double guess) {
   double horizon = 0.0;
+  // Each step starts the next one's Pontryagin root at its cruise speed.
+  double Vc = std::numeric_limits<double>::quiet_NaN();
+  const auto optimum = [&](double tf) {
+    const CruiseGlideValue v = CruiseGlideOptimum(p, tf, Vc);
+    Vc = v.singular ? v.Vc : std::numeric_limits<double>::quiet_NaN();
+    return v;
+  };
   return SearchMinimumTime(
-      p, distance, [&](double tf) { return CruiseGlideOptimum(p, tf).distance - distance; },
+      p, distance, [&](double tf) { return optimum(tf).distance - distance; },
       [&](double tf) {
-        const CruiseGlideValue v = CruiseGlideOptimum(p, tf);
+        const CruiseGlideValue v = optimum(tf);
         return std::make_pair(v.distance - distance, v.dD_dtf);
       },
       &horizon, guess);

@@ -122,7 +122,10 @@ struct CruiseGlideValue {
   double cruise = 0.0;    // the cruise's duration t2 - t1 (s)
   bool singular = false;  // the cruise exists: tf > Tc + 1/(2*a*V(Tc))
 };
-CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, double tf);
+// `Vc_guess` (m/s), when it is a possible cruise speed, starts the root
+// search there: the cruise speed of a nearby solve, in a fit or a search.
+CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, double tf,
+                                    double Vc_guess = std::numeric_limits<double>::quiet_NaN());
 
 // T*(distance) of {1,uc,0}: MinimumTime(CruiseGlide(), ...) with the
 // allocation-free CruiseGlideOptimum at each step, its Newton iteration
