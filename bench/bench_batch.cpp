@@ -63,7 +63,7 @@ void RunOnce(benchmark::State& state, const std::string& path, const BatchOption
       benchmark::Counter(static_cast<double>(sets), benchmark::Counter::kIsRate);
 }
 
-// The target: >= 50,000 sets/s on 2 cores with {1,uc,0} only.
+// The target: >= 100,000 sets/s on 2 cores with {1,uc,0} only.
 void BM_BatchThroughput(benchmark::State& state) {
   BatchOptions o = Options();
   o.threads = static_cast<int>(state.range(1));
