@@ -81,6 +81,16 @@ std::vector<double> Polish(const Structure& structure, const ModelParameters& p,
   options.gradient_tolerance = 1e-11;
   options.parameter_tolerance = 1e-12;
   options.logging_type = ceres::SILENT;
+  // No control swims farther than full thrust throughout. From a start
+  // closer to that than the solve's own function tolerance (a first
+  // full-thrust arc that lasts the race to 1e-8, the others of no length:
+  // the continuation's start at the upper bound of E0, where Tc = tf), BFGS
+  // would iterate on the gradient's rounding along directions where the
+  // cost is constant, and Ceres' line search would fit constant polynomials
+  // to its samples.
+  const double farthest = FullThrust(p.a, p.b, 0.0, tf).D;
+  const double at_start = EvaluateStructure<double>(structure, s0.data(), p.a, p.b, p.E0, tf);
+  if (farthest - at_start <= options.function_tolerance * farthest) return s0;
   ceres::GradientProblemSolver::Summary summary;
   ceres::Solve(options, problem, x.data(), &summary);
   std::vector<double> s(K);
