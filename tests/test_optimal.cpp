@@ -8,6 +8,7 @@
 //  * critical time, collapses of the richer candidates into {1,uc,0}, the
 //    inverse problem (minimum time) and long-race numerics.
 #include <ceres/jet.h>
+#include <glog/logging.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -455,6 +456,60 @@ TEST(OptimalCriticalTime, FullThrustBelowCriticalTime) {
       EXPECT_NEAR(opt.winner().distance, full, 1e-9);
     }
   }
+}
+
+// Counts Ceres' warnings while it lives (glog at WARNING, output kept off).
+class WarningCounter : public google::LogSink {
+ public:
+  WarningCounter() : level_(FLAGS_minloglevel), to_stderr_(FLAGS_logtostderr) {
+    FLAGS_minloglevel = google::GLOG_WARNING;
+    FLAGS_logtostderr = false;
+    FLAGS_stderrthreshold = google::GLOG_FATAL;
+    google::AddLogSink(this);
+  }
+  ~WarningCounter() override {
+    google::RemoveLogSink(this);
+    FLAGS_minloglevel = level_;
+    FLAGS_logtostderr = to_stderr_;
+  }
+  void send(google::LogSeverity severity, const char*, const char*, int, const struct ::tm*,
+            const char* message, size_t length) override {
+    if (severity == google::GLOG_WARNING) {
+      ++count;
+      last.assign(message, length);
+    }
+  }
+  int count = 0;
+  std::string last;
+
+ private:
+  int level_;
+  bool to_stderr_;
+};
+
+// At the upper bound of the paper's E0 interval the 100 m record's time is
+// Tc: full thrust lasts the race. From a continuation start whose first arc
+// lasts it to 1.6e-8 (the others no longer move D) nothing is left to gain
+// within the polish's function tolerance, and it does not iterate there:
+// BFGS on the gradient's rounding made Ceres' line search fit constant
+// polynomials ("Trying to extract roots from a constant polynomial").
+TEST(OptimalCriticalTime, NoPolishFromFullThrustThroughout) {
+  const ModelParameters p{0.32, kPaperB, kPaperB * FullThrust(0.32, kPaperB, 0.0, 48.30).D};
+  const Structure s = S("1,0,1,0,1,0");
+  const double farthest = FullThrust(0.32, kPaperB, 0.0, 48.30).D;
+  for (const std::vector<double>& start :
+       {std::vector<double>{0.99999998401323353, 0.55373846295164086, 0.72720914394433389, 1.0},
+        std::vector<double>{0.99999998401323353, 0.0, 0.0, 0.0},
+        std::vector<double>{0.99999998401323353, 0.55373846295164086, 0.72720914394433389, 0.0}}) {
+    WarningCounter warnings;
+    const CandidateSolution refined = RefineCandidate(s, p, 48.30, start);
+    EXPECT_EQ(warnings.count, 0) << warnings.last;
+    EXPECT_NEAR(refined.distance, farthest, 1e-14 * farthest);
+    EXPECT_EQ(refined.effective, S("1"));
+  }
+  // A start with room to gain is polished to full thrust throughout.
+  const CandidateSolution polished = RefineCandidate(s, p, 48.30, {0.9, 0.5, 0.5, 0.5});
+  EXPECT_NEAR(polished.distance, farthest, 1e-9 * farthest);
 }
 
 TEST(OptimalCriticalTime, CruiseGlideCollapsesJustAboveCriticalTime) {
