@@ -369,6 +369,10 @@ std::optional<CertifiedEnergyFit> FitCruiseGlideEnergy(double a, double b,
     }
     if (!CostStaysAbove(f, B, at_B, hi, at_end, out.cost, budget)) return std::nullopt;
   }
+  // The polish measured its step with the Gauss-Newton curvature sum s^2;
+  // the cost's own is at least margin times that on the core (step 1), so E0
+  // lies within step/margin of the minimiser: held to 1e-10 of E0 too.
+  if (!(left <= 1e-10 * out.convexity_margin)) return std::nullopt;
   out.bracket = {A, B};
   out.evaluations = f.evaluations();
   return out;

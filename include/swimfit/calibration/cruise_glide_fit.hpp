@@ -33,12 +33,18 @@
 //     three regimes: a larger store admits every control of a smaller one,
 //     and D' = 1/(3*a*Vc^2) on the singular solution, tau/(V0*(1 + a*V0*tau))
 //     on {1,0} (tau = tf - Tc, V0 = V(Tc)) and 0 on {1} falls as E0 grows,
-//     continuously across the regimes.
+//     continuously across the regimes. ({1,0} also holds at tiny stores,
+//     where 1/(2*a*V(Tc)) outlasts the race: the same formula, the same
+//     slope.)
 //  5. On a cell [L, R], concavity puts r_i between its chord and the lower
 //     of its two end tangents, so r_i^2 >= max(chord, 0)^2 + min(tangent, 0)^2.
 //     The sum of those is convex and piecewise quadratic, and its least
 //     value on the cell is a lower bound of C there. Cells from lo to A and
 //     from B to hi are halved until each bound is at least C*.
+// The fit's E0 is within its last Gauss-Newton step divided by the margin
+// of step 2 of the minimiser (the cost's curvature on the core is at least
+// the margin times the Gauss-Newton one), and held to 1e-10 of E0. The
+// comparisons with C* are exact to rounding: a near-tie there is a tie.
 // Where any of this fails (a record not singular at the core's ends, a bound
 // too loose, more cells than allowed, the minimum on a bound of [lo, hi], a
 // solve that did not converge) the fit returns nothing and the caller runs
