@@ -142,6 +142,9 @@ TEST(VerifyCli, TakesTheSupplyOfAnAerobicFit) {
   EXPECT_EQ(doc["races"][0]["structure"], "1,uc,B");
   ExpectUserError(RunCli({"plan", "--fit", path, "--distance", "100"}), kExitBadSpec, path,
                   "a fit of the aerobic model");
+  // It says where the aerobic model's plan is.
+  ExpectUserError(RunCli({"plan", "--fit", path, "--distance", "100"}), kExitBadSpec, path,
+                  "swimfit predict --fit " + path + " --distance D");
 }
 
 // The structure map's boundaries: without a supply, Tc and the end of the
