@@ -221,7 +221,7 @@ TEST(CertifiedEnergyFit, LeanFitsAreTheFullFitsOnTheShippedRecords) {
                     1e-6)
             << at << " record " << i;
       }
-      EXPECT_EQ(lean.warnings.size(), full.warnings.size()) << at;
+      EXPECT_TRUE(lean.warnings.empty()) << at;  // a lean fit writes none
     }
   }
   // Eight of the ten sets have an interior optimum with relative residuals,

@@ -639,11 +639,11 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
                       r.distance_m, FormatRaceTime(rr.predicted_time), FormatRaceTime(r.time_s)));
     }
   }
-  out.warnings = PaperFitWarnings(out);
   if (!full) {
     for (auto& r : out.record_results) r.plan.reset();
     return out;
   }
+  out.warnings = PaperFitWarnings(out);
   out.implied = ImpliedEnergies(out, options);
   if (spec.reference_E0) {
     const ModelParameters reference{out.model.a, out.model.b, *spec.reference_E0};

@@ -179,7 +179,8 @@ FitSummary SummarizeFit(const FitResult& fit);
 // How much a calibration computes beyond b, E0 and the predicted times.
 enum class Detail {
   kFull,  // standard errors, plans for every record, the grid, reference and plans of the spec
-  kLean,  // none of those: for batch runs and Monte Carlo, where only the values matter
+  kLean,  // none of those, nor the warnings: for batch runs and Monte Carlo, where only the
+          // values matter (the typing-slip check still throws)
 };
 
 // The longest record that stage 1 takes by default as the sprint swum at
@@ -192,7 +193,7 @@ inline constexpr double kLongestSprint = 50.0;
 // with no point or too many, kInfeasible for an empty E0 interval or a
 // record the fitted model swims in more than ten times its time (a typing
 // slip, not a result), kSolver when Ceres fails. The result's warnings are
-// PaperFitWarnings'.
+// PaperFitWarnings' (a full fit's only).
 FitResult Calibrate(const FitSpec& spec, const RecordSet& records,
                     const SolverOptions& options = {}, Detail detail = Detail::kFull);
 
