@@ -176,6 +176,9 @@ constexpr int kNarrowings = 6;
 constexpr int kOuterCells = 32;
 // The core's first half-width, as a fraction of the feasible interval.
 constexpr double kCoreWidth = 1.0 / 8;
+// The fit starts no nearer an end of the interval than this fraction of it
+// (at the ends {1} flattens the residuals).
+constexpr double kStartMargin = 1.0 / 16;
 
 // A quadratic c2*x^2 + c1*x + c0 in x = E0 - L.
 struct Quadratic {
@@ -291,9 +294,21 @@ std::optional<CertifiedEnergyFit> FitCruiseGlideEnergy(double a, double b,
   const auto [lo, hi] = interval;
   if (!(lo < hi)) return std::nullopt;
   const StageTwoResiduals f(a, b, records, kind);
-  // The local fit, from the interval's midpoint as the Ceres stage 2.
+  // The records at the interval's ends, which step 5 needs anyway, place the
+  // start: the least-squares point of the residuals' chords between them.
+  const std::size_t n = records.size();
+  std::vector<RecordValue> at_lo(n), at_hi(n);
+  double along = 0.0, across = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!f.At(i, lo, at_lo[i]) || !f.At(i, hi, at_hi[i])) return std::nullopt;
+    const double rise = at_hi[i].residual - at_lo[i].residual;
+    along -= at_lo[i].residual * rise;
+    across += rise * rise;
+  }
   Eigen::Matrix<double, 1, 1> E0;
-  E0(0) = 0.5 * (lo + hi);
+  E0(0) = across > 0.0
+              ? lo + std::clamp(along / across, kStartMargin, 1.0 - kStartMargin) * (hi - lo)
+              : 0.5 * (lo + hi);
   auto solver = Solver<StageTwoResiduals>();
   // Only to where rounding begins to hide the fall of the cost: the
   // Gauss-Newton polish below takes it from there.
@@ -356,19 +371,8 @@ std::optional<CertifiedEnergyFit> FitCruiseGlideEnergy(double a, double b,
   // Steps 4 and 5: on either side of the core the cost stays at or above
   // the minimum's.
   int budget = kOuterCells;
-  std::vector<RecordValue> at_end(at.size());
-  if (A > lo) {
-    for (std::size_t i = 0; i < at.size(); ++i) {
-      if (!f.At(i, lo, at_end[i])) return std::nullopt;
-    }
-    if (!CostStaysAbove(f, lo, at_end, A, at_A, out.cost, budget)) return std::nullopt;
-  }
-  if (B < hi) {
-    for (std::size_t i = 0; i < at.size(); ++i) {
-      if (!f.At(i, hi, at_end[i])) return std::nullopt;
-    }
-    if (!CostStaysAbove(f, B, at_B, hi, at_end, out.cost, budget)) return std::nullopt;
-  }
+  if (A > lo && !CostStaysAbove(f, lo, at_lo, A, at_A, out.cost, budget)) return std::nullopt;
+  if (B < hi && !CostStaysAbove(f, B, at_B, hi, at_hi, out.cost, budget)) return std::nullopt;
   // The polish measured its step with the Gauss-Newton curvature sum s^2;
   // the cost's own is at least margin times that on the core (step 1), so E0
   // lies within step/margin of the minimiser: held to 1e-10 of E0 too.
