@@ -229,6 +229,40 @@ TEST(CertifiedEnergyFit, LeanFitsAreTheFullFitsOnTheShippedRecords) {
   EXPECT_EQ(certified, 9);
 }
 
+// The Gauss-Newton step of stage 1's residuals at b, relative to b.
+double SprintStepLeft(const std::vector<Record>& sprint, ResidualKind kind, double b) {
+  double gradient = 0.0, curvature = 0.0;
+  for (const Record& r : sprint) {
+    using Jet1 = ceres::Jet<double, 1>;
+    const Jet1 b_jet(b, 0);
+    Jet1 value;
+    SprintResidual{kA, r.distance_m, r.time_s, kind}(&b_jet, &value);
+    gradient += value.a * value.v[0];
+    curvature += value.v[0] * value.v[0];
+  }
+  return std::abs(gradient / curvature) / b;
+}
+
+// Two sprint records (50 and 100 m) make stage 1 a least-squares fit of its
+// own: the lean b is its minimum, and Ceres' b stops short by about its
+// Gauss-Newton step.
+TEST(CertifiedEnergyFit, StageOneOfSeveralSprintsToTheConvergedOptimum) {
+  for (ResidualKind kind : {ResidualKind::kRelative, ResidualKind::kAbsolute}) {
+    FitSpec spec = CruiseGlideSpec("tokyo2020_men_freestyle_lcm.csv", kind);
+    spec.stage1_distances = {50.0, 100.0};
+    const RecordSet set = ReadRecords(spec.records_path);
+    const std::vector<Record> sprint(set.records.begin(), set.records.begin() + 2);
+    ASSERT_EQ(sprint[1].distance_m, 100.0);
+    const FitResult full = Calibrate(spec, set);
+    const FitResult lean = Calibrate(spec, set, {}, Detail::kLean);
+    EXPECT_LT(SprintStepLeft(sprint, kind, lean.model.b), 1e-12);
+    const double short_by = SprintStepLeft(sprint, kind, full.model.b);
+    EXPECT_NEAR(lean.model.b, full.model.b, (1.5 * short_by + 1e-13) * full.model.b);
+    EXPECT_EQ(lean.winner().status.message.find("TinySolver") != std::string::npos,
+              !(full.winner().E0.on_lower_bound || full.winner().E0.on_upper_bound));
+  }
+}
+
 // Rio 2016 men with absolute residuals: from the midpoint the local fit
 // stops at 210.69 J/kg, but the upper bound costs less
 // (GlobalEnergyFit.TheLowerMinimumOnTheBoundWinsOverTheMidpointsLocalOne).

@@ -461,7 +461,10 @@ TEST(OptimalCriticalTime, FullThrustBelowCriticalTime) {
 // Counts Ceres' warnings while it lives (glog at WARNING, output kept off).
 class WarningCounter : public google::LogSink {
  public:
-  WarningCounter() : level_(FLAGS_minloglevel), to_stderr_(FLAGS_logtostderr) {
+  WarningCounter()
+      : level_(FLAGS_minloglevel),
+        to_stderr_(FLAGS_logtostderr),
+        threshold_(FLAGS_stderrthreshold) {
     FLAGS_minloglevel = google::GLOG_WARNING;
     FLAGS_logtostderr = false;
     FLAGS_stderrthreshold = google::GLOG_FATAL;
@@ -471,6 +474,7 @@ class WarningCounter : public google::LogSink {
     google::RemoveLogSink(this);
     FLAGS_minloglevel = level_;
     FLAGS_logtostderr = to_stderr_;
+    FLAGS_stderrthreshold = threshold_;
   }
   void send(google::LogSeverity severity, const char*, const char*, int, const struct ::tm*,
             const char* message, size_t length) override {
@@ -485,6 +489,7 @@ class WarningCounter : public google::LogSink {
  private:
   int level_;
   bool to_stderr_;
+  int threshold_;
 };
 
 // At the upper bound of the paper's E0 interval the 100 m record's time is

@@ -169,10 +169,14 @@ TEST(DragSweep, BAndE0GrowWithDrag) {
     }
     EXPECT_NEAR(points[i].fit.Ve, std::sqrt(points[i].fit.b / points[i].a), 1e-12);
   }
-  // At the paper's a the sweep is the plain fit, lean as the sweep's own.
+  // At the paper's a the sweep is the plain fit, lean as the sweep's own,
+  // and the full fit to its convergence: Ceres stops 2e-10 of E0 short on
+  // these records (CertifiedEnergyFit tests).
   const auto at032 = SweepDrag(spec, records, {0.32});
   EXPECT_NEAR(at032[0].fit.b, 1.8024826, 1e-6);
   EXPECT_EQ(at032[0].fit.E0, Calibrate(spec, records, {}, Detail::kLean).model.E0);
+  const double full = Calibrate(spec, records).model.E0;
+  EXPECT_NEAR(at032[0].fit.E0, full, 1e-9 * full);
   EXPECT_EQ(ParseDragGrid("0.25:0.5:0.01").size(), 26u);
   EXPECT_THROW(ParseDragGrid("0.25:0.5"), std::invalid_argument);
   EXPECT_THROW(ParseDragGrid("0.5:0.25:0.01"), std::invalid_argument);

@@ -140,11 +140,10 @@ TEST(VerifyCli, TakesTheSupplyOfAnAerobicFit) {
   const auto doc = nlohmann::json::parse(r.out);
   EXPECT_DOUBLE_EQ(doc["model"]["sigma"].get<double>(), sigma);
   EXPECT_EQ(doc["races"][0]["structure"], "1,uc,B");
-  ExpectUserError(RunCli({"plan", "--fit", path, "--distance", "100"}), kExitBadSpec, path,
-                  "a fit of the aerobic model");
   // It says where the aerobic model's plan is.
-  ExpectUserError(RunCli({"plan", "--fit", path, "--distance", "100"}), kExitBadSpec, path,
-                  "swimfit predict --fit " + path + " --distance D");
+  const RunResult plan = RunCli({"plan", "--fit", path, "--distance", "100"});
+  ExpectUserError(plan, kExitBadSpec, path, "a fit of the aerobic model");
+  EXPECT_NE(plan.err.find("`swimfit predict --fit`"), std::string::npos) << plan.err;
 }
 
 // The structure map's boundaries: without a supply, Tc and the end of the

@@ -303,10 +303,13 @@ bool FitCruiseGlideCertified(const std::vector<Record>& longer, ResidualKind kin
   c.status.usable = true;
   c.status.iterations = fit->iterations;
   c.status.final_cost = fit->cost;
-  // The certificate holds the records on the singular solution throughout.
+  // The certificate holds the records on the singular solution at E0
+  // (inside its core).
   c.effective.assign(longer.size(), CruiseGlide());
   GlobalEnergySearch search;
-  search.evaluations = static_cast<std::size_t>(fit->evaluations);
+  // Values of E0 at which the cost was evaluated, as the scan counts them:
+  // every point evaluates every record.
+  search.evaluations = static_cast<std::size_t>(fit->evaluations) / longer.size();
   search.bracket = fit->bracket;
   search.gap = 0.0;
   search.local = {fit->E0, fit->cost, false};
@@ -325,7 +328,8 @@ Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind
   for (const auto& r : sprint) out.distances.push_back(r.distance_m);
   if (!standard_errors) {
     // Without standard errors no Problem is needed to compute them from:
-    // the allocation-free TinySolver, the same least squares.
+    // TinySolver, the same least squares. With several sprint records its b
+    // is the minimum to 1e-13; Ceres' stops up to about 1e-8 of b short.
     const SprintFit tiny = FitSprintTiny(a, sprint, kind);
     if (tiny.converged) {
       out.status.termination = "CONVERGENCE";

@@ -39,10 +39,14 @@ ceres::TinySolver<Function> Solver() {
   return solver;
 }
 
+// With every tolerance but the step's at 0, a small step is the only way a
+// solve ends well: TinySolver's other ends are a failed first evaluation
+// (its gradient norm then stays at -1) and the iteration limit. A small
+// step can also follow a run of rejected steps away from the minimum, which
+// the Gauss-Newton step left at the end point catches.
 bool Converged(int status) {
   using S = ceres::TinySolver<ceres::TinySolverAutoDiffFunction<SprintResidual, 1, 1>>;
-  return status == S::RELATIVE_STEP_SIZE_TOO_SMALL || status == S::GRADIENT_TOO_SMALL ||
-         status == S::COST_TOO_SMALL || status == S::COST_CHANGE_TOO_SMALL;
+  return status == S::RELATIVE_STEP_SIZE_TOO_SMALL;
 }
 
 // Gauss-Newton steps on one parameter x of 1/2 sum r_i(x)^2, from where a
@@ -280,9 +284,29 @@ SprintFit FitSprintTiny(double a, const std::vector<Record>& sprint, ResidualKin
   auto solver = Solver<Function>();
   const auto& summary = solver.Solve(f, &b);
   SprintFit out;
-  out.b = b(0);
   out.iterations = summary.iterations;
-  out.converged = Converged(summary.status) && std::isfinite(out.b) && out.b > 1e-9;
+  if (!Converged(summary.status) || !std::isfinite(b(0)) || !(b(0) > 1e-9)) return out;
+  // Finished as stage 2 is: with several sprint records Levenberg-Marquardt
+  // stops where rounding hides the fall of the cost (one record is fitted
+  // exactly, and this changes nothing).
+  double x = b(0);
+  const double left = PolishByGaussNewton(
+      x,
+      [&](double b_trial, double& gradient, double& curvature) {
+        using Jet1 = ceres::Jet<double, 1>;
+        for (const Record& r : sprint) {
+          const Jet1 b_jet(b_trial, 0);
+          Jet1 value;
+          SprintResidual{a, r.distance_m, r.time_s, kind}(&b_jet, &value);
+          if (!std::isfinite(value.a) || !std::isfinite(value.v[0])) return false;
+          gradient += value.a * value.v[0];
+          curvature += value.v[0] * value.v[0];
+        }
+        return true;
+      },
+      kPolishSteps, kStepTolerance);
+  out.b = x;
+  out.converged = left <= 1e-10 && x > 1e-9;
   return out;
 }
 

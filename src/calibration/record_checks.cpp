@@ -55,8 +55,8 @@ void RequireOneStrokeAndPool(const RecordSet& records, bool turns) {
 
 std::vector<FitWarning> SpeedOrderWarnings(const RecordSet& records) {
   std::vector<FitWarning> out;
-  // Compared in place: the check runs on every set of a batch, where
-  // building lower-cased copies for each pair of records showed in profiles.
+  // Compared in place, case-insensitively, without a lower-cased copy of
+  // each pool for every pair of records.
   const auto same_pool = [](const Record& x, const Record& y) {
     const std::string_view p = TrimBlanks(x.pool), q = TrimBlanks(y.pool);
     if (p.empty() || q.empty()) return true;

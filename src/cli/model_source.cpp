@@ -60,9 +60,9 @@ LoadedModel LoadModel(const ModelSource& s, bool aerobic) {
     if ((fit.aerobic || fit.sigma > 0.0) && !aerobic) {
       throw Error(ErrorKind::kSpec, s.fit_path, 0,
                   "a fit of the aerobic model (model.sigma): this command uses the paper's "
-                  "model and would drop sigma; give a fit of --model wang2006, or for the "
-                  "aerobic model's race plan and splits run `swimfit predict --fit " +
-                      s.fit_path + " --distance D`");
+                  "model and would drop sigma; give a fit of --model wang2006, or give this "
+                  "one to `swimfit predict --fit`, which plans the aerobic model's races "
+                  "with their splits");
     }
     out.model = fit.model;
     out.sigma = fit.sigma;

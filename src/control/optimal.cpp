@@ -335,7 +335,7 @@ Switch CruiseGlideSwitch(const ModelParameters& p, double tf,
       boost::math::tools::newton_raphson_iterate(phi_and_slope, guess, lo, V_Tc, 50, max_iter);
   if (max_iter >= 100 ||
       !(std::abs(last_phi) <= 1e-9 * tf || std::abs(phi_and_slope(Vc).first) <= 1e-9 * tf)) {
-    throw std::runtime_error("SolveCruiseGlide: Newton did not converge");
+    throw std::runtime_error("the Pontryagin root of {1,uc,0} (Newton in Vc) did not converge");
   }
   Switch out;
   out.t1 = std::min(FullThrustDurationToSpeed(p.a, p.b, 0.0, Vc), Tc);
@@ -403,6 +403,9 @@ double CruiseGlideFraction(const ModelParameters& p, double tf) {
 }
 
 CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, double tf, double Vc_guess) {
+  if (!(tf > 0.0) || !std::isfinite(tf)) {
+    throw std::invalid_argument("CruiseGlideOptimum: tf must be positive and finite");
+  }
   const Switch at = CruiseGlideSwitch(p, tf, Vc_guess);
   CruiseGlideValue out;
   if (at.singular) {
@@ -421,7 +424,7 @@ CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, double tf, double 
     return out;
   }
   // {1} or {1,0}: the Jets of OptimalDistance at the fraction 1.
-  static const Structure structure = CruiseGlide();
+  const Structure& structure = CruiseGlide();
   using Jet2 = ceres::Jet<double, 2>;
   const Jet2 s(1.0);
   const Jet2 D = EvaluateStructure(structure, &s, p.a, Jet2(p.b), Jet2(p.E0, 0), Jet2(tf, 1));

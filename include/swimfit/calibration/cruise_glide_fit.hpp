@@ -1,8 +1,9 @@
 // The calibration of {1,uc,0} alone, in microseconds: for batch runs and
 // Monte Carlo, where it is done thousands of times and only the values are
-// kept. Both stages run on ceres::TinySolver (allocation-free
-// Levenberg-Marquardt); the inner problem is the allocation-free
-// CruiseGlideOptimum. Stage 2's global minimum is proved by a certificate
+// kept. Both stages run on ceres::TinySolver (Levenberg-Marquardt on a few
+// small buffers, none allocated per evaluation), each finished by
+// Gauss-Newton steps on the gradient; the inner problem is the
+// allocation-free CruiseGlideOptimum. Stage 2's global minimum is proved by a certificate
 // that needs a handful of evaluations instead of the energy scan's dozens.
 //
 // The certificate. Let D_i(E) = D*(t_i; E0 = E) for the stage-2 record i of
@@ -61,7 +62,9 @@
 
 namespace swimfit {
 
-// Stage 1 without standard errors: b by TinySolver over SprintResidual.
+// Stage 1 without standard errors: b by TinySolver over SprintResidual,
+// finished by Gauss-Newton to 1e-13; `converged` only when the step left is
+// below 1e-10 of b.
 struct SprintFit {
   double b = 0.0;
   int iterations = 0;
@@ -80,7 +83,7 @@ struct CertifiedEnergyFit {
   // min over records of 1 - kappa bound * overshoot at B: > 0 proves C
   // convex on the core.
   double convexity_margin = 0.0;
-  int evaluations = 0;  // D* evaluations, every record counted
+  int evaluations = 0;  // D* evaluations, every record counted (records x values of E0)
 };
 
 // nullopt when the certificate does not hold or the solve fails (header);
