@@ -347,6 +347,51 @@ Switch CruiseGlideSwitch(const ModelParameters& p, double tf,
   return out;
 }
 
+// t1 and Tc of the Pontryagin solution of {1,uc,0} by Newton in t1, as
+// SolveCruiseGlide has always solved it: fit's Ceres stage 2 stops within its
+// tolerance at a point that the last bits of D move, so its regressions keep
+// this iteration to the digit. CruiseGlideSwitch solves the same condition
+// in Vc, in a third of the time; the two agree to about 1e-14 in D.
+std::pair<double, double> CruiseGlideSwitchTime(const ModelParameters& p, double tf) {
+  const double Tc = CriticalTime(p);
+  if (tf <= Tc) return {Tc, Tc};  // {1}
+  // phi(t1) = glide duration implied by the energy constraint minus the
+  // glide duration 1/(2*a*Vc) that Pontryagin's conditions demand. phi is
+  // strictly increasing in t1 (the cruise gets shorter faster than t1 grows,
+  // since Vc < Ve), so it has at most one root.
+  auto phi = [&](double t1) {
+    const ArcEnd<double> accel = FullThrust(p.a, p.b, 0.0, t1);
+    const double Vc = accel.V;
+    const double cruise_time = (p.E0 - accel.E) / CruisePower(p.a, Vc);
+    return tf - t1 - cruise_time - 1.0 / (2.0 * p.a * Vc);
+  };
+  if (!(phi(Tc) > 0.0)) return {Tc, Tc};  // {1,0}
+  // Safeguarded Newton on phi, with phi' from V' = b - a*V^2 (eq. 5, u = 1)
+  // and D1' = V: tau_c' = -b/(a*V^2) - 3*tau_c*V'/V, so
+  // phi' = -1 - tau_c' + V'/(2*a*V^2) > 0. Start from the cruise speed that
+  // would spend E0 in tf, Vc ~ (E0/(a*tf))^(1/3) (eq. 27 power a*Vc^3).
+  auto phi_and_slope = [&](double t1) {
+    const ArcEnd<double> accel = FullThrust(p.a, p.b, 0.0, t1);
+    const double V = accel.V;
+    const double dV = p.b - p.a * V * V;
+    const double cruise_time = (p.E0 - accel.E) / CruisePower(p.a, V);
+    const double dcruise = -p.b / (p.a * V * V) - 3.0 * cruise_time * dV / V;
+    return std::make_pair(tf - t1 - cruise_time - 1.0 / (2.0 * p.a * V),
+                          -1.0 - dcruise + dV / (2.0 * p.a * V * V));
+  };
+  const double Ve = p.Ve();
+  const double Vc_guess = std::min(std::cbrt(p.E0 / (p.a * tf)), 0.99 * Ve);
+  const double lo = 1e-12 * Tc;
+  const double guess = std::clamp(FullThrustDurationToSpeed(p.a, p.b, 0.0, Vc_guess), 2.0 * lo, Tc);
+  std::uintmax_t max_iter = 100;
+  const double t1 =
+      boost::math::tools::newton_raphson_iterate(phi_and_slope, guess, lo, Tc, 50, max_iter);
+  if (max_iter >= 100 || !(std::abs(phi(t1)) <= 1e-9 * tf)) {
+    throw std::runtime_error("the Pontryagin root of {1,uc,0} (Newton in t1) did not converge");
+  }
+  return {t1, Tc};
+}
+
 // The bracket and Newton search of T*(distance) for any structure:
 // `excess(tf)` is D*(tf) - distance, `excess_and_slope(tf)` the same with
 // dD*/dtf. +infinity when the distance is out of reach, *horizon then the
@@ -397,9 +442,9 @@ CandidateSolution SolveCruiseGlide(const ModelParameters& p, double tf) {
 }
 
 double CruiseGlideFraction(const ModelParameters& p, double tf) {
-  const Switch at = CruiseGlideSwitch(p, tf);
+  const auto [t1, Tc] = CruiseGlideSwitchTime(p, tf);
   // The free fraction of the full-thrust arc is t1 over its longest, Tc.
-  return at.t1 == at.Tc ? 1.0 : at.t1 / at.Tc;
+  return t1 == Tc ? 1.0 : t1 / Tc;
 }
 
 CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, double tf, double Vc_guess) {

@@ -106,11 +106,14 @@ CandidateSolution SolveCruiseGlide(const ModelParameters& p, double tf);
 
 // The free fraction of {1,uc,0}'s full-thrust arc at the Pontryagin
 // solution: t1/Tc, 1 for {1} (tf <= Tc) and for the degenerate {1,0}. The
-// one root SolveCruiseGlide solves; throws std::runtime_error if it fails.
+// root SolveCruiseGlide solves, by Newton in t1; throws std::runtime_error
+// if it fails.
 double CruiseGlideFraction(const ModelParameters& p, double tf);
 
 // D*(tf) of {1,uc,0} and what a calibration needs of it, without the
-// trajectory: allocation-free, for the inner loop of a fit. The derivatives
+// trajectory: allocation-free, for the inner loop of a fit. Its Pontryagin
+// root is solved in Vc, the same condition as SolveCruiseGlide's in t1, to
+// which it agrees to about 1e-14 in D. The derivatives
 // are those of OptimalDistance at the optimal fraction (envelope theorem):
 // 1/(3*a*Vc^2) and 2*Vc/3 on the singular solution.
 struct CruiseGlideValue {
