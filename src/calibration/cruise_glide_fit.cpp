@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 
 #include "swimfit/calibration/residuals.hpp"
@@ -114,7 +115,6 @@ class StageTwoResiduals {
     Vc_.assign(records.size(), std::numeric_limits<double>::quiet_NaN());
   }
   int NumResiduals() const { return static_cast<int>(records_->size()); }
-  int NumParameters() const { return 1; }
 
   bool operator()(const double* E0, double* residuals, double* jacobian) const {
     if (!Evaluate(E0[0])) {
