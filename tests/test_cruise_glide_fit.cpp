@@ -75,6 +75,31 @@ TEST(CruiseGlideOptimum, IsTheSolutionOfSolveCruiseGlideInEveryRegime) {
   EXPECT_GT(full, 2);
 }
 
+// Just past the singular solution's onset, tf = Tc + 1/(2 a V(Tc)), after a
+// full thrust long enough to reach Ve to rounding, the cruise speed no
+// longer fixes the race: Newton in Vc lost up to 1e-9 of D there and failed
+// on some races. The optimum is still the general one to 1e-14, and never
+// fails.
+TEST(CruiseGlideOptimum, KeepsItsDigitsJustPastTheSingularOnset) {
+  int near_Ve = 0;
+  for (double E0 = 20.0; E0 <= 400.0; E0 *= 1.1) {
+    const ModelParameters p{kA, kB, E0};
+    const double Tc = CriticalTime(p);
+    const double V_Tc = p.Ve() * std::sqrt(-std::expm1(-2.0 * kA * CriticalDistance(p)));
+    const double onset = Tc + 1.0 / (2.0 * kA * V_Tc);
+    for (double past = 1e-9; past < 1.0; past *= 1.7) {
+      const double tf = onset * (1.0 + past);
+      CruiseGlideValue v;
+      ASSERT_NO_THROW(v = CruiseGlideOptimum(p, tf)) << E0 << " " << tf;
+      const CandidateSolution s = SolveCruiseGlide(p, tf);
+      EXPECT_NEAR(v.distance, s.distance, 1e-14 * s.distance) << E0 << " " << tf;
+      EXPECT_TRUE(v.singular) << E0 << " " << tf;
+      if (1.0 - v.Vc / p.Ve() < 1e-6) ++near_Ve;
+    }
+  }
+  EXPECT_GT(near_Ve, 100);
+}
+
 // The facts the certificate rests on (cruise_glide_fit.hpp), by central
 // differences in E0 of the exact slope: on the singular solution
 // D'' = -kappa*D'^2 with kappa = 4a/(1 + 2a Vc tau_c), dVc/dE0 =
@@ -118,16 +143,32 @@ TEST(CruiseGlideOptimum, CurvatureInTheStoreIsWhatTheCertificateUses) {
 }
 
 TEST(CruiseGlideOptimum, MinimumTimeIsTheGeneralMinimumTime) {
+  int singular = 0, other = 0;
   for (double E0 : {60.0, 176.0, 250.0}) {
     const ModelParameters p{kA, kB, E0};
-    for (double d : {25.0, 50.0, 100.0, 200.0, 400.0, 1500.0}) {
+    // The singular solution begins at the race whose cruise lasts 0: full
+    // thrust to Tc and the closing glide, ln(3/2)/a further. Distances on
+    // both sides of it, and well inside each regime.
+    const double onset = CriticalDistance(p) + std::log(1.5) / kA;
+    for (double d : {25.0, 50.0, 100.0, 200.0, 400.0, 1500.0, onset * (1.0 - 1e-6),
+                     onset * (1.0 + 1e-6), onset * 1.01}) {
       const double general = MinimumTime(CruiseGlide(), p, d);
-      EXPECT_NEAR(CruiseGlideMinimumTime(p, d), general, 1e-9 * general) << E0 << " " << d;
-      // A guess inside the bracket only moves where Newton starts.
-      EXPECT_NEAR(CruiseGlideMinimumTime(p, d, 1.02 * general), general, 1e-9 * general);
-      EXPECT_NEAR(CruiseGlideMinimumTime(p, d, -1.0), general, 1e-9 * general);
+      const double lean = CruiseGlideMinimumTime(p, d);
+      EXPECT_NEAR(lean, general, 1e-12 * general) << E0 << " " << d;
+      // The lean T* swims the distance.
+      EXPECT_NEAR(SolveCruiseGlide(p, lean).distance, d, 1e-12 * d) << E0 << " " << d;
+      const CruiseGlideValue at = CruiseGlideOptimum(p, lean);
+      ++(at.singular ? singular : other);
+      // A guess only moves where Newton starts: a nearby end of full
+      // thrust, one far before it, and none that is one.
+      for (double guess : {at.t1 * 1.02, 0.1, -1.0, 1e4}) {
+        EXPECT_NEAR(CruiseGlideMinimumTime(p, d, guess), general, 1e-12 * general)
+            << E0 << " " << d << " " << guess;
+      }
     }
   }
+  EXPECT_GT(singular, 10);
+  EXPECT_GT(other, 5);
 }
 
 // ---------------------------------------------------------------------------

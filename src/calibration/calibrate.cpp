@@ -279,9 +279,12 @@ std::vector<RecordResult> EvaluateCruiseGlideRecords(const RecordSet& records, c
     RecordResult rr;
     rr.record = r;
     rr.stage = stages.StageOf(r.distance_m);
-    rr.predicted_distance = CruiseGlideOptimum(model, r.time_s).distance;
+    const CruiseGlideValue at_record = CruiseGlideOptimum(model, r.time_s);
+    rr.predicted_distance = at_record.distance;
     rr.relative_error = (rr.predicted_distance - r.distance_m) / r.distance_m;
-    rr.predicted_time = CruiseGlideMinimumTime(model, r.distance_m, r.time_s);
+    // T* lies near the record's time, and its full thrust ends near the
+    // record's.
+    rr.predicted_time = CruiseGlideMinimumTime(model, r.distance_m, at_record.t1);
     out.push_back(std::move(rr));
   }
   return out;

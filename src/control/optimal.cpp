@@ -290,6 +290,26 @@ struct Switch {
   double Vc = 0.0, D1 = 0.0, cruise = 0.0;
 };
 
+// V(Tc), where full thrust from rest has spent E0: V^2 = Ve^2*(1 - exp(-2*a*D))
+// at D = E0/b. The fastest cruise speed of {1,uc,0}: its cruise lasts 0 there.
+double SpeedAtCriticalTime(const ModelParameters& p) {
+  return p.Ve() * std::sqrt(-std::expm1(-2.0 * p.a * CriticalDistance(p)));
+}
+
+// The closing glide of the singular solution, 1/(2*a*Vc) from the cruise
+// speed Vc (Pontryagin's condition, section 3): it ends at 2*Vc/3 and covers
+// ln(3/2)/a, whatever Vc.
+ArcEnd<double> ClosingGlide(double a, double Vc) { return Glide(a, Vc, 1.0 / (2.0 * a * Vc)); }
+
+std::pair<double, double> CruiseGlideSwitchTime(const ModelParameters& p, double tf);
+
+// Below this 1 - Vc/Ve the cruise speed no longer fixes the race to full
+// precision: 1 - z in t1(Vc) and D1(Vc) keeps only eps/(1 - z) of its
+// digits. It happens in races just past the singular solution's onset after
+// full thrust long enough to come within rounding of Ve, where Newton in Vc
+// lost up to 1e-9 of D (or failed); the root is then taken in t1.
+constexpr double kCruiseSpeedNearVe = 1e-3;
+
 Switch CruiseGlideSwitch(const ModelParameters& p, double tf,
                          double Vc_guess = std::numeric_limits<double>::quiet_NaN()) {
   const double Tc = CriticalTime(p);
@@ -313,9 +333,7 @@ Switch CruiseGlideSwitch(const ModelParameters& p, double tf,
     last_phi = tf - t1 - cruise_time - 1.0 / (2.0 * p.a * Vc);
     return std::make_pair(last_phi, 3.0 / (2.0 * p.a * Vc * Vc) + 3.0 * cruise_time / Vc);
   };
-  // V(Tc) from full thrust's V^2 = Ve^2*(1 - exp(-2*a*D)) at D = E0/b.
-  const double Ve = p.Ve();
-  const double V_Tc = Ve * std::sqrt(-std::expm1(-2.0 * p.a * CriticalDistance(p)));
+  const double V_Tc = SpeedAtCriticalTime(p);
   const double phi_at_Tc = tf - Tc - 1.0 / (2.0 * p.a * V_Tc);
   if (!(phi_at_Tc > 0.0)) {
     // No singular solution: the family's best is t1 = Tc, i.e. {1,0}.
@@ -333,13 +351,23 @@ Switch CruiseGlideSwitch(const ModelParameters& p, double tf,
   std::uintmax_t max_iter = 100;
   const double Vc =
       boost::math::tools::newton_raphson_iterate(phi_and_slope, guess, lo, V_Tc, 50, max_iter);
-  if (max_iter >= 100 ||
-      !(std::abs(last_phi) <= 1e-9 * tf || std::abs(phi_and_slope(Vc).first) <= 1e-9 * tf)) {
-    throw std::runtime_error("the Pontryagin root of {1,uc,0} (Newton in Vc) did not converge");
-  }
+  const bool converged = max_iter < 100 && (std::abs(last_phi) <= 1e-9 * tf ||
+                                            std::abs(phi_and_slope(Vc).first) <= 1e-9 * tf);
   Switch out;
-  out.t1 = std::min(FullThrustDurationToSpeed(p.a, p.b, 0.0, Vc), Tc);
   out.Tc = Tc;
+  if (!converged || !(1.0 - Vc / p.Ve() >= kCruiseSpeedNearVe)) {
+    // Near Ve: the same root in t1, where full thrust keeps its digits.
+    const double t1 = CruiseGlideSwitchTime(p, tf).first;
+    out.t1 = t1;
+    out.singular = t1 < Tc;
+    if (!out.singular) return out;
+    const ArcEnd<double> accel = FullThrust(p.a, p.b, 0.0, t1);
+    out.Vc = accel.V;
+    out.D1 = accel.D;
+    out.cruise = std::max(0.0, (p.E0 - accel.E) / CruisePower(p.a, accel.V));
+    return out;
+  }
+  out.t1 = std::min(FullThrustDurationToSpeed(p.a, p.b, 0.0, Vc), Tc);
   out.singular = out.t1 < Tc;
   out.Vc = Vc;
   out.D1 = FullThrustDistanceToSpeed(p.a, p.b, 0.0, Vc);
@@ -395,12 +423,10 @@ std::pair<double, double> CruiseGlideSwitchTime(const ModelParameters& p, double
 // The bracket and Newton search of T*(distance) for any structure:
 // `excess(tf)` is D*(tf) - distance, `excess_and_slope(tf)` the same with
 // dD*/dtf. +infinity when the distance is out of reach, *horizon then the
-// last tf tried. Newton starts from `guess` when it lies in the bracket, else
-// from the bracket's middle.
+// last tf tried. Newton starts from the bracket's middle.
 template <typename Excess, typename ExcessAndSlope>
 double SearchMinimumTime(const ModelParameters& p, double distance, const Excess& excess,
-                         const ExcessAndSlope& excess_and_slope, double* horizon,
-                         double guess = std::numeric_limits<double>::quiet_NaN()) {
+                         const ExcessAndSlope& excess_and_slope, double* horizon) {
   if (!(distance > 0.0) || !std::isfinite(distance)) {
     throw std::invalid_argument("MinimumTime: distance must be positive and finite");
   }
@@ -431,8 +457,8 @@ double SearchMinimumTime(const ModelParameters& p, double distance, const Excess
   // (envelope theorem: the Jet of OptimalDistance at the optimal fractions;
   // 2*Vc/3 for {1,uc,0}, eq. 20), kept inside [lo, hi].
   std::uintmax_t max_iter = 100;
-  const double start = lo < guess && guess < hi ? guess : lo + (hi - lo) * 0.5;
-  return boost::math::tools::newton_raphson_iterate(excess_and_slope, start, lo, hi, 48, max_iter);
+  return boost::math::tools::newton_raphson_iterate(excess_and_slope, lo + (hi - lo) * 0.5, lo, hi,
+                                                    48, max_iter);
 }
 
 }  // namespace
@@ -457,8 +483,7 @@ CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, double tf, double 
     // Full thrust to Vc, the cruise, and the closing glide of 1/(2*a*Vc)
     // (header), arc by arc; the sensitivities beta = 1/(3*a*Vc^2) and
     // V(tf) = 2*Vc/3 of the header.
-    const double glide = 1.0 / (2.0 * p.a * at.Vc);
-    const ArcEnd<double> closing = Glide(p.a, at.Vc, glide);
+    const ArcEnd<double> closing = ClosingGlide(p.a, at.Vc);
     out.distance = at.D1 + Cruise(p.a, at.Vc, at.cruise).D + closing.D;
     out.dD_dE0 = 1.0 / (3.0 * p.a * at.Vc * at.Vc);
     out.dD_dtf = closing.V;
@@ -481,7 +506,59 @@ CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, double tf, double 
   return out;
 }
 
-double CruiseGlideMinimumTime(const ModelParameters& p, double distance, double guess) {
+double CruiseGlideMinimumTime(const ModelParameters& p, double distance, double t1_guess) {
+  if (!(distance > 0.0) || !std::isfinite(distance)) {
+    throw std::invalid_argument("CruiseGlideMinimumTime: distance must be positive and finite");
+  }
+  // D*(tf) rises with tf, and the singular solution holds from the race
+  // whose cruise lasts 0: full thrust to Tc, then the closing glide from
+  // V(Tc). Past that distance T* is one root in the end t1 of full thrust, as
+  // D* is: full thrust to t1 reaches Vc = V(t1) with D1 = D(t1), the cruise
+  // spends the rest of the store,
+  //     tau_c(t1) = (E0 - b*D1)/(a*Vc^3)   (eq. 27),
+  // and D1 + Vc*tau_c + ln(3/2)/a = distance. The left side falls with t1:
+  // its slope in Vc is -1/(a*Vc) - 2*tau_c (from D1' = Vc*t1' and
+  // t1' = 1/(b - a*Vc^2)), times V' = b - a*Vc^2 (eq. 5, u = 1). T* is then
+  // t1 + tau_c + 1/(2*a*Vc). Solved in t1 and not in Vc: when full thrust
+  // comes within rounding of Ve, many t1 share one Vc, but they also share
+  // one distance and one T*.
+  const double Tc = CriticalTime(p);
+  const double closing = ClosingGlide(p.a, SpeedAtCriticalTime(p)).D;
+  if (distance > CriticalDistance(p) + closing) {
+    const auto at = [&](double t1) {
+      const ArcEnd<double> accel = FullThrust(p.a, p.b, 0.0, t1);
+      return std::make_pair(accel, (p.E0 - accel.E) / CruisePower(p.a, accel.V));
+    };
+    double last_excess = std::numeric_limits<double>::infinity();
+    const auto excess_and_slope = [&](double t1) {
+      const auto [accel, tau] = at(t1);
+      const double Vc = accel.V;
+      last_excess = accel.D + Cruise(p.a, Vc, tau).D + closing - distance;
+      return std::make_pair(last_excess, (-1.0 / (p.a * Vc) - 2.0 * tau) * (p.b - p.a * Vc * Vc));
+    };
+    // Without a guess: full thrust to the cruise speed that would spend the
+    // store over the distance, a*Vc^2*distance = E0.
+    const double lo = 1e-12 * Tc;
+    const double guess =
+        2.0 * lo < t1_guess && t1_guess < Tc
+            ? t1_guess
+            : std::clamp(
+                  FullThrustDurationToSpeed(
+                      p.a, p.b, 0.0, std::min(std::sqrt(p.E0 / (p.a * distance)), 0.99 * p.Ve())),
+                  2.0 * lo, Tc);
+    std::uintmax_t max_iter = 100;
+    const double t1 =
+        boost::math::tools::newton_raphson_iterate(excess_and_slope, guess, lo, Tc, 50, max_iter);
+    // Converged as CruiseGlideSwitch is: a small excess at the last iterate
+    // evaluated (the result is a step closer), or at the result itself.
+    if (max_iter >= 100 || !(std::abs(last_excess) <= 1e-9 * distance ||
+                             std::abs(excess_and_slope(t1).first) <= 1e-9 * distance)) {
+      throw std::runtime_error("T* of {1,uc,0} (Newton in t1) did not converge");
+    }
+    const auto [accel, tau] = at(t1);
+    return t1 + tau + 1.0 / (2.0 * p.a * accel.V);
+  }
+  // {1} or {1,0}: Newton on tf.
   double horizon = 0.0;
   // Each step starts the next one's Pontryagin root at its cruise speed.
   double Vc = std::numeric_limits<double>::quiet_NaN();
@@ -496,7 +573,7 @@ double CruiseGlideMinimumTime(const ModelParameters& p, double distance, double 
         const CruiseGlideValue v = optimum(tf);
         return std::make_pair(v.distance - distance, v.dD_dtf);
       },
-      &horizon, guess);
+      &horizon);
 }
 
 CandidateSolution SolveCandidate(const Structure& structure, const ModelParameters& p, double tf,

@@ -113,7 +113,8 @@ double CruiseGlideFraction(const ModelParameters& p, double tf);
 // D*(tf) of {1,uc,0} and what a calibration needs of it, without the
 // trajectory: allocation-free, for the inner loop of a fit. Its Pontryagin
 // root is solved in Vc, the same condition as SolveCruiseGlide's in t1, to
-// which it agrees to about 1e-14 in D. The derivatives
+// which it agrees to about 1e-14 in D (in t1 too where Vc comes within 0.1 %
+// of Ve, and Vc no longer fixes the race to that precision). The derivatives
 // are those of OptimalDistance at the optimal fraction (envelope theorem):
 // 1/(3*a*Vc^2) and 2*Vc/3 on the singular solution.
 struct CruiseGlideValue {
@@ -130,12 +131,13 @@ struct CruiseGlideValue {
 CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, double tf,
                                     double Vc_guess = std::numeric_limits<double>::quiet_NaN());
 
-// T*(distance) of {1,uc,0}: MinimumTime(CruiseGlide(), ...) with the
-// allocation-free CruiseGlideOptimum at each step, its Newton iteration
-// started at `guess` (s) when that lies in the search's bracket (a record's
-// own time, in a calibration).
+// T*(distance) of {1,uc,0}: MinimumTime(CruiseGlide(), ...) without the
+// trajectory, allocation-free. On the singular solution it is one Newton root
+// in the end t1 of full thrust, started at `t1_guess` (s) when that lies in
+// (0, Tc) (the t1 of the record's own time, in a calibration); on {1} and
+// {1,0} the general search with CruiseGlideOptimum at each step.
 double CruiseGlideMinimumTime(const ModelParameters& p, double distance,
-                              double guess = std::numeric_limits<double>::quiet_NaN());
+                              double t1_guess = std::numeric_limits<double>::quiet_NaN());
 
 struct OptimalSolution {
   std::vector<CandidateSolution> candidates;  // in the order given
