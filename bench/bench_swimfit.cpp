@@ -84,7 +84,7 @@ void BM_CalibrationLean(benchmark::State& state) {
   spec.plan_times.clear();
   spec.candidates = {CruiseGlide()};
   for (auto _ : state) {
-    benchmark::DoNotOptimize(Calibrate(spec, records, {}, Detail::kLean).model.E0);
+    benchmark::DoNotOptimize(CalibrateLean(spec, records).E0);
   }
 }
 BENCHMARK(BM_CalibrationLean)->Unit(benchmark::kMicrosecond);

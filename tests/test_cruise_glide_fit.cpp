@@ -22,6 +22,7 @@
 #include "swimfit/calibration/cruise_glide_fit.hpp"
 #include "swimfit/calibration/residuals.hpp"
 #include "swimfit/control/optimal.hpp"
+#include "swimfit/core/error.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"
 
@@ -362,6 +363,88 @@ TEST(CertifiedEnergyFit, LeanFitsAreTheFullFitsOnSyntheticSets) {
   }
   EXPECT_GE(certified, kSets * 95 / 100);
   EXPECT_LT(worst_step, 1e-12);
+}
+
+// CalibrateLean is the lean Calibrate's summary to the bit, certified or
+// not: on the shipped record sets with every residual (the time residual and
+// the fits on a bound take the general fit), with two candidates (no lean
+// fit), and on synthetic sets.
+void ExpectSameSummary(const FitSummary& x, const FitSummary& y, const std::string& at) {
+  EXPECT_EQ(x.a, y.a) << at;
+  EXPECT_EQ(x.b, y.b) << at;
+  EXPECT_EQ(x.Ve, y.Ve) << at;
+  EXPECT_EQ(x.r, y.r) << at;
+  EXPECT_EQ(x.E0, y.E0) << at;
+  EXPECT_EQ(x.E0_lo, y.E0_lo) << at;
+  EXPECT_EQ(x.E0_hi, y.E0_hi) << at;
+  EXPECT_EQ(x.E0_on_bound, y.E0_on_bound) << at;
+  EXPECT_EQ(x.structure, y.structure) << at;
+  EXPECT_EQ(x.cost, y.cost) << at;
+  EXPECT_EQ(x.critical_time, y.critical_time) << at;
+  EXPECT_EQ(x.predicted_times, y.predicted_times) << at;
+}
+
+TEST(CalibrateLean, IsTheLeanCalibrationsSummary) {
+  int on_bound = 0, general = 0;
+  for (const char* file : {"sydney2000_men_freestyle_lcm.csv", "london2012_women_freestyle_lcm.csv",
+                           "wr2025_men_freestyle_lcm.csv", "example_club_swimmer_scm.csv"}) {
+    for (ResidualKind kind :
+         {ResidualKind::kRelative, ResidualKind::kAbsolute, ResidualKind::kTime}) {
+      FitSpec spec = CruiseGlideSpec(file, kind);
+      const RecordSet set = ReadRecords(spec.records_path);
+      const FitResult lean = Calibrate(spec, set, {}, Detail::kLean);
+      const std::string at = std::string(file) + " " + std::string(ToString(kind));
+      ExpectSameSummary(CalibrateLean(spec, set), SummarizeFit(lean), at);
+      on_bound += lean.winner().E0.on_lower_bound || lean.winner().E0.on_upper_bound;
+      general += lean.winner().status.message.find("TinySolver") == std::string::npos;
+      if (kind == ResidualKind::kRelative) {
+        spec.candidates = {CruiseGlide(), FullGlide()};
+        ExpectSameSummary(CalibrateLean(spec, set),
+                          SummarizeFit(Calibrate(spec, set, {}, Detail::kLean)),
+                          at + " two candidates");
+      }
+    }
+  }
+  // Both paths were taken: the certified fit and the general one.
+  EXPECT_GT(on_bound, 0);
+  EXPECT_GT(general, 0);
+  EXPECT_LT(general, 12);
+  SyntheticOptions options;
+  options.time_noise = 0.005;
+  options.seed = 11;
+  FitSpec spec = DefaultSpec("");
+  spec.candidates = {CruiseGlide()};
+  for (std::size_t i = 0; i < 40; ++i) {
+    const SyntheticSet s = MakeSyntheticSet(options, i);
+    RecordSet set;
+    set.path = s.id;
+    set.records = s.records;
+    ExpectSameSummary(CalibrateLean(spec, set),
+                      SummarizeFit(Calibrate(spec, set, {}, Detail::kLean)), s.id);
+  }
+}
+
+// Its errors are the lean Calibrate's: the typing slip names the record's line.
+TEST(CalibrateLean, RefusesATypingSlipAsCalibrateDoes) {
+  FitSpec spec = CruiseGlideSpec("sydney2000_men_freestyle_lcm.csv", ResidualKind::kRelative);
+  RecordSet set = ReadRecords(spec.records_path);
+  // The 200 m typed as 10.5 s: the fitted model swims it in ten times that
+  // and more.
+  ASSERT_EQ(set.records.size(), 3u);
+  std::string lean_error, calibrate_error;
+  set.records[2].time_s = 10.5;
+  try {
+    CalibrateLean(spec, set);
+  } catch (const Error& e) {
+    lean_error = e.what();
+  }
+  try {
+    Calibrate(spec, set, {}, Detail::kLean);
+  } catch (const Error& e) {
+    calibrate_error = e.what();
+  }
+  EXPECT_NE(lean_error.find("more than ten times"), std::string::npos) << lean_error;
+  EXPECT_EQ(lean_error, calibrate_error);
 }
 
 }  // namespace

@@ -70,7 +70,7 @@ SetOutcome FitSet(const BatchItem& item, const BatchOptions& options) {
     return o;
   }
   try {
-    o.fit = SummarizeFit(Calibrate(options.spec, item.records, options.solver, Detail::kLean));
+    o.fit = CalibrateLean(options.spec, item.records, options.solver);
     if (options.monte_carlo) {
       MonteCarloOptions mc = *options.monte_carlo;
       mc.threads = 1;  // the batch is already parallel over sets

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "swimfit/calibration/cruise_glide_fit.hpp"
 #include "swimfit/calibration/energy_scan.hpp"
@@ -272,55 +273,109 @@ std::vector<RecordResult> EvaluateRecords(const RecordSet& records, const Stages
 
 // The same for {1,uc,0} without the plans, allocation-free inside: a lean
 // calibration keeps only the distances and times.
+// Throws Error(kInfeasible) for a record the fitted model swims in more than
+// ten times its time: a typing slip (1:08.0 for a 200 m), not a result.
+void CheckTypingSlip(const std::string& path, const Record& r, double predicted_time) {
+  if (!(predicted_time <= 10.0 * r.time_s)) {
+    throw Error(
+        ErrorKind::kInfeasible, path, r.line,
+        fmt::format("the fitted model swims {:g} m in {}, more than ten times the "
+                    "record's {}: check the time (m:ss.hh) and the distance",
+                    r.distance_m, FormatRaceTime(predicted_time), FormatRaceTime(r.time_s)));
+  }
+}
+
+// D* at a record's time and its T*, for {1,uc,0} at the fitted model.
+struct CruiseGlideRecordValue {
+  double distance = 0.0, time = 0.0;
+};
+
+// Record `r` alone. `at_record`, when given, is the optimum at the record's
+// time (the certified fit's last evaluation); T* starts from its t1.
+CruiseGlideRecordValue EvaluateCruiseGlideRecord(const ModelParameters& model, const Record& r,
+                                                 const CruiseGlideValue* at_record) {
+  const CruiseGlideValue at = at_record ? *at_record : CruiseGlideOptimum(model, r.time_s);
+  // T* lies near the record's time, and its full thrust ends near the
+  // record's.
+  return {at.distance, CruiseGlideMinimumTime(model, r.distance_m, at.t1)};
+}
+
+// The optimum at the record's time from the certified fit (`at_E0`, in the
+// order of stages.longer), or nullptr for a record it did not fit.
+const CruiseGlideValue* CertifiedValue(const Stages& stages, const Record& r,
+                                       const std::vector<CruiseGlideValue>* at_E0) {
+  if (!at_E0) return nullptr;
+  for (std::size_t i = 0; i < stages.longer.size(); ++i) {
+    if (stages.longer[i].line == r.line && stages.longer[i].distance_m == r.distance_m) {
+      return &(*at_E0)[i];
+    }
+  }
+  return nullptr;
+}
+
 std::vector<RecordResult> EvaluateCruiseGlideRecords(const RecordSet& records, const Stages& stages,
-                                                     const ModelParameters& model) {
+                                                     const ModelParameters& model,
+                                                     const std::vector<CruiseGlideValue>* at_E0) {
   std::vector<RecordResult> out;
+  out.reserve(records.records.size());
   for (const auto& r : records.records) {
+    const CruiseGlideRecordValue v =
+        EvaluateCruiseGlideRecord(model, r, CertifiedValue(stages, r, at_E0));
     RecordResult rr;
     rr.record = r;
     rr.stage = stages.StageOf(r.distance_m);
-    const CruiseGlideValue at_record = CruiseGlideOptimum(model, r.time_s);
-    rr.predicted_distance = at_record.distance;
+    rr.predicted_distance = v.distance;
     rr.relative_error = (rr.predicted_distance - r.distance_m) / r.distance_m;
-    // T* lies near the record's time, and its full thrust ends near the
-    // record's.
-    rr.predicted_time = CruiseGlideMinimumTime(model, r.distance_m, at_record.t1);
+    rr.predicted_time = v.time;
     out.push_back(std::move(rr));
   }
   return out;
 }
 
-// Stage 2 of {1,uc,0} by the certified fit (cruise_glide_fit.hpp) as the
-// one candidate of `out`; false when its certificate does not hold.
-bool FitCruiseGlideCertified(const std::vector<Record>& longer, ResidualKind kind, FitResult& out) {
-  const std::optional<CertifiedEnergyFit> fit =
-      FitCruiseGlideEnergy(out.model.a, out.model.b, longer, kind, out.E0_interval);
-  if (!fit) return false;
+// The certified stage 2 of {1,uc,0} (cruise_glide_fit.hpp) as a candidate.
+CandidateFit CertifiedCandidate(const CertifiedEnergyFit& fit, std::size_t records) {
   CandidateFit c;
   c.structure = CruiseGlide();
-  c.E0.value = fit->E0;
+  c.E0.value = fit.E0;
   c.E0.uncertainty_note = "not computed (a lean fit)";
-  c.cost = fit->cost;
+  c.cost = fit.cost;
   c.status.termination = "CONVERGENCE";
   c.status.message = "TinySolver; the minimum is the only one (convex on its bracket)";
   c.status.usable = true;
-  c.status.iterations = fit->iterations;
-  c.status.final_cost = fit->cost;
+  c.status.iterations = fit.iterations;
+  c.status.final_cost = fit.cost;
   // The certificate holds the records on the singular solution at E0
   // (inside its core).
-  c.effective.assign(longer.size(), CruiseGlide());
+  c.effective.assign(records, CruiseGlide());
   GlobalEnergySearch search;
   // Values of E0 at which the cost was evaluated, as the scan counts them:
   // every point evaluates every record.
-  search.evaluations = static_cast<std::size_t>(fit->evaluations) / longer.size();
-  search.bracket = fit->bracket;
+  search.evaluations = static_cast<std::size_t>(fit.evaluations) / records;
+  search.bracket = fit.bracket;
   search.gap = 0.0;
-  search.local = {fit->E0, fit->cost, false};
+  search.local = {fit.E0, fit.cost, false};
   search.minima = {search.local};
   c.search = std::move(search);
-  out.candidates.push_back(std::move(c));
-  out.best = 0;
-  return true;
+  return c;
+}
+
+// Stage 1 and what it leaves stage 2: b from the sprint under full thrust
+// (eq. 30), and the feasible E0 interval at that b.
+struct StageOne {
+  Stage1Result stage1;
+  ModelParameters model;  // a and b (E0 not yet fitted)
+  std::pair<double, double> interval;
+};
+
+// Throws Error(kSolver) when stage 1 fails, Error(kInfeasible) when it
+// leaves no E0.
+StageOne FitStageOne(const FitSpec& spec, const Stages& stages, const RecordSet& records,
+                     bool full);
+
+// Whether the spec fits {1,uc,0} alone, the structure with a lean fit.
+bool CruiseGlideOnly(const FitSpec& spec) {
+  const std::vector<Structure>& candidates = CandidatesOf(spec);
+  return candidates.size() == 1 && candidates.front() == CruiseGlide();
 }
 
 }  // namespace
@@ -596,30 +651,23 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
   const Stages stages = AssignStages(spec, records);
   out.stage2_distances = stages.stage2;
 
-  // Stage 1: b from the sprint under full thrust (eq. 30).
-  out.stage1 = FitSprint(spec.a, stages.sprint, spec.residual, full);
-  if (!out.stage1.status.usable) {
-    throw Error(ErrorKind::kSolver, records.path, 0,
-                "stage 1 (b from the sprint record) failed: " + out.stage1.status.message);
-  }
-  out.model.a = spec.a;
-  out.model.b = out.stage1.b.value;
+  StageOne one = FitStageOne(spec, stages, records, full);
+  out.stage1 = std::move(one.stage1);
+  out.model = one.model;
+  out.E0_interval = one.interval;
 
-  const Record& next = stages.longer.front();
-  out.E0_interval = FeasibleEnergyInterval(spec.a, out.model.b, stages.sprint, next);
-  const auto [lo, hi] = out.E0_interval;
-  if (!(lo < hi)) {
-    throw Error(
-        ErrorKind::kInfeasible, records.path, next.line,
-        fmt::format("the feasible E0 interval is empty: full thrust for the {:g} m record's "
-                    "{:.2f} s spends {:.2f} J/kg, no more than the {:.2f} J/kg the sprint needs",
-                    next.distance_m, next.time_s, hi, lo));
-  }
-
-  // Stage 2: E0 for every candidate; the lowest cost wins.
+  // Stage 2: E0 for every candidate; the lowest cost wins. A lean fit of
+  // {1,uc,0} alone is certified where it can be.
   const std::vector<Structure>& candidates = CandidatesOf(spec);
-  const bool cruise_glide_only = candidates.size() == 1 && candidates.front() == CruiseGlide();
-  if (full || !cruise_glide_only || !FitCruiseGlideCertified(stages.longer, spec.residual, out)) {
+  std::optional<CertifiedEnergyFit> certified;
+  if (!full && CruiseGlideOnly(spec)) {
+    certified = FitCruiseGlideEnergy(out.model.a, out.model.b, stages.longer, spec.residual,
+                                     out.E0_interval);
+  }
+  if (certified) {
+    out.candidates.push_back(CertifiedCandidate(*certified, stages.longer.size()));
+    out.best = 0;
+  } else {
     FitCandidates(candidates, stages.longer, full, options, records.path, out);
   }
   if (full && spec.grid_step) {
@@ -632,19 +680,11 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
 
   const Structure& winner = out.winner().structure;
   out.record_results = !full && winner == CruiseGlide()
-                           ? EvaluateCruiseGlideRecords(records, stages, out.model)
+                           ? EvaluateCruiseGlideRecords(records, stages, out.model,
+                                                        certified ? &certified->at_E0 : nullptr)
                            : EvaluateRecords(records, stages, winner, out.model, options);
-  // A record the model swims in more than ten times its time is a typing
-  // slip (1:08.0 for a 200 m), not a result.
   for (const RecordResult& rr : out.record_results) {
-    const Record& r = rr.record;
-    if (!(rr.predicted_time <= 10.0 * r.time_s)) {
-      throw Error(
-          ErrorKind::kInfeasible, records.path, r.line,
-          fmt::format("the fitted model swims {:g} m in {}, more than ten times the "
-                      "record's {}: check the time (m:ss.hh) and the distance",
-                      r.distance_m, FormatRaceTime(rr.predicted_time), FormatRaceTime(r.time_s)));
-    }
+    CheckTypingSlip(records.path, rr.record, rr.predicted_time);
   }
   if (!full) {
     for (auto& r : out.record_results) r.plan.reset();
@@ -660,6 +700,67 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
     out.plans.push_back(SolveOptimal(candidates, out.model, tf, options));
   }
   return out;
+}
+
+namespace {
+
+StageOne FitStageOne(const FitSpec& spec, const Stages& stages, const RecordSet& records,
+                     bool full) {
+  StageOne out;
+  out.stage1 = FitSprint(spec.a, stages.sprint, spec.residual, full);
+  if (!out.stage1.status.usable) {
+    throw Error(ErrorKind::kSolver, records.path, 0,
+                "stage 1 (b from the sprint record) failed: " + out.stage1.status.message);
+  }
+  out.model.a = spec.a;
+  out.model.b = out.stage1.b.value;
+  const Record& next = stages.longer.front();
+  out.interval = FeasibleEnergyInterval(spec.a, out.model.b, stages.sprint, next);
+  const auto [lo, hi] = out.interval;
+  if (!(lo < hi)) {
+    throw Error(
+        ErrorKind::kInfeasible, records.path, next.line,
+        fmt::format("the feasible E0 interval is empty: full thrust for the {:g} m record's "
+                    "{:.2f} s spends {:.2f} J/kg, no more than the {:.2f} J/kg the sprint needs",
+                    next.distance_m, next.time_s, hi, lo));
+  }
+  return out;
+}
+
+}  // namespace
+
+FitSummary CalibrateLean(const FitSpec& spec, const RecordSet& records,
+                         const SolverOptions& options) {
+  if (!CruiseGlideOnly(spec)) return SummarizeFit(Calibrate(spec, records, options, Detail::kLean));
+  const Stages stages = AssignStages(spec, records);
+  const StageOne one = FitStageOne(spec, stages, records, /*full=*/false);
+  const std::optional<CertifiedEnergyFit> fit =
+      FitCruiseGlideEnergy(one.model.a, one.model.b, stages.longer, spec.residual, one.interval);
+  // Where the certificate does not hold, the general fit decides, as in
+  // Calibrate.
+  if (!fit) return SummarizeFit(Calibrate(spec, records, options, Detail::kLean));
+  FitSummary s;
+  const ModelParameters model{one.model.a, one.model.b, fit->E0};
+  s.a = model.a;
+  s.b = model.b;
+  s.Ve = one.stage1.Ve;
+  s.r = one.stage1.r;
+  s.E0 = model.E0;
+  s.E0_lo = one.interval.first;
+  s.E0_hi = one.interval.second;
+  s.E0_on_bound = false;  // the certificate holds only inside the interval
+  s.structure = CruiseGlide().ToString();
+  s.cost = fit->cost;
+  s.critical_time = CriticalTime(model);
+  s.predicted_times.reserve(records.records.size());
+  for (const Record& r : records.records) {
+    s.predicted_times.push_back(
+        EvaluateCruiseGlideRecord(model, r, CertifiedValue(stages, r, &fit->at_E0)).time);
+  }
+  for (std::size_t i = 0; i < records.records.size(); ++i) {
+    CheckTypingSlip(records.path, records.records[i], s.predicted_times[i]);
+  }
+  return s;
 }
 
 std::vector<ImpliedEnergy> ImpliedEnergies(const FitResult& fit, const SolverOptions& options) {

@@ -403,6 +403,8 @@ std::optional<CertifiedEnergyFit> FitCruiseGlideEnergy(double a, double b,
   if (!(left <= 1e-10 * out.convexity_margin)) return std::nullopt;
   out.bracket = {A, B};
   out.evaluations = f.evaluations();
+  out.at_E0.reserve(at.size());
+  for (const RecordValue& v : at) out.at_E0.push_back(v.value);
   return out;
 }
 

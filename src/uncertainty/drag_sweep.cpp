@@ -61,7 +61,7 @@ std::vector<DragSweepPoint> SweepDrag(const FitSpec& spec, const RecordSet& reco
     try {
       FitSpec s = spec;
       s.a = drags[i];
-      p.fit = SummarizeFit(Calibrate(s, records, solver, Detail::kLean));
+      p.fit = CalibrateLean(s, records, solver);
       p.ok = true;
     } catch (const std::exception& e) {
       p.reason = e.what();

@@ -96,7 +96,7 @@ MonteCarloResult RunMonteCarlo(const FitSpec& spec, const RecordSet& records,
       sspec.a = drag[s];
       RecordSet perturbed = records;
       for (std::size_t j = 0; j < m; ++j) perturbed.records[j].time_s += dt[s * m + j];
-      out.fit = SummarizeFit(Calibrate(sspec, perturbed, solver, Detail::kLean));
+      out.fit = CalibrateLean(sspec, perturbed, solver);
       out.ok = true;
     } catch (const std::exception& e) {
       out.failure = e.what();

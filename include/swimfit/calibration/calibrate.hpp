@@ -197,6 +197,13 @@ inline constexpr double kLongestSprint = 50.0;
 FitResult Calibrate(const FitSpec& spec, const RecordSet& records,
                     const SolverOptions& options = {}, Detail detail = Detail::kFull);
 
+// SummarizeFit(Calibrate(spec, records, options, Detail::kLean)), to the
+// last bit and with the same errors, without building the FitResult: what
+// batch runs, Monte Carlo and the drag sweep keep of each calibration. With
+// {1,uc,0} alone and its certificate holding, it copies no record.
+FitSummary CalibrateLean(const FitSpec& spec, const RecordSet& records,
+                         const SolverOptions& options = {});
+
 // What a fit of the paper's model cannot honestly say, one warning each:
 //   record-unreachable          a stage-2 record farther than full thrust
 //                               from rest covers in its time: no E0 reaches it;

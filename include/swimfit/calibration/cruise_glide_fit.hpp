@@ -57,6 +57,7 @@
 #include <utility>
 #include <vector>
 
+#include "swimfit/control/optimal.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/residual_kind.hpp"
 
@@ -84,6 +85,9 @@ struct CertifiedEnergyFit {
   // convex on the core.
   double convexity_margin = 0.0;
   int evaluations = 0;  // D* evaluations, every record counted (records x values of E0)
+  // Each record's optimum at E0, in the order given: what the fit's last
+  // evaluation computed, so that the records' T* start from it.
+  std::vector<CruiseGlideValue> at_E0;
 };
 
 // nullopt when the certificate does not hold or the solve fails (header);
