@@ -160,9 +160,9 @@ TEST(CruiseGlideOptimum, MinimumTimeIsTheGeneralMinimumTime) {
       EXPECT_NEAR(SolveCruiseGlide(p, lean).distance, d, 1e-12 * d) << E0 << " " << d;
       const CruiseGlideValue at = CruiseGlideOptimum(p, lean);
       ++(at.singular ? singular : other);
-      // A guess only moves where Newton starts: a nearby end of full
-      // thrust, one far before it, and none that is one.
-      for (double guess : {at.t1 * 1.02, 0.1, -1.0, 1e4}) {
+      // A guess only moves where Newton starts: a nearby cruise speed, one
+      // far below, and none that is a cruise speed.
+      for (double guess : {at.Vc * 1.02, 0.1, -1.0, 100.0}) {
         EXPECT_NEAR(CruiseGlideMinimumTime(p, d, guess), general, 1e-12 * general)
             << E0 << " " << d << " " << guess;
       }

@@ -295,9 +295,10 @@ struct CruiseGlideRecordValue {
 CruiseGlideRecordValue EvaluateCruiseGlideRecord(const ModelParameters& model, const Record& r,
                                                  const CruiseGlideValue* at_record) {
   const CruiseGlideValue at = at_record ? *at_record : CruiseGlideOptimum(model, r.time_s);
-  // T* lies near the record's time, and its full thrust ends near the
-  // record's.
-  return {at.distance, CruiseGlideMinimumTime(model, r.distance_m, at.t1)};
+  // T* lies near the record's time, and its cruise speed near the record's.
+  return {at.distance,
+          CruiseGlideMinimumTime(model, r.distance_m,
+                                 at.singular ? at.Vc : std::numeric_limits<double>::quiet_NaN())};
 }
 
 // The optimum at the record's time from the certified fit (`at_E0`, in the

@@ -17,11 +17,11 @@ template <typename Field>
 std::pair<const Record*, const Record*> FirstDifference(const RecordSet& set, Field field) {
   const Record* first = nullptr;
   for (const Record& r : set.records) {
-    const std::string v = AsciiLower(TrimBlanks(field(r)));
+    const std::string_view v = TrimBlanks(field(r));
     if (v.empty()) continue;
     if (!first) {
       first = &r;
-    } else if (v != AsciiLower(TrimBlanks(field(*first)))) {
+    } else if (!EqualIgnoringAsciiCase(v, TrimBlanks(field(*first)))) {
       return {first, &r};
     }
   }
@@ -59,11 +59,7 @@ std::vector<FitWarning> SpeedOrderWarnings(const RecordSet& records) {
   // each pool for every pair of records.
   const auto same_pool = [](const Record& x, const Record& y) {
     const std::string_view p = TrimBlanks(x.pool), q = TrimBlanks(y.pool);
-    if (p.empty() || q.empty()) return true;
-    return std::equal(p.begin(), p.end(), q.begin(), q.end(), [](char c, char d) {
-      const auto lower = [](char ch) { return ch >= 'A' && ch <= 'Z' ? char(ch - 'A' + 'a') : ch; };
-      return lower(c) == lower(d);
-    });
+    return p.empty() || q.empty() || EqualIgnoringAsciiCase(p, q);
   };
   const auto time = [](const Record& r) { return FormatRaceTime(r.time_s); };
   for (std::size_t i = 0; i < records.records.size(); ++i) {

@@ -325,13 +325,22 @@ Switch CruiseGlideSwitch(const ModelParameters& p, double tf,
   // t1' = 1/(b - a*Vc^2) and D1' = Vc*t1',
   //     phi'(Vc) = 3/(2*a*Vc^2) + 3*tau_c/Vc > 0,
   // so phi has at most one root below V(Tc), where tau_c = 0.
-  double last_phi = std::numeric_limits<double>::infinity();
-  auto phi_and_slope = [&](double Vc) {
-    const double t1 = FullThrustDurationToSpeed(p.a, p.b, 0.0, Vc);
-    const double D1 = FullThrustDistanceToSpeed(p.a, p.b, 0.0, Vc);
-    const double cruise_time = (p.E0 - p.b * D1) / CruisePower(p.a, Vc);
-    last_phi = tf - t1 - cruise_time - 1.0 / (2.0 * p.a * Vc);
-    return std::make_pair(last_phi, 3.0 / (2.0 * p.a * Vc * Vc) + 3.0 * cruise_time / Vc);
+  struct Iterate {
+    double Vc = std::numeric_limits<double>::quiet_NaN(), t1 = 0.0, D1 = 0.0, phi = 0.0;
+  } last;
+  // With tau_c' = -b/(a*Vc^2*(b - a*Vc^2)) - 3*tau_c/Vc, also
+  //     phi''(Vc) = -3/(a*Vc^3) + 3*tau_c'/Vc - 3*tau_c/Vc^2,
+  // for Halley's iteration: no logarithm beyond phi's own two.
+  auto phi_and_derivatives = [&](double Vc) {
+    last.Vc = Vc;
+    last.t1 = FullThrustDurationToSpeed(p.a, p.b, 0.0, Vc);
+    last.D1 = FullThrustDistanceToSpeed(p.a, p.b, 0.0, Vc);
+    const double cruise_time = (p.E0 - p.b * last.D1) / CruisePower(p.a, Vc);
+    last.phi = tf - last.t1 - cruise_time - 1.0 / (2.0 * p.a * Vc);
+    const double aV2 = p.a * Vc * Vc;
+    const double dcruise = -p.b / (aV2 * (p.b - aV2)) - 3.0 * cruise_time / Vc;
+    return std::make_tuple(last.phi, 1.5 / aV2 + 3.0 * cruise_time / Vc,
+                           -3.0 / (aV2 * Vc) + 3.0 * (dcruise - cruise_time / Vc) / Vc);
   };
   const double V_Tc = SpeedAtCriticalTime(p);
   const double phi_at_Tc = tf - Tc - 1.0 / (2.0 * p.a * V_Tc);
@@ -339,20 +348,26 @@ Switch CruiseGlideSwitch(const ModelParameters& p, double tf,
     // No singular solution: the family's best is t1 = Tc, i.e. {1,0}.
     return {Tc, Tc};
   }
-  // Safeguarded Newton from the caller's guess, or else from the cruise
+  // Safeguarded Halley from the caller's guess, or else from the cruise
   // speed that would spend E0 in tf, Vc ~ (E0/(a*tf))^(1/3) (eq. 27: power
-  // a*Vc^3). Converged when phi is small at the last iterate evaluated (the
-  // result is a step closer), or, where the iteration ended otherwise (at
-  // the bracket's end), at the result itself.
+  // a*Vc^3). It stops after a step below 2^-29 of Vc, which leaves Vc
+  // within rounding of the root: phi is smooth, so the error after a step
+  // of h is of order h^3 (h^2 for a Newton step, which the iteration takes
+  // where Halley's is not to be trusted), below 1e-17 m/s here. t1 and
+  // D1 at that last step follow to first order from the iterate before it
+  // (t1' = 1/(b - a*Vc^2), D1' = Vc*t1', an error of order h^2 too): no
+  // further evaluation. A last step that was not small (the iteration ended
+  // at the bracket's end or its iteration limit) counts as no convergence.
   const double lo = 1e-12 * V_Tc;
   const double guess = 2.0 * lo < Vc_guess && Vc_guess < V_Tc
                            ? Vc_guess
                            : std::clamp(std::cbrt(p.E0 / (p.a * tf)), 2.0 * lo, V_Tc);
   std::uintmax_t max_iter = 100;
   const double Vc =
-      boost::math::tools::newton_raphson_iterate(phi_and_slope, guess, lo, V_Tc, 50, max_iter);
-  const bool converged = max_iter < 100 && (std::abs(last_phi) <= 1e-9 * tf ||
-                                            std::abs(phi_and_slope(Vc).first) <= 1e-9 * tf);
+      boost::math::tools::halley_iterate(phi_and_derivatives, guess, lo, V_Tc, 30, max_iter);
+  const double step = Vc - last.Vc;
+  const bool converged =
+      max_iter < 100 && std::abs(step) <= 1e-8 * Vc && std::abs(last.phi) <= 1e-6 * tf;
   Switch out;
   out.Tc = Tc;
   if (!converged || !(1.0 - Vc / p.Ve() >= kCruiseSpeedNearVe)) {
@@ -367,10 +382,11 @@ Switch CruiseGlideSwitch(const ModelParameters& p, double tf,
     out.cruise = std::max(0.0, (p.E0 - accel.E) / CruisePower(p.a, accel.V));
     return out;
   }
-  out.t1 = std::min(FullThrustDurationToSpeed(p.a, p.b, 0.0, Vc), Tc);
+  const double dt1_dVc = 1.0 / (p.b - p.a * last.Vc * last.Vc);
+  out.t1 = std::min(last.t1 + dt1_dVc * step, Tc);
   out.singular = out.t1 < Tc;
   out.Vc = Vc;
-  out.D1 = FullThrustDistanceToSpeed(p.a, p.b, 0.0, Vc);
+  out.D1 = last.D1 + last.Vc * dt1_dVc * step;
   out.cruise = std::max(0.0, (p.E0 - p.b * out.D1) / CruisePower(p.a, Vc));
   return out;
 }
@@ -493,7 +509,16 @@ CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, double tf, double 
     out.singular = true;
     return out;
   }
-  // {1} or {1,0}: the Jets of OptimalDistance at the fraction 1.
+  if (tf <= at.Tc) {
+    // {1}: full thrust throughout, the store never binds (dD*/dE0 = 0).
+    const ArcEnd<double> full = FullThrust(p.a, p.b, 0.0, tf);
+    out.distance = full.D;
+    out.dD_dtf = full.V;
+    out.t1 = tf;
+    out.Vc = full.V;
+    return out;
+  }
+  // {1,0}: the Jets of OptimalDistance at the fraction 1.
   const Structure& structure = CruiseGlide();
   using Jet2 = ceres::Jet<double, 2>;
   const Jet2 s(1.0);
@@ -506,57 +531,96 @@ CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, double tf, double 
   return out;
 }
 
-double CruiseGlideMinimumTime(const ModelParameters& p, double distance, double t1_guess) {
+namespace {
+
+// T* of {1,uc,0} on the singular solution by its root in the end t1 of full
+// thrust (CruiseGlideMinimumTime): full thrust to t1 reaches Vc = V(t1) with
+// D1 = D(t1), and D1 + Vc*tau_c + `closing` = distance falls with t1 (its
+// slope in Vc times V' = b - a*Vc^2, eq. 5 with u = 1). Slower than the root
+// in Vc, but where full thrust comes within rounding of Ve the t1 that share
+// one Vc also share one distance and one T*.
+double SingularMinimumTimeInT1(const ModelParameters& p, double distance, double closing,
+                               double Tc) {
+  const auto at = [&](double t1) {
+    const ArcEnd<double> accel = FullThrust(p.a, p.b, 0.0, t1);
+    return std::make_pair(accel, (p.E0 - accel.E) / CruisePower(p.a, accel.V));
+  };
+  double last_excess = std::numeric_limits<double>::infinity();
+  const auto excess_and_slope = [&](double t1) {
+    const auto [accel, tau] = at(t1);
+    const double Vc = accel.V;
+    last_excess = accel.D + Cruise(p.a, Vc, tau).D + closing - distance;
+    return std::make_pair(last_excess, (-1.0 / (p.a * Vc) - 2.0 * tau) * (p.b - p.a * Vc * Vc));
+  };
+  // From full thrust to the cruise speed that would spend the store over the
+  // distance, a*Vc^2*distance = E0.
+  const double lo = 1e-12 * Tc;
+  const double guess =
+      std::clamp(FullThrustDurationToSpeed(
+                     p.a, p.b, 0.0, std::min(std::sqrt(p.E0 / (p.a * distance)), 0.99 * p.Ve())),
+                 2.0 * lo, Tc);
+  std::uintmax_t max_iter = 100;
+  const double t1 =
+      boost::math::tools::newton_raphson_iterate(excess_and_slope, guess, lo, Tc, 50, max_iter);
+  // Converged as CruiseGlideSwitchTime is: a small excess at the last iterate
+  // evaluated (the result is a step closer), or at the result itself.
+  if (max_iter >= 100 || !(std::abs(last_excess) <= 1e-9 * distance ||
+                           std::abs(excess_and_slope(t1).first) <= 1e-9 * distance)) {
+    throw std::runtime_error("T* of {1,uc,0} (Newton in t1) did not converge");
+  }
+  const auto [accel, tau] = at(t1);
+  return t1 + tau + 1.0 / (2.0 * p.a * accel.V);
+}
+
+}  // namespace
+
+double CruiseGlideMinimumTime(const ModelParameters& p, double distance, double Vc_guess) {
   if (!(distance > 0.0) || !std::isfinite(distance)) {
     throw std::invalid_argument("CruiseGlideMinimumTime: distance must be positive and finite");
   }
   // D*(tf) rises with tf, and the singular solution holds from the race
   // whose cruise lasts 0: full thrust to Tc, then the closing glide from
-  // V(Tc). Past that distance T* is one root in the end t1 of full thrust, as
-  // D* is: full thrust to t1 reaches Vc = V(t1) with D1 = D(t1), the cruise
-  // spends the rest of the store,
-  //     tau_c(t1) = (E0 - b*D1)/(a*Vc^3)   (eq. 27),
-  // and D1 + Vc*tau_c + ln(3/2)/a = distance. The left side falls with t1:
-  // its slope in Vc is -1/(a*Vc) - 2*tau_c (from D1' = Vc*t1' and
-  // t1' = 1/(b - a*Vc^2)), times V' = b - a*Vc^2 (eq. 5, u = 1). T* is then
-  // t1 + tau_c + 1/(2*a*Vc). Solved in t1 and not in Vc: when full thrust
-  // comes within rounding of Ve, many t1 share one Vc, but they also share
-  // one distance and one T*.
-  const double Tc = CriticalTime(p);
-  const double closing = ClosingGlide(p.a, SpeedAtCriticalTime(p)).D;
+  // V(Tc). Past that distance T* is one root in the cruise speed, as D* is:
+  // full thrust to Vc covers D1(Vc), the cruise spends the rest of the store,
+  //     tau_c(Vc) = (E0 - b*D1(Vc))/(a*Vc^3)   (eq. 27),
+  // and f(Vc) = D1 + Vc*tau_c + ln(3/2)/a - distance = 0. f falls with Vc,
+  // f' = -1/(a*Vc) - 2*tau_c (from D1' = Vc*t1', t1' = 1/(b - a*Vc^2)), and
+  // is convex, so Newton overshoots at most once. T* is then
+  // t1 + tau_c + 1/(2*a*Vc). Within 0.1 % of Ve, where Vc no longer fixes
+  // the race to full precision (CruiseGlideSwitch), the root is taken in t1.
+  const double V_Tc = SpeedAtCriticalTime(p);
+  const double closing = ClosingGlide(p.a, V_Tc).D;
   if (distance > CriticalDistance(p) + closing) {
-    const auto at = [&](double t1) {
-      const ArcEnd<double> accel = FullThrust(p.a, p.b, 0.0, t1);
-      return std::make_pair(accel, (p.E0 - accel.E) / CruisePower(p.a, accel.V));
+    struct Iterate {
+      double Vc = std::numeric_limits<double>::quiet_NaN(), D1 = 0.0, excess = 0.0;
+    } last;
+    const auto excess_and_slope = [&](double Vc) {
+      last.Vc = Vc;
+      last.D1 = FullThrustDistanceToSpeed(p.a, p.b, 0.0, Vc);
+      const double tau = (p.E0 - p.b * last.D1) / CruisePower(p.a, Vc);
+      last.excess = last.D1 + Cruise(p.a, Vc, tau).D + closing - distance;
+      return std::make_pair(last.excess, -1.0 / (p.a * Vc) - 2.0 * tau);
     };
-    double last_excess = std::numeric_limits<double>::infinity();
-    const auto excess_and_slope = [&](double t1) {
-      const auto [accel, tau] = at(t1);
-      const double Vc = accel.V;
-      last_excess = accel.D + Cruise(p.a, Vc, tau).D + closing - distance;
-      return std::make_pair(last_excess, (-1.0 / (p.a * Vc) - 2.0 * tau) * (p.b - p.a * Vc * Vc));
-    };
-    // Without a guess: full thrust to the cruise speed that would spend the
-    // store over the distance, a*Vc^2*distance = E0.
-    const double lo = 1e-12 * Tc;
-    const double guess =
-        2.0 * lo < t1_guess && t1_guess < Tc
-            ? t1_guess
-            : std::clamp(
-                  FullThrustDurationToSpeed(
-                      p.a, p.b, 0.0, std::min(std::sqrt(p.E0 / (p.a * distance)), 0.99 * p.Ve())),
-                  2.0 * lo, Tc);
+    // Without a guess: the cruise that spends the whole store over the
+    // distance, a*Vc^2*distance = E0 (its D1 and glide only slow it).
+    const double lo = 1e-12 * V_Tc;
+    const double guess = 2.0 * lo < Vc_guess && Vc_guess < V_Tc
+                             ? Vc_guess
+                             : std::clamp(std::sqrt(p.E0 / (p.a * distance)), 2.0 * lo, V_Tc);
     std::uintmax_t max_iter = 100;
-    const double t1 =
-        boost::math::tools::newton_raphson_iterate(excess_and_slope, guess, lo, Tc, 50, max_iter);
-    // Converged as CruiseGlideSwitch is: a small excess at the last iterate
-    // evaluated (the result is a step closer), or at the result itself.
-    if (max_iter >= 100 || !(std::abs(last_excess) <= 1e-9 * distance ||
-                             std::abs(excess_and_slope(t1).first) <= 1e-9 * distance)) {
-      throw std::runtime_error("T* of {1,uc,0} (Newton in t1) did not converge");
+    // Stopped and finished as CruiseGlideSwitch is: after a step below 2^-29
+    // of Vc, with D1 to first order from the iterate before it.
+    const double Vc =
+        boost::math::tools::newton_raphson_iterate(excess_and_slope, guess, lo, V_Tc, 30, max_iter);
+    const double step = Vc - last.Vc;
+    if (max_iter < 100 && std::abs(step) <= 1e-8 * Vc && std::abs(last.excess) <= 1e-6 * distance &&
+        1.0 - Vc / p.Ve() >= kCruiseSpeedNearVe) {
+      const double dt1_dVc = 1.0 / (p.b - p.a * last.Vc * last.Vc);
+      const double D1 = last.D1 + last.Vc * dt1_dVc * step;
+      return FullThrustDurationToSpeed(p.a, p.b, 0.0, Vc) +
+             (p.E0 - p.b * D1) / CruisePower(p.a, Vc) + 1.0 / (2.0 * p.a * Vc);
     }
-    const auto [accel, tau] = at(t1);
-    return t1 + tau + 1.0 / (2.0 * p.a * accel.V);
+    return SingularMinimumTimeInT1(p, distance, closing, CriticalTime(p));
   }
   // {1} or {1,0}: Newton on tf.
   double horizon = 0.0;

@@ -100,6 +100,12 @@ std::string AsciiLower(std::string_view text) {
   return out;
 }
 
+bool EqualIgnoringAsciiCase(std::string_view x, std::string_view y) {
+  const auto lower = [](char c) { return c >= 'A' && c <= 'Z' ? char(c - 'A' + 'a') : c; };
+  return std::equal(x.begin(), x.end(), y.begin(), y.end(),
+                    [&](char c, char d) { return lower(c) == lower(d); });
+}
+
 std::string WithoutBlanks(std::string_view text) {
   std::string out;
   for (char c : text) {

@@ -133,11 +133,12 @@ CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, double tf,
 
 // T*(distance) of {1,uc,0}: MinimumTime(CruiseGlide(), ...) without the
 // trajectory, allocation-free. On the singular solution it is one Newton root
-// in the end t1 of full thrust, started at `t1_guess` (s) when that lies in
-// (0, Tc) (the t1 of the record's own time, in a calibration); on {1} and
-// {1,0} the general search with CruiseGlideOptimum at each step.
+// in the cruise speed, started at `Vc_guess` (m/s) when that is a possible
+// cruise speed (the cruise speed of the record's own time, in a
+// calibration); on {1} and {1,0} the general search with CruiseGlideOptimum
+// at each step.
 double CruiseGlideMinimumTime(const ModelParameters& p, double distance,
-                              double t1_guess = std::numeric_limits<double>::quiet_NaN());
+                              double Vc_guess = std::numeric_limits<double>::quiet_NaN());
 
 struct OptimalSolution {
   std::vector<CandidateSolution> candidates;  // in the order given
