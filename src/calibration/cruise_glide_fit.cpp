@@ -148,7 +148,13 @@ class StageTwoResiduals {
     try {
       // From the last cruise speed of this record: E0 moves little between
       // evaluations.
-      out.value = CruiseGlideOptimum(ModelParameters{a_, b_, E0}, r.time_s, Vc_[i]);
+      const ModelParameters p{a_, b_, E0};
+      // Tc and V(Tc) once for all the records at one E0.
+      if (!(E0 == limits_E0_)) {
+        limits_ = CruiseGlideLimitsOf(p);
+        limits_E0_ = E0;
+      }
+      out.value = CruiseGlideOptimum(p, limits_, r.time_s, Vc_[i]);
     } catch (const std::exception&) {
       return false;
     }
@@ -168,7 +174,9 @@ class StageTwoResiduals {
   const std::vector<Record>* records_;
   ResidualKind kind_;
   mutable std::vector<RecordValue> values_;
-  mutable std::vector<double> Vc_;  // each record's last cruise speed
+  mutable std::vector<double> Vc_;    // each record's last cruise speed
+  mutable CruiseGlideLimits limits_;  // at limits_E0_
+  mutable double limits_E0_ = std::numeric_limits<double>::quiet_NaN();
   mutable double at_ = std::numeric_limits<double>::quiet_NaN();
   mutable bool valid_ = false;
   mutable int evaluations_ = 0;
@@ -270,13 +278,15 @@ bool CostStaysAbove(const StageTwoResiduals& f, double L, const std::vector<Reco
 }  // namespace
 
 SprintFit FitSprintTiny(double a, const std::vector<Record>& sprint, ResidualKind kind) {
-  // The start of the Ceres stage 1: the b whose terminal speed is 10 % above
-  // the mean speed.
+  // Start from the mean of the b's that swim each record exactly but for
+  // exp(-2kT): full thrust from rest covers D = ln(cosh(kT))/a (eq. 28,
+  // k = sqrt(a*b)), ln(cosh(x)) = x - ln 2 + ln(1 + exp(-2x)), so
+  // k = (a*d + ln 2)/T to a relative exp(-2kT)/(kT), 1e-15 for a 50 m.
   Eigen::Matrix<double, 1, 1> b;
   b(0) = 0.0;
   for (const auto& r : sprint) {
-    const double Ve0 = 1.1 * r.distance_m / r.time_s;
-    b(0) += a * Ve0 * Ve0 / static_cast<double>(sprint.size());
+    const double k = (a * r.distance_m + std::log(2.0)) / r.time_s;
+    b(0) += k * k / a / static_cast<double>(sprint.size());
   }
   using Function = ceres::TinySolverAutoDiffFunction<SprintResiduals, Eigen::Dynamic, 1>;
   const SprintResiduals residuals{a, &sprint, kind};
@@ -324,7 +334,10 @@ std::optional<CertifiedEnergyFit> FitCruiseGlideEnergy(double a, double b,
   std::vector<RecordValue> at_lo(n), at_hi(n);
   double along = 0.0, across = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!f.At(i, lo, at_lo[i]) || !f.At(i, hi, at_hi[i])) return std::nullopt;
+    if (!f.At(i, lo, at_lo[i])) return std::nullopt;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!f.At(i, hi, at_hi[i])) return std::nullopt;
     const double rise = at_hi[i].residual - at_lo[i].residual;
     along -= at_lo[i].residual * rise;
     across += rise * rise;
@@ -376,8 +389,12 @@ std::optional<CertifiedEnergyFit> FitCruiseGlideEnergy(double a, double b,
     B = std::min(hi, out.E0 + half);
     bool singular = true;
     for (std::size_t i = 0; i < at.size() && singular; ++i) {
-      if (!f.At(i, A, at_A[i]) || !f.At(i, B, at_B[i])) return std::nullopt;
-      singular = at_A[i].value.singular && at_B[i].value.singular;
+      if (!f.At(i, A, at_A[i])) return std::nullopt;
+      singular = at_A[i].value.singular;
+    }
+    for (std::size_t i = 0; i < at.size() && singular; ++i) {
+      if (!f.At(i, B, at_B[i])) return std::nullopt;
+      singular = at_B[i].value.singular;
     }
     if (!singular) continue;
     double margin = 1.0;

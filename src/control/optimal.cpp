@@ -310,9 +310,9 @@ std::pair<double, double> CruiseGlideSwitchTime(const ModelParameters& p, double
 // lost up to 1e-9 of D (or failed); the root is then taken in t1.
 constexpr double kCruiseSpeedNearVe = 1e-3;
 
-Switch CruiseGlideSwitch(const ModelParameters& p, double tf,
-                         double Vc_guess = std::numeric_limits<double>::quiet_NaN()) {
-  const double Tc = CriticalTime(p);
+Switch CruiseGlideSwitch(const ModelParameters& p, const CruiseGlideLimits& limits, double tf,
+                         double Vc_guess) {
+  const double Tc = limits.Tc;
   if (tf <= Tc) {
     // Energy never binds: full thrust throughout, {1} (section 3, case 1).
     return {Tc, Tc};
@@ -342,7 +342,7 @@ Switch CruiseGlideSwitch(const ModelParameters& p, double tf,
     return std::make_tuple(last.phi, 1.5 / aV2 + 3.0 * cruise_time / Vc,
                            -3.0 / (aV2 * Vc) + 3.0 * (dcruise - cruise_time / Vc) / Vc);
   };
-  const double V_Tc = SpeedAtCriticalTime(p);
+  const double V_Tc = limits.V_Tc;
   const double phi_at_Tc = tf - Tc - 1.0 / (2.0 * p.a * V_Tc);
   if (!(phi_at_Tc > 0.0)) {
     // No singular solution: the family's best is t1 = Tc, i.e. {1,0}.
@@ -489,11 +489,20 @@ double CruiseGlideFraction(const ModelParameters& p, double tf) {
   return t1 == Tc ? 1.0 : t1 / Tc;
 }
 
+CruiseGlideLimits CruiseGlideLimitsOf(const ModelParameters& p) {
+  return {CriticalTime(p), SpeedAtCriticalTime(p)};
+}
+
 CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, double tf, double Vc_guess) {
+  return CruiseGlideOptimum(p, CruiseGlideLimitsOf(p), tf, Vc_guess);
+}
+
+CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, const CruiseGlideLimits& limits,
+                                    double tf, double Vc_guess) {
   if (!(tf > 0.0) || !std::isfinite(tf)) {
     throw std::invalid_argument("CruiseGlideOptimum: tf must be positive and finite");
   }
-  const Switch at = CruiseGlideSwitch(p, tf, Vc_guess);
+  const Switch at = CruiseGlideSwitch(p, limits, tf, Vc_guess);
   CruiseGlideValue out;
   if (at.singular) {
     // Full thrust to Vc, the cruise, and the closing glide of 1/(2*a*Vc)
@@ -625,9 +634,10 @@ double CruiseGlideMinimumTime(const ModelParameters& p, double distance, double 
   // {1} or {1,0}: Newton on tf.
   double horizon = 0.0;
   // Each step starts the next one's Pontryagin root at its cruise speed.
+  const CruiseGlideLimits limits = CruiseGlideLimitsOf(p);
   double Vc = std::numeric_limits<double>::quiet_NaN();
   const auto optimum = [&](double tf) {
-    const CruiseGlideValue v = CruiseGlideOptimum(p, tf, Vc);
+    const CruiseGlideValue v = CruiseGlideOptimum(p, limits, tf, Vc);
     Vc = v.singular ? v.Vc : std::numeric_limits<double>::quiet_NaN();
     return v;
   };

@@ -131,6 +131,19 @@ struct CruiseGlideValue {
 CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, double tf,
                                     double Vc_guess = std::numeric_limits<double>::quiet_NaN());
 
+// What CruiseGlideOptimum needs of the model whatever tf: Tc and V(Tc),
+// where full thrust from rest has spent E0. A fit computes them once for all
+// its records at one E0.
+struct CruiseGlideLimits {
+  double Tc = 0.0;    // s
+  double V_Tc = 0.0;  // m/s
+};
+CruiseGlideLimits CruiseGlideLimitsOf(const ModelParameters& p);
+// The same optimum with `limits` = CruiseGlideLimitsOf(p), to the bit.
+CruiseGlideValue CruiseGlideOptimum(const ModelParameters& p, const CruiseGlideLimits& limits,
+                                    double tf,
+                                    double Vc_guess = std::numeric_limits<double>::quiet_NaN());
+
 // T*(distance) of {1,uc,0}: MinimumTime(CruiseGlide(), ...) without the
 // trajectory, allocation-free. On the singular solution it is one Newton root
 // in the cruise speed, started at `Vc_guess` (m/s) when that is a possible
