@@ -346,6 +346,12 @@ std::optional<CertifiedEnergyFit> FitCruiseGlideEnergy(double a, double b,
   E0(0) = across > 0.0
               ? lo + std::clamp(along / across, kStartMargin, 1.0 - kStartMargin) * (hi - lo)
               : 0.5 * (lo + hi);
+  // The records at the start, kept: an end of the certificate's core when
+  // the start lies close enough to the minimum (TinySolver's own first
+  // evaluation then finds them computed).
+  const double start = E0(0);
+  if (!f.Evaluate(start)) return std::nullopt;
+  const std::vector<RecordValue> at_start = f.values();
   auto solver = Solver<StageTwoResiduals>();
   // Only to where rounding begins to hide the fall of the cost: the
   // Gauss-Newton polish below takes it from there.
@@ -387,13 +393,25 @@ std::optional<CertifiedEnergyFit> FitCruiseGlideEnergy(double a, double b,
   for (int attempt = 0; attempt < kNarrowings && !proved; ++attempt, half *= 0.25) {
     A = std::max(lo, out.E0 - half);
     B = std::min(hi, out.E0 + half);
+    // The start for an end of the core within `half` of the minimum: any
+    // A < E0 < B serves steps 2 and 3, and its records are computed.
+    const bool start_is_A = out.E0 - half <= start && start < out.E0;
+    const bool start_is_B = out.E0 < start && start <= out.E0 + half;
+    if (start_is_A) {
+      A = start;
+      at_A = at_start;
+    }
+    if (start_is_B) {
+      B = start;
+      at_B = at_start;
+    }
     bool singular = true;
     for (std::size_t i = 0; i < at.size() && singular; ++i) {
-      if (!f.At(i, A, at_A[i])) return std::nullopt;
+      if (!start_is_A && !f.At(i, A, at_A[i])) return std::nullopt;
       singular = at_A[i].value.singular;
     }
     for (std::size_t i = 0; i < at.size() && singular; ++i) {
-      if (!f.At(i, B, at_B[i])) return std::nullopt;
+      if (!start_is_B && !f.At(i, B, at_B[i])) return std::nullopt;
       singular = at_B[i].value.singular;
     }
     if (!singular) continue;
