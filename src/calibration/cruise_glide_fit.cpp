@@ -22,10 +22,12 @@ constexpr double kRejected = 1e100;
 // converge to about 1e-13, well inside the 1e-10 promised.
 constexpr double kStepTolerance = 1e-13;
 
-// Gauss-Newton steps after Levenberg-Marquardt (FitCruiseGlideEnergy).
+// Newton steps after Levenberg-Marquardt (FitSprintTiny, FitCruiseGlideEnergy).
 constexpr int kPolishSteps = 8;
-// Levenberg-Marquardt of stage 2 stops at this relative step.
-constexpr double kLocalTolerance = 1e-8;
+// Levenberg-Marquardt of stage 2 stops at this relative step: from there
+// one exact Newton step (quadratic) usually reaches rounding, where
+// Gauss-Newton's (linear, at the rate of the residuals' size) takes two.
+constexpr double kLocalTolerance = 1e-7;
 
 template <typename Function>
 ceres::TinySolver<Function> Solver() {
@@ -50,17 +52,18 @@ bool Converged(int status) {
   return status == S::RELATIVE_STEP_SIZE_TOO_SMALL;
 }
 
-// Gauss-Newton steps on one parameter x of 1/2 sum r_i(x)^2, from where a
-// trust-region solve stopped. Ceres and TinySolver accept a step by the fall
-// of the cost, which rounding hides once the step is below about
+// Newton steps on the gradient of one parameter x of 1/2 sum r_i(x)^2, from
+// where a trust-region solve stopped. Ceres and TinySolver accept a step by
+// the fall of the cost, which rounding hides once the step is below about
 // sqrt(eps*cost/curvature): 3.5e-8 J/kg on the paper's records, 2e-10 of
 // E0. The gradient sum r_i*r_i' keeps its digits there. `at(x, gradient,
-// curvature)` sets sum r_i*r_i' and sum r_i'^2 and returns false where the
-// residuals are undefined. Stops when a step is below `tolerance` of |x| or
-// after `max_steps`; returns the size of the step left at the final x
-// relative to |x| (+inf when a step failed, x then unchanged).
+// curvature)` sets sum r_i*r_i' and a curvature, Gauss-Newton's sum r_i'^2
+// or the exact sum r_i'^2 + r_i*r_i'', and returns false where the residuals
+// are undefined. Stops when a step is below `tolerance` of |x| or after
+// `max_steps`; returns the size of the step left at the final x relative to
+// |x| (+inf when a step failed, x then unchanged).
 template <typename GradientAt>
-double PolishByGaussNewton(double& x, const GradientAt& at, int max_steps, double tolerance) {
+double PolishByNewton(double& x, const GradientAt& at, int max_steps, double tolerance) {
   double y = x;
   for (int k = 0;; ++k) {
     double gradient = 0.0, curvature = 0.0;
@@ -300,7 +303,7 @@ SprintFit FitSprintTiny(double a, const std::vector<Record>& sprint, ResidualKin
   // stops where rounding hides the fall of the cost (one record is fitted
   // exactly, and this changes nothing).
   double x = b(0);
-  const double left = PolishByGaussNewton(
+  const double left = PolishByNewton(
       x,
       [&](double b_trial, double& gradient, double& curvature) {
         using Jet1 = ceres::Jet<double, 1>;
@@ -354,29 +357,45 @@ std::optional<CertifiedEnergyFit> FitCruiseGlideEnergy(double a, double b,
   const std::vector<RecordValue> at_start = f.values();
   auto solver = Solver<StageTwoResiduals>();
   // Only to where rounding begins to hide the fall of the cost: the
-  // Gauss-Newton polish below takes it from there.
+  // Newton polish below takes it from there.
   solver.options.parameter_tolerance = kLocalTolerance;
   const auto& summary = solver.Solve(f, &E0);
   if (!Converged(summary.status) || !f.Evaluate(E0(0))) return std::nullopt;
   CertifiedEnergyFit out;
   out.E0 = E0(0);
   out.iterations = summary.iterations;
-  // Levenberg-Marquardt stops where rounding hides the fall of the cost:
-  // Gauss-Newton on the gradient takes E0 the rest of the way, converged
-  // below 1e-13 of E0 and usable only below 1e-10.
-  const double left = PolishByGaussNewton(
+  // Levenberg-Marquardt stops short of where rounding hides the fall of the
+  // cost: Newton on the gradient takes E0 the rest of the way, converged
+  // below 1e-13 of E0 and usable only below 1e-10. Its curvature is exact
+  // on the singular solution, r_i*r_i'' = -kappa_i*(D_i - d_i)*r_i'^2 (step
+  // 1 of the header), and Gauss-Newton's for a record off it.
+  const double newton_left = PolishByNewton(
       out.E0,
       [&](double x, double& gradient, double& curvature) {
         if (!f.Evaluate(x)) return false;
-        for (const RecordValue& v : f.values()) {
+        for (std::size_t i = 0; i < records.size(); ++i) {
+          const RecordValue& v = f.values()[i];
           gradient += v.residual * v.slope;
-          curvature += v.slope * v.slope;
+          double c = v.slope * v.slope;
+          if (v.value.singular) {
+            const double kappa = 4.0 * a / (1.0 + 2.0 * a * v.value.Vc * v.value.cruise);
+            c *= 1.0 - kappa * (v.value.distance - records[i].distance_m);
+          }
+          curvature += c;
         }
         return true;
       },
       kPolishSteps, kStepTolerance);
-  if (!(left <= 1e-10) || !f.Evaluate(out.E0)) return std::nullopt;
+  if (!(newton_left <= 1e-10) || !f.Evaluate(out.E0)) return std::nullopt;
   const std::vector<RecordValue> at = f.values();
+  // The Gauss-Newton step left at E0, which step 2's margin turns into a
+  // distance to the minimiser (below).
+  double gradient = 0.0, gauss_newton = 0.0;
+  for (const RecordValue& v : at) {
+    gradient += v.residual * v.slope;
+    gauss_newton += v.slope * v.slope;
+  }
+  const double left = std::abs(gradient / gauss_newton) / std::abs(out.E0);
   for (const RecordValue& v : at) out.cost += 0.5 * v.residual * v.residual;
   // Inside the interval, clear of its bounds (a fit on a bound is the
   // general calibration's: it marks the bound).

@@ -1,16 +1,18 @@
 // The calibration of {1,uc,0} alone, in microseconds: for batch runs and
 // Monte Carlo, where it is done thousands of times and only the values are
 // kept. Both stages run on ceres::TinySolver (Levenberg-Marquardt on a few
-// small buffers, none allocated per evaluation), each finished by
-// Gauss-Newton steps on the gradient; the inner problem is the
-// allocation-free CruiseGlideOptimum. Stage 2's global minimum is proved by a certificate
-// that needs a handful of evaluations instead of the energy scan's dozens.
+// small buffers, none allocated per evaluation), each finished by Newton
+// steps on the gradient (stage 1's with the Gauss-Newton curvature, stage
+// 2's with the exact one of step 1 below); the inner problem is the
+// allocation-free CruiseGlideOptimum. Stage 2's global minimum is proved by
+// a certificate that needs a handful of evaluations instead of the energy
+// scan's dozens.
 //
 // The certificate. Let D_i(E) = D*(t_i; E0 = E) for the stage-2 record i of
 // d_i metres in t_i seconds, r_i = w_i*(D_i - d_i) (w_i = 1/d_i for the
 // relative residual, 1 for the absolute) and C = 1/2 sum r_i^2, to be
 // minimised over the feasible interval [lo, hi]. E* is where TinySolver and
-// the Gauss-Newton polish stopped, C* = C(E*), and C'(E*) = 0.
+// the Newton polish stopped, C* = C(E*), and C'(E*) = 0.
 //  1. On the singular solution (control/optimal.hpp), with tau_c the
 //     cruise's duration, differentiating the Pontryagin condition
 //     tf = t1 + tau_c + 1/(2*a*Vc), tau_c = (E0 - b*D1(Vc))/(a*Vc^3), gives
@@ -42,7 +44,7 @@
 //     The sum of those is convex and piecewise quadratic, and its least
 //     value on the cell is a lower bound of C there. Cells from lo to A and
 //     from B to hi are halved until each bound is at least C*.
-// The fit's E0 is within its last Gauss-Newton step divided by the margin
+// The fit's E0 is within the Gauss-Newton step left there divided by the margin
 // of step 2 of the minimiser (the cost's curvature on the core is at least
 // the margin times the Gauss-Newton one), and held to 1e-10 of E0. The
 // comparisons with C* are exact to rounding: a near-tie there is a tie.
