@@ -230,7 +230,7 @@ class FileSource final : public RecordSetStream::Source {
   bool NextLine(std::string_view* line) {
     while (true) {
       const std::string_view rest(buf_.data() + pos_, buf_.size() - pos_);
-      const auto nl = rest.find_first_of("\r\n");
+      const auto nl = FindLineBreak(rest, 0);
       // A '\r' at the end of the buffer may be the first half of "\r\n".
       const bool complete =
           nl != std::string_view::npos && (rest[nl] == '\n' || nl + 1 < rest.size() || eof_);

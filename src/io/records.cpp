@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -324,17 +325,25 @@ const Record* RecordSet::Find(double distance_m) const {
 
 double ParseTime(std::string_view text) {
   const std::string_view s = TrimBlanks(text);
-  const std::string quoted = "'" + std::string(text) + "'";
+  // Built for a message only: every record's time passes here.
+  const auto quoted = [&] { return "'" + std::string(text) + "'"; };
   if (s.empty()) throw std::invalid_argument("time is empty " + std::string(kTimeHint));
   if (s.front() == '-') {
-    throw std::invalid_argument("time " + quoted + " is negative: a time must be positive");
+    throw std::invalid_argument("time " + quoted() + " is negative: a time must be positive");
   }
-  std::vector<std::string_view> parts;
+  // h:mm:ss.hh at most: the fields between colons, a fourth marking too many.
+  struct Parts {
+    std::array<std::string_view, 4> field;
+    std::size_t count = 0;
+    std::size_t size() const { return count; }
+    std::string_view operator[](std::size_t i) const { return field[i]; }
+    std::string_view back() const { return field[count - 1]; }
+  } parts;
   std::size_t pos = 0;
-  while (true) {
+  while (parts.count < parts.field.size()) {
     const auto colon = s.find(':', pos);
-    parts.push_back(
-        s.substr(pos, colon == std::string_view::npos ? std::string_view::npos : colon - pos));
+    parts.field[parts.count++] =
+        s.substr(pos, colon == std::string_view::npos ? std::string_view::npos : colon - pos);
     if (colon == std::string_view::npos) break;
     pos = colon + 1;
   }
@@ -345,7 +354,7 @@ double ParseTime(std::string_view text) {
       std::replace(point.begin(), point.end(), ',', '.');
       hint = ": write " + point + " with a decimal point";
     }
-    return std::invalid_argument("time " + quoted + " is not a time " + kTimeHint + hint);
+    return std::invalid_argument("time " + quoted() + " is not a time " + kTimeHint + hint);
   };
   if (parts.size() > 3) throw not_a_time();
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
@@ -364,11 +373,11 @@ double ParseTime(std::string_view text) {
   double total = seconds;
   if (parts.size() >= 2) {
     if (seconds >= 60.0) {
-      throw std::invalid_argument("time " + quoted + " has " + std::string(parts.back()) +
+      throw std::invalid_argument("time " + quoted() + " has " + std::string(parts.back()) +
                                   " seconds: with minutes given, the seconds must be below 60");
     }
     if (parts.size() == 3 && minutes >= 60.0) {
-      throw std::invalid_argument("time " + quoted + " has " +
+      throw std::invalid_argument("time " + quoted() + " has " +
                                   std::string(parts[parts.size() - 2]) +
                                   " minutes: with hours given, the minutes must be below 60");
     }
@@ -377,7 +386,7 @@ double ParseTime(std::string_view text) {
   }
   if (!std::isfinite(total)) throw not_a_time();
   if (total <= 0.0)
-    throw std::invalid_argument("time " + quoted + " is zero: a time must be positive");
+    throw std::invalid_argument("time " + quoted() + " is zero: a time must be positive");
   return total;
 }
 
@@ -480,9 +489,16 @@ void CsvRowSplitter::Finish(std::vector<CsvRow>* out) {
   row_open_ = false;
 }
 
+std::size_t FindLineBreak(std::string_view text, std::size_t pos) {
+  for (std::size_t i = pos; i < text.size(); ++i) {
+    if (text[i] == '\n' || text[i] == '\r') return i;
+  }
+  return std::string_view::npos;
+}
+
 std::string_view NextPhysicalLine(std::string_view text, std::size_t* pos) {
   if (*pos >= text.size()) return {};
-  const auto nl = text.find_first_of("\r\n", *pos);
+  const auto nl = FindLineBreak(text, *pos);
   std::size_t end = text.size();
   if (nl != std::string_view::npos) {
     end = nl + 1;
@@ -672,9 +688,13 @@ void ValidateRecordGroup(std::vector<Record>* group, const std::string& set,
                             set.empty() ? std::string("the file") : "set '" + set + "'",
                             kMaxRecordsPerSet));
   }
-  std::stable_sort(group->begin(), group->end(),
-                   [](const Record& a, const Record& b) { return a.distance_m < b.distance_m; });
-  const std::string in_set = set.empty() ? std::string() : " in set '" + set + "'";
+  const auto shorter = [](const Record& a, const Record& b) { return a.distance_m < b.distance_m; };
+  // Most files list a set's records by distance already: no sort's buffer.
+  if (!std::is_sorted(group->begin(), group->end(), shorter)) {
+    std::stable_sort(group->begin(), group->end(), shorter);
+  }
+  // For a message only.
+  const auto in_set = [&] { return set.empty() ? std::string() : " in set '" + set + "'"; };
   // One swimmer's best at each distance in each pool: a long- and a
   // short-course 100 m are two races (the turns model tells them apart),
   // and times grow with distance within a pool.
@@ -711,14 +731,14 @@ void ValidateRecordGroup(std::vector<Record>* group, const std::string& set,
             "'set' column holds several record sets in one file";
       }
       throw Error(ErrorKind::kRecords, path, later,
-                  "duplicate distance " + FormatNumber(cur.distance_m) + " m" + in_set +
+                  "duplicate distance " + FormatNumber(cur.distance_m) + " m" + in_set() +
                       " (lines " + std::to_string(std::min(prev.line, cur.line)) + " and " +
                       std::to_string(later) + ")" + why);
     }
     if (cur.time_s <= prev.time_s) {
       throw Error(ErrorKind::kRecords, path, cur.line,
-                  "time " + cur.time_text + " for " + FormatNumber(cur.distance_m) + " m" + in_set +
-                      " is not longer than " + prev.time_text + " for " +
+                  "time " + cur.time_text + " for " + FormatNumber(cur.distance_m) + " m" +
+                      in_set() + " is not longer than " + prev.time_text + " for " +
                       FormatNumber(prev.distance_m) + " m (line " + std::to_string(prev.line) +
                       "): times must grow with distance");
     }

@@ -73,6 +73,9 @@ class CsvRowSplitter {
 // rules of record files ("\n", "\r\n" or a lone "\r"). Returns the line with
 // its terminator and advances `pos`; an empty view at the end.
 std::string_view NextPhysicalLine(std::string_view text, std::size_t* pos);
+// The position of the first '\r' or '\n' at or after `pos`, npos if none:
+// find_first_of("\r\n") scans the set once per character of the line.
+std::size_t FindLineBreak(std::string_view text, std::size_t pos);
 
 // Column layout from the header row, and per-row parsing against it.
 class RecordRowParser {
