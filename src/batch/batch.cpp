@@ -1,5 +1,6 @@
 #include "swimfit/batch/batch.hpp"
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
@@ -34,7 +35,9 @@ void AppendCsvField(fmt::memory_buffer& out, std::string_view s) {
 // and nothing is lost for regression checks.
 void AppendNumber(fmt::memory_buffer& out, double x) {
   if (std::isnan(x)) return;  // empty field
-  fmt::format_to(std::back_inserter(out), "{}", x);
+  // The shortest text that reads back as x. Compiled, into the buffer
+  // directly: a row has a dozen numbers, a run millions of rows.
+  fmt::format_to(fmt::appender(out), FMT_COMPILE("{}"), x);
 }
 
 void AppendList(fmt::memory_buffer& out, const std::vector<double>& xs) {

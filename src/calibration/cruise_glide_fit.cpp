@@ -4,6 +4,7 @@
 #include <ceres/tiny_solver_autodiff_function.h>
 
 #include <algorithm>
+#include <boost/container/small_vector.hpp>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -104,6 +105,10 @@ struct RecordValue {
   CruiseGlideValue value;
 };
 
+// The stage-2 records at one E0. Inline up to a set's usual count, so that
+// a fit allocates none of the half-dozen it keeps.
+using RecordValues = boost::container::small_vector<RecordValue, 6>;
+
 // Stage 2's residuals at E0, every record, with the last point kept:
 // TinySolver evaluates each accepted point twice (without and then with the
 // Jacobian).
@@ -169,16 +174,16 @@ class StageTwoResiduals {
     return std::isfinite(out.residual) && std::isfinite(out.slope);
   }
 
-  const std::vector<RecordValue>& values() const { return values_; }
+  const RecordValues& values() const { return values_; }
   int evaluations() const { return evaluations_; }
 
  private:
   double a_, b_;
   const std::vector<Record>* records_;
   ResidualKind kind_;
-  mutable std::vector<RecordValue> values_;
-  mutable std::vector<double> Vc_;    // each record's last cruise speed
-  mutable CruiseGlideLimits limits_;  // at limits_E0_
+  mutable RecordValues values_;
+  mutable boost::container::small_vector<double, 6> Vc_;  // each record's last cruise speed
+  mutable CruiseGlideLimits limits_;                      // at limits_E0_
   mutable double limits_E0_ = std::numeric_limits<double>::quiet_NaN();
   mutable double at_ = std::numeric_limits<double>::quiet_NaN();
   mutable bool valid_ = false;
@@ -221,12 +226,11 @@ struct Quadratic {
 // tangents, T_i; hence r_i^2 >= max(chord_i, 0)^2 + min(T_i, 0)^2. The sum of
 // those is convex and piecewise quadratic: its least value on the cell,
 // piece by piece, is the bound.
-double CostBound(double L, const std::vector<RecordValue>& left, double R,
-                 const std::vector<RecordValue>& right) {
+double CostBound(double L, const RecordValues& left, double R, const RecordValues& right) {
   const double width = R - L;
   // The pieces' ends: where a chord or a tangent crosses zero, and where the
   // two tangents cross.
-  std::vector<double> ends{0.0, width};
+  boost::container::small_vector<double, 32> ends{0.0, width};
   const auto add = [&](double x) {
     if (0.0 < x && x < width && std::isfinite(x)) ends.push_back(x);
   };
@@ -265,12 +269,12 @@ double CostBound(double L, const std::vector<RecordValue>& left, double R,
 
 // Whether the cost is at least `cost` everywhere on [L, R], by bisection of
 // the cells whose bound falls short, `budget` cells at most.
-bool CostStaysAbove(const StageTwoResiduals& f, double L, const std::vector<RecordValue>& left,
-                    double R, const std::vector<RecordValue>& right, double cost, int& budget) {
+bool CostStaysAbove(const StageTwoResiduals& f, double L, const RecordValues& left, double R,
+                    const RecordValues& right, double cost, int& budget) {
   if (CostBound(L, left, R, right) >= cost) return true;
   if (--budget < 0) return false;
   const double M = 0.5 * (L + R);
-  std::vector<RecordValue> middle(left.size());
+  RecordValues middle(left.size());
   for (std::size_t i = 0; i < left.size(); ++i) {
     if (!f.At(i, M, middle[i])) return false;
   }
@@ -334,7 +338,7 @@ std::optional<CertifiedEnergyFit> FitCruiseGlideEnergy(double a, double b,
   // The records at the interval's ends, which step 5 needs anyway, place the
   // start: the least-squares point of the residuals' chords between them.
   const std::size_t n = records.size();
-  std::vector<RecordValue> at_lo(n), at_hi(n);
+  RecordValues at_lo(n), at_hi(n);
   double along = 0.0, across = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!f.At(i, lo, at_lo[i])) return std::nullopt;
@@ -354,7 +358,7 @@ std::optional<CertifiedEnergyFit> FitCruiseGlideEnergy(double a, double b,
   // evaluation then finds them computed).
   const double start = E0(0);
   if (!f.Evaluate(start)) return std::nullopt;
-  const std::vector<RecordValue> at_start = f.values();
+  const RecordValues at_start = f.values();
   auto solver = Solver<StageTwoResiduals>();
   // Only to where rounding begins to hide the fall of the cost: the
   // Newton polish below takes it from there.
@@ -387,7 +391,7 @@ std::optional<CertifiedEnergyFit> FitCruiseGlideEnergy(double a, double b,
       },
       kPolishSteps, kStepTolerance);
   if (!(newton_left <= 1e-10) || !f.Evaluate(out.E0)) return std::nullopt;
-  const std::vector<RecordValue> at = f.values();
+  const RecordValues at = f.values();
   // The Gauss-Newton step left at E0, which step 2's margin turns into a
   // distance to the minimiser (below).
   double gradient = 0.0, gauss_newton = 0.0;
@@ -407,7 +411,7 @@ std::optional<CertifiedEnergyFit> FitCruiseGlideEnergy(double a, double b,
   const double width = hi - lo;
   double half = kCoreWidth * width;
   double A = 0.0, B = 0.0;
-  std::vector<RecordValue> at_A(at.size()), at_B(at.size());
+  RecordValues at_A(at.size()), at_B(at.size());
   bool proved = false;
   for (int attempt = 0; attempt < kNarrowings && !proved; ++attempt, half *= 0.25) {
     A = std::max(lo, out.E0 - half);
