@@ -285,15 +285,15 @@ bool CostStaysAbove(const StageTwoResiduals& f, double L, const RecordValues& le
 }  // namespace
 
 SprintFit FitSprintTiny(double a, const std::vector<Record>& sprint, ResidualKind kind) {
-  // Start from the mean of the b's that swim each record exactly but for
-  // exp(-2kT): full thrust from rest covers D = ln(cosh(kT))/a (eq. 28,
-  // k = sqrt(a*b)), ln(cosh(x)) = x - ln 2 + ln(1 + exp(-2x)), so
-  // k = (a*d + ln 2)/T to a relative exp(-2kT)/(kT), 1e-15 for a 50 m.
+  // The start of the Ceres stage 1: the b whose terminal speed is 10 % above
+  // the mean speed. (The aerobic fits start from this b, and their Ceres
+  // paths follow its last bits: a start nearer the root would save three
+  // steps here and change them.)
   Eigen::Matrix<double, 1, 1> b;
   b(0) = 0.0;
   for (const auto& r : sprint) {
-    const double k = (a * r.distance_m + std::log(2.0)) / r.time_s;
-    b(0) += k * k / a / static_cast<double>(sprint.size());
+    const double Ve0 = 1.1 * r.distance_m / r.time_s;
+    b(0) += a * Ve0 * Ve0 / static_cast<double>(sprint.size());
   }
   using Function = ceres::TinySolverAutoDiffFunction<SprintResiduals, Eigen::Dynamic, 1>;
   const SprintResiduals residuals{a, &sprint, kind};
