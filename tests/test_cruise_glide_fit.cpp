@@ -78,9 +78,9 @@ TEST(CruiseGlideOptimum, IsTheSolutionOfSolveCruiseGlideInEveryRegime) {
 
 // Just past the singular solution's onset, tf = Tc + 1/(2 a V(Tc)), after a
 // full thrust long enough to reach Ve to rounding, the cruise speed no
-// longer fixes the race: Newton in Vc lost up to 1e-9 of D there and failed
-// on some races. The optimum is still the general one to 1e-14, and never
-// fails.
+// longer fixes the race to full precision (a root in Vc alone loses up to
+// 1e-9 of D there, or finds none). The optimum is still the general one to
+// 1e-14, and never fails.
 TEST(CruiseGlideOptimum, KeepsItsDigitsJustPastTheSingularOnset) {
   int near_Ve = 0;
   for (double E0 = 20.0; E0 <= 400.0; E0 *= 1.1) {
@@ -258,6 +258,10 @@ TEST(CertifiedEnergyFit, LeanFitsAreTheFullFitsOnTheShippedRecords) {
       EXPECT_EQ(tiny, kind != ResidualKind::kTime && !on_bound) << at;
       ASSERT_EQ(lean.record_results.size(), full.record_results.size()) << at;
       for (std::size_t i = 0; i < lean.record_results.size(); ++i) {
+        // dD*/dE0 is about 0.2 m per J/kg.
+        EXPECT_NEAR(lean.record_results[i].predicted_distance,
+                    full.record_results[i].predicted_distance, 1e-6)
+            << at << " " << i;
         // dT*/dE0 is at most a few hundredths of a second per J/kg here.
         EXPECT_NEAR(lean.record_results[i].predicted_time, full.record_results[i].predicted_time,
                     1e-6)
@@ -424,15 +428,19 @@ TEST(CalibrateLean, IsTheLeanCalibrationsSummary) {
   }
 }
 
-// Its errors are the lean Calibrate's: the typing slip names the record's line.
+// Its errors are the lean Calibrate's: the typing slip names the record's
+// line. The 200 m is in neither stage, so that the certificate holds and the
+// slip is CalibrateLean's own check.
 TEST(CalibrateLean, RefusesATypingSlipAsCalibrateDoes) {
   FitSpec spec = CruiseGlideSpec("sydney2000_men_freestyle_lcm.csv", ResidualKind::kRelative);
+  spec.stage2_distances = {100.0};
   RecordSet set = ReadRecords(spec.records_path);
-  // The 200 m typed as 10.5 s: the fitted model swims it in ten times that
-  // and more.
   ASSERT_EQ(set.records.size(), 3u);
+  const FitResult as_read = Calibrate(spec, set, {}, Detail::kLean);
+  ASSERT_NE(as_read.winner().status.message.find("TinySolver"), std::string::npos);
+  // The 200 m typed as 5 s: the fitted model swims it in 27 times that.
   std::string lean_error, calibrate_error;
-  set.records[2].time_s = 10.5;
+  set.records[2].time_s = 5.0;
   try {
     CalibrateLean(spec, set);
   } catch (const Error& e) {
@@ -444,7 +452,33 @@ TEST(CalibrateLean, RefusesATypingSlipAsCalibrateDoes) {
     calibrate_error = e.what();
   }
   EXPECT_NE(lean_error.find("more than ten times"), std::string::npos) << lean_error;
+  EXPECT_NE(lean_error.find(":" + std::to_string(set.records[2].line) + ":"), std::string::npos)
+      << lean_error;
   EXPECT_EQ(lean_error, calibrate_error);
+}
+
+// A set built in code may hold one distance twice (a file may not): each
+// record's D* is taken at its own time, whichever the fit used.
+TEST(CalibrateLean, EachRecordIsEvaluatedAtItsOwnTime) {
+  FitSpec spec = DefaultSpec("");
+  spec.candidates = {CruiseGlide()};
+  RecordSet set;
+  set.path = "in memory";
+  for (const auto& [d, t] : std::vector<std::pair<double, double>>{
+           {50.0, 21.98}, {100.0, 48.30}, {200.0, 105.35}, {200.0, 106.5}}) {
+    Record r;
+    r.distance_m = d;
+    r.time_s = t;
+    set.records.push_back(r);
+  }
+  const FitResult lean = Calibrate(spec, set, {}, Detail::kLean);
+  ASSERT_EQ(lean.record_results.size(), 4u);
+  for (const RecordResult& rr : lean.record_results) {
+    EXPECT_NEAR(rr.predicted_distance, SolveCruiseGlide(lean.model, rr.record.time_s).distance,
+                1e-9)
+        << rr.record.time_s;
+  }
+  ExpectSameSummary(CalibrateLean(spec, set), SummarizeFit(lean), "twice 200 m");
 }
 
 }  // namespace

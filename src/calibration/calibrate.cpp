@@ -129,7 +129,9 @@ std::pair<double, double> FeasibleEnergyInterval(double a, double b,
 struct Stages {
   std::vector<double> stage1, stage2;  // distances (m), stage 2 in ascending order
   std::vector<Record> sprint, longer;  // their records
-  std::string file;                    // the file that errors about the stages name
+  // Where each of `longer` is in the record set (RecordSet::Find's record).
+  std::vector<std::size_t> longer_index;
+  std::string file;  // the file that errors about the stages name
   int StageOf(double d) const {
     if (std::find(stage1.begin(), stage1.end(), d) != stage1.end()) return 1;
     if (std::find(stage2.begin(), stage2.end(), d) != stage2.end()) return 2;
@@ -190,6 +192,9 @@ Stages AssignStages(const FitSpec& spec, const RecordSet& records) {
   s.file = spec.path.empty() ? records.path : spec.path;
   s.sprint = Select(records, s.stage1, "[stage1]", s.file);
   s.longer = Select(records, s.stage2, "[stage2]", s.file);
+  for (double d : s.stage2) {
+    s.longer_index.push_back(static_cast<std::size_t>(records.Find(d) - records.records.data()));
+  }
   if (s.longer.empty()) {
     throw Error(ErrorKind::kRecords, records.path, 0,
                 "no record left for stage 2: it needs a record longer than the sprint");
@@ -271,8 +276,6 @@ std::vector<RecordResult> EvaluateRecords(const RecordSet& records, const Stages
   return out;
 }
 
-// The same for {1,uc,0} without the plans, allocation-free inside: a lean
-// calibration keeps only the distances and times.
 // Throws Error(kInfeasible) for a record the fitted model swims in more than
 // ten times its time: a typing slip (1:08.0 for a 200 m), not a result.
 void CheckTypingSlip(const std::string& path, const Record& r, double predicted_time) {
@@ -291,7 +294,8 @@ struct CruiseGlideRecordValue {
 };
 
 // Record `r` alone. `at_record`, when given, is the optimum at the record's
-// time (the certified fit's last evaluation); T* starts from its t1.
+// time (the certified fit's last evaluation); T* starts from its cruise
+// speed.
 CruiseGlideRecordValue EvaluateCruiseGlideRecord(const ModelParameters& model, const Record& r,
                                                  const CruiseGlideValue* at_record) {
   const CruiseGlideValue at = at_record ? *at_record : CruiseGlideOptimum(model, r.time_s);
@@ -301,27 +305,29 @@ CruiseGlideRecordValue EvaluateCruiseGlideRecord(const ModelParameters& model, c
                                  at.singular ? at.Vc : std::numeric_limits<double>::quiet_NaN())};
 }
 
-// The optimum at the record's time from the certified fit (`at_E0`, in the
-// order of stages.longer), or nullptr for a record it did not fit.
-const CruiseGlideValue* CertifiedValue(const Stages& stages, const Record& r,
+// The optimum at the time of record `index` of the set from the certified
+// fit (`at_E0`, in the order of stages.longer), or nullptr for a record it
+// did not fit.
+const CruiseGlideValue* CertifiedValue(const Stages& stages, std::size_t index,
                                        const std::vector<CruiseGlideValue>* at_E0) {
   if (!at_E0) return nullptr;
-  for (std::size_t i = 0; i < stages.longer.size(); ++i) {
-    if (stages.longer[i].line == r.line && stages.longer[i].distance_m == r.distance_m) {
-      return &(*at_E0)[i];
-    }
+  for (std::size_t k = 0; k < stages.longer_index.size(); ++k) {
+    if (stages.longer_index[k] == index) return &(*at_E0)[k];
   }
   return nullptr;
 }
 
+// The same for {1,uc,0} without the plans: a lean calibration keeps only the
+// distances and times.
 std::vector<RecordResult> EvaluateCruiseGlideRecords(const RecordSet& records, const Stages& stages,
                                                      const ModelParameters& model,
                                                      const std::vector<CruiseGlideValue>* at_E0) {
   std::vector<RecordResult> out;
   out.reserve(records.records.size());
-  for (const auto& r : records.records) {
+  for (std::size_t i = 0; i < records.records.size(); ++i) {
+    const Record& r = records.records[i];
     const CruiseGlideRecordValue v =
-        EvaluateCruiseGlideRecord(model, r, CertifiedValue(stages, r, at_E0));
+        EvaluateCruiseGlideRecord(model, r, CertifiedValue(stages, i, at_E0));
     RecordResult rr;
     rr.record = r;
     rr.stage = stages.StageOf(r.distance_m);
@@ -754,9 +760,10 @@ FitSummary CalibrateLean(const FitSpec& spec, const RecordSet& records,
   s.cost = fit->cost;
   s.critical_time = CriticalTime(model);
   s.predicted_times.reserve(records.records.size());
-  for (const Record& r : records.records) {
+  for (std::size_t i = 0; i < records.records.size(); ++i) {
     s.predicted_times.push_back(
-        EvaluateCruiseGlideRecord(model, r, CertifiedValue(stages, r, &fit->at_E0)).time);
+        EvaluateCruiseGlideRecord(model, records.records[i], CertifiedValue(stages, i, &fit->at_E0))
+            .time);
   }
   for (std::size_t i = 0; i < records.records.size(); ++i) {
     CheckTypingSlip(records.path, records.records[i], s.predicted_times[i]);

@@ -416,10 +416,14 @@ std::optional<CertifiedEnergyFit> FitCruiseGlideEnergy(double a, double b,
   for (int attempt = 0; attempt < kNarrowings && !proved; ++attempt, half *= 0.25) {
     A = std::max(lo, out.E0 - half);
     B = std::min(hi, out.E0 + half);
-    // The start for an end of the core within `half` of the minimum: any
-    // A < E0 < B serves steps 2 and 3, and its records are computed.
-    const bool start_is_A = out.E0 - half <= start && start < out.E0;
-    const bool start_is_B = out.E0 < start && start <= out.E0 + half;
+    // The start for an end of the core between a quarter of `half` and
+    // `half` from the minimum: any A < E0 < B serves steps 2 and 3, and its
+    // records are computed. (Nearer, the cost there is barely above the
+    // minimum, and the outer cell beside it would need many halvings.)
+    const double from_minimum = std::abs(start - out.E0);
+    const bool start_is_end = 0.25 * half <= from_minimum && from_minimum <= half;
+    const bool start_is_A = start_is_end && start < out.E0;
+    const bool start_is_B = start_is_end && start > out.E0;
     if (start_is_A) {
       A = start;
       at_A = at_start;

@@ -291,7 +291,8 @@ struct Switch {
 };
 
 // V(Tc), where full thrust from rest has spent E0: V^2 = Ve^2*(1 - exp(-2*a*D))
-// at D = E0/b. The fastest cruise speed of {1,uc,0}: its cruise lasts 0 there.
+// (eq. 28) at D = E0/b. The fastest cruise speed of {1,uc,0}: its cruise
+// lasts 0 there.
 double SpeedAtCriticalTime(const ModelParameters& p) {
   return p.Ve() * std::sqrt(-std::expm1(-2.0 * p.a * CriticalDistance(p)));
 }
@@ -305,9 +306,9 @@ std::pair<double, double> CruiseGlideSwitchTime(const ModelParameters& p, double
 
 // Below this 1 - Vc/Ve the cruise speed no longer fixes the race to full
 // precision: 1 - z in t1(Vc) and D1(Vc) keeps only eps/(1 - z) of its
-// digits. It happens in races just past the singular solution's onset after
-// full thrust long enough to come within rounding of Ve, where Newton in Vc
-// lost up to 1e-9 of D (or failed); the root is then taken in t1.
+// digits (up to 1e-9 of D, or no root found, in races just past the
+// singular solution's onset after full thrust long enough to come within
+// rounding of Ve). The root is then taken in t1.
 constexpr double kCruiseSpeedNearVe = 1e-3;
 
 Switch CruiseGlideSwitch(const ModelParameters& p, const CruiseGlideLimits& limits, double tf,
@@ -327,6 +328,7 @@ Switch CruiseGlideSwitch(const ModelParameters& p, const CruiseGlideLimits& limi
   // so phi has at most one root below V(Tc), where tau_c = 0.
   struct Iterate {
     double Vc = std::numeric_limits<double>::quiet_NaN(), t1 = 0.0, D1 = 0.0, phi = 0.0;
+    double slope = 0.0;  // phi'
   } last;
   // With tau_c' = -b/(a*Vc^2*(b - a*Vc^2)) - 3*tau_c/Vc, also
   //     phi''(Vc) = -3/(a*Vc^3) + 3*tau_c'/Vc - 3*tau_c/Vc^2,
@@ -339,7 +341,8 @@ Switch CruiseGlideSwitch(const ModelParameters& p, const CruiseGlideLimits& limi
     last.phi = tf - last.t1 - cruise_time - 1.0 / (2.0 * p.a * Vc);
     const double aV2 = p.a * Vc * Vc;
     const double dcruise = -p.b / (aV2 * (p.b - aV2)) - 3.0 * cruise_time / Vc;
-    return std::make_tuple(last.phi, 1.5 / aV2 + 3.0 * cruise_time / Vc,
+    last.slope = 1.5 / aV2 + 3.0 * cruise_time / Vc;
+    return std::make_tuple(last.phi, last.slope,
                            -3.0 / (aV2 * Vc) + 3.0 * (dcruise - cruise_time / Vc) / Vc);
   };
   const double V_Tc = limits.V_Tc;
@@ -356,8 +359,9 @@ Switch CruiseGlideSwitch(const ModelParameters& p, const CruiseGlideLimits& limi
   // where Halley's is not to be trusted), below 1e-17 m/s here. t1 and
   // D1 at that last step follow to first order from the iterate before it
   // (t1' = 1/(b - a*Vc^2), D1' = Vc*t1', an error of order h^2 too): no
-  // further evaluation. A last step that was not small (the iteration ended
-  // at the bracket's end or its iteration limit) counts as no convergence.
+  // further evaluation. Converged only when the Newton step phi/phi' at that
+  // iterate is that small too: the iteration may also end on a bisection
+  // step, at the bracket's end or at its iteration limit.
   const double lo = 1e-12 * V_Tc;
   const double guess = 2.0 * lo < Vc_guess && Vc_guess < V_Tc
                            ? Vc_guess
@@ -367,7 +371,7 @@ Switch CruiseGlideSwitch(const ModelParameters& p, const CruiseGlideLimits& limi
       boost::math::tools::halley_iterate(phi_and_derivatives, guess, lo, V_Tc, 30, max_iter);
   const double step = Vc - last.Vc;
   const bool converged =
-      max_iter < 100 && std::abs(step) <= 1e-8 * Vc && std::abs(last.phi) <= 1e-6 * tf;
+      max_iter < 100 && std::abs(step) <= 1e-8 * Vc && std::abs(last.phi) <= 1e-8 * Vc * last.slope;
   Switch out;
   out.Tc = Tc;
   if (!converged || !(1.0 - Vc / p.Ve() >= kCruiseSpeedNearVe)) {
@@ -602,13 +606,15 @@ double CruiseGlideMinimumTime(const ModelParameters& p, double distance, double 
   if (distance > CriticalDistance(p) + closing) {
     struct Iterate {
       double Vc = std::numeric_limits<double>::quiet_NaN(), D1 = 0.0, excess = 0.0;
+      double slope = 0.0;  // f' < 0
     } last;
     const auto excess_and_slope = [&](double Vc) {
       last.Vc = Vc;
       last.D1 = FullThrustDistanceToSpeed(p.a, p.b, 0.0, Vc);
       const double tau = (p.E0 - p.b * last.D1) / CruisePower(p.a, Vc);
       last.excess = last.D1 + Cruise(p.a, Vc, tau).D + closing - distance;
-      return std::make_pair(last.excess, -1.0 / (p.a * Vc) - 2.0 * tau);
+      last.slope = -1.0 / (p.a * Vc) - 2.0 * tau;
+      return std::make_pair(last.excess, last.slope);
     };
     // Without a guess: the cruise that spends the whole store over the
     // distance, a*Vc^2*distance = E0 (its D1 and glide only slow it).
@@ -622,7 +628,8 @@ double CruiseGlideMinimumTime(const ModelParameters& p, double distance, double 
     const double Vc =
         boost::math::tools::newton_raphson_iterate(excess_and_slope, guess, lo, V_Tc, 30, max_iter);
     const double step = Vc - last.Vc;
-    if (max_iter < 100 && std::abs(step) <= 1e-8 * Vc && std::abs(last.excess) <= 1e-6 * distance &&
+    if (max_iter < 100 && std::abs(step) <= 1e-8 * Vc &&
+        std::abs(last.excess) <= 1e-8 * Vc * std::abs(last.slope) &&
         1.0 - Vc / p.Ve() >= kCruiseSpeedNearVe) {
       const double dt1_dVc = 1.0 / (p.b - p.a * last.Vc * last.Vc);
       const double D1 = last.D1 + last.Vc * dt1_dVc * step;

@@ -200,7 +200,8 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records,
 // SummarizeFit(Calibrate(spec, records, options, Detail::kLean)), to the
 // last bit and with the same errors, without building the FitResult: what
 // batch runs, Monte Carlo and the drag sweep keep of each calibration. With
-// {1,uc,0} alone and its certificate holding, it copies no record.
+// {1,uc,0} alone and its certificate holding, it copies each record only
+// into the stages' lists.
 FitSummary CalibrateLean(const FitSpec& spec, const RecordSet& records,
                          const SolverOptions& options = {});
 

@@ -36,10 +36,10 @@ std::string_view TrimBlanks(std::string_view text);
 
 // `text` with ASCII letters in lower (upper) case; other bytes as they are.
 std::string AsciiLower(std::string_view text);
+std::string AsciiUpper(std::string_view text);
 // Whether two texts are equal but for the case of ASCII letters, compared in
 // place (no lower-cased copies).
 bool EqualIgnoringAsciiCase(std::string_view x, std::string_view y);
-std::string AsciiUpper(std::string_view text);
 
 // `text` with every blank removed: "25 m" -> "25m", for keywords such as
 // pool names where users put spaces anywhere.
