@@ -311,6 +311,31 @@ std::pair<double, double> CruiseGlideSwitchTime(const ModelParameters& p, double
 // rounding of Ve). The root is then taken in t1.
 constexpr double kCruiseSpeedNearVe = 1e-3;
 
+// A root iteration in the cruise speed, as CruiseGlideSwitch and
+// CruiseGlideMinimumTime run it: it ended at Vc (within its iteration
+// budget or not), its last iterate at `last_Vc` with value f and slope f'
+// there. Converged when both its last step and the Newton step f/f' at that
+// iterate are below 1e-8 of Vc (the iteration may also end on a bisection
+// step or at the bracket's end), and when Vc is clear of Ve
+// (kCruiseSpeedNearVe).
+bool CruiseSpeedRootHolds(const ModelParameters& p, double Vc, double last_Vc, double f,
+                          double slope, bool within_budget) {
+  return within_budget && std::abs(Vc - last_Vc) <= 1e-8 * Vc &&
+         std::abs(f) <= 1e-8 * Vc * std::abs(slope) && 1.0 - Vc / p.Ve() >= kCruiseSpeedNearVe;
+}
+
+// Where a root iteration in the cruise speed on (lo, V_Tc) starts: the
+// caller's guess when it lies inside, else `estimate` kept inside.
+double CruiseSpeedStart(double lo, double V_Tc, double Vc_guess, double estimate) {
+  return 2.0 * lo < Vc_guess && Vc_guess < V_Tc ? Vc_guess : std::clamp(estimate, 2.0 * lo, V_Tc);
+}
+
+// D1 of full thrust to Vc from D1 at the nearby `last_Vc`, to first order
+// (D1' = Vc*t1', t1' = 1/(b - a*Vc^2)): the error is of order (Vc - last_Vc)^2.
+double FullThrustDistanceNear(const ModelParameters& p, double last_Vc, double last_D1, double Vc) {
+  return last_D1 + last_Vc * (Vc - last_Vc) / (p.b - p.a * last_Vc * last_Vc);
+}
+
 Switch CruiseGlideSwitch(const ModelParameters& p, const CruiseGlideLimits& limits, double tf,
                          double Vc_guess) {
   const double Tc = limits.Tc;
@@ -359,22 +384,15 @@ Switch CruiseGlideSwitch(const ModelParameters& p, const CruiseGlideLimits& limi
   // where Halley's is not to be trusted), below 1e-17 m/s here. t1 and
   // D1 at that last step follow to first order from the iterate before it
   // (t1' = 1/(b - a*Vc^2), D1' = Vc*t1', an error of order h^2 too): no
-  // further evaluation. Converged only when the Newton step phi/phi' at that
-  // iterate is that small too: the iteration may also end on a bisection
-  // step, at the bracket's end or at its iteration limit.
+  // further evaluation (CruiseSpeedRootHolds says when that holds).
   const double lo = 1e-12 * V_Tc;
-  const double guess = 2.0 * lo < Vc_guess && Vc_guess < V_Tc
-                           ? Vc_guess
-                           : std::clamp(std::cbrt(p.E0 / (p.a * tf)), 2.0 * lo, V_Tc);
   std::uintmax_t max_iter = 100;
-  const double Vc =
-      boost::math::tools::halley_iterate(phi_and_derivatives, guess, lo, V_Tc, 30, max_iter);
-  const double step = Vc - last.Vc;
-  const bool converged =
-      max_iter < 100 && std::abs(step) <= 1e-8 * Vc && std::abs(last.phi) <= 1e-8 * Vc * last.slope;
+  const double Vc = boost::math::tools::halley_iterate(
+      phi_and_derivatives, CruiseSpeedStart(lo, V_Tc, Vc_guess, std::cbrt(p.E0 / (p.a * tf))), lo,
+      V_Tc, 30, max_iter);
   Switch out;
   out.Tc = Tc;
-  if (!converged || !(1.0 - Vc / p.Ve() >= kCruiseSpeedNearVe)) {
+  if (!CruiseSpeedRootHolds(p, Vc, last.Vc, last.phi, last.slope, max_iter < 100)) {
     // Near Ve: the same root in t1, where full thrust keeps its digits.
     const double t1 = CruiseGlideSwitchTime(p, tf).first;
     out.t1 = t1;
@@ -386,11 +404,10 @@ Switch CruiseGlideSwitch(const ModelParameters& p, const CruiseGlideLimits& limi
     out.cruise = std::max(0.0, (p.E0 - accel.E) / CruisePower(p.a, accel.V));
     return out;
   }
-  const double dt1_dVc = 1.0 / (p.b - p.a * last.Vc * last.Vc);
-  out.t1 = std::min(last.t1 + dt1_dVc * step, Tc);
+  out.t1 = std::min(last.t1 + (Vc - last.Vc) / (p.b - p.a * last.Vc * last.Vc), Tc);
   out.singular = out.t1 < Tc;
   out.Vc = Vc;
-  out.D1 = last.D1 + last.Vc * dt1_dVc * step;
+  out.D1 = FullThrustDistanceNear(p, last.Vc, last.D1, Vc);
   out.cruise = std::max(0.0, (p.E0 - p.b * out.D1) / CruisePower(p.a, Vc));
   return out;
 }
@@ -619,20 +636,14 @@ double CruiseGlideMinimumTime(const ModelParameters& p, double distance, double 
     // Without a guess: the cruise that spends the whole store over the
     // distance, a*Vc^2*distance = E0 (its D1 and glide only slow it).
     const double lo = 1e-12 * V_Tc;
-    const double guess = 2.0 * lo < Vc_guess && Vc_guess < V_Tc
-                             ? Vc_guess
-                             : std::clamp(std::sqrt(p.E0 / (p.a * distance)), 2.0 * lo, V_Tc);
     std::uintmax_t max_iter = 100;
     // Stopped and finished as CruiseGlideSwitch is: after a step below 2^-29
     // of Vc, with D1 to first order from the iterate before it.
-    const double Vc =
-        boost::math::tools::newton_raphson_iterate(excess_and_slope, guess, lo, V_Tc, 30, max_iter);
-    const double step = Vc - last.Vc;
-    if (max_iter < 100 && std::abs(step) <= 1e-8 * Vc &&
-        std::abs(last.excess) <= 1e-8 * Vc * std::abs(last.slope) &&
-        1.0 - Vc / p.Ve() >= kCruiseSpeedNearVe) {
-      const double dt1_dVc = 1.0 / (p.b - p.a * last.Vc * last.Vc);
-      const double D1 = last.D1 + last.Vc * dt1_dVc * step;
+    const double Vc = boost::math::tools::newton_raphson_iterate(
+        excess_and_slope, CruiseSpeedStart(lo, V_Tc, Vc_guess, std::sqrt(p.E0 / (p.a * distance))),
+        lo, V_Tc, 30, max_iter);
+    if (CruiseSpeedRootHolds(p, Vc, last.Vc, last.excess, last.slope, max_iter < 100)) {
+      const double D1 = FullThrustDistanceNear(p, last.Vc, last.D1, Vc);
       return FullThrustDurationToSpeed(p.a, p.b, 0.0, Vc) +
              (p.E0 - p.b * D1) / CruisePower(p.a, Vc) + 1.0 / (2.0 * p.a * Vc);
     }
