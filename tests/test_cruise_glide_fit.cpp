@@ -474,9 +474,8 @@ TEST(CalibrateLean, EachRecordIsEvaluatedAtItsOwnTime) {
   const FitResult lean = Calibrate(spec, set, {}, Detail::kLean);
   ASSERT_EQ(lean.record_results.size(), 4u);
   for (const RecordResult& rr : lean.record_results) {
-    EXPECT_NEAR(rr.predicted_distance, SolveCruiseGlide(lean.model, rr.record.time_s).distance,
-                1e-9)
-        << rr.record.time_s;
+    const double general = SolveCruiseGlide(lean.model, rr.record.time_s).distance;
+    EXPECT_NEAR(rr.predicted_distance, general, 1e-12 * general) << rr.record.time_s;
   }
   ExpectSameSummary(CalibrateLean(spec, set), SummarizeFit(lean), "twice 200 m");
 }

@@ -377,7 +377,27 @@ struct StageOne {
 // Throws Error(kSolver) when stage 1 fails, Error(kInfeasible) when it
 // leaves no E0.
 StageOne FitStageOne(const FitSpec& spec, const Stages& stages, const RecordSet& records,
-                     bool full);
+                     bool full) {
+  StageOne out;
+  out.stage1 = FitSprint(spec.a, stages.sprint, spec.residual, full);
+  if (!out.stage1.status.usable) {
+    throw Error(ErrorKind::kSolver, records.path, 0,
+                "stage 1 (b from the sprint record) failed: " + out.stage1.status.message);
+  }
+  out.model.a = spec.a;
+  out.model.b = out.stage1.b.value;
+  const Record& next = stages.longer.front();
+  out.interval = FeasibleEnergyInterval(spec.a, out.model.b, stages.sprint, next);
+  const auto [lo, hi] = out.interval;
+  if (!(lo < hi)) {
+    throw Error(
+        ErrorKind::kInfeasible, records.path, next.line,
+        fmt::format("the feasible E0 interval is empty: full thrust for the {:g} m record's "
+                    "{:.2f} s spends {:.2f} J/kg, no more than the {:.2f} J/kg the sprint needs",
+                    next.distance_m, next.time_s, hi, lo));
+  }
+  return out;
+}
 
 // Whether the spec fits {1,uc,0} alone, the structure with a lean fit.
 bool CruiseGlideOnly(const FitSpec& spec) {
@@ -708,33 +728,6 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
   }
   return out;
 }
-
-namespace {
-
-StageOne FitStageOne(const FitSpec& spec, const Stages& stages, const RecordSet& records,
-                     bool full) {
-  StageOne out;
-  out.stage1 = FitSprint(spec.a, stages.sprint, spec.residual, full);
-  if (!out.stage1.status.usable) {
-    throw Error(ErrorKind::kSolver, records.path, 0,
-                "stage 1 (b from the sprint record) failed: " + out.stage1.status.message);
-  }
-  out.model.a = spec.a;
-  out.model.b = out.stage1.b.value;
-  const Record& next = stages.longer.front();
-  out.interval = FeasibleEnergyInterval(spec.a, out.model.b, stages.sprint, next);
-  const auto [lo, hi] = out.interval;
-  if (!(lo < hi)) {
-    throw Error(
-        ErrorKind::kInfeasible, records.path, next.line,
-        fmt::format("the feasible E0 interval is empty: full thrust for the {:g} m record's "
-                    "{:.2f} s spends {:.2f} J/kg, no more than the {:.2f} J/kg the sprint needs",
-                    next.distance_m, next.time_s, hi, lo));
-  }
-  return out;
-}
-
-}  // namespace
 
 FitSummary CalibrateLean(const FitSpec& spec, const RecordSet& records,
                          const SolverOptions& options) {
