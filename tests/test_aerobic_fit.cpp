@@ -5,7 +5,9 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -92,6 +94,52 @@ TEST(AerobicFit, RecoversAKnownSwimmerFromHerExactTimes) {
   }
   EXPECT_FALSE(HasWarning(fit, "sigma-not-identified"));
   EXPECT_FALSE(HasWarning(fit, "record-misfit"));
+}
+
+// The Gauss-Newton step at a fit of b, E0 and sigma, from each record's
+// global optimum (SolveRace) and its exact Jacobian (Jets through
+// RaceDistance), relative to each parameter: how far the fit stopped from
+// the least-squares minimum, to first order.
+std::array<double, 3> GaussNewtonStepLeft(const RecordSet& set, const AerobicFitOptions& options,
+                                          const AerobicFitResult& fit) {
+  using J = ceres::Jet<double, 3>;
+  const AerobicParameters& p = fit.model;
+  const auto n = static_cast<Eigen::Index>(set.records.size());
+  Eigen::MatrixXd jacobian(n, 3);
+  Eigen::VectorXd r(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Record& record = set.records[static_cast<std::size_t>(i)];
+    const RaceGeometry g = RecordGeometry(options, record, set.path);
+    const AerobicSolution s = SolveRace(p, g, record.distance_m, record.time_s);
+    const J D = RaceDistance<J>(g, record.distance_m, s, p.a, J(p.b, 0), J(p.E0, 1), J(p.sigma, 2),
+                                J(record.time_s));
+    r[i] = (D.a - record.distance_m) / record.distance_m;
+    for (int k = 0; k < 3; ++k) jacobian(i, k) = D.v[k] / record.distance_m;
+  }
+  const Eigen::Vector3d step = jacobian.colPivHouseholderQr().solve(-r);
+  return {std::abs(step[0] / p.b), std::abs(step[1] / p.E0), std::abs(step[2] / p.sigma)};
+}
+
+TEST(AerobicFit, EndsAtTheLeastSquaresMinimum) {
+  // Levenberg-Marquardt alone, accepting or rejecting its steps on the cost,
+  // stopped up to 2e-9 of E0 short of the minimum on these records (the
+  // women's with turns); the fit's Gauss-Newton steps on the gradient take
+  // it to the residuals' rounding.
+  for (const char* sex : {"men", "women"}) {
+    const RecordSet set = ReadRecords(std::string(SWIMFIT_SOURCE_DIR) + "/records/wr2025_" + sex +
+                                      "_freestyle_lcm.csv");
+    for (bool turns : {false, true}) {
+      AerobicFitOptions options;
+      if (turns) options.turn_gain = 1.8;
+      const AerobicFitResult fit = FitAerobic(set, options);
+      ASSERT_TRUE(fit.sigma_fitted);
+      const std::array<double, 3> left = GaussNewtonStepLeft(set, options, fit);
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_LT(left[static_cast<std::size_t>(k)], 1e-10)
+            << sex << (turns ? " with turns" : " from rest") << ", parameter " << k;
+      }
+    }
+  }
 }
 
 TEST(AerobicFit, SprintRecordsCannotIdentifySigma) {

@@ -145,12 +145,78 @@ double SprintForce(double a, const Record& shortest) {
   return FitSprint(a, {shortest}, ResidualKind::kRelative, false).b.value;
 }
 
+// The least-squares options of the paper's fits, without the projected
+// line search that Ceres runs after every trust-region step of a bounded
+// problem: its cubic interpolation asks for the gradient, so each step
+// solved every race's optimum twice more (a third of the fit's time), to
+// enhance a Levenberg-Marquardt step that the trust region already sizes.
+ceres::Solver::Options JointFitOptions() {
+  ceres::Solver::Options options = LeastSquaresOptions();
+  options.max_num_line_search_step_size_iterations = 0;
+  return options;
+}
+
+// A step whose model gain is below this share of the cost is decided by the
+// cost's rounding: the residuals come out of several logarithms and roots,
+// and at the minimum the cost of one point varies by some 1e-13 of itself
+// from evaluation to evaluation (measured on the world records).
+constexpr double kCostRounding = 1e-14;
+constexpr double kCostRoundingFloor = 1e-30;  // an exact fit's cost
+
+// Stops Levenberg-Marquardt at the first step it rejects that could have
+// gained no more than the cost's rounding: from there on it only compares
+// costs that differ in their last bits, and shrinks its trust region until
+// a step falls below the parameter tolerance (ten such steps of every fit
+// on the world records). The Gauss-Newton steps of Polish take it from
+// there, on the gradient, which rounding does not hide.
+class StopAtTheCostsRounding final : public ceres::IterationCallback {
+ public:
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+    if (it.iteration == 0 || it.step_is_successful) {
+      cost_ = it.cost;
+      return ceres::SOLVER_CONTINUE;
+    }
+    // relative_decrease is the actual gain over the model's.
+    if (it.step_is_valid && it.relative_decrease != 0.0 && std::isfinite(it.relative_decrease)) {
+      const double model_gain = it.cost_change / it.relative_decrease;
+      if (std::abs(model_gain) <= kCostRounding * cost_ + kCostRoundingFloor) {
+        stopped_ = true;
+        return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+      }
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+  bool stopped() const { return stopped_; }
+
+ private:
+  double cost_ = 0.0;
+  bool stopped_ = false;
+};
+
 struct Attempt {
   std::array<double, 3> x{};
   double a = 0.0;
   double gain = 0.0;  // the turn gain (m per wall; 0 from rest)
   ceres::Solver::Summary summary;
+  double cost = 0.0;                 // at x, after the polish
+  bool stopped_at_rounding = false;  // by StopAtTheCostsRounding
+  int polish_steps = 0;
 };
+
+// What the fit's report says of how it ended.
+std::string Termination(const Attempt& at) {
+  std::string text = at.stopped_at_rounding
+                         ? fmt::format(
+                               "Levenberg-Marquardt stopped where a step could gain no "
+                               "more than {:g} of the cost (its rounding)",
+                               kCostRounding)
+                         : at.summary.message;
+  if (at.polish_steps > 0) {
+    text += fmt::format("; then {} Gauss-Newton step{}", at.polish_steps,
+                        at.polish_steps == 1 ? "" : "s");
+  }
+  return text;
+}
 
 // What a fit holds and what it frees beyond b and E0.
 struct Freed {
@@ -159,6 +225,84 @@ struct Freed {
   bool turn_gain = false;
   bool turns_model = false;
 };
+
+// Gauss-Newton steps from where Levenberg-Marquardt stopped, with the exact
+// Jacobian (the envelope theorem), on the parameters the fit frees. Near the
+// minimum each step shrinks the distance to it by the ratio of the
+// residuals' curvature to J^T J (1/300 on the world records), so two or
+// three reach the residuals' rounding (about 1e-12 of E0), where
+// Levenberg-Marquardt's own steps, accepted or rejected on the cost alone,
+// can stop 2e-9 of E0 short of the minimum; after a step below
+// kGaussNewtonLast of every parameter the next would be below rounding. A
+// step is taken only while it is small (kGaussNewtonReach), stays within the
+// bounds, and the cost does not rise beyond kSameCost; else the point is
+// left as Levenberg-Marquardt left it. Sets at->cost.
+constexpr int kGaussNewtonSteps = 3;
+constexpr double kGaussNewtonReach = 1e-6;  // of each parameter (or of 1 near 0)
+constexpr double kGaussNewtonLast = 1e-10;
+
+void Polish(const std::vector<std::unique_ptr<AerobicRecordResidual>>& residuals,
+            const Freed& freed, Attempt* at) {
+  at->cost = at->summary.final_cost;
+  at->polish_steps = 0;
+  // The columns: b, E0, then sigma, a and the gain when freed.
+  std::vector<int> free = {0, 1};
+  if (freed.sigma) free.push_back(2);
+  if (freed.drag) free.push_back(3);
+  if (freed.turn_gain) free.push_back(4);
+  const auto value = [&](int k) -> double& {
+    return k < 3 ? at->x[static_cast<std::size_t>(k)] : k == 3 ? at->a : at->gain;
+  };
+  const Range bounds[] = {kForceRange, kEnergyRange, kSupplyRange, kDragRange, kTurnGainRange};
+  const Attempt left = *at;
+  const auto n = static_cast<Eigen::Index>(residuals.size());
+  const Eigen::Index m = n + (freed.drag ? 1 : 0);
+  const auto columns = static_cast<Eigen::Index>(free.size());
+  double cost = 0.0;
+  for (int k = 0;; ++k) {
+    const bool jacobian = k < kGaussNewtonSteps;
+    Eigen::VectorXd r(m);
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, columns);
+    const double* params[] = {at->x.data(), &at->a, &at->gain};
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double row[5] = {0, 0, 0, 0, 0};
+      double* jac[] = {row, freed.drag ? &row[3] : nullptr, freed.turn_gain ? &row[4] : nullptr};
+      if (!residuals[static_cast<std::size_t>(i)]->Evaluate(params, &r[i],
+                                                            jacobian ? jac : nullptr)) {
+        *at = left;  // a race failed: keep Levenberg-Marquardt's point
+        return;
+      }
+      for (Eigen::Index c = 0; c < columns; ++c) J(i, c) = row[free[static_cast<std::size_t>(c)]];
+    }
+    if (freed.drag) {
+      r[n] = freed.drag->weight * (at->a - freed.drag->mean);
+      const auto a_column = std::find(free.begin(), free.end(), 3) - free.begin();
+      J(n, static_cast<Eigen::Index>(a_column)) = freed.drag->weight;
+    }
+    cost = 0.5 * r.squaredNorm();
+    if (!jacobian) break;
+    const Eigen::VectorXd step = J.colPivHouseholderQr().solve(-r);
+    bool small = step.allFinite(), last = true;
+    for (Eigen::Index c = 0; c < columns && small; ++c) {
+      const int p = free[static_cast<std::size_t>(c)];
+      const double x = value(p), next = x + step[c];
+      small = std::abs(step[c]) <= kGaussNewtonReach * std::max(std::abs(x), 1.0) &&
+              next >= bounds[p].lo && next <= bounds[p].hi;
+      last = last && std::abs(step[c]) <= kGaussNewtonLast * std::max(std::abs(x), 1.0);
+    }
+    if (!small) break;
+    for (Eigen::Index c = 0; c < columns; ++c) value(free[static_cast<std::size_t>(c)]) += step[c];
+    ++at->polish_steps;
+    // After a step this small the next would be below rounding: only the
+    // cost at the new point is left to evaluate.
+    if (last) k = kGaussNewtonSteps - 1;
+  }
+  if (!(cost <= left.cost + kSameCost * left.cost + kSameCostFloor)) {
+    *at = left;
+    return;
+  }
+  at->cost = cost;
+}
 
 // With continuation first (a third of the time). If the global solves at
 // the end point give another cost, the continuation followed some race's
@@ -216,7 +360,12 @@ Attempt Solve(const std::vector<Record>& records, const std::vector<RaceGeometry
     } else {
       problem.SetParameterBlockConstant(&out.gain);
     }
-    ceres::Solve(LeastSquaresOptions(), &problem, &out.summary);
+    ceres::Solver::Options solver_options = JointFitOptions();
+    StopAtTheCostsRounding stop;
+    solver_options.callbacks.push_back(&stop);
+    ceres::Solve(solver_options, &problem, &out.summary);
+    out.stopped_at_rounding = stop.stopped();
+    if (out.summary.IsSolutionUsable()) Polish(residuals, freed, &out);
     if (!continuation || !out.summary.IsSolutionUsable()) break;
     double prior_cost = 0.0;
     if (freed.drag) {
@@ -238,8 +387,7 @@ Attempt Solve(const std::vector<Record>& records, const std::vector<RaceGeometry
       pass = kResumes;  // redo with global solves throughout
       continue;
     }
-    if (std::abs(global_cost - out.summary.final_cost) <=
-        kSameCost * out.summary.final_cost + kSameCostFloor) {
+    if (std::abs(global_cost - out.cost) <= kSameCost * out.cost + kSameCostFloor) {
       break;
     }
   }
@@ -382,7 +530,7 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
   bool have = false;
   for (Attempt& attempt : attempts) {
     if (!attempt.summary.IsSolutionUsable()) continue;
-    if (!have || attempt.summary.final_cost < best.summary.final_cost) {
+    if (!have || attempt.cost < best.cost) {
       best = std::move(attempt);
       have = true;
     }
@@ -431,7 +579,7 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
                                 "weighs the prior (or give the records' residual scale)",
                                 n, p_held));
       }
-      out.record_sd = std::max(std::sqrt(2.0 * best.summary.final_cost / (n - p_held)), 1e-12);
+      out.record_sd = std::max(std::sqrt(2.0 * best.cost / (n - p_held)), 1e-12);
     }
     freed.drag = DragPrior{options.a, out.record_sd / *options.drag_prior_sd};
     out.drag_fitted = true;
@@ -445,9 +593,9 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
     best = std::move(fitted);
   }
   out.model = {best.a, best.x[0], best.x[1], best.x[2]};
-  out.cost = best.summary.final_cost;
+  out.cost = best.cost;
   out.iterations = static_cast<int>(best.summary.iterations.size());
-  out.termination = best.summary.message;
+  out.termination = Termination(best);
 
   if (turns_model && out.turn_gain_fitted) {
     for (RaceGeometry& g : geometries) g.turn_distance = best.gain;
