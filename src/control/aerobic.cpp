@@ -30,6 +30,16 @@ double Root(F f, double lo, double hi) {
   return 0.5 * (x0 + x1);
 }
 
+// The same with f(lo) and f(hi) known already: two evaluations fewer, the
+// same root.
+template <typename F>
+double Root(F f, double lo, double hi, double f_lo, double f_hi) {
+  std::uintmax_t iterations = 200;
+  const auto [x0, x1] = boost::math::tools::toms748_solve(
+      f, lo, hi, f_lo, f_hi, boost::math::tools::eps_tolerance<double>(52), iterations);
+  return 0.5 * (x0 + x1);
+}
+
 // Store left after full thrust from V0 for t seconds.
 double StoreAfterFullThrust(const AerobicParameters& p, double t, double V0) {
   return FullThrustStore<double>(p.a, p.b, p.E0, p.sigma, t, V0);
@@ -81,8 +91,8 @@ void BestOnInterval(const AerobicParameters& p, double tf, double V0, double lo,
     const double s = i == kScan ? hi : lo + (hi - lo) * i / kScan;
     const double slope = CruiseBoundaryDistanceSlope(p, tf, s, V0);
     if (slope_prev > 0.0 && slope <= 0.0) {
-      consider(
-          Root([&](double x) { return CruiseBoundaryDistanceSlope(p, tf, x, V0); }, s_prev, s));
+      consider(Root([&](double x) { return CruiseBoundaryDistanceSlope(p, tf, x, V0); }, s_prev, s,
+                    slope_prev, slope));
     }
     s_prev = s;
     slope_prev = slope;
@@ -135,17 +145,68 @@ double CruiseBoundaryDistanceSlope(const AerobicParameters& p, double tf, double
   return D1_s + Vc_s * tau + Vc * tau_s + closing_V * Vc_s + V_end * g_s;
 }
 
-double AerobicCriticalTime(const AerobicParameters& p, double V0) {
+namespace {
+
+// Where the store can start to fall for good under full thrust: the time
+// of the speed V = sigma/b, before which b*V < sigma refills it. The
+// critical time lies after it, unless the store is empty there already
+// (`empty`) or never runs out (`never`).
+struct CriticalBracket {
+  double lo = 0.0;
+  bool never = false;
+  bool empty = false;
+};
+
+CriticalBracket CriticalTimeBracket(const AerobicParameters& p, double V0) {
+  CriticalBracket c;
   const double Ve = TerminalSpeed(p.a, p.b);
-  if (p.sigma >= p.b * Ve) return kInfinity;
-  // The store rises while b*V < sigma, then falls for good: the root lies
-  // after the speed V = sigma/b.
-  const double lo =
-      p.sigma > p.b * V0 ? FullThrustDurationToSpeed(p.a, p.b, V0, p.sigma / p.b) : 0.0;
-  if (!(StoreAfterFullThrust(p, lo, V0) > 0.0)) return lo;
-  double hi = std::max(2.0 * lo, 1.0);
+  if (p.sigma >= p.b * Ve) {
+    c.never = true;
+    return c;
+  }
+  c.lo = p.sigma > p.b * V0 ? FullThrustDurationToSpeed(p.a, p.b, V0, p.sigma / p.b) : 0.0;
+  c.empty = !(StoreAfterFullThrust(p, c.lo, V0) > 0.0);
+  return c;
+}
+
+double CriticalTimeAfter(const AerobicParameters& p, double V0, const CriticalBracket& c) {
+  if (c.never) return kInfinity;
+  if (c.empty) return c.lo;
+  double hi = std::max(2.0 * c.lo, 1.0);
   while (StoreAfterFullThrust(p, hi, V0) > 0.0) hi *= 2.0;
-  return Root([&](double t) { return StoreAfterFullThrust(p, t, V0); }, lo, hi);
+  return Root([&](double t) { return StoreAfterFullThrust(p, t, V0); }, c.lo, hi);
+}
+
+// The critical time by Newton's method from `start`, the critical time at
+// nearby parameters (a refinement's). Beyond lo the store f(t) = E0 +
+// sigma*t - b*D1(t) falls and is concave (f' = sigma - b*V < 0, f'' =
+// -b*dV/dt < 0), so after the first step every iterate lies beyond the root
+// and falls to it monotonically: three or four full-thrust arcs where the
+// bracketing search takes a dozen. Any other start, or no convergence,
+// falls back on that search.
+double CriticalTimeFrom(const AerobicParameters& p, double V0, double start) {
+  const CriticalBracket c = CriticalTimeBracket(p, V0);
+  if (c.never || c.empty || !(start > c.lo) || !std::isfinite(start)) {
+    return CriticalTimeAfter(p, V0, c);
+  }
+  double t = start;
+  for (int i = 0; i < 50; ++i) {
+    const ArcEnd<double> full = FullThrust(p.a, p.b, V0, t);
+    const double store = p.E0 + p.sigma * t - p.b * full.D;
+    const double rate = p.sigma - p.b * full.V;
+    if (!(rate < 0.0)) break;
+    const double step = store / rate;
+    t -= step;
+    if (!(t > c.lo) || !std::isfinite(t)) break;
+    if (std::abs(step) <= 4.0 * std::numeric_limits<double>::epsilon() * t) return t;
+  }
+  return CriticalTimeAfter(p, V0, c);
+}
+
+}  // namespace
+
+double AerobicCriticalTime(const AerobicParameters& p, double V0) {
+  return CriticalTimeAfter(p, V0, CriticalTimeBracket(p, V0));
 }
 
 namespace {
@@ -167,33 +228,44 @@ void RequireValid(const AerobicParameters& p, double tf, double V0) {
 struct Family {
   double Tc = 0.0;
   bool exists = false;
+  double s_Vs = 0.0;
   double s_min = 0.0;
 };
 
 // Tc: AerobicCriticalTime(p, V0), which does not depend on tf (a caller
-// that moves tf alone computes it once).
-Family FamilyAt(const AerobicParameters& p, double tf, double V0, double Tc) {
+// that moves tf alone computes it once). FamilyEnds finds whether the
+// family exists and s_Vs, the first arc that ends at Vs (below which no
+// cruise drains the store); FamilyLowerEnd then s_min, by a root search.
+Family FamilyEnds(const AerobicParameters& p, double tf, double V0, double Tc) {
   Family f;
   f.Tc = Tc;
   if (tf <= f.Tc) return f;
   // The cruise must be faster than Vs to drain the store. t1 + tau falls
   // along s, from +infinity at s(Vs) to Tc at s = Tc.
   const double Vs = p.sigma > 0.0 ? AerobicSteadySpeed(p.a, p.sigma) : 0.0;
-  const double s_Vs = V0 > Vs ? -GlideDurationToSpeed(p.a, V0, std::max(Vs, 1e-300 * V0))
-                              : FullThrustDurationToSpeed(p.a, p.b, V0, Vs);
+  f.s_Vs = V0 > Vs ? -GlideDurationToSpeed(p.a, V0, std::max(Vs, 1e-300 * V0))
+                   : FullThrustDurationToSpeed(p.a, p.b, V0, Vs);
   // When the store runs out before full thrust reaches Vs (a small E0 beside
   // the supply), no cruise can drain it, for a cruise at or below Vs refills
   // it: the family is the one member s = Tc, full thrust until E = 0 and then
   // the boundary arc, which speeds up towards Vs: {1,B}.
-  if (!(s_Vs < f.Tc)) return f;
+  f.exists = f.s_Vs < f.Tc;
+  return f;
+}
+
+double FamilyLowerEnd(const AerobicParameters& p, double tf, double V0, const Family& f) {
   double lo = f.Tc;
-  double gap = f.Tc - s_Vs;
+  double gap = f.Tc - f.s_Vs;
   do {
     gap *= 0.5;
-    lo = s_Vs + gap;
+    lo = f.s_Vs + gap;
   } while (TimeToExhaust(p, lo, V0) <= tf && gap > 1e-300);
-  f.s_min = Root([&](double x) { return TimeToExhaust(p, x, V0) - tf; }, lo, f.Tc);
-  f.exists = true;
+  return Root([&](double x) { return TimeToExhaust(p, x, V0) - tf; }, lo, f.Tc);
+}
+
+Family FamilyAt(const AerobicParameters& p, double tf, double V0, double Tc) {
+  Family f = FamilyEnds(p, tf, V0, Tc);
+  if (f.exists) f.s_min = FamilyLowerEnd(p, tf, V0, f);
   return f;
 }
 
@@ -204,6 +276,7 @@ AerobicSolution Assemble(const AerobicParameters& p, double tf, double V0, doubl
   AerobicSolution s;
   s.tf = tf;
   s.V0 = V0;
+  s.Tc = Tc;
   if (tf <= Tc) {  // {1}: the store lasts the whole race
     const ArcEnd<double> full = FullThrust(p.a, p.b, V0, tf);
     s.structure = "1";
@@ -239,44 +312,114 @@ AerobicSolution Assemble(const AerobicParameters& p, double tf, double V0, doubl
   return s;
 }
 
-// The local maximum of D(s) on [lo, hi] uphill from `from`. A fit or a root
-// search moves the optimum a little from call to call, so the first probe
-// is where the secant of the slope near `from` puts its root (overshot by a
-// tenth, to bracket it); from there, steps that grow fourfold until the
-// slope changes sign (then its root) or an end is reached.
-double LocalBest(const AerobicParameters& p, double tf, double V0, double lo, double hi,
-                 double from) {
+// The lower end of the first arc's interval: known (`lo`), or on the full-
+// thrust side of a family found by FamilyEnds alone, max(s_min, 0), which
+// is searched for only when a step reaches below it. A refinement that
+// climbs away from it (the optimum inside the family, as in a fit) then
+// spends no root search on it.
+class LowerEnd {
+ public:
+  explicit LowerEnd(double lo) : lo_(lo), known_(true) {}
+  LowerEnd(const AerobicParameters& p, double tf, double V0, const Family& f)
+      : p_(&p), tf_(tf), V0_(V0), f_(f), known_(false) {}
+
+  // x at or above the lower end: by the cruise's duration, which falls
+  // along s, when the end is not known.
+  bool Admits(double x) const {
+    if (known_) return x >= lo_;
+    if (!(x >= 0.0) || (f_.s_Vs >= 0.0 && !(x > f_.s_Vs))) return false;
+    return TimeToExhaust(*p_, x, V0_) <= tf_;
+  }
+  double Value() const {
+    if (!known_) {
+      lo_ = std::max(FamilyLowerEnd(*p_, tf_, V0_, f_), 0.0);
+      known_ = true;
+    }
+    return lo_;
+  }
+  // x, or the lower end when x lies below it.
+  double Clamp(double x) const { return Admits(x) ? x : Value(); }
+
+ private:
+  const AerobicParameters* p_ = nullptr;
+  double tf_ = 0.0, V0_ = 0.0;
+  Family f_;
+  mutable double lo_ = 0.0;
+  mutable bool known_ = false;
+};
+
+// The local maximum of D(s) on [lower, hi] uphill from `from`. A fit or a
+// root search moves the optimum a little from call to call, so the slope's
+// root is sought first by secant steps from `from` and a point 1e-7 of the
+// interval uphill: each step about squares the error of a start that
+// close, and the steps stop where they no longer move s, within rounding
+// of the root. A secant step that would go downhill, or leave the bracket
+// of a sign change, or kSecantSteps without convergence, hand over to the
+// safe search: steps that grow fourfold until the slope changes sign (then
+// its root by toms748) or an end is reached. The steps are scaled by hi -
+// scale_lo, scale_lo at or below the lower end.
+constexpr int kSecantSteps = 8;
+
+double LocalBest(const AerobicParameters& p, double tf, double V0, const LowerEnd& lower,
+                 double scale_lo, double hi, double from) {
   const auto slope_at = [&](double x) { return CruiseBoundaryDistanceSlope(p, tf, x, V0); };
-  const auto root = [&](double x, double y) {
-    return x < y ? Root(slope_at, x, y) : Root(slope_at, y, x);
+  // The root of the slope between x and y, where it is f_x and f_y.
+  const auto root = [&](double x, double y, double f_x, double f_y) {
+    return x < y ? Root(slope_at, x, y, f_x, f_y) : Root(slope_at, y, x, f_y, f_x);
   };
-  double s = std::clamp(from, lo, hi);
+  // x within [lower, hi].
+  const auto within = [&](double x) { return x >= hi ? hi : lower.Clamp(x); };
+  double s = within(from);
   double slope = slope_at(s);
   if (slope == 0.0) return s;
   const double direction = slope > 0.0 ? 1.0 : -1.0;
-  double step = 1e-3 * (hi - lo);
-  // The secant probe.
-  const double h = std::clamp(s + direction * 1e-7 * (hi - lo), lo, hi);
-  if (h != s) {
-    const double slope_h = slope_at(h);
-    if (direction * slope_h <= 0.0) return root(s, h);
-    const double estimate = h - slope_h * (h - s) / (slope_h - slope);
-    if (std::isfinite(estimate) && direction * (estimate - h) > 0.0) {
-      const double probe = std::clamp(h + 1.1 * (estimate - h), lo, hi);
-      const double slope_probe = slope_at(probe);
-      if (direction * slope_probe <= 0.0) return root(h, probe);
-      s = probe;
-      step = std::max(step, 0.1 * std::abs(estimate - h));
+  const double scale = hi - scale_lo;
+  // The uphill point (s, slope) furthest along, and past the root, once a
+  // step crosses it, the downhill one (b, slope_b).
+  bool crossed = false;
+  double b = 0.0, slope_b = 0.0;
+  double x0 = s, f0 = slope;
+  double x1 = within(s + direction * 1e-7 * scale);
+  if (x1 == s) return s;  // at the end it climbs towards
+  double f1 = slope_at(x1);
+  for (int i = 0;; ++i) {
+    if (f1 == 0.0) return x1;
+    if (direction * f1 > 0.0) {
+      s = x1;
+      slope = f1;
     } else {
-      s = h;
+      crossed = true;
+      b = x1;
+      slope_b = f1;
     }
+    if (i == kSecantSteps) break;
+    double x = x1 - f1 * (x1 - x0) / (f1 - f0);
+    if (!std::isfinite(x)) break;
+    if (crossed) {
+      if (!(std::min(s, b) < x && x < std::max(s, b))) break;
+    } else {
+      if (!(direction * (x - s) > 0.0)) break;
+      x = within(x);
+      if (x == s) return s;  // at the end, still uphill
+    }
+    const double fx = slope_at(x);
+    if (std::abs(x - x1) <= 4.0 * std::numeric_limits<double>::epsilon() * std::abs(x)) {
+      return x;
+    }
+    x0 = x1;
+    f0 = f1;
+    x1 = x;
+    f1 = fx;
   }
+  if (crossed) return root(s, b, slope, slope_b);
+  double step = 1e-3 * scale;
   for (;;) {
-    const double next = std::clamp(s + direction * step, lo, hi);
+    const double next = within(s + direction * step);
     if (next == s) return s;  // at the end it climbs towards
     const double next_slope = slope_at(next);
-    if (direction * next_slope <= 0.0) return root(s, next);
+    if (direction * next_slope <= 0.0) return root(s, next, slope, next_slope);
     s = next;
+    slope = next_slope;
     step *= 4.0;
   }
 }
@@ -301,17 +444,24 @@ AerobicSolution SolveAt(const AerobicParameters& p, double tf, double V0, double
 
 AerobicSolution RefineAt(const AerobicParameters& p, double tf, double V0, double Tc,
                          const AerobicSolution& near) {
-  const Family f = FamilyAt(p, tf, V0, Tc);
-  double best_s = f.Tc;
-  if (f.exists) {
-    // On the side of the kink at s = 0 that `near` lies on.
-    const double from = near.first_arc;
-    const bool glide = f.s_min < 0.0 && from < 0.0;
-    const double lo = glide ? f.s_min : std::max(f.s_min, 0.0);
-    const double hi = glide ? 0.0 : f.Tc;
-    best_s = LocalBest(p, tf, V0, lo, hi, from);
+  const double from = near.first_arc;
+  double best_s = Tc;
+  if (from >= 0.0) {
+    // On the full-thrust side, s_min only if a step reaches it.
+    const Family f = FamilyEnds(p, tf, V0, Tc);
+    if (f.exists) {
+      best_s = LocalBest(p, tf, V0, LowerEnd(p, tf, V0, f), std::max(f.s_Vs, 0.0), f.Tc, from);
+    }
+  } else {
+    const Family f = FamilyAt(p, tf, V0, Tc);
+    if (f.exists) {
+      // On the side of the kink at s = 0 that `near` lies on.
+      const bool glide = f.s_min < 0.0;
+      const double lo = glide ? f.s_min : std::max(f.s_min, 0.0);
+      best_s = LocalBest(p, tf, V0, LowerEnd(lo), lo, glide ? 0.0 : f.Tc, from);
+    }
   }
-  return Assemble(p, tf, V0, f.Tc, best_s);
+  return Assemble(p, tf, V0, Tc, best_s);
 }
 
 }  // namespace
@@ -324,7 +474,8 @@ AerobicSolution SolveAerobic(const AerobicParameters& p, double tf, double V0) {
 AerobicSolution RefineAerobic(const AerobicParameters& p, double tf, double V0,
                               const AerobicSolution& near) {
   RequireValid(p, tf, V0);
-  return RefineAt(p, tf, V0, AerobicCriticalTime(p, V0), near);
+  const double Tc = near.V0 == V0 ? CriticalTimeFrom(p, V0, near.Tc) : AerobicCriticalTime(p, V0);
+  return RefineAt(p, tf, V0, Tc, near);
 }
 
 double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0) {

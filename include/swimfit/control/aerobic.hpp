@@ -67,6 +67,9 @@ struct AerobicSolution {
   double Vc = 0.0;           // cruise speed, or the speed at t1 when there is no cruise (m/s)
   double V_end = 0.0;        // speed at tf (m/s)
   double energy_left = 0.0;  // E(tf) (J/kg)
+  // The critical time of its parameters (AerobicCriticalTime): where a
+  // refinement at nearby parameters starts its own.
+  double Tc = 0.0;
 };
 
 // Critical time: when full thrust from the speed V0 has spent the store,
