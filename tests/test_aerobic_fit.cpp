@@ -96,50 +96,88 @@ TEST(AerobicFit, RecoversAKnownSwimmerFromHerExactTimes) {
   EXPECT_FALSE(HasWarning(fit, "record-misfit"));
 }
 
-// The Gauss-Newton step at a fit of b, E0 and sigma, from each record's
-// global optimum (SolveRace) and its exact Jacobian (Jets through
-// RaceDistance), relative to each parameter: how far the fit stopped from
-// the least-squares minimum, to first order.
-std::array<double, 3> GaussNewtonStepLeft(const RecordSet& set, const AerobicFitOptions& options,
-                                          const AerobicFitResult& fit) {
-  using J = ceres::Jet<double, 3>;
+// The Gauss-Newton step at a fit, from each record's global optimum
+// (SolveRace, in the fit's geometry of the record) and its exact Jacobian
+// (Jets through RaceDistance; each wall adds the turn gain to the race),
+// with the drag prior's row when a was fitted, relative to each fitted
+// parameter (b, E0, then sigma, a and the gain when fitted): how far the fit
+// stopped from the least-squares minimum, to first order.
+std::vector<double> GaussNewtonStepLeft(const RecordSet& set, const AerobicFitResult& fit) {
+  using J = ceres::Jet<double, 4>;
   const AerobicParameters& p = fit.model;
+  std::vector<double> values = {p.b, p.E0};
+  if (fit.sigma_fitted) values.push_back(p.sigma);
+  if (fit.drag_fitted) values.push_back(p.a);
+  if (fit.turn_gain_fitted) values.push_back(*fit.turn_gain);
   const auto n = static_cast<Eigen::Index>(set.records.size());
-  Eigen::MatrixXd jacobian(n, 3);
-  Eigen::VectorXd r(n);
+  const Eigen::Index m = n + (fit.drag_fitted ? 1 : 0);
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(m, static_cast<Eigen::Index>(values.size()));
+  Eigen::VectorXd r(m);
   for (Eigen::Index i = 0; i < n; ++i) {
     const Record& record = set.records[static_cast<std::size_t>(i)];
-    const RaceGeometry g = RecordGeometry(options, record, set.path);
+    const RaceGeometry& g = fit.geometries[static_cast<std::size_t>(i)];
     const AerobicSolution s = SolveRace(p, g, record.distance_m, record.time_s);
-    const J D = RaceDistance<J>(g, record.distance_m, s, p.a, J(p.b, 0), J(p.E0, 1), J(p.sigma, 2),
-                                J(record.time_s));
+    const J D = RaceDistance<J>(g, record.distance_m, s, J(p.a, 3), J(p.b, 0), J(p.E0, 1),
+                                J(p.sigma, 2), J(record.time_s));
     r[i] = (D.a - record.distance_m) / record.distance_m;
-    for (int k = 0; k < 3; ++k) jacobian(i, k) = D.v[k] / record.distance_m;
+    Eigen::Index c = 0;
+    for (int k = 0; k < 4; ++k) {
+      if ((k == 2 && !fit.sigma_fitted) || (k == 3 && !fit.drag_fitted)) continue;
+      jacobian(i, c++) = D.v[k] / record.distance_m;
+    }
+    if (fit.turn_gain_fitted) jacobian(i, c) = TurnCount(g, record.distance_m) / record.distance_m;
   }
-  const Eigen::Vector3d step = jacobian.colPivHouseholderQr().solve(-r);
-  return {std::abs(step[0] / p.b), std::abs(step[1] / p.E0), std::abs(step[2] / p.sigma)};
+  if (fit.drag_fitted) {
+    const double weight = fit.record_sd / *fit.drag_prior_sd;
+    r[n] = weight * (p.a - fit.drag_prior_mean);
+    jacobian(n, fit.sigma_fitted ? 3 : 2) = weight;
+  }
+  const Eigen::VectorXd step = jacobian.colPivHouseholderQr().solve(-r);
+  std::vector<double> left;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    left.push_back(std::abs(step[static_cast<Eigen::Index>(k)] / values[k]));
+  }
+  return left;
 }
 
 TEST(AerobicFit, EndsAtTheLeastSquaresMinimum) {
-  // Levenberg-Marquardt alone, accepting or rejecting its steps on the cost,
-  // stopped up to 2e-9 of E0 short of the minimum on these records (the
-  // women's with turns); the fit's Gauss-Newton steps on the gradient take
-  // it to the residuals' rounding.
+  // Levenberg-Marquardt, accepting or rejecting its steps on the cost, can
+  // stop 2e-9 of E0 short of the minimum on these records (the women's with
+  // turns): the fit's Gauss-Newton steps on the gradient must take it to the
+  // residuals' rounding, with a and the turn gain among the parameters too.
+  const auto expect_at_minimum = [](const RecordSet& set, const AerobicFitOptions& options,
+                                    const std::string& what) {
+    const AerobicFitResult fit = FitAerobic(set, options);
+    const std::vector<double> left = GaussNewtonStepLeft(set, fit);
+    for (std::size_t k = 0; k < left.size(); ++k) {
+      EXPECT_LT(left[k], 1e-10) << what << ", parameter " << k << " (" << fit.termination << ")";
+    }
+    return fit;
+  };
   for (const char* sex : {"men", "women"}) {
     const RecordSet set = ReadRecords(std::string(SWIMFIT_SOURCE_DIR) + "/records/wr2025_" + sex +
                                       "_freestyle_lcm.csv");
     for (bool turns : {false, true}) {
       AerobicFitOptions options;
-      if (turns) options.turn_gain = 1.8;
-      const AerobicFitResult fit = FitAerobic(set, options);
-      ASSERT_TRUE(fit.sigma_fitted);
-      const std::array<double, 3> left = GaussNewtonStepLeft(set, options, fit);
-      for (int k = 0; k < 3; ++k) {
-        EXPECT_LT(left[static_cast<std::size_t>(k)], 1e-10)
-            << sex << (turns ? " with turns" : " from rest") << ", parameter " << k;
-      }
+      if (turns) options.turn_gain = kDefaultTurnGain;
+      const AerobicFitResult fit = expect_at_minimum(
+          set, options, std::string(sex) + (turns ? " with turns" : " from rest"));
+      EXPECT_TRUE(fit.sigma_fitted);
     }
   }
+  const RecordSet men =
+      ReadRecords(std::string(SWIMFIT_SOURCE_DIR) + "/records/wr2025_men_freestyle_lcm.csv");
+  AerobicFitOptions drag;
+  drag.drag_prior_sd = 0.05;
+  const AerobicFitResult with_drag = expect_at_minimum(men, drag, "men, a with a prior");
+  EXPECT_TRUE(with_drag.drag_fitted);
+  EXPECT_NE(with_drag.termination.find("Gauss-Newton"), std::string::npos) << with_drag.termination;
+  AerobicFitOptions gain;
+  gain.turn_gain = kDefaultTurnGain;
+  gain.fit_turn_gain = true;
+  const AerobicFitResult with_gain =
+      expect_at_minimum(BothPools({0.32, 1.6, 60.0, 1.2}, 1.2), gain, "both pools, the gain");
+  EXPECT_TRUE(with_gain.turn_gain_fitted);
 }
 
 TEST(AerobicFit, SprintRecordsCannotIdentifySigma) {

@@ -348,6 +348,57 @@ TEST(AerobicOptimal, RefineFollowsTheOptimumAndIsOnlyLocal) {
   EXPECT_GT(local.first_arc, 10.0 * global.first_arc);
 }
 
+// As a fit uses it: from the optimum at nearby parameters (each of b, E0
+// and sigma moved by 1e-3, and all three by 2 %), the refinement finds
+// SolveAerobic's optimum and carries the critical time of its own parameters,
+// which the next refinement's Newton iteration starts from; also where sigma
+// nears b*Ve, where the store loses digits and the Newton steps stall at its
+// rounding. From a first arc far below the family's lower end (a cruise that
+// cannot drain the store by tf) it searches that end and climbs from it.
+TEST(AerobicOptimal, RefineFollowsTheParametersAndCarriesTheCriticalTime) {
+  const AerobicParameters base{0.32, 1.9, 90.0, 1.4};
+  const double Ve = TerminalSpeed(base.a, base.b);
+  for (double V0 : {0.0, 2.0}) {
+    for (double tf : {60.0, 240.0, 900.0}) {
+      const AerobicSolution near = SolveAerobic(base, tf, V0);
+      EXPECT_EQ(near.Tc, AerobicCriticalTime(base, V0));
+      std::vector<AerobicParameters> moved;
+      for (int k = 0; k < 3; ++k) {
+        for (double f : {0.999, 1.001}) {
+          AerobicParameters q = base;
+          (k == 0 ? q.b : k == 1 ? q.E0 : q.sigma) *= f;
+          moved.push_back(q);
+        }
+      }
+      moved.push_back({base.a, 1.02 * base.b, 0.98 * base.E0, 1.02 * base.sigma});
+      for (const AerobicParameters& q : moved) {
+        const AerobicSolution global = SolveAerobic(q, tf, V0);
+        const AerobicSolution local = RefineAerobic(q, tf, V0, near);
+        EXPECT_NEAR(local.distance, global.distance, 1e-12 * global.distance)
+            << tf << " s from " << V0 << " m/s, b " << q.b << " E0 " << q.E0 << " sigma "
+            << q.sigma;
+        EXPECT_EQ(local.structure, global.structure);
+        const double Tc = AerobicCriticalTime(q, V0);
+        EXPECT_NEAR(local.Tc, Tc, 8e-16 * Tc) << "b " << q.b << " E0 " << q.E0;
+      }
+    }
+  }
+  for (double share : {0.9, 0.98}) {
+    AerobicParameters q = base;
+    q.sigma = share * base.b * Ve;
+    AerobicSolution near = SolveAerobic(q, 600.0);
+    q.E0 *= 1.001;
+    const double Tc = AerobicCriticalTime(q);
+    EXPECT_NEAR(RefineAerobic(q, 600.0, 0.0, near).Tc, Tc, 1e-12 * Tc) << share;
+  }
+  const AerobicSolution global = SolveAerobic(base, 240.0);
+  AerobicSolution below = global;
+  below.first_arc = 1e-3;  // full thrust to a speed far below any cruise that drains the store
+  const AerobicSolution local = RefineAerobic(base, 240.0, 0.0, below);
+  EXPECT_NEAR(local.distance, global.distance, 1e-12 * global.distance);
+  EXPECT_NEAR(local.first_arc, global.first_arc, 1e-9 * global.first_arc);
+}
+
 // The minimum time's Newton steps use dD*/dtf = V(tf), the Hamiltonian at
 // the free end: against central differences of D*, for every structure
 // (full thrust, the thin {1,B} band, {1,uc,B}) and from a moving start.

@@ -148,8 +148,8 @@ double SprintForce(double a, const Record& shortest) {
 // The least-squares options of the paper's fits, without the projected
 // line search that Ceres runs after every trust-region step of a bounded
 // problem: its cubic interpolation asks for the gradient, so each step
-// solved every race's optimum twice more (a third of the fit's time), to
-// enhance a Levenberg-Marquardt step that the trust region already sizes.
+// would solve every race's optimum twice more (a third of the fit's time),
+// to enhance a Levenberg-Marquardt step that the trust region already sizes.
 ceres::Solver::Options JointFitOptions() {
   ceres::Solver::Options options = LeastSquaresOptions();
   options.max_num_line_search_step_size_iterations = 0;
@@ -166,9 +166,9 @@ constexpr double kCostRoundingFloor = 1e-30;  // an exact fit's cost
 // Stops Levenberg-Marquardt at the first step it rejects that could have
 // gained no more than the cost's rounding: from there on it only compares
 // costs that differ in their last bits, and shrinks its trust region until
-// a step falls below the parameter tolerance (ten such steps of every fit
-// on the world records). The Gauss-Newton steps of Polish take it from
-// there, on the gradient, which rounding does not hide.
+// a step falls below the parameter tolerance (up to ten such steps, each
+// solving every race). The Gauss-Newton steps of Polish take it from there,
+// on the gradient, which rounding does not hide.
 class StopAtTheCostsRounding final : public ceres::IterationCallback {
  public:
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
@@ -234,26 +234,35 @@ struct Freed {
 // Levenberg-Marquardt's own steps, accepted or rejected on the cost alone,
 // can stop 2e-9 of E0 short of the minimum; after a step below
 // kGaussNewtonLast of every parameter the next would be below rounding. A
-// step is taken only while it is small (kGaussNewtonReach), stays within the
-// bounds, and the cost does not rise beyond kSameCost; else the point is
-// left as Levenberg-Marquardt left it. Sets at->cost.
+// step is taken only while it is small (kGaussNewtonReach) and stays within
+// the bounds, and the polished point only if its cost does not rise beyond
+// rounding (kPolishedCostRise); else the point is left as
+// Levenberg-Marquardt left it. Sets at->cost.
 constexpr int kGaussNewtonSteps = 3;
 constexpr double kGaussNewtonReach = 1e-6;  // of each parameter (or of 1 near 0)
 constexpr double kGaussNewtonLast = 1e-10;
+// A polished cost above Levenberg-Marquardt's by more than this share is
+// not rounding (some 1e-13 at the minimum).
+constexpr double kPolishedCostRise = 1e-11;
 
 void Polish(const std::vector<std::unique_ptr<AerobicRecordResidual>>& residuals,
             const Freed& freed, Attempt* at) {
   at->cost = at->summary.final_cost;
   at->polish_steps = 0;
-  // The columns: b, E0, then sigma, a and the gain when freed.
-  std::vector<int> free = {0, 1};
-  if (freed.sigma) free.push_back(2);
-  if (freed.drag) free.push_back(3);
-  if (freed.turn_gain) free.push_back(4);
   const auto value = [&](int k) -> double& {
     return k < 3 ? at->x[static_cast<std::size_t>(k)] : k == 3 ? at->a : at->gain;
   };
   const Range bounds[] = {kForceRange, kEnergyRange, kSupplyRange, kDragRange, kTurnGainRange};
+  // The columns: b, E0, then sigma, a and the gain when freed, each unless
+  // it lies on a bound (where Ceres' projection leaves it exactly): the
+  // bound is then active and the steps are taken in the others.
+  std::vector<int> free;
+  for (int k : {0, 1, 2, 3, 4}) {
+    const bool freed_k = k < 2 || (k == 2 && freed.sigma) || (k == 3 && freed.drag.has_value()) ||
+                         (k == 4 && freed.turn_gain);
+    if (freed_k && value(k) > bounds[k].lo && value(k) < bounds[k].hi) free.push_back(k);
+  }
+  if (free.empty()) return;
   const Attempt left = *at;
   const auto n = static_cast<Eigen::Index>(residuals.size());
   const Eigen::Index m = n + (freed.drag ? 1 : 0);
@@ -276,8 +285,8 @@ void Polish(const std::vector<std::unique_ptr<AerobicRecordResidual>>& residuals
     }
     if (freed.drag) {
       r[n] = freed.drag->weight * (at->a - freed.drag->mean);
-      const auto a_column = std::find(free.begin(), free.end(), 3) - free.begin();
-      J(n, static_cast<Eigen::Index>(a_column)) = freed.drag->weight;
+      const auto a_column = std::find(free.begin(), free.end(), 3);
+      if (a_column != free.end()) J(n, a_column - free.begin()) = freed.drag->weight;
     }
     cost = 0.5 * r.squaredNorm();
     if (!jacobian) break;
@@ -297,7 +306,7 @@ void Polish(const std::vector<std::unique_ptr<AerobicRecordResidual>>& residuals
     // cost at the new point is left to evaluate.
     if (last) k = kGaussNewtonSteps - 1;
   }
-  if (!(cost <= left.cost + kSameCost * left.cost + kSameCostFloor)) {
+  if (!(cost <= left.cost + kPolishedCostRise * left.cost + kCostRoundingFloor)) {
     *at = left;
     return;
   }

@@ -181,24 +181,35 @@ double CriticalTimeAfter(const AerobicParameters& p, double V0, const CriticalBr
 // nearby parameters (a refinement's). Beyond lo the store f(t) = E0 +
 // sigma*t - b*D1(t) falls and is concave (f' = sigma - b*V < 0, f'' =
 // -b*dV/dt < 0), so after the first step every iterate lies beyond the root
-// and falls to it monotonically: three or four full-thrust arcs where the
-// bracketing search takes a dozen. Any other start, or no convergence,
-// falls back on that search.
+// and falls to it monotonically: two or three full-thrust arcs where the
+// bracketing search takes a dozen. The steps end at rounding: one below
+// 4 eps of t, or, from the third on, one no smaller than the step before
+// (where sigma nears b*Ve the store loses its digits to cancellation, and
+// the steps stall at its noise). Any other start, or no convergence in
+// kCriticalNewtonSteps, falls back on the bracketing search.
+constexpr int kCriticalNewtonSteps = 12;
+
 double CriticalTimeFrom(const AerobicParameters& p, double V0, double start) {
   const CriticalBracket c = CriticalTimeBracket(p, V0);
   if (c.never || c.empty || !(start > c.lo) || !std::isfinite(start)) {
     return CriticalTimeAfter(p, V0, c);
   }
   double t = start;
-  for (int i = 0; i < 50; ++i) {
+  double last_step = kInfinity;
+  for (int i = 0; i < kCriticalNewtonSteps; ++i) {
     const ArcEnd<double> full = FullThrust(p.a, p.b, V0, t);
     const double store = p.E0 + p.sigma * t - p.b * full.D;
     const double rate = p.sigma - p.b * full.V;
     if (!(rate < 0.0)) break;
     const double step = store / rate;
-    t -= step;
-    if (!(t > c.lo) || !std::isfinite(t)) break;
-    if (std::abs(step) <= 4.0 * std::numeric_limits<double>::epsilon() * t) return t;
+    const double next = t - step;
+    if (!(next > c.lo) || !std::isfinite(next)) break;
+    if (std::abs(step) <= 4.0 * std::numeric_limits<double>::epsilon() * next ||
+        (i >= 2 && std::abs(step) >= std::abs(last_step))) {
+      return next;
+    }
+    last_step = step;
+    t = next;
   }
   return CriticalTimeAfter(p, V0, c);
 }
@@ -323,8 +334,9 @@ class LowerEnd {
   LowerEnd(const AerobicParameters& p, double tf, double V0, const Family& f)
       : p_(&p), tf_(tf), V0_(V0), f_(f), known_(false) {}
 
-  // x at or above the lower end: by the cruise's duration, which falls
-  // along s, when the end is not known.
+  // x at or above the lower end: when the end is not known, by the time
+  // the first arc and the cruise to E = 0 take (TimeToExhaust, which falls
+  // along s), at most tf.
   bool Admits(double x) const {
     if (known_) return x >= lo_;
     if (!(x >= 0.0) || (f_.s_Vs >= 0.0 && !(x > f_.s_Vs))) return false;
@@ -351,12 +363,15 @@ class LowerEnd {
 // The local maximum of D(s) on [lower, hi] uphill from `from`. A fit or a
 // root search moves the optimum a little from call to call, so the slope's
 // root is sought first by secant steps from `from` and a point 1e-7 of the
-// interval uphill: each step about squares the error of a start that
-// close, and the steps stop where they no longer move s, within rounding
-// of the root. A secant step that would go downhill, or leave the bracket
-// of a sign change, or kSecantSteps without convergence, hand over to the
-// safe search: steps that grow fourfold until the slope changes sign (then
-// its root by toms748) or an end is reached. The steps are scaled by hi -
+// interval uphill: each step raises the error of a start that close to the
+// power 1.6 (the secant's order), and the steps stop where they no longer
+// move s, within rounding of the root. Before the slope changes sign a
+// step goes at most four times as far as the one before, as the safe search
+// does, so that it cannot leap past the nearest maximum. A secant step that
+// would go downhill, or leave the bracket of a sign change, a slope that is
+// not finite, or kSecantSteps without convergence hand over to the safe
+// search: steps that grow fourfold until the slope changes sign (then its
+// root by toms748) or an end is reached. The steps are scaled by hi -
 // scale_lo, scale_lo at or below the lower end.
 constexpr int kSecantSteps = 8;
 
@@ -384,6 +399,7 @@ double LocalBest(const AerobicParameters& p, double tf, double V0, const LowerEn
   double f1 = slope_at(x1);
   for (int i = 0;; ++i) {
     if (f1 == 0.0) return x1;
+    if (!std::isfinite(f1)) break;
     if (direction * f1 > 0.0) {
       s = x1;
       slope = f1;
@@ -399,13 +415,13 @@ double LocalBest(const AerobicParameters& p, double tf, double V0, const LowerEn
       if (!(std::min(s, b) < x && x < std::max(s, b))) break;
     } else {
       if (!(direction * (x - s) > 0.0)) break;
-      x = within(x);
+      x = within(std::clamp(x, s - 4.0 * std::abs(x1 - x0), s + 4.0 * std::abs(x1 - x0)));
       if (x == s) return s;  // at the end, still uphill
     }
-    const double fx = slope_at(x);
     if (std::abs(x - x1) <= 4.0 * std::numeric_limits<double>::epsilon() * std::abs(x)) {
       return x;
     }
+    const double fx = slope_at(x);
     x0 = x1;
     f0 = f1;
     x1 = x;
