@@ -157,6 +157,27 @@ TEST_F(RegressionWang2006, TheRoundedBsUpperEndAndSprintAreAsTheNotesSay) {
   }
 }
 
+// The quantities at the fitted b take the fit's own plans instead of ten
+// global searches each: they must be the very numbers the searches give,
+// which a fit without its plans recomputes.
+TEST(Regression, TheFittedPlansAreTheQuantitiesOwn) {
+  const FitSpec spec = ReadSpec(kSource + "/fits/wang2006.toml");
+  const FitResult fit = Calibrate(spec, ReadRecords(spec.records_path));
+  ASSERT_EQ(fit.plans.size(), spec.plan_times.size());
+  FitResult without = fit;
+  without.plans.clear();
+  const auto reused = FitQuantities(fit);
+  const auto solved = FitQuantities(without);
+  ASSERT_EQ(reused.size(), solved.size());
+  int plan_values = 0;
+  for (std::size_t i = 0; i < reused.size(); ++i) {
+    EXPECT_EQ(reused[i].first, solved[i].first);
+    EXPECT_EQ(reused[i].second, solved[i].second) << reused[i].first;  // to the bit
+    plan_values += reused[i].first.rfind("plan@", 0) == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(plan_values, 5);  // t1, t2, cruise speed and force, distance at 48.30 s
+}
+
 }  // namespace
 }  // namespace test_regression
 }  // namespace swimfit

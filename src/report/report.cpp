@@ -374,7 +374,8 @@ bool Comparisons::regression_passed() const {
 
 Comparisons CompareWithSpec(const FitResult& result) {
   Comparisons c;
-  const Quantities q = ToMap(FitQuantities(result));
+  c.quantities = FitQuantities(result);
+  const Quantities q = ToMap(c.quantities);
   const FitSpec& spec = result.spec;
   for (const auto& e : spec.expected) {
     RegressionRow row;
@@ -691,7 +692,7 @@ std::string FormatJson(const FitResult& r, const Comparisons& c) {
   for (const auto& p : r.plans) plans.push_back(CandidatePlanJson(p.winner()));
   j["plans"] = plans;
   nlohmann::json quantities = nlohmann::json::object();
-  for (const auto& [name, value] : FitQuantities(r)) quantities[name] = value;
+  for (const auto& [name, value] : c.quantities) quantities[name] = value;
   j["quantities"] = quantities;
   nlohmann::json regression = nlohmann::json::array();
   for (const auto& row : c.regression) {

@@ -154,6 +154,7 @@ struct FitResult {
   // winning structure.
   std::optional<std::vector<RecordResult>> reference_results;
   std::vector<OptimalSolution> plans;  // at spec.plan_times
+  SolverOptions options;               // the calibration's, of the plans
   // Records the model cannot fit as they stand (PaperFitWarnings).
   std::vector<FitWarning> warnings;
   // Each stage-2 record alone (ImpliedEnergies), in stage-2 order; empty in

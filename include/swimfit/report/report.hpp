@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "swimfit/calibration/calibrate.hpp"
@@ -45,6 +46,9 @@ struct Comparisons {
   std::vector<RegressionRow> regression;
   std::optional<std::string> expected_structure_failure;  // set when it differs
   std::vector<PublishedRow> published;
+  // FitQuantities of the fit, in its order: what the regression compares
+  // and the JSON prints (a tenth of the main job, so computed once).
+  std::vector<std::pair<std::string, double>> quantities;
   bool regression_passed() const;
 };
 
@@ -65,7 +69,8 @@ std::string FormatReport(const FitResult& result, const Comparisons& comparisons
 
 // One JSON document: model, E0_interval, structure, critical_time,
 // standard_errors, solver, records (with plans), candidates, grid,
-// comparisons. SI units.
+// comparisons (CompareWithSpec of the same fit, whose quantities it
+// prints). SI units.
 std::string FormatJson(const FitResult& result, const Comparisons& comparisons);
 
 // The records against the fit, for a spreadsheet: one header row with
