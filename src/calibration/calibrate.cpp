@@ -726,7 +726,8 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
   for (double tf : spec.plan_times) {
     out.plans.push_back(SolveOptimal(candidates, out.model, tf, options));
   }
-  out.options = options;
+  out.plans_model = out.model;
+  out.plans_options = options;
   return out;
 }
 
@@ -863,12 +864,15 @@ std::vector<std::pair<std::string, double>> DerivedQuantities(const FitResult& r
   q.emplace_back("E0_hi", hi);
   const std::vector<Structure>& candidates = CandidatesOf(r.spec);
   const Structure& winner = r.winner().structure;
-  // The fit's own plans, where these are the same optima (the fitted b and
-  // E0, the same solver options): each is ten global searches.
-  const bool fitted_plans = b == r.model.b && r.plans.size() == r.spec.plan_times.size() &&
-                            options.grid_points == r.options.grid_points &&
-                            options.polish_starts == r.options.polish_starts &&
-                            options.collapse_tolerance == r.options.collapse_tolerance;
+  // The fit's own plans where these are the same optima (the same model,
+  // time and solver options): one global search per candidate each.
+  const auto own_plan = [&](const ModelParameters& model, std::size_t i) -> const OptimalSolution* {
+    const bool same = r.plans.size() == r.spec.plan_times.size() && options == r.plans_options &&
+                      model.a == r.plans_model.a && model.b == r.plans_model.b &&
+                      model.E0 == r.plans_model.E0 &&
+                      r.plans[i].winner().tf == r.spec.plan_times[i];
+    return same ? &r.plans[i] : nullptr;
+  };
   auto add = [&](const std::string& prefix, const ModelParameters& model) {
     q.emplace_back(prefix + "critical_time", CriticalTime(model));
     q.emplace_back(prefix + "critical_distance", CriticalDistance(model));
@@ -881,9 +885,9 @@ std::vector<std::pair<std::string, double>> DerivedQuantities(const FitResult& r
     }
     for (std::size_t i = 0; i < r.spec.plan_times.size(); ++i) {
       const double tf = r.spec.plan_times[i];
-      const bool fitted = fitted_plans && model.E0 == r.model.E0;
+      const OptimalSolution* own = own_plan(model, i);
       const CandidateSolution w =
-          fitted ? r.plans[i].winner() : SolveOptimal(candidates, model, tf, options).winner();
+          own ? own->winner() : SolveOptimal(candidates, model, tf, options).winner();
       const std::string p = prefix + "plan@" + Key(tf) + ".";
       const std::vector<double> switches = w.SwitchTimes();
       if (switches.size() > 0) q.emplace_back(p + "t1", switches[0]);

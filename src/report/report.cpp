@@ -692,7 +692,9 @@ std::string FormatJson(const FitResult& r, const Comparisons& c) {
   for (const auto& p : r.plans) plans.push_back(CandidatePlanJson(p.winner()));
   j["plans"] = plans;
   nlohmann::json quantities = nlohmann::json::object();
-  for (const auto& [name, value] : c.quantities) quantities[name] = value;
+  for (const auto& [name, value] : c.quantities.empty() ? FitQuantities(r) : c.quantities) {
+    quantities[name] = value;
+  }
   j["quantities"] = quantities;
   nlohmann::json regression = nlohmann::json::array();
   for (const auto& row : c.regression) {

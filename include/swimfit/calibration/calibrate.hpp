@@ -153,8 +153,11 @@ struct FitResult {
   // The records evaluated at spec.reference_E0 (the paper's 176) with the
   // winning structure.
   std::optional<std::vector<RecordResult>> reference_results;
-  std::vector<OptimalSolution> plans;  // at spec.plan_times
-  SolverOptions options;               // the calibration's, of the plans
+  std::vector<OptimalSolution> plans;  // at spec.plan_times (full fits)
+  // What the plans were solved with (full fits): the model and the solver
+  // options, by which DerivedQuantities knows them for its own.
+  ModelParameters plans_model;
+  SolverOptions plans_options;
   // Records the model cannot fit as they stand (PaperFitWarnings).
   std::vector<FitWarning> warnings;
   // Each stage-2 record alone (ImpliedEnergies), in stage-2 order; empty in
@@ -256,7 +259,8 @@ std::vector<std::pair<std::string, double>> FitQuantities(const FitResult& resul
 
 // The numbers that follow from a, b and E0, recomputed at the given b (the
 // fitted one, or another, to replay a published computation that used a
-// rounded b): "E0_lo", "E0_hi", "critical_time", "critical_distance",
+// rounded b); a plan at the very model, times and solver options of the
+// fit's own plans is taken from them: "E0_lo", "E0_hi", "critical_time", "critical_distance",
 // "D@48.30" (D* at the record time 48.30 s), "rel@48.30" (relative error in
 // %), "T@100" (minimum time for 100 m), "plan@48.30.t1", ".t2",
 // ".cruise_speed", ".cruise_force", ".distance" for each spec plan time; and

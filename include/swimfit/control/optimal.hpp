@@ -65,6 +65,10 @@ struct SolverOptions {
   int polish_starts = 4;
   // Arcs shorter than this (s) count as collapsed.
   double collapse_tolerance = 1e-5;
+  friend bool operator==(const SolverOptions& x, const SolverOptions& y) {
+    return x.grid_points == y.grid_points && x.polish_starts == y.polish_starts &&
+           x.collapse_tolerance == y.collapse_tolerance;
+  }
 };
 
 // The best control of one structure for (p, tf).

@@ -47,7 +47,7 @@ struct Comparisons {
   std::optional<std::string> expected_structure_failure;  // set when it differs
   std::vector<PublishedRow> published;
   // FitQuantities of the fit, in its order: what the regression compares
-  // and the JSON prints (a tenth of the main job, so computed once).
+  // and the JSON prints, computed once for both.
   std::vector<std::pair<std::string, double>> quantities;
   bool regression_passed() const;
 };
@@ -70,7 +70,7 @@ std::string FormatReport(const FitResult& result, const Comparisons& comparisons
 // One JSON document: model, E0_interval, structure, critical_time,
 // standard_errors, solver, records (with plans), candidates, grid,
 // comparisons (CompareWithSpec of the same fit, whose quantities it
-// prints). SI units.
+// prints; FitQuantities of the fit when they are empty). SI units.
 std::string FormatJson(const FitResult& result, const Comparisons& comparisons);
 
 // The records against the fit, for a spreadsheet: one header row with
