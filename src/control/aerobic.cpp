@@ -22,22 +22,18 @@ constexpr double kFullThrustForce = 1e-9;
 constexpr double kSameOptimum = 1e-12;
 
 // Roots to the last bits: toms748 on a bracket where f changes sign.
-template <typename F>
-double Root(F f, double lo, double hi) {
-  std::uintmax_t iterations = 200;
-  const auto [x0, x1] = boost::math::tools::toms748_solve(
-      f, lo, hi, boost::math::tools::eps_tolerance<double>(52), iterations);
-  return 0.5 * (x0 + x1);
-}
-
-// The same with f(lo) and f(hi) known already: two evaluations fewer, the
-// same root.
+// With f(lo) and f(hi) given, where the caller has them already.
 template <typename F>
 double Root(F f, double lo, double hi, double f_lo, double f_hi) {
   std::uintmax_t iterations = 200;
   const auto [x0, x1] = boost::math::tools::toms748_solve(
       f, lo, hi, f_lo, f_hi, boost::math::tools::eps_tolerance<double>(52), iterations);
   return 0.5 * (x0 + x1);
+}
+
+template <typename F>
+double Root(F f, double lo, double hi) {
+  return Root(f, lo, hi, f(lo), f(hi));
 }
 
 // Store left after full thrust from V0 for t seconds.
