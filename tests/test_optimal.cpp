@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <random>
@@ -592,6 +593,180 @@ TEST(OptimalCollapses, RicherCandidatesCollapseIntoCruiseGlide) {
   // Table 1: 107.55 m at 48.30 s and 182.01 m at 105.35 s.
   EXPECT_NEAR(SolveOptimal(PaperCandidates(), kPaper, 48.30).winner().distance, 107.55, 0.005);
   EXPECT_NEAR(SolveOptimal(PaperCandidates(), kPaper, 105.35).winner().distance, 182.01, 0.005);
+}
+
+// ---------------------------------------------------------------------------
+// Global optimality of the Pontryagin solution (docs/optimality.md)
+// ---------------------------------------------------------------------------
+
+// A control piecewise constant in time: u[k] on [t[k], t[k+1]).
+struct PiecewiseControl {
+  std::vector<double> t;  // t.front() = 0, t.back() = tf
+  std::vector<double> u;
+};
+
+// What the bound of docs/optimality.md needs of a control: its distance, the
+// energy it spends and its finish speed, by classic Runge-Kutta on V, D and
+// the energy (nothing shared with the closed forms). From the step where the
+// store runs out the swimmer glides.
+struct Swum {
+  double D = 0.0, spent = 0.0, V_end = 0.0, cubes = 0.0;  // cubes: the integral of V^3
+};
+Swum Swim(const PiecewiseControl& c, const ModelParameters& p) {
+  double V = 0.0, D = 0.0, E = p.E0, cubes = 0.0;
+  for (std::size_t k = 0; k + 1 < c.t.size(); ++k) {
+    const double length = c.t[k + 1] - c.t[k];
+    const int steps = std::max(1, static_cast<int>(std::ceil(length / 5e-3)));
+    const double h = length / steps;
+    for (int i = 0; i < steps; ++i) {
+      const double u = E > 0.0 ? c.u[k] : 0.0;
+      // y = (V, D, E, cubes)
+      const auto f = [&](double v) {
+        return std::array<double, 4>{p.b * u - p.a * v * v, v, -p.b * u * v, v * v * v};
+      };
+      const auto k1 = f(V);
+      const auto k2 = f(V + 0.5 * h * k1[0]);
+      const auto k3 = f(V + 0.5 * h * k2[0]);
+      const auto k4 = f(V + h * k3[0]);
+      const auto step = [&](int j) { return h * (k1[j] + 2 * k2[j] + 2 * k3[j] + k4[j]) / 6.0; };
+      V += step(0);
+      D += step(1);
+      E += step(2);
+      cubes += step(3);
+    }
+  }
+  return {D, p.E0 - E, V, cubes};
+}
+
+// J(V) = integral of (V - mu*a*V^3) - mu*V(tf)^2/2, the store ignored.
+double Lagrangian(const Swum& s, const ModelParameters& p, double mu) {
+  return s.D - mu * p.a * s.cubes - 0.5 * mu * s.V_end * s.V_end;
+}
+
+// The optimum's own control as pieces: full thrust to t1, the cruise's force
+// (or full thrust, then a glide, for {1,0}), the glide.
+PiecewiseControl OptimumControl(const ModelParameters& p, double tf, const CruiseGlideValue& v) {
+  if (v.singular) {
+    return {{0.0, v.t1, v.t1 + v.cruise, tf}, {1.0, p.a * v.Vc * v.Vc / p.b, 0.0}};
+  }
+  return {{0.0, v.t1, tf}, {1.0, 0.0}};
+}
+
+TEST(OptimalBound, NoControlBeatsTheLagrangiansMaximiser) {
+  std::mt19937_64 rng(2006);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const ModelParameters& p : {kPaper, kSecond, kThird}) {
+    const double Tc = CriticalTime(p);
+    const double band = 1.0 / (2.0 * p.a * FullThrust(p.a, p.b, 0.0, Tc).V);
+    for (double tf : {Tc + 0.3 * band, Tc + 0.9 * band, 48.30, 105.35, 400.0}) {
+      if (tf <= Tc) continue;
+      SCOPED_TRACE("b = " + std::to_string(p.b) + ", E0 = " + std::to_string(p.E0) +
+                   ", tf = " + std::to_string(tf));
+      const CruiseGlideValue W = CruiseGlideOptimum(p, tf);
+      // The price of a joule: 1/(3*a*Vc^2) on the singular solution; in the
+      // {1,0} band the mu that puts J's best switch at Tc. Either way it is
+      // dD*/dE0, as duality says.
+      const double V1 = W.Vc, T0 = tf - W.t1;
+      const double mu =
+          W.singular ? 1.0 / (3.0 * p.a * W.Vc * W.Vc) : T0 / (V1 * (1.0 + p.a * V1 * T0));
+      EXPECT_NEAR(mu, W.dD_dE0, 1e-9 * mu);
+      // The bound is tight at the optimum: its own control, integrated
+      // here, spends E0 and swims D*.
+      const Swum own = Swim(OptimumControl(p, tf, W), p);
+      EXPECT_NEAR(own.D, W.distance, 1e-7);
+      EXPECT_NEAR(own.spent, p.E0, 1e-6);
+      const double J_W = W.distance - mu * p.E0;
+      EXPECT_NEAR(Lagrangian(own, p, mu), J_W, 1e-7);
+      int exhausted = 0;
+      for (int trial = 0; trial < 300; ++trial) {
+        PiecewiseControl c;
+        if (trial < 100) {
+          // Near the optimum: its switches and cruise force moved a little.
+          const double scale = trial < 50 ? 1e-2 : 1e-1;
+          PiecewiseControl o = OptimumControl(p, tf, W);
+          for (std::size_t k = 1; k + 1 < o.t.size(); ++k) {
+            o.t[k] = std::clamp(o.t[k] * (1.0 + scale * (unit(rng) - 0.5)), o.t[k - 1], tf);
+          }
+          for (double& u : o.u) u = std::clamp(u + scale * (unit(rng) - 0.5), 0.0, 1.0);
+          c = o;
+        } else {
+          // Anything: up to 12 pieces, each full, glide or any force.
+          const int pieces = 1 + static_cast<int>(unit(rng) * 12);
+          std::vector<double> cuts{0.0, tf};
+          for (int k = 1; k < pieces; ++k) cuts.push_back(unit(rng) * tf);
+          std::sort(cuts.begin(), cuts.end());
+          c.t = cuts;
+          for (int k = 0; k < pieces; ++k) {
+            const double r = unit(rng);
+            c.u.push_back(r < 0.3 ? 1.0 : r < 0.5 ? 0.0 : unit(rng));
+          }
+        }
+        const Swum s = Swim(c, p);
+        // J's maximiser over every speed the bounds allow is the optimum...
+        EXPECT_LE(Lagrangian(s, p, mu), J_W + 1e-7);
+        // ...so no control that keeps to the store swims farther. Swim()
+        // stops the thrust at the step where the store runs out, which can
+        // overspend by that step's share: that is worth at most mu per J/kg.
+        EXPECT_LE(s.D, W.distance + mu * std::max(0.0, s.spent - p.E0) + 1e-7);
+        if (s.spent > p.E0 - 1e-2) ++exhausted;
+      }
+      // The store binds on many of them: the bound is tested where it matters.
+      EXPECT_GT(exhausted, 20);
+    }
+  }
+}
+
+// Every structure that can swim the Pontryagin solution is solved there
+// (method "pontryagin"), and the search of every structure, the independent
+// check, never swims farther, over {1} (tf < Tc), the {1,0} band and the
+// singular solution from short races to long ones.
+TEST(OptimalCertificate, TheSearchNeverBeatsThePlacedOptimum) {
+  SolverOptions search;
+  search.search_every_structure = true;
+  int placed = 0, searched = 0;
+  for (const ModelParameters& p : {kPaper, kSecond, kThird}) {
+    const double Tc = CriticalTime(p);
+    const double band = 1.0 / (2.0 * p.a * FullThrust(p.a, p.b, 0.0, Tc).V);
+    for (double tf : {0.5 * Tc, Tc, Tc + 0.5 * band, Tc + band + 0.2, 48.30, 150.0, 600.0}) {
+      const CandidateSolution optimum = SolveCruiseGlide(p, tf);
+      const bool cruises = optimum.effective == CruiseGlide();
+      for (const Structure& structure : PaperCandidates()) {
+        if (structure.free_arcs() == 0 || structure == CruiseGlide()) continue;
+        SCOPED_TRACE(structure.ToPaperString() + " at b = " + std::to_string(p.b) +
+                     ", E0 = " + std::to_string(p.E0) + ", tf = " + std::to_string(tf));
+        bool has_cruise = false;
+        for (ArcKind k : structure.arcs()) has_cruise = has_cruise || k == ArcKind::kCruise;
+        const CandidateSolution solved = SolveCandidate(structure, p, tf);
+        const CandidateSolution brute = SolveCandidate(structure, p, tf, search);
+        EXPECT_EQ(brute.method, "grid + BFGS");
+        if (has_cruise || !cruises) {
+          ++placed;
+          EXPECT_EQ(solved.method, "pontryagin");
+          EXPECT_EQ(solved.effective, optimum.effective) << solved.effective.ToPaperString();
+          EXPECT_NEAR(solved.distance, optimum.distance, 1e-12 * optimum.distance);
+          EXPECT_DOUBLE_EQ(Evaluate(structure, solved.fractions, p, tf), solved.distance);
+          EXPECT_LE(brute.distance, solved.distance + 1e-9);
+          EXPECT_GE(brute.distance, solved.distance - 1e-6);
+          // The derivatives at the placed fractions are the optimum's
+          // (envelope theorem).
+          using Jet2 = ceres::Jet<double, 2>;
+          const Jet2 D = OptimalDistance(solved, p.a, Jet2(p.b), Jet2(p.E0, 0), Jet2(tf, 1));
+          const Jet2 D_opt = OptimalDistance(optimum, p.a, Jet2(p.b), Jet2(p.E0, 0), Jet2(tf, 1));
+          EXPECT_NEAR(D.v[0], D_opt.v[0], 1e-9 * std::max(1.0, std::abs(D_opt.v[0])));
+          EXPECT_NEAR(D.v[1], D_opt.v[1], 1e-9 * std::max(1.0, std::abs(D_opt.v[1])));
+        } else {
+          // A bang-bang structure cannot cruise: it is searched.
+          ++searched;
+          EXPECT_FALSE(GlobalOptimumFractions(structure, p, tf).has_value());
+          EXPECT_EQ(solved.method, "grid + BFGS");
+          EXPECT_EQ(solved.distance, brute.distance);
+          EXPECT_LT(solved.distance, optimum.distance - 1e-6);
+        }
+      }
+    }
+  }
+  EXPECT_GT(placed, 100);
+  EXPECT_GT(searched, 10);
 }
 
 // ---------------------------------------------------------------------------

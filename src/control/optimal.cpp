@@ -6,6 +6,7 @@
 #include <boost/math/tools/roots.hpp>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <tuple>
 #include <utility>
@@ -668,6 +669,57 @@ double CruiseGlideMinimumTime(const ModelParameters& p, double distance, double 
       &horizon);
 }
 
+std::optional<std::vector<double>> GlobalOptimumFractions(const Structure& structure,
+                                                          const ModelParameters& p, double tf) {
+  double fraction = 1.0;  // of {1,uc,0}'s full-thrust arc: t1/Tc
+  try {
+    fraction = CruiseGlideFraction(p, tf);
+  } catch (const std::runtime_error&) {
+    return std::nullopt;
+  }
+  // {1,uc,0}'s first arc lasts t1 = fraction*Tc; it cruises when t1 < Tc
+  // (else it is {1}, or {1,0} ending its thrust at Tc, fraction 1 either
+  // way: the first arc then lasts min(tf, Tc), its longest).
+  const bool cruises = fraction < 1.0;
+  const std::size_t n = structure.size();
+  const std::size_t energy_arc = structure.energy_arc();
+  std::vector<double> s;
+  s.reserve(structure.free_arcs());
+  // As EvaluateStructure() walks the arcs: the energy arc and the closing
+  // glide have no fraction.
+  bool cruise_to_come = cruises;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool free = i != energy_arc && i != n - 1;
+    if (i == 0) {
+      if (structure[0] != ArcKind::kFull) return std::nullopt;
+      if (free) {
+        s.push_back(fraction);
+      } else if (cruises) {
+        return std::nullopt;  // its one powered arc spends the store at full thrust
+      }
+      continue;
+    }
+    if (cruise_to_come) {
+      if (structure[i] == ArcKind::kCruise) {
+        // At the speed full thrust reached, spending all that is left (the
+        // energy arc does by itself).
+        if (free) s.push_back(1.0);
+        cruise_to_come = false;
+        continue;
+      }
+      if (!free) return std::nullopt;  // thrust or the closing glide before any cruise
+    }
+    if (free) s.push_back(0.0);
+  }
+  if (cruise_to_come) return std::nullopt;
+  // The certificate: these fractions swim the optimum's distance, which no
+  // control exceeds, so they are optimal within `structure`.
+  const double optimum = EvaluateStructure<double>(CruiseGlide(), &fraction, p.a, p.b, p.E0, tf);
+  const double here = EvaluateStructure<double>(structure, s.data(), p.a, p.b, p.E0, tf);
+  if (!(std::abs(here - optimum) <= 1e-12 * optimum)) return std::nullopt;
+  return s;
+}
+
 CandidateSolution SolveCandidate(const Structure& structure, const ModelParameters& p, double tf,
                                  const SolverOptions& options) {
   if (!(tf > 0.0) || !std::isfinite(tf)) {
@@ -675,6 +727,11 @@ CandidateSolution SolveCandidate(const Structure& structure, const ModelParamete
   }
   if (structure == CruiseGlide()) return SolveCruiseGlide(p, tf);
   if (structure.free_arcs() == 0) return Finish(structure, {}, p, tf, "closed form", options);
+  if (!options.search_every_structure) {
+    if (auto s = GlobalOptimumFractions(structure, p, tf)) {
+      return Finish(structure, std::move(*s), p, tf, "pontryagin", options);
+    }
+  }
   return PolishAndSnap(structure, p, tf, GridStarts(structure, p, tf, options), options);
 }
 
@@ -683,6 +740,11 @@ CandidateSolution RefineCandidate(const Structure& structure, const ModelParamet
   if (start.size() != structure.free_arcs() || structure == CruiseGlide() ||
       structure.free_arcs() == 0) {
     return SolveCandidate(structure, p, tf, options);
+  }
+  if (!options.search_every_structure) {
+    if (auto s = GlobalOptimumFractions(structure, p, tf)) {
+      return Finish(structure, std::move(*s), p, tf, "pontryagin", options);
+    }
   }
   return PolishAndSnap(structure, p, tf, {start}, options);
 }

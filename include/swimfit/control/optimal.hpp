@@ -20,10 +20,16 @@
 //  * Existence. The singular solution needs t2 >= t1. For Tc < tf <
 //    Tc + 1/(2*a*V(Tc)) it does not exist and the best {1,uc,0} is the
 //    degenerate {1,0}: full thrust until E = 0 at Tc, then glide.
+//  * Global optimality. No control u(t) in [0, 1] of any structure swims
+//    farther in tf than this solution (with {1} for tf <= Tc and {1,0} in
+//    the band above): with beta as the price of a joule, every control's
+//    distance is bounded by a Lagrangian whose maximiser is this solution
+//    (docs/optimality.md). A candidate that can swim it needs no search.
 #ifndef SWIMFIT_CONTROL_OPTIMAL_HPP_
 #define SWIMFIT_CONTROL_OPTIMAL_HPP_
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -65,9 +71,17 @@ struct SolverOptions {
   int polish_starts = 4;
   // Arcs shorter than this (s) count as collapsed.
   double collapse_tolerance = 1e-5;
+  // Search every structure's free fractions (grid + BFGS), even one that
+  // holds the global optimum. By default a structure that can swim the
+  // Pontryagin solution of {1,uc,0}, which no control of any structure
+  // beats (docs/optimality.md), is solved by placing it there: the six
+  // singular candidates always, the bang-bang ones while the optimum is
+  // {1} or {1,0}. The search is the independent check.
+  bool search_every_structure = false;
   friend bool operator==(const SolverOptions& x, const SolverOptions& y) {
     return x.grid_points == y.grid_points && x.polish_starts == y.polish_starts &&
-           x.collapse_tolerance == y.collapse_tolerance;
+           x.collapse_tolerance == y.collapse_tolerance &&
+           x.search_every_structure == y.search_every_structure;
   }
 };
 
@@ -91,16 +105,19 @@ struct CandidateSolution {
 };
 
 // The best control within `structure`: for {1,uc,0} the Pontryagin solution
-// above, for structures with no free arc the closed form, otherwise a global
-// grid search over the free fractions followed by BFGS (Ceres) from the
-// best grid points.
+// above, for structures with no free arc the closed form. Otherwise the
+// Pontryagin solution where `structure` can swim it (GlobalOptimumFractions;
+// method "pontryagin"), else (or with options.search_every_structure) a
+// global grid search over the free fractions followed by BFGS (Ceres) from
+// the best grid points (method "grid + BFGS").
 CandidateSolution SolveCandidate(const Structure& structure, const ModelParameters& p, double tf,
                                  const SolverOptions& options = {});
 
 // A local solve: BFGS from `start` (the fractions of a nearby solution),
 // for continuation along E0 or tf. Not a global search: callers confirm the
 // end point with SolveCandidate(). Structures solved in closed form or by
-// Pontryagin are solved exactly as by SolveCandidate().
+// Pontryagin (a structure that holds the global optimum included) are
+// solved exactly as by SolveCandidate().
 CandidateSolution RefineCandidate(const Structure& structure, const ModelParameters& p, double tf,
                                   const std::vector<double>& start,
                                   const SolverOptions& options = {});
@@ -113,6 +130,19 @@ CandidateSolution SolveCruiseGlide(const ModelParameters& p, double tf);
 // root SolveCruiseGlide solves, by Newton in t1; throws std::runtime_error
 // if it fails.
 double CruiseGlideFraction(const ModelParameters& p, double tf);
+
+// The free fractions at which `structure` swims the Pontryagin solution of
+// {1,uc,0} at tf (its {1} and {1,0} included), the global optimum over
+// every control u in [0, 1] (docs/optimality.md): the first full-thrust
+// arc ends where {1,uc,0}'s does, and, when that solution cruises, the first
+// cruise follows it with only arcs of no length between and spends the rest
+// of the store; every other free arc lasts 0. Returned only when
+// EvaluateStructure() at those fractions gives {1,uc,0}'s distance to 1e-12
+// of itself (which certifies them optimal); std::nullopt when the structure
+// cannot swim that solution (a bang-bang structure when the optimum
+// cruises) or the root fails.
+std::optional<std::vector<double>> GlobalOptimumFractions(const Structure& structure,
+                                                          const ModelParameters& p, double tf);
 
 // D*(tf) of {1,uc,0} and what a calibration needs of it, without the
 // trajectory: allocation-free, for the inner loop of a fit. Its Pontryagin
