@@ -13,6 +13,7 @@
 
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/calibration/energy_scan.hpp"
+#include "swimfit/control/optimal.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"
 #include "swimfit/report/report.hpp"
@@ -172,18 +173,41 @@ TEST(GlobalEnergyFit, TheLowerMinimumOnTheBoundWinsOverTheMidpointsLocalOne) {
   }
   EXPECT_NEAR(cost, w.cost, 1e-9 * w.cost);
   const std::vector<std::string> notes = Stage2Notes(r);
-  ASSERT_EQ(notes.size(), 3u);
+  ASSERT_EQ(notes.size(), 2u);
   EXPECT_NE(notes[0].find("2 local minima"), std::string::npos) << notes[0];
   EXPECT_NE(notes[0].find("on the upper bound"), std::string::npos) << notes[0];
   EXPECT_NE(notes[1].find("stopped at the local minimum E0 = 210.6889"), std::string::npos)
       << notes[1];
-  // The singular families, fitted locally, stop at the same interior minimum
-  // from the midpoint; started again from {1,uc,0}'s global E0 they reach
-  // the bound too, at its cost (each holds {1,uc,0} as a face), and say so.
+  // The singular families hold {1,uc,0}'s optimum at every E0: each has the
+  // same global scan, finds the same two minima and the bound, at its cost.
   std::size_t singular = 0;
   for (const CandidateFit& c : r.candidates) {
-    // The singular families: a cruise among free arcs ({1,0,1,0} has no
-    // cruise, and reaches the bound from the midpoint already).
+    if (c.structure.ToString().find("uc") == std::string::npos) continue;
+    ++singular;
+    ASSERT_TRUE(c.search.has_value()) << c.structure.ToString();
+    EXPECT_TRUE(c.search->certified()) << c.structure.ToString();
+    EXPECT_TRUE(c.search->moved) << c.structure.ToString();
+    EXPECT_EQ(c.search->minima.size(), 2u) << c.structure.ToString();
+    EXPECT_FALSE(c.restarted_from_local.has_value()) << c.structure.ToString();
+    EXPECT_NEAR(c.E0.value, r.E0_interval.second, 1e-6) << c.structure.ToString();
+    EXPECT_NEAR(c.cost, w.cost, 1e-9 * w.cost) << c.structure.ToString();
+  }
+  EXPECT_EQ(singular, 6u);
+}
+
+// With every structure searched the singular families are fitted locally
+// again: from the midpoint they stop at the interior minimum, are started
+// again from {1,uc,0}'s global E0 and reach the bound too, and say so.
+TEST(GlobalEnergyFit, SearchedFamiliesAreStartedAgainFromTheGlobalEnergy) {
+  FitSpec spec = DefaultSpec(kSource + "/records/rio2016_men_freestyle_lcm.csv");
+  spec.residual = ResidualKind::kAbsolute;
+  SolverOptions search;
+  search.search_every_structure = true;
+  const FitResult r = Calibrate(spec, ReadRecords(spec.records_path), search);
+  const CandidateFit& w = r.winner();
+  ASSERT_EQ(w.structure, CruiseGlide());
+  std::size_t singular = 0;
+  for (const CandidateFit& c : r.candidates) {
     if (c.search || c.structure.ToString().find("uc") == std::string::npos) continue;
     ++singular;
     ASSERT_TRUE(c.restarted_from_local.has_value()) << c.structure.ToString();
@@ -192,6 +216,8 @@ TEST(GlobalEnergyFit, TheLowerMinimumOnTheBoundWinsOverTheMidpointsLocalOne) {
     EXPECT_NEAR(c.cost, w.cost, 1e-6 * w.cost) << c.structure.ToString();
   }
   EXPECT_EQ(singular, 5u);
+  const std::vector<std::string> notes = Stage2Notes(r);
+  ASSERT_EQ(notes.size(), 3u);
   EXPECT_NE(notes[2].find("started again from the global E0"), std::string::npos) << notes[2];
   EXPECT_NE(notes[2].find("{1,uc,1,0} (from 210.6889)"), std::string::npos) << notes[2];
 }
@@ -223,11 +249,29 @@ TEST(GlobalEnergyFit, ThePapersFitIsProvedGlobalAndUnchanged) {
   EXPECT_NEAR(r.model.E0, 176.3212, 5e-5);  // as the paper's reproduction prints it
   EXPECT_TRUE(Stage2Notes(r).empty());
   EXPECT_FALSE(GridDisagreement(r).has_value());
-  // The singular families keep their local fits.
+  // Every structure that holds the global optimum has the global scan;
+  // the bang-bang ones with free arcs, whose optimum is a search, a local fit.
   for (const CandidateFit& c : r.candidates) {
-    EXPECT_EQ(c.search.has_value(), c.structure.free_arcs() == 0 || c.structure == CruiseGlide())
+    EXPECT_EQ(c.search.has_value(),
+              c.structure.free_arcs() == 0 || SwimsTheGlobalOptimum(c.structure))
         << c.structure.ToString();
   }
+  // The same fit with every structure searched (the singular families then
+  // fitted locally) gives every candidate's E0 and cost to the precision
+  // the report prints, and the same structures at the records.
+  SolverOptions search;
+  search.search_every_structure = true;
+  const FitResult searched = Calibrate(spec, ReadRecords(spec.records_path), search);
+  ASSERT_EQ(searched.candidates.size(), r.candidates.size());
+  for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+    const CandidateFit& c = r.candidates[i];
+    const CandidateFit& s = searched.candidates[i];
+    SCOPED_TRACE(c.structure.ToString());
+    EXPECT_NEAR(s.E0.value, c.E0.value, 5e-5);
+    EXPECT_NEAR(s.cost, c.cost, 5e-6 * c.cost);
+    EXPECT_EQ(s.effective, c.effective);
+  }
+  EXPECT_EQ(searched.best, r.best);
 }
 
 // The time residual on the upper bound: the report says which record's time

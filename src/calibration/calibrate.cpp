@@ -240,11 +240,12 @@ void FitCandidates(const std::vector<Structure>& candidates, const std::vector<R
       out.best = out.candidates.size() - 1;
     }
   }
-  // The singular families' fits are local (their inner solve is a numerical
-  // search, too dear to scan). Where the best structure solved exactly found
-  // its global E0 elsewhere, each starts again from there and keeps the lower
-  // cost, so that the table does not set a family's local minimum beside a
-  // global one it contains as a face ({1,uc,0} is one of its controls).
+  // The fits of the structures whose inner optimum is a numerical search
+  // are local (too dear to scan): the bang-bang ones while the optimum
+  // cruises, and with options.search_every_structure the singular families
+  // too. Where the best structure solved exactly found its global E0
+  // elsewhere, each starts again from there and keeps the lower cost, so
+  // that the table does not set a local minimum beside a global one.
   const CandidateFit* exact = nullptr;
   for (const CandidateFit& c : out.candidates) {
     if (c.search && (!exact || c.cost < exact->cost)) exact = &c;
@@ -452,10 +453,12 @@ Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind
 
 namespace {
 
-// {1,uc,0} by Pontryagin, and the structures with no free arc in closed form:
-// their inner problem has no search to lose its way.
-bool SolvedExactly(const Structure& structure) {
-  return structure.free_arcs() == 0 || structure == CruiseGlide();
+// {1,uc,0} and the singular families that hold it by Pontryagin (unless
+// every structure is searched), and the structures with no free arc in
+// closed form: their inner problem has no search to lose its way.
+bool SolvedExactly(const Structure& structure, const SolverOptions& options) {
+  return structure.free_arcs() == 0 || structure == CruiseGlide() ||
+         (SwimsTheGlobalOptimum(structure) && !options.search_every_structure);
 }
 
 // Stage 2 for one structure by Ceres from `start`: first with continuation in
@@ -490,7 +493,7 @@ CandidateFit SolveEnergyFrom(const Structure& structure, const ModelParameters& 
     // solves at E0 give the same cost (the continuation's state is that of
     // Ceres' last trial point, which may have been rejected: solving each
     // record again from it would not tell).
-    bool confirmed = SolvedExactly(structure);
+    bool confirmed = SolvedExactly(structure, options);
     if (!confirmed) {
       double global_cost = 0.0;
       for (const OptimalRecordResidual* r : residuals) {
@@ -533,7 +536,7 @@ CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
   // The scan needs a global inner solve at each sample: affordable where the
   // structure is solved exactly, about a millisecond a record for the
   // singular families.
-  if (global_search && SolvedExactly(structure)) {
+  if (global_search && SolvedExactly(structure, options)) {
     GlobalEnergySearch search;
     search.local = MinimumOf(out);
     // The scan's residuals from global inner solves: it jumps across the

@@ -669,18 +669,13 @@ double CruiseGlideMinimumTime(const ModelParameters& p, double distance, double 
       &horizon);
 }
 
-std::optional<std::vector<double>> GlobalOptimumFractions(const Structure& structure,
-                                                          const ModelParameters& p, double tf) {
-  double fraction = 1.0;  // of {1,uc,0}'s full-thrust arc: t1/Tc
-  try {
-    fraction = CruiseGlideFraction(p, tf);
-  } catch (const std::runtime_error&) {
-    return std::nullopt;
-  }
-  // {1,uc,0}'s first arc lasts t1 = fraction*Tc; it cruises when t1 < Tc
-  // (else it is {1}, or {1,0} ending its thrust at Tc, fraction 1 either
-  // way: the first arc then lasts min(tf, Tc), its longest).
-  const bool cruises = fraction < 1.0;
+namespace {
+
+// The free fractions of `structure` that swim {1,uc,0}'s control with its
+// first arc at `fraction` of its longest (t1/Tc), cruising after it or not
+// (GlobalOptimumFractions); std::nullopt when the structure cannot.
+std::optional<std::vector<double>> PlaceCruiseGlide(const Structure& structure, double fraction,
+                                                    bool cruises) {
   const std::size_t n = structure.size();
   const std::size_t energy_arc = structure.energy_arc();
   std::vector<double> s;
@@ -712,10 +707,34 @@ std::optional<std::vector<double>> GlobalOptimumFractions(const Structure& struc
     if (free) s.push_back(0.0);
   }
   if (cruise_to_come) return std::nullopt;
+  return s;
+}
+
+}  // namespace
+
+bool SwimsTheGlobalOptimum(const Structure& structure) {
+  return structure == CruiseGlide() ||
+         (structure.free_arcs() > 0 && PlaceCruiseGlide(structure, 0.5, true).has_value() &&
+          PlaceCruiseGlide(structure, 1.0, false).has_value());
+}
+
+std::optional<std::vector<double>> GlobalOptimumFractions(const Structure& structure,
+                                                          const ModelParameters& p, double tf) {
+  double fraction = 1.0;  // of {1,uc,0}'s full-thrust arc: t1/Tc
+  try {
+    fraction = CruiseGlideFraction(p, tf);
+  } catch (const std::runtime_error&) {
+    return std::nullopt;
+  }
+  // {1,uc,0}'s first arc lasts t1 = fraction*Tc; it cruises when t1 < Tc
+  // (else it is {1}, or {1,0} ending its thrust at Tc, fraction 1 either
+  // way: the first arc then lasts min(tf, Tc), its longest).
+  std::optional<std::vector<double>> s = PlaceCruiseGlide(structure, fraction, fraction < 1.0);
+  if (!s) return std::nullopt;
   // The certificate: these fractions swim the optimum's distance, which no
   // control exceeds, so they are optimal within `structure`.
   const double optimum = EvaluateStructure<double>(CruiseGlide(), &fraction, p.a, p.b, p.E0, tf);
-  const double here = EvaluateStructure<double>(structure, s.data(), p.a, p.b, p.E0, tf);
+  const double here = EvaluateStructure<double>(structure, s->data(), p.a, p.b, p.E0, tf);
   if (!(std::abs(here - optimum) <= 1e-12 * optimum)) return std::nullopt;
   return s;
 }

@@ -333,7 +333,8 @@ std::vector<std::string> Stage2Notes(const FitResult& r) {
   }
   if (!restarted.empty()) {
     notes.push_back(fmt::format(
-        "the singular families are fitted locally; these stopped from the midpoint at a higher "
+        "the structures whose inner optimum is a search are fitted locally; these stopped from "
+        "the midpoint at a higher "
         "local minimum and were started again from the global E0 of the best structure solved "
         "exactly: {}",
         restarted));

@@ -143,6 +143,10 @@ double CruiseGlideFraction(const ModelParameters& p, double tf);
 // cruises) or the root fails.
 std::optional<std::vector<double>> GlobalOptimumFractions(const Structure& structure,
                                                           const ModelParameters& p, double tf);
+// True when `structure` can swim that solution at every tf, as {1,uc,0}
+// and the paper's five other singular candidates can (they hold it as a
+// face): its optimum is then the Pontryagin solution for every model and tf.
+bool SwimsTheGlobalOptimum(const Structure& structure);
 
 // D*(tf) of {1,uc,0} and what a calibration needs of it, without the
 // trajectory: allocation-free, for the inner loop of a fit. Its Pontryagin
