@@ -132,6 +132,44 @@ TEST(CliFit, PaperReport) {
   EXPECT_EQ(r.err, "") << Describe(r);
 }
 
+// The candidates that hold {1,uc,0}'s proven optimum are solved by placing
+// it in them; searching every structure instead (the independent check)
+// gives the same report to the digit, with one line more that says so, and
+// the same JSON at the precision the report prints.
+TEST(CliFit, SearchingEveryStructureGivesThePlacedOptimasReport) {
+  const RunResult placed = RunCli({"fit", "fits/wang2006.toml"});
+  const RunResult searched = RunCli({"fit", "fits/wang2006.toml", "--search-every-structure"});
+  ASSERT_EQ(placed.exit_code, kExitOk) << Describe(placed);
+  ASSERT_EQ(searched.exit_code, kExitOk) << Describe(searched);
+  const std::string line =
+      "  every structure's switch times searched (grid + BFGS), also where the proven optimum "
+      "of {1,uc,0} could be placed\n";
+  const std::size_t at = searched.out.find(line);
+  ASSERT_NE(at, std::string::npos) << searched.out;
+  EXPECT_FALSE(Contains(placed.out, "switch times searched"));
+  EXPECT_EQ(std::string(searched.out).erase(at, line.size()), placed.out);
+  const RunResult placed_json = RunCli({"fit", "fits/wang2006.toml", "--json"});
+  const RunResult searched_json =
+      RunCli({"fit", "fits/wang2006.toml", "--json", "--search-every-structure"});
+  const json p = ParseJson(placed_json), q = ParseJson(searched_json);
+  ASSERT_EQ(p["candidates"].size(), q["candidates"].size());
+  for (std::size_t i = 0; i < p["candidates"].size(); ++i) {
+    const json& x = p["candidates"][i];
+    const json& y = q["candidates"][i];
+    SCOPED_TRACE(x["structure"].get<std::string>());
+    EXPECT_NEAR(x["E0"]["value"].get<double>(), y["E0"]["value"].get<double>(), 5e-5);
+    EXPECT_NEAR(x["cost"].get<double>(), y["cost"].get<double>(), 5e-6 * x["cost"].get<double>());
+    EXPECT_EQ(x["effective_at_records"], y["effective_at_records"]);
+  }
+  EXPECT_EQ(p["model"], q["model"]);
+  EXPECT_EQ(p["regression"], q["regression"]);
+  // The aerobic models have no candidates to search.
+  const RunResult aerobic = RunCli({"fit", "--records", "records/wr2025_men_freestyle_lcm.csv",
+                                    "--model", "aerobic", "--search-every-structure"});
+  EXPECT_EQ(aerobic.exit_code, kExitUsage) << Describe(aerobic);
+  EXPECT_TRUE(Contains(aerobic.err, "--search-every-structure")) << Describe(aerobic);
+}
+
 void ExpectNumber(const json& j, const std::string& key) {
   ASSERT_TRUE(j.contains(key)) << key << " missing in " << j.dump().substr(0, 500);
   EXPECT_TRUE(j[key].is_number()) << key << " = " << j[key].dump();

@@ -45,11 +45,12 @@ struct FitOptions {
   UncertaintyCliOptions uncertainty;                // --monte-carlo, --sweep-drag
   FigureCliOptions figure;                          // --png-size, --dpi (with --plots)
   std::string model = "wang2006";                   // --model wang2006 | aerobic | aerobic-turns
-  std::optional<double> sigma;    // --sigma: hold the aerobic supply (aerobic models)
-  AerobicFitCliOptions estimate;  // --drag-prior-sd, --record-sd, --fit-turn-gain
-  TurnsOptions turns;             // --turn-gain, --start-time, --start-speed
-  bool fit_start = false;         // --fit-start: the start time from the splits
-  bool strict = false;            // --strict: a warning is an error (exit 5)
+  std::optional<double> sigma;          // --sigma: hold the aerobic supply (aerobic models)
+  AerobicFitCliOptions estimate;        // --drag-prior-sd, --record-sd, --fit-turn-gain
+  TurnsOptions turns;                   // --turn-gain, --start-time, --start-speed
+  bool fit_start = false;               // --fit-start: the start time from the splits
+  bool strict = false;                  // --strict: a warning is an error (exit 5)
+  bool search_every_structure = false;  // --search-every-structure: no placed optima
 };
 
 // --strict: a warning as an error, before anything is written: the first
@@ -122,9 +123,10 @@ int RunAerobicFit(const FitOptions& o) {
                 "aerobic fit's records table is --csv)");
   }
   if (!o.residual.empty() || o.plots_dir || o.uncertainty.monte_carlo != 0 ||
-      !o.uncertainty.sweep_drag.empty()) {
+      !o.uncertainty.sweep_drag.empty() || o.search_every_structure) {
     throw Error(ErrorKind::kUsage, "", 0,
-                "--residual, --plots, --monte-carlo and --sweep-drag are for --model wang2006");
+                "--residual, --plots, --monte-carlo, --sweep-drag and --search-every-structure "
+                "are for --model wang2006");
   }
   AerobicFitOptions options;
   if (o.drag) {
@@ -199,7 +201,9 @@ int RunFit(const FitOptions& o) {
   }
   const FitSpec spec = LoadSpec(o);
   const RecordSet records = ReadRecords(spec.records_path);
-  const FitResult result = Calibrate(spec, records);
+  SolverOptions solver;
+  solver.search_every_structure = o.search_every_structure;
+  const FitResult result = Calibrate(spec, records, solver);
   if (o.strict) FailOnWarnings(result.warnings, records.path);
   const Comparisons comparisons = CompareWithSpec(result);
   // Everything is computed before anything is written: no partial output.
@@ -306,6 +310,11 @@ Command AddFitCommand(CLI::App& app) {
   cmd->add_flag("--strict", o->strict,
                 "treat any warning (a record the model cannot fit as it stands) as an error: "
                 "exit 5, nothing written");
+  cmd->add_flag("--search-every-structure", o->search_every_structure,
+                "wang2006: search every candidate's switch times (grid + BFGS), also those "
+                "that hold the proven optimum of {1,uc,0}, which are otherwise solved by "
+                "placing it in them: the independent check, slower (the Monte Carlo "
+                "and the drag sweep keep the placed optima)");
   cmd->add_flag("--fit-start", o->fit_start,
                 "aerobic-turns: fit the start time to the records' splits (the speed held at "
                 "--start-speed, default 0.9 x the shortest record's mean speed)");

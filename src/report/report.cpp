@@ -375,7 +375,8 @@ bool Comparisons::regression_passed() const {
 
 Comparisons CompareWithSpec(const FitResult& result) {
   Comparisons c;
-  c.quantities = FitQuantities(result);
+  // With the solver options the fit was solved with (its plans' own).
+  c.quantities = FitQuantities(result, result.plans_options);
   const Quantities q = ToMap(c.quantities);
   const FitSpec& spec = result.spec;
   for (const auto& e : spec.expected) {
@@ -541,6 +542,11 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
                   SpreadText(w.E0, "J/kg", r.E0_interval.second - r.E0_interval.first));
   out +=
       fmt::format("  solver: {} after {} iterations\n", w.status.termination, w.status.iterations);
+  if (r.plans_options.search_every_structure) {
+    out +=
+        "  every structure's switch times searched (grid + BFGS), also where the proven optimum "
+        "of {1,uc,0} could be placed\n";
+  }
   for (const std::string& note : Stage2Notes(r)) out += "  " + note + "\n";
   if (r.grid) {
     out +=
@@ -693,7 +699,8 @@ std::string FormatJson(const FitResult& r, const Comparisons& c) {
   for (const auto& p : r.plans) plans.push_back(CandidatePlanJson(p.winner()));
   j["plans"] = plans;
   nlohmann::json quantities = nlohmann::json::object();
-  for (const auto& [name, value] : c.quantities.empty() ? FitQuantities(r) : c.quantities) {
+  for (const auto& [name, value] :
+       c.quantities.empty() ? FitQuantities(r, r.plans_options) : c.quantities) {
     quantities[name] = value;
   }
   j["quantities"] = quantities;
