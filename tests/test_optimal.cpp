@@ -769,6 +769,54 @@ TEST(OptimalCertificate, TheSearchNeverBeatsThePlacedOptimum) {
   EXPECT_GT(searched, 10);
 }
 
+// The winner alone is SolveOptimal's winner to the bit, for the paper's
+// candidates, a list without the singular ones (searched: the fallback) and
+// one where {1,uc,0} comes last, and with every structure searched.
+TEST(OptimalWinner, IsSolveOptimalsWinnerWithoutTheSearchesItSkips) {
+  const std::vector<Structure> bang_bang{S("1,0,1,0"), S("1,0,1,0,1,0")};
+  const std::vector<Structure> last{S("1,0,1,0"), S("1,uc,1,0"), S("1,uc,0")};
+  SolverOptions search;
+  search.search_every_structure = true;
+  for (const ModelParameters& p : {kPaper, kSecond}) {
+    const double Tc = CriticalTime(p);
+    const double band = 1.0 / (2.0 * p.a * FullThrust(p.a, p.b, 0.0, Tc).V);
+    for (double tf : {0.5 * Tc, Tc + 0.5 * band, 48.30, 150.0}) {
+      for (const auto* list : {&PaperCandidates(), &bang_bang, &last}) {
+        for (const SolverOptions& options : {SolverOptions{}, search}) {
+          SCOPED_TRACE("tf = " + std::to_string(tf) + ", " + (*list)[0].ToString() + " first, " +
+                       std::to_string(list->size()) + " candidates" +
+                       (options.search_every_structure ? ", searched" : ""));
+          const CandidateSolution all = SolveOptimal(*list, p, tf, options).winner();
+          const CandidateSolution alone = SolveOptimalWinner(*list, p, tf, options);
+          EXPECT_EQ(alone.structure, all.structure);
+          EXPECT_EQ(alone.fractions, all.fractions);
+          EXPECT_EQ(alone.distance, all.distance);
+          EXPECT_EQ(alone.method, all.method);
+        }
+      }
+    }
+  }
+}
+
+// Just past the band where the optimum starts to cruise, {1,0} and the
+// bang-bang candidates come within 1e-9 m of it without being it: the
+// optimum wins, though later in the list.
+TEST(OptimalWinner, TheOptimumWinsOverAControlWithinTheTieTolerance) {
+  const double Tc = CriticalTime(kPaper);
+  const double V1 = FullThrust(kPaper.a, kPaper.b, 0.0, Tc).V;
+  const double tf = Tc + 1.0 / (2.0 * kPaper.a * V1) + 5e-5;
+  const OptimalSolution all = SolveOptimal(PaperCandidates(), kPaper, tf);
+  const CandidateSolution& optimum = all.candidates[4];
+  ASSERT_EQ(optimum.structure, CruiseGlide());
+  ASSERT_EQ(optimum.effective, CruiseGlide());  // it cruises, for some 5e-5 s
+  // {1} (a full glide from Tc) is within the tie tolerance: the old rule
+  // would have kept it, the earliest.
+  EXPECT_LT(all.candidates[0].distance, optimum.distance);
+  EXPECT_GT(all.candidates[0].distance, optimum.distance - 1e-9);
+  EXPECT_EQ(all.best, 4u);
+  EXPECT_EQ(SolveOptimalWinner(PaperCandidates(), kPaper, tf).structure, CruiseGlide());
+}
+
 // ---------------------------------------------------------------------------
 // Inverse problem
 // ---------------------------------------------------------------------------

@@ -890,7 +890,7 @@ std::vector<std::pair<std::string, double>> DerivedQuantities(const FitResult& r
       const double tf = r.spec.plan_times[i];
       const OptimalSolution* own = own_plan(model, i);
       const CandidateSolution w =
-          own ? own->winner() : SolveOptimal(candidates, model, tf, options).winner();
+          own ? own->winner() : SolveOptimalWinner(candidates, model, tf, options);
       const std::string p = prefix + "plan@" + Key(tf) + ".";
       const std::vector<double> switches = w.SwitchTimes();
       if (switches.size() > 0) q.emplace_back(p + "t1", switches[0]);

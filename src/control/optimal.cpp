@@ -16,6 +16,9 @@
 namespace swimfit {
 namespace {
 
+// The method of a candidate solved by the global search.
+constexpr const char* kSearchMethod = "grid + BFGS";
+
 // Fills in arcs, distance, energy and the collapsed structure.
 CandidateSolution Finish(const Structure& structure, std::vector<double> fractions,
                          const ModelParameters& p, double tf, std::string method,
@@ -225,7 +228,7 @@ CandidateSolution PolishAndSnap(const Structure& structure, const ModelParameter
     }
     if (!improved) break;
   }
-  return Finish(structure, std::move(winner), p, tf, "grid + BFGS", options);
+  return Finish(structure, std::move(winner), p, tf, kSearchMethod, options);
 }
 
 }  // namespace
@@ -739,11 +742,14 @@ std::optional<std::vector<double>> GlobalOptimumFractions(const Structure& struc
   return s;
 }
 
-CandidateSolution SolveCandidate(const Structure& structure, const ModelParameters& p, double tf,
-                                 const SolverOptions& options) {
-  if (!(tf > 0.0) || !std::isfinite(tf)) {
-    throw std::invalid_argument("SolveCandidate: tf must be positive and finite");
-  }
+namespace {
+
+// The candidate's optimum where it takes no search: {1,uc,0} by Pontryagin,
+// a structure without a free arc in closed form, one that holds the global
+// optimum by placing it (unless options.search_every_structure).
+std::optional<CandidateSolution> SolveWithoutSearch(const Structure& structure,
+                                                    const ModelParameters& p, double tf,
+                                                    const SolverOptions& options) {
   if (structure == CruiseGlide()) return SolveCruiseGlide(p, tf);
   if (structure.free_arcs() == 0) return Finish(structure, {}, p, tf, "closed form", options);
   if (!options.search_every_structure) {
@@ -751,6 +757,33 @@ CandidateSolution SolveCandidate(const Structure& structure, const ModelParamete
       return Finish(structure, std::move(*s), p, tf, "pontryagin", options);
     }
   }
+  return std::nullopt;
+}
+
+// {1,uc,0}'s Pontryagin distance at tf, the farthest any control swims; NaN
+// if its root fails.
+double OptimumDistance(const ModelParameters& p, double tf) {
+  try {
+    double fraction = CruiseGlideFraction(p, tf);
+    return EvaluateStructure<double>(CruiseGlide(), &fraction, p.a, p.b, p.E0, tf);
+  } catch (const std::runtime_error&) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+bool SwimsOptimum(const CandidateSolution& solution, double optimum) {
+  return solution.method != kSearchMethod &&
+         std::abs(solution.distance - optimum) <= 1e-12 * optimum;
+}
+
+}  // namespace
+
+CandidateSolution SolveCandidate(const Structure& structure, const ModelParameters& p, double tf,
+                                 const SolverOptions& options) {
+  if (!(tf > 0.0) || !std::isfinite(tf)) {
+    throw std::invalid_argument("SolveCandidate: tf must be positive and finite");
+  }
+  if (auto solution = SolveWithoutSearch(structure, p, tf, options)) return std::move(*solution);
   return PolishAndSnap(structure, p, tf, GridStarts(structure, p, tf, options), options);
 }
 
@@ -777,7 +810,29 @@ OptimalSolution SolveOptimal(const std::vector<Structure>& candidates, const Mod
     const double d = out.candidates.back().distance;
     if (d > out.candidates[out.best].distance + 1e-9) out.best = out.candidates.size() - 1;
   }
+  const double optimum = OptimumDistance(p, tf);
+  for (std::size_t i = 0; i < out.candidates.size(); ++i) {
+    if (SwimsOptimum(out.candidates[i], optimum)) {
+      out.best = i;
+      break;
+    }
+  }
   return out;
+}
+
+CandidateSolution SolveOptimalWinner(const std::vector<Structure>& candidates,
+                                     const ModelParameters& p, double tf,
+                                     const SolverOptions& options) {
+  if (candidates.empty()) throw std::invalid_argument("SolveOptimal: no candidate structure");
+  if (!(tf > 0.0) || !std::isfinite(tf)) {
+    throw std::invalid_argument("SolveCandidate: tf must be positive and finite");
+  }
+  const double optimum = OptimumDistance(p, tf);
+  for (const auto& c : candidates) {
+    std::optional<CandidateSolution> solution = SolveWithoutSearch(c, p, tf, options);
+    if (solution && SwimsOptimum(*solution, optimum)) return std::move(*solution);
+  }
+  return SolveOptimal(candidates, p, tf, options).winner();
 }
 
 double MinimumTime(const Structure& structure, const ModelParameters& p, double distance,

@@ -35,7 +35,7 @@ Verification VerifyOptimum(const AerobicParameters& p, double tf,
     v.candidate_distance = s.distance;
     Vc = s.Vc;
   } else {
-    const CandidateSolution w = SolveOptimal(PaperCandidates(), {p.a, p.b, p.E0}, tf).winner();
+    const CandidateSolution w = SolveOptimalWinner(PaperCandidates(), {p.a, p.b, p.E0}, tf);
     v.structure = w.effective.ToString();
     v.method = "ten paper candidates";
     v.candidate_distance = w.distance;

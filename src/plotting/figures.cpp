@@ -100,7 +100,7 @@ void AddTrajectory(CsvTable& table, const std::string& prefix,
 
 // The winner at profile_tf among the fit's candidates, as in the fit's plans.
 CandidateSolution ProfileSolution(const FitResult& fit, const FigureOptions& options) {
-  return SolveOptimal(FitCandidates(fit), fit.model, options.profile_tf, options.solver).winner();
+  return SolveOptimalWinner(FitCandidates(fit), fit.model, options.profile_tf, options.solver);
 }
 
 // `text` broken into lines of at most `width` characters at spaces (a word

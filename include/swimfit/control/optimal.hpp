@@ -197,11 +197,22 @@ struct OptimalSolution {
   const CandidateSolution& winner() const { return candidates[best]; }
 };
 
-// Every candidate solved; the winner is the farthest, the earliest in the list
-// on a tie within 1e-9 m (so a structure that collapses into an earlier one
-// does not displace it).
+// Every candidate solved. The winner is the earliest candidate solved
+// without a search (closed form or Pontryagin, placed ones included) that
+// swims the proven optimum, {1,uc,0}'s Pontryagin solution, to 1e-12 of its
+// distance: no control swims farther (docs/optimality.md), and none that is
+// not the optimum displaces it, however close. When no candidate is such, the
+// winner is the farthest, the earliest in the list on a tie within 1e-9 m
+// (so a structure that collapses into an earlier one does not displace it).
 OptimalSolution SolveOptimal(const std::vector<Structure>& candidates, const ModelParameters& p,
                              double tf, const SolverOptions& options = {});
+
+// SolveOptimal(candidates, p, tf, options).winner(), to the bit, without the
+// searches it does not need: where a candidate solved without a search swims
+// the optimum, the structures that would need one are not solved.
+CandidateSolution SolveOptimalWinner(const std::vector<Structure>& candidates,
+                                     const ModelParameters& p, double tf,
+                                     const SolverOptions& options = {});
 
 // D*(tf) of a solved candidate, re-evaluated with Jets at its optimal
 // fractions. By the envelope theorem the derivatives with respect to b, E0 and
