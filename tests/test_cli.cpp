@@ -136,7 +136,7 @@ TEST(CliFit, PaperReport) {
 // it in them; searching every structure instead (the independent check)
 // gives the same report to the digit, with one line more that says so, and
 // the same JSON at the precision the report prints.
-TEST(CliFit, SearchingEveryStructureGivesThePlacedOptimasReport) {
+TEST(CliFit, SearchingEveryStructureGivesThePlacedOptimaReport) {
   const RunResult placed = RunCli({"fit", "fits/wang2006.toml"});
   const RunResult searched = RunCli({"fit", "fits/wang2006.toml", "--search-every-structure"});
   ASSERT_EQ(placed.exit_code, kExitOk) << Describe(placed);
@@ -157,12 +157,17 @@ TEST(CliFit, SearchingEveryStructureGivesThePlacedOptimasReport) {
     const json& x = p["candidates"][i];
     const json& y = q["candidates"][i];
     SCOPED_TRACE(x["structure"].get<std::string>());
-    EXPECT_NEAR(x["E0"]["value"].get<double>(), y["E0"]["value"].get<double>(), 5e-5);
-    EXPECT_NEAR(x["cost"].get<double>(), y["cost"].get<double>(), 5e-6 * x["cost"].get<double>());
+    // The searched fits stop within Ceres' tolerance of the same minimum:
+    // 5e-7 J/kg in E0 apart at most (the report prints 1e-4), the costs to
+    // rounding.
+    EXPECT_NEAR(x["E0"]["value"].get<double>(), y["E0"]["value"].get<double>(), 1e-6);
+    EXPECT_NEAR(x["cost"].get<double>(), y["cost"].get<double>(), 1e-12 * x["cost"].get<double>());
     EXPECT_EQ(x["effective_at_records"], y["effective_at_records"]);
   }
   EXPECT_EQ(p["model"], q["model"]);
   EXPECT_EQ(p["regression"], q["regression"]);
+  EXPECT_FALSE(p["solver"]["search_every_structure"].get<bool>());
+  EXPECT_TRUE(q["solver"]["search_every_structure"].get<bool>());
   // The aerobic models have no candidates to search.
   const RunResult aerobic = RunCli({"fit", "--records", "records/wr2025_men_freestyle_lcm.csv",
                                     "--model", "aerobic", "--search-every-structure"});

@@ -267,8 +267,8 @@ TEST(GlobalEnergyFit, ThePapersFitIsProvedGlobalAndUnchanged) {
     const CandidateFit& c = r.candidates[i];
     const CandidateFit& s = searched.candidates[i];
     SCOPED_TRACE(c.structure.ToString());
-    EXPECT_NEAR(s.E0.value, c.E0.value, 5e-5);
-    EXPECT_NEAR(s.cost, c.cost, 5e-6 * c.cost);
+    EXPECT_NEAR(s.E0.value, c.E0.value, 1e-6);
+    EXPECT_NEAR(s.cost, c.cost, 1e-12 * c.cost);
     EXPECT_EQ(s.effective, c.effective);
   }
   EXPECT_EQ(searched.best, r.best);

@@ -689,6 +689,35 @@ TEST(OptimalBound, NoControlBeatsTheLagrangiansMaximiser) {
           }
           for (double& u : o.u) u = std::clamp(u + scale * (unit(rng) - 0.5), 0.0, 1.0);
           c = o;
+        } else if (trial < 200) {
+          // The optimum with one to three short pulses of another force
+          // inserted: near it, but of other structures.
+          PiecewiseControl o = OptimumControl(p, tf, W);
+          const int pulses = 1 + static_cast<int>(unit(rng) * 3);
+          for (int k = 0; k < pulses; ++k) {
+            const double start = unit(rng) * tf * 0.99;
+            const double end = std::min(tf, start + 0.01 * tf * unit(rng));
+            PiecewiseControl next;
+            for (std::size_t j = 0; j + 1 < o.t.size(); ++j) {
+              // The piece [o.t[j], o.t[j+1]) with [start, end) cut out of it.
+              const double a0 = o.t[j], a1 = o.t[j + 1];
+              if (a0 < start) {
+                next.t.push_back(a0);
+                next.u.push_back(o.u[j]);
+              }
+              if (a0 < end && start < a1 && (next.t.empty() || next.t.back() < start)) {
+                next.t.push_back(std::max(start, a0));
+                next.u.push_back(unit(rng) < 0.5 ? unit(rng) : std::round(unit(rng)));
+              }
+              if (end < a1) {
+                next.t.push_back(std::max(end, a0));
+                next.u.push_back(o.u[j]);
+              }
+            }
+            next.t.push_back(tf);
+            o = next;
+          }
+          c = o;
         } else {
           // Anything: up to 12 pieces, each full, glide or any force.
           const int pieces = 1 + static_cast<int>(unit(rng) * 12);
@@ -701,6 +730,10 @@ TEST(OptimalBound, NoControlBeatsTheLagrangiansMaximiser) {
             c.u.push_back(r < 0.3 ? 1.0 : r < 0.5 ? 0.0 : unit(rng));
           }
         }
+        ASSERT_EQ(c.t.size(), c.u.size() + 1);
+        ASSERT_EQ(c.t.front(), 0.0);
+        ASSERT_EQ(c.t.back(), tf);
+        for (std::size_t k = 0; k + 1 < c.t.size(); ++k) ASSERT_LE(c.t[k], c.t[k + 1]);
         const Swum s = Swim(c, p);
         // J's maximiser over every speed the bounds allow is the optimum...
         EXPECT_LE(Lagrangian(s, p, mu), J_W + 1e-7);
@@ -767,6 +800,82 @@ TEST(OptimalCertificate, TheSearchNeverBeatsThePlacedOptimum) {
   }
   EXPECT_GT(placed, 100);
   EXPECT_GT(searched, 10);
+}
+
+// Every structure the parser takes, up to six arcs (not only the paper's
+// ten): it holds the optimum exactly when it has a cruise; where the optimum
+// does not cruise every structure can swim it. Where it is placed, its
+// distance is the optimum's and its derivatives are the optimum's (the
+// envelope theorem): dD/dE0 and dD/dtf as CruiseGlideOptimum gives them, and
+// dD/db as a central difference of the optimum in b. The times include
+// Tc itself and an E0 whose Tc is the record's time, where the energy arc's
+// two limits tie.
+TEST(OptimalCertificate, EveryStructurePlacesTheOptimumWithItsDerivatives) {
+  std::vector<Structure> structures;
+  for (int n = 1; n <= 6; ++n) {
+    int total = 1;
+    for (int i = 0; i < n; ++i) total *= 3;
+    for (int code = 0; code < total; ++code) {
+      std::string text;
+      for (int i = 0, c = code; i < n; ++i, c /= 3) {
+        text += std::string(i ? "," : "") + (c % 3 == 0 ? "1" : c % 3 == 1 ? "uc" : "0");
+      }
+      try {
+        structures.push_back(S(text.c_str()));
+      } catch (const std::invalid_argument&) {
+      }
+    }
+  }
+  ASSERT_GT(structures.size(), 50u);
+  int placed = 0, ties = 0;
+  for (ModelParameters p : {kPaper, kSecond, kThird}) {
+    for (int variant = 0; variant < 2; ++variant) {
+      const double Tc0 = CriticalTime(p);
+      std::vector<double> times;
+      if (variant == 0) {
+        const double band = 1.0 / (2.0 * p.a * FullThrust(p.a, p.b, 0.0, Tc0).V);
+        times = {1e-3 * Tc0, 0.5 * Tc0,         Tc0, Tc0 + 0.5 * band, Tc0 + band + 1e-6,
+                 48.30,      Tc0 + band + 30.0, 1e4};
+      } else {
+        // The store whose Tc is 30 s: full thrust spends it by then.
+        p.E0 = p.b * FullThrust(p.a, p.b, 0.0, 30.0).D;
+        times = {30.0};
+        if (CriticalTime(p) == 30.0) ++ties;
+      }
+      for (double tf : times) {
+        const CruiseGlideValue optimum = CruiseGlideOptimum(p, tf);
+        // A small step: at tf = Tc the second derivative in b jumps (the
+        // glide's share, a*V^2*(dTc/db)^2), which a central difference
+        // feels at h times the jump; its rounding is some eps*D/h.
+        const double h = 1e-8 * p.b;
+        const double dD_db = (SolveCruiseGlide({p.a, p.b + h, p.E0}, tf).distance -
+                              SolveCruiseGlide({p.a, p.b - h, p.E0}, tf).distance) /
+                             (2.0 * h);
+        for (const Structure& structure : structures) {
+          SCOPED_TRACE(structure.ToPaperString() + " at b = " + std::to_string(p.b) +
+                       ", E0 = " + std::to_string(p.E0) + ", tf = " + std::to_string(tf));
+          bool cruise = false;
+          for (ArcKind k : structure.arcs()) cruise = cruise || k == ArcKind::kCruise;
+          EXPECT_EQ(SwimsTheGlobalOptimum(structure), cruise);
+          if (structure.free_arcs() == 0 || structure == CruiseGlide()) continue;
+          const auto fractions = GlobalOptimumFractions(structure, p, tf);
+          ASSERT_EQ(fractions.has_value(), cruise || !optimum.singular);
+          if (!fractions) continue;
+          ++placed;
+          using Jet3 = ceres::Jet<double, 3>;
+          std::vector<Jet3> s(fractions->begin(), fractions->end());
+          const Jet3 D =
+              EvaluateStructure(structure, s.data(), p.a, Jet3(p.b, 0), Jet3(p.E0, 1), Jet3(tf, 2));
+          EXPECT_NEAR(D.a, optimum.distance, 1e-12 * optimum.distance);
+          EXPECT_NEAR(D.v[1], optimum.dD_dE0, 1e-9 * std::max(1.0, optimum.dD_dE0));
+          EXPECT_NEAR(D.v[2], optimum.dD_dtf, 1e-9 * std::max(1.0, optimum.dD_dtf));
+          EXPECT_NEAR(D.v[0], dD_db, 1e-6 * std::max(1.0, std::abs(dD_db)) + 1e-15 * D.a / h);
+        }
+      }
+    }
+  }
+  EXPECT_GT(placed, 1000);
+  EXPECT_GT(ties, 0);  // the tie of the energy arc's limits was met
 }
 
 // The winner alone is SolveOptimal's winner to the bit, for the paper's

@@ -240,12 +240,11 @@ void FitCandidates(const std::vector<Structure>& candidates, const std::vector<R
       out.best = out.candidates.size() - 1;
     }
   }
-  // The fits of the structures whose inner optimum is a numerical search
-  // are local (too dear to scan): the bang-bang ones while the optimum
-  // cruises, and with options.search_every_structure the singular families
-  // too. Where the best structure solved exactly found its global E0
-  // elsewhere, each starts again from there and keeps the lower cost, so
-  // that the table does not set a local minimum beside a global one.
+  // The fits of the structures whose inner optimum can be a numerical
+  // search are local (too dear to scan): the bang-bang ones with free arcs,
+  // and with options.search_every_structure the singular families too. Where the best structure
+  // solved exactly found its global E0 elsewhere, each starts again from there and keeps the lower
+  // cost, so that the table does not set a local minimum beside a global one.
   const CandidateFit* exact = nullptr;
   for (const CandidateFit& c : out.candidates) {
     if (c.search && (!exact || c.cost < exact->cost)) exact = &c;
@@ -534,8 +533,8 @@ CandidateFit FitEnergy(const Structure& structure, const ModelParameters& model,
                                      start.value_or(0.5 * (lo + hi)), standard_errors);
   if (!out.status.usable) return out;
   // The scan needs a global inner solve at each sample: affordable where the
-  // structure is solved exactly, about a millisecond a record for the
-  // singular families.
+  // structure is solved exactly (a microsecond or two a record), not where
+  // it is a search (about a millisecond a record).
   if (global_search && SolvedExactly(structure, options)) {
     GlobalEnergySearch search;
     search.local = MinimumOf(out);

@@ -716,9 +716,12 @@ std::optional<std::vector<double>> PlaceCruiseGlide(const Structure& structure, 
 }  // namespace
 
 bool SwimsTheGlobalOptimum(const Structure& structure) {
-  return structure == CruiseGlide() ||
-         (structure.free_arcs() > 0 && PlaceCruiseGlide(structure, 0.5, true).has_value() &&
-          PlaceCruiseGlide(structure, 1.0, false).has_value());
+  // A valid structure starts with full thrust and its energy arc is its last
+  // powered one: with a cruise anywhere, the first arc is free and so is
+  // every arc before the first cruise (PlaceCruiseGlide's walk), and without
+  // one it cannot cruise. Placing the solution needs nothing else.
+  return std::find(structure.arcs().begin(), structure.arcs().end(), ArcKind::kCruise) !=
+         structure.arcs().end();
 }
 
 std::optional<std::vector<double>> GlobalOptimumFractions(const Structure& structure,
@@ -771,8 +774,12 @@ double OptimumDistance(const ModelParameters& p, double tf) {
   }
 }
 
+// A candidate that holds the optimum (solved exactly, or a singular family
+// however it was solved) and swims it to 1e-12 of its distance. A bang-bang
+// structure's search does not count, however close it comes: it is not the
+// optimum (which is unique), and SolveOptimalWinner does not run it.
 bool SwimsOptimum(const CandidateSolution& solution, double optimum) {
-  return solution.method != kSearchMethod &&
+  return (solution.method != kSearchMethod || SwimsTheGlobalOptimum(solution.structure)) &&
          std::abs(solution.distance - optimum) <= 1e-12 * optimum;
 }
 
@@ -793,10 +800,12 @@ CandidateSolution RefineCandidate(const Structure& structure, const ModelParamet
       structure.free_arcs() == 0) {
     return SolveCandidate(structure, p, tf, options);
   }
-  if (!options.search_every_structure) {
-    if (auto s = GlobalOptimumFractions(structure, p, tf)) {
-      return Finish(structure, std::move(*s), p, tf, "pontryagin", options);
-    }
+  if (auto solution = SolveWithoutSearch(structure, p, tf, options)) return std::move(*solution);
+  // A structure that holds the optimum is solved exactly by its callers'
+  // account (no confirmation of a continuation follows): where placing it
+  // failed, a global search, not a local one.
+  if (SwimsTheGlobalOptimum(structure) && !options.search_every_structure) {
+    return SolveCandidate(structure, p, tf, options);
   }
   return PolishAndSnap(structure, p, tf, {start}, options);
 }
@@ -830,6 +839,8 @@ CandidateSolution SolveOptimalWinner(const std::vector<Structure>& candidates,
   const double optimum = OptimumDistance(p, tf);
   for (const auto& c : candidates) {
     std::optional<CandidateSolution> solution = SolveWithoutSearch(c, p, tf, options);
+    // A singular family searched (options.search_every_structure) counts too.
+    if (!solution && SwimsTheGlobalOptimum(c)) solution = SolveCandidate(c, p, tf, options);
     if (solution && SwimsOptimum(*solution, optimum)) return std::move(*solution);
   }
   return SolveOptimal(candidates, p, tf, options).winner();

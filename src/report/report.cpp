@@ -648,7 +648,8 @@ std::string FormatJson(const FitResult& r, const Comparisons& c) {
        r.winner().E0.standard_error ? nlohmann::json(*r.winner().E0.standard_error) : nullptr}};
   j["fitted"] = {{"b", FittedJson(r.stage1.b)}, {"E0", FittedJson(r.winner().E0)}};
   j["solver"] = {{"stage1", StatusJson(r.stage1.status)},
-                 {"stage2", StatusJson(r.winner().status)}};
+                 {"stage2", StatusJson(r.winner().status)},
+                 {"search_every_structure", r.plans_options.search_every_structure}};
   nlohmann::json candidates = nlohmann::json::array();
   for (const auto& f : r.candidates) {
     nlohmann::json eff = nlohmann::json::array();

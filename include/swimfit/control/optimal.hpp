@@ -138,14 +138,15 @@ double CruiseGlideFraction(const ModelParameters& p, double tf);
 // cruise follows it with only arcs of no length between and spends the rest
 // of the store; every other free arc lasts 0. Returned only when
 // EvaluateStructure() at those fractions gives {1,uc,0}'s distance to 1e-12
-// of itself (which certifies them optimal); std::nullopt when the structure
-// cannot swim that solution (a bang-bang structure when the optimum
-// cruises) or the root fails.
+// of itself (a check of the walk: that they are optimal rests on the proof);
+// std::nullopt when the structure cannot swim that solution (a bang-bang
+// structure when the optimum cruises) or the root fails.
 std::optional<std::vector<double>> GlobalOptimumFractions(const Structure& structure,
                                                           const ModelParameters& p, double tf);
 // True when `structure` can swim that solution at every tf, as {1,uc,0}
 // and the paper's five other singular candidates can (they hold it as a
-// face): its optimum is then the Pontryagin solution for every model and tf.
+// face): exactly the structures with a cruise. Its optimum is then the
+// Pontryagin solution for every model and tf (where the root converges).
 bool SwimsTheGlobalOptimum(const Structure& structure);
 
 // D*(tf) of {1,uc,0} and what a calibration needs of it, without the
@@ -197,13 +198,14 @@ struct OptimalSolution {
   const CandidateSolution& winner() const { return candidates[best]; }
 };
 
-// Every candidate solved. The winner is the earliest candidate solved
-// without a search (closed form or Pontryagin, placed ones included) that
-// swims the proven optimum, {1,uc,0}'s Pontryagin solution, to 1e-12 of its
-// distance: no control swims farther (docs/optimality.md), and none that is
-// not the optimum displaces it, however close. When no candidate is such, the
-// winner is the farthest, the earliest in the list on a tie within 1e-9 m
-// (so a structure that collapses into an earlier one does not displace it).
+// Every candidate solved. The winner is the earliest candidate that holds
+// the proven optimum, {1,uc,0}'s Pontryagin solution (one solved without a
+// search, closed form or placed, or a singular family however it was
+// solved), and swims it to 1e-12 of its distance: no control swims farther
+// (docs/optimality.md), and none that is not the optimum displaces it,
+// however close. When no candidate is such, the winner is the farthest, the
+// earliest in the list on a tie within 1e-9 m (so a structure that collapses
+// into an earlier one does not displace it).
 OptimalSolution SolveOptimal(const std::vector<Structure>& candidates, const ModelParameters& p,
                              double tf, const SolverOptions& options = {});
 

@@ -116,7 +116,15 @@ T EvaluateStructure(const Structure& structure, const T* s, double a, const T& b
     }
     advance(kind, tau);
   }
-  if (tf - t > 0.0) advance(ArcKind::kGlide, tf - t);  // energy gone, u = 0
+  // Energy gone, u = 0 for the rest. Without an arcs list a glide of no
+  // length is swum too: where the energy arc ends at tf only by a tie of its
+  // two limits (tf = Tc to the bit, say) it took the store's limit, and the
+  // glide's tf - t, 0 in value, carries the derivatives that make the race
+  // end at tf (a Jet's dD/dtf and dD/dE0 would be wrong without it). The
+  // value is the same to the bit: the glide adds 0 m.
+  if (tf - t > 0.0 || (!structure.ends_with_glide() && !arcs && !(tf - t < 0.0))) {
+    advance(ArcKind::kGlide, tf - t);
+  }
   return D;
 }
 
