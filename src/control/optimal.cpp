@@ -737,8 +737,9 @@ std::optional<std::vector<double>> GlobalOptimumFractions(const Structure& struc
   // way: the first arc then lasts min(tf, Tc), its longest).
   std::optional<std::vector<double>> s = PlaceCruiseGlide(structure, fraction, fraction < 1.0);
   if (!s) return std::nullopt;
-  // The certificate: these fractions swim the optimum's distance, which no
-  // control exceeds, so they are optimal within `structure`.
+  // The check of the walk: these fractions swim the optimum's distance
+  // (which no control exceeds, docs/optimality.md: that is what makes them
+  // optimal within `structure`).
   const double optimum = EvaluateStructure<double>(CruiseGlide(), &fraction, p.a, p.b, p.E0, tf);
   const double here = EvaluateStructure<double>(structure, s->data(), p.a, p.b, p.E0, tf);
   if (!(std::abs(here - optimum) <= 1e-12 * optimum)) return std::nullopt;
@@ -832,9 +833,11 @@ OptimalSolution SolveOptimal(const std::vector<Structure>& candidates, const Mod
 CandidateSolution SolveOptimalWinner(const std::vector<Structure>& candidates,
                                      const ModelParameters& p, double tf,
                                      const SolverOptions& options) {
-  if (candidates.empty()) throw std::invalid_argument("SolveOptimal: no candidate structure");
+  if (candidates.empty()) {
+    throw std::invalid_argument("SolveOptimalWinner: no candidate structure");
+  }
   if (!(tf > 0.0) || !std::isfinite(tf)) {
-    throw std::invalid_argument("SolveCandidate: tf must be positive and finite");
+    throw std::invalid_argument("SolveOptimalWinner: tf must be positive and finite");
   }
   const double optimum = OptimumDistance(p, tf);
   for (const auto& c : candidates) {
