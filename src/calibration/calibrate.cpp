@@ -726,7 +726,7 @@ FitResult Calibrate(const FitSpec& spec, const RecordSet& records, const SolverO
     out.reference_results = EvaluateRecords(records, stages, winner, reference, options);
   }
   for (double tf : spec.plan_times) {
-    out.plans.push_back(SolveOptimal(candidates, out.model, tf, options));
+    out.plans.push_back(SolveOptimalWinner(candidates, out.model, tf, options));
   }
   out.plans_model = out.model;
   out.plans_options = options;
@@ -867,12 +867,12 @@ std::vector<std::pair<std::string, double>> DerivedQuantities(const FitResult& r
   const std::vector<Structure>& candidates = CandidatesOf(r.spec);
   const Structure& winner = r.winner().structure;
   // The fit's own plans where these are the same optima (the same model,
-  // time and solver options): one global search per candidate each.
-  const auto own_plan = [&](const ModelParameters& model, std::size_t i) -> const OptimalSolution* {
+  // time and solver options).
+  const auto own_plan = [&](const ModelParameters& model,
+                            std::size_t i) -> const CandidateSolution* {
     const bool same = r.plans.size() == r.spec.plan_times.size() && options == r.plans_options &&
                       model.a == r.plans_model.a && model.b == r.plans_model.b &&
-                      model.E0 == r.plans_model.E0 &&
-                      r.plans[i].winner().tf == r.spec.plan_times[i];
+                      model.E0 == r.plans_model.E0 && r.plans[i].tf == r.spec.plan_times[i];
     return same ? &r.plans[i] : nullptr;
   };
   auto add = [&](const std::string& prefix, const ModelParameters& model) {
@@ -887,9 +887,8 @@ std::vector<std::pair<std::string, double>> DerivedQuantities(const FitResult& r
     }
     for (std::size_t i = 0; i < r.spec.plan_times.size(); ++i) {
       const double tf = r.spec.plan_times[i];
-      const OptimalSolution* own = own_plan(model, i);
-      const CandidateSolution w =
-          own ? own->winner() : SolveOptimalWinner(candidates, model, tf, options);
+      const CandidateSolution* own = own_plan(model, i);
+      const CandidateSolution w = own ? *own : SolveOptimalWinner(candidates, model, tf, options);
       const std::string p = prefix + "plan@" + Key(tf) + ".";
       const std::vector<double> switches = w.SwitchTimes();
       if (switches.size() > 0) q.emplace_back(p + "t1", switches[0]);

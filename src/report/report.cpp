@@ -583,9 +583,9 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
     AppendRecords(out, *r.reference_results);
   }
   for (const auto& plan : r.plans) {
-    out += fmt::format("\nOptimal plan at tf = {:.2f} s (E0* = {:.4f} J/kg)\n", plan.winner().tf,
-                       r.model.E0);
-    AppendPlan(out, plan.winner(), r.model);
+    out +=
+        fmt::format("\nOptimal plan at tf = {:.2f} s (E0* = {:.4f} J/kg)\n", plan.tf, r.model.E0);
+    AppendPlan(out, plan, r.model);
   }
   if (!c.published.empty() || spec.published_structure) {
     out += "\nComparison with the published values\n";
@@ -697,7 +697,7 @@ std::string FormatJson(const FitResult& r, const Comparisons& c) {
     j["reference"] = {{"E0", *r.spec.reference_E0}, {"records", RecordsJson(*r.reference_results)}};
   }
   nlohmann::json plans = nlohmann::json::array();
-  for (const auto& p : r.plans) plans.push_back(CandidatePlanJson(p.winner()));
+  for (const auto& p : r.plans) plans.push_back(CandidatePlanJson(p));
   j["plans"] = plans;
   nlohmann::json quantities = nlohmann::json::object();
   for (const auto& [name, value] :

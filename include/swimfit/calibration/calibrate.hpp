@@ -153,7 +153,9 @@ struct FitResult {
   // The records evaluated at spec.reference_E0 (the paper's 176) with the
   // winning structure.
   std::optional<std::vector<RecordResult>> reference_results;
-  std::vector<OptimalSolution> plans;  // at spec.plan_times (full fits)
+  // The optimal plan at each of spec.plan_times (full fits): the winner among
+  // the candidates (SolveOptimalWinner).
+  std::vector<CandidateSolution> plans;
   // What the plans were solved with (full fits): the model and the solver
   // options, by which DerivedQuantities knows them for its own.
   ModelParameters plans_model;
