@@ -242,9 +242,10 @@ void FitCandidates(const std::vector<Structure>& candidates, const std::vector<R
   }
   // The fits of the structures whose inner optimum can be a numerical
   // search are local (too dear to scan): the bang-bang ones with free arcs,
-  // and with options.search_every_structure the singular families too. Where the best structure
-  // solved exactly found its global E0 elsewhere, each starts again from there and keeps the lower
-  // cost, so that the table does not set a local minimum beside a global one.
+  // and with options.search_every_structure the singular families too.
+  // Where the best structure solved exactly found its global E0 elsewhere,
+  // each starts again from there and keeps the lower cost, so that the
+  // table does not set a local minimum beside a global one.
   const CandidateFit* exact = nullptr;
   for (const CandidateFit& c : out.candidates) {
     if (c.search && (!exact || c.cost < exact->cost)) exact = &c;

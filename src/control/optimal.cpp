@@ -724,25 +724,43 @@ bool SwimsTheGlobalOptimum(const Structure& structure) {
          structure.arcs().end();
 }
 
-std::optional<std::vector<double>> GlobalOptimumFractions(const Structure& structure,
-                                                          const ModelParameters& p, double tf) {
-  double fraction = 1.0;  // of {1,uc,0}'s full-thrust arc: t1/Tc
+namespace {
+
+// {1,uc,0}'s Pontryagin solution at tf, the farthest any control swims: the
+// fraction t1/Tc of its full-thrust arc and its distance; std::nullopt if
+// its root fails.
+struct Optimum {
+  double fraction = 1.0;
+  double distance = 0.0;
+};
+std::optional<Optimum> OptimumAt(const ModelParameters& p, double tf) {
+  Optimum o;
   try {
-    fraction = CruiseGlideFraction(p, tf);
+    o.fraction = CruiseGlideFraction(p, tf);
   } catch (const std::runtime_error&) {
     return std::nullopt;
   }
+  o.distance = EvaluateStructure<double>(CruiseGlide(), &o.fraction, p.a, p.b, p.E0, tf);
+  return o;
+}
+
+}  // namespace
+
+std::optional<std::vector<double>> GlobalOptimumFractions(const Structure& structure,
+                                                          const ModelParameters& p, double tf) {
+  const std::optional<Optimum> optimum = OptimumAt(p, tf);
+  if (!optimum) return std::nullopt;
   // {1,uc,0}'s first arc lasts t1 = fraction*Tc; it cruises when t1 < Tc
   // (else it is {1}, or {1,0} ending its thrust at Tc, fraction 1 either
   // way: the first arc then lasts min(tf, Tc), its longest).
-  std::optional<std::vector<double>> s = PlaceCruiseGlide(structure, fraction, fraction < 1.0);
+  std::optional<std::vector<double>> s =
+      PlaceCruiseGlide(structure, optimum->fraction, optimum->fraction < 1.0);
   if (!s) return std::nullopt;
   // The check of the walk: these fractions swim the optimum's distance
   // (which no control exceeds, docs/optimality.md: that is what makes them
   // optimal within `structure`).
-  const double optimum = EvaluateStructure<double>(CruiseGlide(), &fraction, p.a, p.b, p.E0, tf);
   const double here = EvaluateStructure<double>(structure, s->data(), p.a, p.b, p.E0, tf);
-  if (!(std::abs(here - optimum) <= 1e-12 * optimum)) return std::nullopt;
+  if (!(std::abs(here - optimum->distance) <= 1e-12 * optimum->distance)) return std::nullopt;
   return s;
 }
 
@@ -764,15 +782,10 @@ std::optional<CandidateSolution> SolveWithoutSearch(const Structure& structure,
   return std::nullopt;
 }
 
-// {1,uc,0}'s Pontryagin distance at tf, the farthest any control swims; NaN
-// if its root fails.
+// {1,uc,0}'s Pontryagin distance at tf; NaN if its root fails.
 double OptimumDistance(const ModelParameters& p, double tf) {
-  try {
-    double fraction = CruiseGlideFraction(p, tf);
-    return EvaluateStructure<double>(CruiseGlide(), &fraction, p.a, p.b, p.E0, tf);
-  } catch (const std::runtime_error&) {
-    return std::numeric_limits<double>::quiet_NaN();
-  }
+  const std::optional<Optimum> optimum = OptimumAt(p, tf);
+  return optimum ? optimum->distance : std::numeric_limits<double>::quiet_NaN();
 }
 
 // A candidate that holds the optimum (solved exactly, or a singular family

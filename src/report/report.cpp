@@ -334,9 +334,8 @@ std::vector<std::string> Stage2Notes(const FitResult& r) {
   if (!restarted.empty()) {
     notes.push_back(fmt::format(
         "the structures whose inner optimum is a search are fitted locally; these stopped from "
-        "the midpoint at a higher "
-        "local minimum and were started again from the global E0 of the best structure solved "
-        "exactly: {}",
+        "the midpoint at a higher local minimum and were started again from the global E0 of "
+        "the best structure solved exactly: {}",
         restarted));
   }
   // The time residual of a record stops depending on E0 where the store
