@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "support.hpp"
+#include "swimfit/control/optimal.hpp"
 #include "swimfit/core/error.hpp"
 
 namespace swimfit {
@@ -158,10 +159,18 @@ TEST(CliFit, SearchingEveryStructureGivesThePlacedOptimaReport) {
     const json& y = q["candidates"][i];
     SCOPED_TRACE(x["structure"].get<std::string>());
     // The searched fits stop within Ceres' tolerance of the same minimum:
-    // 5e-7 J/kg in E0 apart at most (the report prints 1e-4), the costs to
-    // rounding.
+    // 5e-7 J/kg in E0 apart at most (the report prints 1e-4). The singular
+    // families' costs agree to rounding. A bang-bang candidate's search
+    // stops short of its family's optimum (by 2.5e-11 of the cost for
+    // {1,0,1,0,1,0}), never beyond it.
     EXPECT_NEAR(x["E0"]["value"].get<double>(), y["E0"]["value"].get<double>(), 1e-6);
-    EXPECT_NEAR(x["cost"].get<double>(), y["cost"].get<double>(), 1e-12 * x["cost"].get<double>());
+    const double cost = x["cost"].get<double>();
+    if (SwimsTheGlobalOptimum(Structure::Parse(x["structure"].get<std::string>()))) {
+      EXPECT_NEAR(cost, y["cost"].get<double>(), 1e-12 * cost);
+    } else {
+      EXPECT_LE(cost, y["cost"].get<double>() + 1e-14 * cost);
+      EXPECT_NEAR(cost, y["cost"].get<double>(), 1e-10 * cost);
+    }
     EXPECT_EQ(x["effective_at_records"], y["effective_at_records"]);
   }
   EXPECT_EQ(p["model"], q["model"]);

@@ -249,16 +249,15 @@ TEST(GlobalEnergyFit, ThePapersFitIsProvedGlobalAndUnchanged) {
   EXPECT_NEAR(r.model.E0, 176.3212, 5e-5);  // as the paper's reproduction prints it
   EXPECT_TRUE(Stage2Notes(r).empty());
   EXPECT_FALSE(GridDisagreement(r).has_value());
-  // Every structure that holds the global optimum has the global scan;
-  // the bang-bang ones with free arcs, whose optimum is a search, a local fit.
+  // Every structure is solved exactly (placed, or at its bang-bang family's
+  // Lagrange point), so every one has the global scan.
   for (const CandidateFit& c : r.candidates) {
-    EXPECT_EQ(c.search.has_value(),
-              c.structure.free_arcs() == 0 || SwimsTheGlobalOptimum(c.structure))
-        << c.structure.ToString();
+    EXPECT_TRUE(c.search.has_value()) << c.structure.ToString();
   }
-  // The same fit with every structure searched (the singular families then
-  // fitted locally) gives every candidate's E0 and cost to the precision
-  // the report prints, and the same structures at the records.
+  // The same fit with every structure searched (each candidate then fitted
+  // locally) gives every candidate's E0 and cost to the precision the
+  // report prints, and the same structures at the records. The bang-bang
+  // searches stop short of their family's optimum, never beyond it.
   SolverOptions search;
   search.search_every_structure = true;
   const FitResult searched = Calibrate(spec, ReadRecords(spec.records_path), search);
@@ -268,7 +267,12 @@ TEST(GlobalEnergyFit, ThePapersFitIsProvedGlobalAndUnchanged) {
     const CandidateFit& s = searched.candidates[i];
     SCOPED_TRACE(c.structure.ToString());
     EXPECT_NEAR(s.E0.value, c.E0.value, 1e-6);
-    EXPECT_NEAR(s.cost, c.cost, 1e-12 * c.cost);
+    if (SwimsTheGlobalOptimum(c.structure)) {
+      EXPECT_NEAR(s.cost, c.cost, 1e-12 * c.cost);
+    } else {
+      EXPECT_GE(s.cost, c.cost - 1e-14 * c.cost);
+      EXPECT_NEAR(s.cost, c.cost, 1e-10 * c.cost);
+    }
     EXPECT_EQ(s.effective, c.effective);
   }
   EXPECT_EQ(searched.best, r.best);

@@ -788,11 +788,14 @@ TEST(OptimalCertificate, TheSearchNeverBeatsThePlacedOptimum) {
           EXPECT_NEAR(D.v[0], D_opt.v[0], 1e-9 * std::max(1.0, std::abs(D_opt.v[0])));
           EXPECT_NEAR(D.v[1], D_opt.v[1], 1e-9 * std::max(1.0, std::abs(D_opt.v[1])));
         } else {
-          // A bang-bang structure cannot cruise: it is searched.
+          // A bang-bang structure cannot cruise: it is solved at its
+          // family's Lagrange point, which the search never beats (it
+          // stops up to 1e-4 of the distance short, just above the band).
           ++searched;
           EXPECT_FALSE(GlobalOptimumFractions(structure, p, tf).has_value());
-          EXPECT_EQ(solved.method, "grid + BFGS");
-          EXPECT_EQ(solved.distance, brute.distance);
+          EXPECT_EQ(solved.method, "bang-bang optimum");
+          EXPECT_LE(brute.distance, solved.distance + 1e-12 * solved.distance);
+          EXPECT_GE(brute.distance, solved.distance - 2e-4 * solved.distance);
           EXPECT_LT(solved.distance, optimum.distance - 1e-6);
         }
       }

@@ -453,12 +453,13 @@ Stage1Result FitSprint(double a, const std::vector<Record>& sprint, ResidualKind
 
 namespace {
 
-// {1,uc,0} and the singular families that hold it by Pontryagin (unless
-// every structure is searched), and the structures with no free arc in
-// closed form: their inner problem has no search to lose its way.
+// {1,uc,0}, the structures with no free arc in closed form, and unless
+// every structure is searched all the others (the singular families by
+// Pontryagin, the bang-bang ones at their Lagrange point): their inner
+// problem has no search to lose its way.
 bool SolvedExactly(const Structure& structure, const SolverOptions& options) {
   return structure.free_arcs() == 0 || structure == CruiseGlide() ||
-         (SwimsTheGlobalOptimum(structure) && !options.search_every_structure);
+         !options.search_every_structure;
 }
 
 // Stage 2 for one structure by Ceres from `start`: first with continuation in

@@ -18,6 +18,9 @@ namespace {
 
 // The method of a candidate solved by the global search.
 constexpr const char* kSearchMethod = "grid + BFGS";
+// The method of a bang-bang candidate solved at its family's Lagrange point
+// (BangBangOptimumFractions), while the global optimum cruises.
+constexpr const char* kBangBangMethod = "bang-bang optimum";
 
 // Fills in arcs, distance, energy and the collapsed structure.
 CandidateSolution Finish(const Structure& structure, std::vector<double> fractions,
@@ -421,19 +424,28 @@ Switch CruiseGlideSwitch(const ModelParameters& p, const CruiseGlideLimits& limi
 // tolerance at a point that the last bits of D move, so its regressions keep
 // this iteration to the digit. CruiseGlideSwitch solves the same condition
 // in Vc, in a third of the time; the two agree to about 1e-14 in D.
+// phi(t1) of CruiseGlideSwitchTime: the glide duration implied by the energy
+// constraint minus the glide duration 1/(2*a*Vc) that Pontryagin's
+// conditions demand. phi is strictly increasing in t1 (the cruise gets
+// shorter faster than t1 grows, since Vc < Ve), so it has at most one root.
+double CruiseGlideSwitchCondition(const ModelParameters& p, double tf, double t1) {
+  const ArcEnd<double> accel = FullThrust(p.a, p.b, 0.0, t1);
+  const double Vc = accel.V;
+  const double cruise_time = (p.E0 - accel.E) / CruisePower(p.a, Vc);
+  return tf - t1 - cruise_time - 1.0 / (2.0 * p.a * Vc);
+}
+
+// True when {1,uc,0}'s solution at tf has a cruise by CruiseGlideSwitchTime's
+// own test (tf above the band Tc < tf < Tc + 1/(2*a*V(Tc))), without its root.
+bool CruiseGlideCruises(const ModelParameters& p, double tf) {
+  const double Tc = CriticalTime(p);
+  return tf > Tc && CruiseGlideSwitchCondition(p, tf, Tc) > 0.0;
+}
+
 std::pair<double, double> CruiseGlideSwitchTime(const ModelParameters& p, double tf) {
   const double Tc = CriticalTime(p);
   if (tf <= Tc) return {Tc, Tc};  // {1}
-  // phi(t1) = glide duration implied by the energy constraint minus the
-  // glide duration 1/(2*a*Vc) that Pontryagin's conditions demand. phi is
-  // strictly increasing in t1 (the cruise gets shorter faster than t1 grows,
-  // since Vc < Ve), so it has at most one root.
-  auto phi = [&](double t1) {
-    const ArcEnd<double> accel = FullThrust(p.a, p.b, 0.0, t1);
-    const double Vc = accel.V;
-    const double cruise_time = (p.E0 - accel.E) / CruisePower(p.a, Vc);
-    return tf - t1 - cruise_time - 1.0 / (2.0 * p.a * Vc);
-  };
+  auto phi = [&](double t1) { return CruiseGlideSwitchCondition(p, tf, t1); };
   if (!(phi(Tc) > 0.0)) return {Tc, Tc};  // {1,0}
   // Safeguarded Newton on phi, with phi' from V' = b - a*V^2 (eq. 5, u = 1)
   // and D1' = V: tau_c' = -b/(a*V^2) - 3*tau_c*V'/V, so
@@ -748,6 +760,9 @@ std::optional<Optimum> OptimumAt(const ModelParameters& p, double tf) {
 
 std::optional<std::vector<double>> GlobalOptimumFractions(const Structure& structure,
                                                           const ModelParameters& p, double tf) {
+  // A structure without a cruise cannot swim a solution that cruises: no
+  // root needed to say so.
+  if (!SwimsTheGlobalOptimum(structure) && CruiseGlideCruises(p, tf)) return std::nullopt;
   const std::optional<Optimum> optimum = OptimumAt(p, tf);
   if (!optimum) return std::nullopt;
   // {1,uc,0}'s first arc lasts t1 = fraction*Tc; it cruises when t1 < Tc
@@ -766,9 +781,166 @@ std::optional<std::vector<double>> GlobalOptimumFractions(const Structure& struc
 
 namespace {
 
+// ln cosh(x) for x >= 0, exact to rounding: log1p(2*sinh(x/2)^2) while cosh
+// is representable (no cancellation for small x), x + log1p(exp(-2x)) - ln 2
+// beyond, as FullThrust() writes it.
+double LogCosh(double x) {
+  if (x < kFullThrustLargeArgument) {
+    const double sh = std::sinh(0.5 * x);
+    return std::log1p(2.0 * sh * sh);
+  }
+  return x + std::log1p(std::exp(-2.0 * x)) - std::log(2.0);
+}
+
+// Its inverse on [0, inf): acosh(exp(y)) = y + log1p(sqrt(1 - exp(-2y))).
+double InverseLogCosh(double y) { return y + std::log1p(std::sqrt(-std::expm1(-2.0 * y))); }
+
+// The Lagrange point of the bang-bang family with j >= 2 full-thrust arcs
+// (docs/optimality.md, "The bang-bang candidates"): full thrust from rest to
+// w, then j - 1 cycles of a glide down to u and full thrust back to w, then
+// the closing glide, with g(u) = g(w) = V(tf) for g(V) = V - mu*a*V^3. In
+// the rapidity phi = atanh(V/Ve) of full thrust (V = Ve*tanh(phi), t = phi/k
+// from rest, D = ln cosh(phi)/a), the store fixes phi_hi from phi_lo,
+//     j*ln cosh(phi_hi) - (j - 1)*ln cosh(phi_lo) = a*E0/b,
+// and the race's time
+//     T = phi_hi/k + (j - 1)*((phi_hi - phi_lo)/k + (w - u)/(a*w*u)) + w/(a*u*(w + u))
+// falls strictly with u from +inf (u -> 0) to the band's upper edge
+// Tc + 1/(2*a*V(Tc)) (u -> V(Tc), no cycle): one root for every tf above it.
+// Its rapidity is kept, not the speed: the paper's races thrust to within
+// rounding of Ve, where the speed no longer tells one arc from another.
+struct BangBangPoint {
+  double phi_lo = 0.0, phi_hi = 0.0;  // rapidities of u and w
+  double u = 0.0, w = 0.0;            // the cycle's speeds (m/s)
+  double distance = 0.0;              // E0/b + ((j - 1)*ln(w/u) + ln(w/V(tf)))/a (m)
+};
+
+std::optional<BangBangPoint> BangBangLagrangePoint(const ModelParameters& p, double tf,
+                                                   std::size_t j) {
+  const double Ve = p.Ve();
+  const double k = std::sqrt(p.a * p.b);
+  const double store = p.a * p.E0 / p.b;  // ln cosh of full thrust's rapidity at Tc
+  const double jd = static_cast<double>(j);
+  BangBangPoint at;
+  const auto race_time = [&](double phi_lo) {
+    at.phi_lo = phi_lo;
+    at.phi_hi = InverseLogCosh((store + (jd - 1.0) * LogCosh(phi_lo)) / jd);
+    at.u = Ve * std::tanh(phi_lo);
+    at.w = Ve * std::tanh(at.phi_hi);
+    const double cycle = (at.phi_hi - phi_lo) / k + (at.w - at.u) / (p.a * at.w * at.u);
+    return at.phi_hi / k + (jd - 1.0) * cycle + at.w / (p.a * at.u * (at.w + at.u)) - tf;
+  };
+  // At the rapidity of V(Tc) the cycles vanish and T is the band's edge.
+  const double phi_Tc = InverseLogCosh(store);
+  if (!(phi_Tc > 0.0) || !std::isfinite(phi_Tc)) return std::nullopt;
+  double hi = phi_Tc;
+  const double excess_hi = race_time(hi);
+  if (!(excess_hi < 0.0)) return std::nullopt;  // tf at or below the band's edge
+  double lo = 0.5 * hi;
+  double excess_lo = race_time(lo);
+  for (int i = 0; i < 1100 && !(excess_lo > 0.0); ++i) {
+    if (!std::isfinite(excess_lo)) return std::nullopt;
+    hi = lo;
+    lo *= 0.5;
+    excess_lo = race_time(lo);
+  }
+  if (!(excess_lo > 0.0) || !std::isfinite(excess_lo)) return std::nullopt;
+  std::uintmax_t max_iter = 200;
+  const auto [a_end, b_end] =
+      boost::math::tools::toms748_solve(race_time, lo, hi, excess_lo, race_time(hi),
+                                        boost::math::tools::eps_tolerance<double>(52), max_iter);
+  if (max_iter >= 200) return std::nullopt;
+  race_time(0.5 * (a_end + b_end));
+  // V(tf) = g(w) = w*u*(w + u)/(w^2 + w*u + u^2): ln(w/V(tf)) of the closing glide.
+  const double closing =
+      std::log((at.w * at.w + at.w * at.u + at.u * at.u) / (at.u * (at.w + at.u)));
+  at.distance = p.E0 / p.b + ((jd - 1.0) * std::log(at.w / at.u) + closing) / p.a;
+  return at;
+}
+
+// The free fractions of `structure` whose arcs last `durations` (one per arc
+// in order; arcs past the list last 0), walked as EvaluateStructure() walks
+// them: each free arc's fraction of its longest, the energy arc and the
+// closing glide as they come.
+std::vector<double> FractionsForDurations(const Structure& structure, const ModelParameters& p,
+                                          double tf, const std::vector<double>& durations) {
+  const std::size_t n = structure.size();
+  const std::size_t energy_arc = structure.energy_arc();
+  std::vector<double> s;
+  s.reserve(structure.free_arcs());
+  double t = 0.0, V = 0.0, E = p.E0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const ArcKind kind = structure[i];
+    const double time_left = tf - t;
+    double tau;
+    if (i == energy_arc) {
+      tau = std::min(time_left, DurationToExhaust(kind, p.a, p.b, V, E));
+    } else if (i == n - 1) {
+      tau = time_left;
+    } else {
+      double longest = time_left;
+      if (kind != ArcKind::kGlide) {
+        longest = std::min(longest, DurationToExhaust(kind, p.a, p.b, V, E));
+      }
+      const double want = i < durations.size() ? durations[i] : 0.0;
+      const double fraction = longest > 0.0 ? std::clamp(want / longest, 0.0, 1.0) : 0.0;
+      s.push_back(fraction);
+      tau = fraction * longest;
+    }
+    const ArcEnd<double> end =
+        kind == ArcKind::kGlide ? Glide(p.a, V, tau) : FullThrust(p.a, p.b, V, tau);
+    t += tau;
+    V = end.V;
+    E -= end.E;
+  }
+  return s;
+}
+
+}  // namespace
+
+std::optional<std::vector<double>> BangBangOptimumFractions(const Structure& structure,
+                                                            const ModelParameters& p, double tf) {
+  if (SwimsTheGlobalOptimum(structure) || !(tf > 0.0) || !std::isfinite(tf)) return std::nullopt;
+  // Without a cruise a valid structure alternates full thrust and glides
+  // from full thrust: its family holds every control with at most this many
+  // full-thrust arcs.
+  const std::size_t thrusts = (structure.size() + 1) / 2;
+  const double Tc = CriticalTime(p);
+  // The farthest of {1,0} (one full-thrust arc, to Tc: for tf <= Tc it is
+  // {1}, full thrust to tf) and each family's Lagrange point.
+  std::vector<double> best = {std::min(Tc, tf), std::max(0.0, tf - Tc)};
+  double best_distance = std::numeric_limits<double>::quiet_NaN();
+  if (tf > Tc) {
+    const ArcEnd<double> accel = FullThrust(p.a, p.b, 0.0, Tc);
+    best_distance = accel.D + Glide(p.a, accel.V, tf - Tc).D;
+  } else {
+    best_distance = FullThrust(p.a, p.b, 0.0, tf).D;
+  }
+  const double k = std::sqrt(p.a * p.b);
+  for (std::size_t j = 2; j <= thrusts && tf > Tc; ++j) {
+    const std::optional<BangBangPoint> at = BangBangLagrangePoint(p, tf, j);
+    if (!at || !(at->distance > best_distance)) continue;
+    best_distance = at->distance;
+    best.assign(1, at->phi_hi / k);
+    for (std::size_t c = 1; c < j; ++c) {
+      best.push_back((at->w - at->u) / (p.a * at->w * at->u));
+      best.push_back((at->phi_hi - at->phi_lo) / k);
+    }
+    best.push_back(at->w / (p.a * at->u * (at->w + at->u)));
+  }
+  std::vector<double> s = FractionsForDurations(structure, p, tf, best);
+  // The check of the walk: these fractions swim the point's distance.
+  const double here = EvaluateStructure<double>(structure, s.data(), p.a, p.b, p.E0, tf);
+  if (!(std::abs(here - best_distance) <= 1e-12 * best_distance)) return std::nullopt;
+  return s;
+}
+
+namespace {
+
 // The candidate's optimum where it takes no search: {1,uc,0} by Pontryagin,
 // a structure without a free arc in closed form, one that holds the global
-// optimum by placing it (unless options.search_every_structure).
+// optimum by placing it, and a bang-bang one, while the optimum cruises, at
+// its family's Lagrange point (the last two unless
+// options.search_every_structure).
 std::optional<CandidateSolution> SolveWithoutSearch(const Structure& structure,
                                                     const ModelParameters& p, double tf,
                                                     const SolverOptions& options) {
@@ -777,6 +949,9 @@ std::optional<CandidateSolution> SolveWithoutSearch(const Structure& structure,
   if (!options.search_every_structure) {
     if (auto s = GlobalOptimumFractions(structure, p, tf)) {
       return Finish(structure, std::move(*s), p, tf, "pontryagin", options);
+    }
+    if (auto s = BangBangOptimumFractions(structure, p, tf)) {
+      return Finish(structure, std::move(*s), p, tf, kBangBangMethod, options);
     }
   }
   return std::nullopt;
@@ -788,13 +963,15 @@ double OptimumDistance(const ModelParameters& p, double tf) {
   return optimum ? optimum->distance : std::numeric_limits<double>::quiet_NaN();
 }
 
-// A candidate that holds the optimum (solved exactly, or a singular family
-// however it was solved) and swims it to 1e-12 of its distance. A bang-bang
-// structure's search does not count, however close it comes: it is not the
-// optimum (which is unique), and SolveOptimalWinner does not run it.
+// A candidate that holds the optimum (solved in closed form or placed, or a
+// singular family however it was solved) and swims it to 1e-12 of its
+// distance. A bang-bang structure's search or Lagrange point does not count,
+// however close it comes: it is not the optimum (which is unique, and
+// cruises there).
 bool SwimsOptimum(const CandidateSolution& solution, double optimum) {
-  return (solution.method != kSearchMethod || SwimsTheGlobalOptimum(solution.structure)) &&
-         std::abs(solution.distance - optimum) <= 1e-12 * optimum;
+  const bool holds = (solution.method != kSearchMethod && solution.method != kBangBangMethod) ||
+                     SwimsTheGlobalOptimum(solution.structure);
+  return holds && std::abs(solution.distance - optimum) <= 1e-12 * optimum;
 }
 
 }  // namespace
@@ -815,12 +992,10 @@ CandidateSolution RefineCandidate(const Structure& structure, const ModelParamet
     return SolveCandidate(structure, p, tf, options);
   }
   if (auto solution = SolveWithoutSearch(structure, p, tf, options)) return std::move(*solution);
-  // A structure that holds the optimum is solved exactly by its callers'
-  // account (no confirmation of a continuation follows): where placing it
-  // failed, a global search, not a local one.
-  if (SwimsTheGlobalOptimum(structure) && !options.search_every_structure) {
-    return SolveCandidate(structure, p, tf, options);
-  }
+  // Every structure is solved exactly by its callers' account (no
+  // confirmation of a continuation follows) unless every one is searched:
+  // where placing its optimum failed, a global search, not a local one.
+  if (!options.search_every_structure) return SolveCandidate(structure, p, tf, options);
   return PolishAndSnap(structure, p, tf, {start}, options);
 }
 

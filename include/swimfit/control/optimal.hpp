@@ -92,9 +92,9 @@ struct CandidateSolution {
   std::vector<double> fractions;  // the free fractions (trajectory.hpp)
   std::vector<TrajectoryArc<double>> arcs;
   double tf = 0.0;
-  double distance = 0.0;             // D*(tf) within this structure (m)
-  double energy_left = 0.0;          // E(tf) (J/kg)
-  std::string method;                // "closed form", "pontryagin", "grid + BFGS"
+  double distance = 0.0;     // D*(tf) within this structure (m)
+  double energy_left = 0.0;  // E(tf) (J/kg)
+  std::string method;        // "closed form", "pontryagin", "bang-bang optimum", "grid + BFGS"
   double collapse_tolerance = 1e-5;  // arcs shorter than this (s) do not count
   bool collapsed() const { return effective != structure; }
   // End times of the arcs of `effective` but the last: the switch times.
@@ -107,17 +107,18 @@ struct CandidateSolution {
 // The best control within `structure`: for {1,uc,0} the Pontryagin solution
 // above, for structures with no free arc the closed form. Otherwise the
 // Pontryagin solution where `structure` can swim it (GlobalOptimumFractions;
-// method "pontryagin"), else (or with options.search_every_structure) a
-// global grid search over the free fractions followed by BFGS (Ceres) from
-// the best grid points (method "grid + BFGS").
+// method "pontryagin"), else, for a bang-bang structure, its family's
+// Lagrange point (BangBangOptimumFractions; method "bang-bang optimum").
+// With options.search_every_structure, or where those roots fail, a global
+// grid search over the free fractions followed by BFGS (Ceres) from the best
+// grid points (method "grid + BFGS").
 CandidateSolution SolveCandidate(const Structure& structure, const ModelParameters& p, double tf,
                                  const SolverOptions& options = {});
 
 // A local solve: BFGS from `start` (the fractions of a nearby solution),
 // for continuation along E0 or tf. Not a global search: callers confirm the
-// end point with SolveCandidate(). Structures solved in closed form or by
-// Pontryagin (a structure that holds the global optimum included) are
-// solved exactly as by SolveCandidate().
+// end point with SolveCandidate(). Unless options.search_every_structure,
+// every structure is solved exactly, as by SolveCandidate(): no search.
 CandidateSolution RefineCandidate(const Structure& structure, const ModelParameters& p, double tf,
                                   const std::vector<double>& start,
                                   const SolverOptions& options = {});
@@ -143,6 +144,18 @@ double CruiseGlideFraction(const ModelParameters& p, double tf);
 // structure when the optimum cruises) or the root fails.
 std::optional<std::vector<double>> GlobalOptimumFractions(const Structure& structure,
                                                           const ModelParameters& p, double tf);
+// The free fractions at which a bang-bang `structure` (no cruise: full
+// thrust and glides in turn, with k full-thrust arcs) swims its own optimum
+// at tf, whatever tf: the farthest of {1,0} ({1} for tf <= Tc) and the one
+// Lagrange point of each family with 2 to k full-thrust arcs, where every
+// full-thrust arc ends at one speed w, every glide but the last at one speed
+// u, and g(u) = g(w) = V(tf) for g(V) = V - mu*a*V^3 (docs/optimality.md,
+// "The bang-bang candidates", proves that no other control of the family
+// swims farther). Returned only when EvaluateStructure() at those fractions
+// gives the point's distance to 1e-12 of itself; std::nullopt for a structure
+// with a cruise, or when a root fails.
+std::optional<std::vector<double>> BangBangOptimumFractions(const Structure& structure,
+                                                            const ModelParameters& p, double tf);
 // True when `structure` can swim that solution at every tf, as {1,uc,0}
 // and the paper's five other singular candidates can (they hold it as a
 // face): exactly the structures with a cruise. Its optimum is then the
