@@ -143,8 +143,8 @@ TEST(CliFit, SearchingEveryStructureGivesThePlacedOptimaReport) {
   ASSERT_EQ(placed.exit_code, kExitOk) << Describe(placed);
   ASSERT_EQ(searched.exit_code, kExitOk) << Describe(searched);
   const std::string line =
-      "  every structure's switch times searched (grid + BFGS), also where the proven optimum "
-      "of {1,uc,0} could be placed\n";
+      "  every structure's switch times searched (grid + BFGS), none solved at its proven "
+      "optimum\n";
   const std::size_t at = searched.out.find(line);
   ASSERT_NE(at, std::string::npos) << searched.out;
   EXPECT_FALSE(Contains(placed.out, "switch times searched"));

@@ -250,10 +250,30 @@ TEST(GlobalEnergyFit, ThePapersFitIsProvedGlobalAndUnchanged) {
   EXPECT_TRUE(Stage2Notes(r).empty());
   EXPECT_FALSE(GridDisagreement(r).has_value());
   // Every structure is solved exactly (placed, or at its bang-bang family's
-  // Lagrange point), so every one has the global scan.
+  // Lagrange point), so every one has the global scan. The singular
+  // families hold {1,uc,0}'s optimum at every E0: they share its fit, the
+  // same to the bit.
+  const CandidateFit* cruise_glide = nullptr;
   for (const CandidateFit& c : r.candidates) {
     EXPECT_TRUE(c.search.has_value()) << c.structure.ToString();
+    if (c.structure == CruiseGlide()) cruise_glide = &c;
   }
+  ASSERT_NE(cruise_glide, nullptr);
+  EXPECT_FALSE(cruise_glide->shares_fit_of.has_value());
+  int shared = 0;
+  for (const CandidateFit& c : r.candidates) {
+    if (!SwimsTheGlobalOptimum(c.structure) || c.structure == CruiseGlide()) {
+      EXPECT_FALSE(c.shares_fit_of.has_value()) << c.structure.ToString();
+      continue;
+    }
+    ++shared;
+    ASSERT_TRUE(c.shares_fit_of.has_value()) << c.structure.ToString();
+    EXPECT_EQ(*c.shares_fit_of, CruiseGlide());
+    EXPECT_EQ(c.E0.value, cruise_glide->E0.value);
+    EXPECT_EQ(c.cost, cruise_glide->cost);
+    EXPECT_EQ(c.effective, cruise_glide->effective);
+  }
+  EXPECT_EQ(shared, 5);
   // The same fit with every structure searched (each candidate then fitted
   // locally) gives every candidate's E0 and cost to the precision the
   // report prints, and the same structures at the records. The bang-bang
@@ -274,6 +294,7 @@ TEST(GlobalEnergyFit, ThePapersFitIsProvedGlobalAndUnchanged) {
       EXPECT_NEAR(s.cost, c.cost, 1e-10 * c.cost);
     }
     EXPECT_EQ(s.effective, c.effective);
+    EXPECT_FALSE(s.shares_fit_of.has_value());  // searched, each is its own fit
   }
   EXPECT_EQ(searched.best, r.best);
 }

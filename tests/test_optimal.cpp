@@ -15,6 +15,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -879,6 +880,214 @@ TEST(OptimalCertificate, EveryStructurePlacesTheOptimumWithItsDerivatives) {
   }
   EXPECT_GT(placed, 1000);
   EXPECT_GT(ties, 0);  // the tie of the energy arc's limits was met
+}
+
+// The bang-bang structures with a free arc, {1,0,1} to {1,0,1,0,1,0,1,0}.
+std::vector<Structure> BangBangStructures() {
+  std::vector<Structure> out;
+  std::string text = "1,0";
+  for (int n = 3; n <= 8; ++n) {
+    text += n % 2 ? ",1" : ",0";
+    out.push_back(S(text.c_str()));
+  }
+  return out;
+}
+
+// Races above the band, where the optimum cruises and a bang-bang structure
+// is solved at its family's Lagrange point: just above the band's edge,
+// the paper's records and long races.
+std::vector<double> TimesAboveTheBand(const ModelParameters& p) {
+  const double Tc = CriticalTime(p);
+  const double edge = Tc + 1.0 / (2.0 * p.a * FullThrust(p.a, p.b, 0.0, Tc).V);
+  std::vector<double> times{edge + 1e-3, edge + 0.2};
+  for (double tf : {48.30, 105.35, 600.0, 2000.0}) {
+    if (tf > edge + 0.2) times.push_back(tf);
+  }
+  return times;
+}
+
+// A fourth model whose full thrust stays well below Ve: a small store.
+const ModelParameters kSmallStore{0.32, 1.8, 40.0};
+
+// The point docs/optimality.md derives: every full-thrust arc ends at one
+// speed w, every glide but the last at one speed u, and the race ends at
+// V(tf) = g(u) = g(w), g(V) = V - mu*a*V^3, with mu the price of a joule.
+// mu is taken here from the Jet dD/dE0 at the solution (envelope theorem),
+// not from the formula the solver uses, so the test ties the arcs, the
+// multiplier and the derivatives together; dD/dtf is V(tf). The derivatives
+// match central differences of the re-solved optimum, and a structure with
+// more full-thrust arcs swims no less (its family holds the smaller one's).
+TEST(OptimalBangBang, TheLagrangePointHasItsFirstOrderConditions) {
+  int points = 0, saturated = 0;
+  for (const ModelParameters& p : {kPaper, kSecond, kThird, kSmallStore}) {
+    for (double tf : TimesAboveTheBand(p)) {
+      double previous = SolveCandidate(S("1,0"), p, tf).distance;
+      for (const Structure& structure : BangBangStructures()) {
+        SCOPED_TRACE(structure.ToPaperString() + " at b = " + std::to_string(p.b) +
+                     ", E0 = " + std::to_string(p.E0) + ", tf = " + std::to_string(tf));
+        const CandidateSolution sol = SolveCandidate(structure, p, tf);
+        ASSERT_EQ(sol.method, "bang-bang optimum");
+        EXPECT_DOUBLE_EQ(Evaluate(structure, sol.fractions, p, tf), sol.distance);
+        EXPECT_GE(sol.distance, previous - 1e-12 * previous);
+        previous = sol.distance;
+        EXPECT_NEAR(sol.energy_left, 0.0, 1e-9 * p.E0);
+        using Jet3 = ceres::Jet<double, 3>;
+        const Jet3 D = OptimalDistance(sol, p.a, Jet3(p.b, 0), Jet3(p.E0, 1), Jet3(tf, 2));
+        const double mu = D.v[1];
+        // The end speeds of the arcs of positive length, neighbours of one
+        // kind merged (as `effective` merges them).
+        std::vector<double> thrust_ends, glide_ends;
+        std::optional<ArcKind> last;
+        for (const auto& arc : sol.arcs) {
+          if (arc.t_end - arc.t_start < 1e-9) continue;
+          auto& ends = arc.kind == ArcKind::kFull ? thrust_ends : glide_ends;
+          if (last == arc.kind) {
+            ends.back() = arc.V_end;
+          } else {
+            ends.push_back(arc.V_end);
+          }
+          last = arc.kind;
+        }
+        const double Vf = sol.arcs.back().V_end;
+        const auto g = [&](double V) { return V - mu * p.a * V * V * V; };
+        EXPECT_NEAR(D.v[2], Vf, 1e-9 * Vf);
+        if (sol.effective == S("1,0")) continue;  // {1,0} itself won
+        ++points;
+        ASSERT_GE(thrust_ends.size(), 2u);
+        ASSERT_EQ(glide_ends.size(), thrust_ends.size());
+        const double w = thrust_ends.front(), u = glide_ends.front();
+        if (1.0 - w / p.Ve() < 1e-12) ++saturated;
+        for (double x : thrust_ends) EXPECT_NEAR(x, w, 1e-9 * w);
+        for (std::size_t i = 0; i + 1 < glide_ends.size(); ++i) {
+          EXPECT_NEAR(glide_ends[i], u, 1e-9 * u);
+        }
+        EXPECT_NEAR(g(w), Vf, 1e-8 * Vf);
+        EXPECT_NEAR(g(u), Vf, 1e-8 * Vf);
+        EXPECT_LT(Vf, u);
+        // Central differences of the optimum itself.
+        const auto solved = [&](ModelParameters q, double t) {
+          return SolveCandidate(structure, q, t).distance;
+        };
+        const double hb = 1e-6 * p.b, hE = 1e-6 * p.E0, ht = 1e-6 * tf;
+        const double dD_db =
+            (solved({p.a, p.b + hb, p.E0}, tf) - solved({p.a, p.b - hb, p.E0}, tf)) / (2.0 * hb);
+        const double dD_dE0 =
+            (solved({p.a, p.b, p.E0 + hE}, tf) - solved({p.a, p.b, p.E0 - hE}, tf)) / (2.0 * hE);
+        const double dD_dtf = (solved(p, tf + ht) - solved(p, tf - ht)) / (2.0 * ht);
+        EXPECT_NEAR(D.v[0], dD_db, 1e-5 * std::max(1.0, std::abs(dD_db)));
+        EXPECT_NEAR(D.v[1], dD_dE0, 1e-5 * std::max(1.0, std::abs(dD_dE0)));
+        EXPECT_NEAR(D.v[2], dD_dtf, 1e-5 * std::max(1.0, std::abs(dD_dtf)));
+      }
+    }
+  }
+  EXPECT_GT(points, 100);
+  EXPECT_GT(saturated, 10);  // the paper's races thrust to Ve to rounding
+}
+
+// Distances and derivatives of the families' optima computed at high
+// precision (mpmath) by tests/data/bang_bang_reference.py, which shares
+// nothing with the solver: the paper's records, long races, a store so
+// large that full thrust saturates at Ve (a*E0/b = 533), and a race 1e-7 s
+// above the band's edge, where the Lagrange point swims farther than {1,0}
+// by less than rounding but has other derivatives.
+TEST(OptimalBangBang, MatchesTheHighPrecisionReference) {
+  struct Case {
+    int k;
+    double a, b, E0, tf, D;
+  };
+  const Case cases[] = {
+      {2, 0.32, 1.802483, 176.3212, 48.3, 104.96746072773983392},
+      {3, 0.32, 1.802483, 176.3212, 48.3, 105.79726905029227067},
+      {3, 0.32, 1.802483, 176.3212, 105.35, 124.14909019784140077},
+      {4, 0.32, 1.5, 120, 150, 117.39926903375484791},
+      {2, 0.4, 2.2, 250, 600, 141.42062850750782337},
+      {3, 0.32, 1.8, 40, 2000, 80.51606670519332188},
+      {2, 0.32, 1.8, 3000, 800, 1689.2739865594293239},
+  };
+  for (const Case& c : cases) {
+    for (bool ends_with_glide : {true, false}) {
+      std::string text = "1";
+      for (int i = 1; i < c.k; ++i) text += ",0,1";
+      if (ends_with_glide) text += ",0";
+      SCOPED_TRACE(text + " at tf = " + std::to_string(c.tf));
+      const CandidateSolution sol = SolveCandidate(S(text.c_str()), {c.a, c.b, c.E0}, c.tf);
+      EXPECT_EQ(sol.method, "bang-bang optimum");
+      EXPECT_NEAR(sol.distance, c.D, 2e-15 * c.D);
+    }
+  }
+  struct Slopes {
+    int k;
+    double tf, dD_db, dD_dE0, dD_dtf;
+  };
+  const Slopes near_edge[] = {
+      {2, 42.78768257481367, 0.68952664386383225, 0.1849300906498091, 1.5822289741403289},
+      {3, 42.78768257481367, 0.68952701488873014, 0.18493008815294273, 1.5822289848217018},
+  };
+  for (const Slopes& c : near_edge) {
+    const Structure structure = S(c.k == 2 ? "1,0,1,0" : "1,0,1,0,1,0");
+    SCOPED_TRACE(structure.ToPaperString() + " just above the band");
+    const CandidateSolution sol = SolveCandidate(structure, {0.32, 1.802483, 176.3212}, c.tf);
+    using Jet3 = ceres::Jet<double, 3>;
+    const Jet3 D = OptimalDistance(sol, 0.32, Jet3(1.802483, 0), Jet3(176.3212, 1), Jet3(c.tf, 2));
+    EXPECT_NEAR(D.v[0], c.dD_db, 1e-9 * c.dD_db);
+    EXPECT_NEAR(D.v[1], c.dD_dE0, 1e-9 * c.dD_dE0);
+    EXPECT_NEAR(D.v[2], c.dD_dtf, 1e-9 * c.dD_dtf);
+  }
+}
+
+// No control of the family swims farther: the solution's own switches
+// moved, its arcs' fractions moved one at a time, and random controls of the
+// family (full thrust and glides in turn, as many switches as the structure
+// has, anywhere in the race), integrated by Runge-Kutta (nothing shared with
+// the closed forms) with the thrust stopped where the store runs out.
+TEST(OptimalBangBang, NoControlOfTheFamilySwimsFarther) {
+  std::mt19937_64 rng(1973);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int compared = 0;
+  for (const ModelParameters& p : {kPaper, kSecond, kThird, kSmallStore}) {
+    for (double tf : TimesAboveTheBand(p)) {
+      if (tf > 200.0) continue;  // the Runge-Kutta step is 5 ms
+      for (const Structure& structure : {S("1,0,1,0"), S("1,0,1,0,1,0"), S("1,0,1,0,1,0,1,0")}) {
+        SCOPED_TRACE(structure.ToPaperString() + " at b = " + std::to_string(p.b) +
+                     ", E0 = " + std::to_string(p.E0) + ", tf = " + std::to_string(tf));
+        const CandidateSolution sol = SolveCandidate(structure, p, tf);
+        ASSERT_EQ(sol.method, "bang-bang optimum");
+        // Fractions moved one at a time, inside the box.
+        for (std::size_t i = 0; i < sol.fractions.size(); ++i) {
+          for (double h : {-1e-3, -1e-6, 1e-6, 1e-3}) {
+            std::vector<double> s = sol.fractions;
+            s[i] = std::clamp(s[i] + h, 0.0, 1.0);
+            EXPECT_LE(Evaluate(structure, s, p, tf), sol.distance + 1e-12 * sol.distance);
+          }
+        }
+        std::vector<double> switches;  // of the solution, merged
+        for (double t : sol.SwitchTimes()) switches.push_back(t);
+        const std::size_t n = structure.size();
+        const double mu = OptimalDistance(sol, p.a, ceres::Jet<double, 1>(p.b),
+                                          ceres::Jet<double, 1>(p.E0, 0), ceres::Jet<double, 1>(tf))
+                              .v[0];
+        for (int trial = 0; trial < 100; ++trial) {
+          PiecewiseControl c;
+          std::vector<double> cuts{0.0, tf};
+          if (trial < 60 && switches.size() + 1 <= n) {
+            // The solution's switches, each moved by up to 1 % (or 0.01 %).
+            const double scale = trial < 30 ? 1e-2 : 1e-4;
+            for (double t : switches)
+              cuts.push_back(std::clamp(t * (1.0 + scale * (unit(rng) - 0.5)), 0.0, tf));
+          } else {
+            for (std::size_t k = 1; k < n; ++k) cuts.push_back(unit(rng) * tf);
+          }
+          std::sort(cuts.begin(), cuts.end());
+          c.t = cuts;
+          for (std::size_t k = 0; k + 1 < cuts.size(); ++k) c.u.push_back(k % 2 ? 0.0 : 1.0);
+          const Swum swum = Swim(c, p);
+          ++compared;
+          EXPECT_LE(swum.D, sol.distance + mu * std::max(0.0, swum.spent - p.E0) + 1e-7);
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 2000);
 }
 
 // The winner alone is SolveOptimal's winner to the bit, for the paper's

@@ -220,10 +220,23 @@ void FitCandidates(const std::vector<Structure>& candidates, const std::vector<R
                    bool standard_errors, const SolverOptions& options,
                    const std::string& records_path, FitResult& out) {
   const ResidualKind kind = out.spec.residual;
+  // The first candidate with a cruise, whose fit the others with one share:
+  // placed, they all swim {1,uc,0}'s optimum, the same D*(tf; E0).
+  std::optional<std::size_t> holds_optimum;
   for (const auto& structure : candidates) {
+    if (holds_optimum && SwimsTheGlobalOptimum(structure) && !options.search_every_structure) {
+      CandidateFit shared = out.candidates[*holds_optimum];
+      shared.shares_fit_of = shared.structure;
+      shared.structure = structure;
+      out.candidates.push_back(std::move(shared));
+      continue;
+    }
     out.candidates.push_back(
         FitEnergy(structure, out.model, longer, kind, out.E0_interval, options, standard_errors));
     const CandidateFit& fit = out.candidates.back();
+    if (SwimsTheGlobalOptimum(structure) && !holds_optimum) {
+      holds_optimum = out.candidates.size() - 1;
+    }
     if (!fit.status.usable) {
       // The time residual has no value where a record's distance is out of
       // the structure's reach (T* is infinite), which is where Ceres stops.
@@ -240,9 +253,9 @@ void FitCandidates(const std::vector<Structure>& candidates, const std::vector<R
       out.best = out.candidates.size() - 1;
     }
   }
-  // The fits of the structures whose inner optimum can be a numerical
-  // search are local (too dear to scan): the bang-bang ones with free arcs,
-  // and with options.search_every_structure the singular families too.
+  // The fits of the structures whose inner optimum is a numerical search
+  // are local (too dear to scan): with options.search_every_structure, every
+  // structure with a free arc.
   // Where the best structure solved exactly found its global E0 elsewhere,
   // each starts again from there and keeps the lower cost, so that the
   // table does not set a local minimum beside a global one.

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <exception>
+#include <optional>
+#include <vector>
 
 namespace swimfit {
 
@@ -40,12 +42,19 @@ double OptimalRecordResidual::Compute(double E0, double* derivative, bool global
     }
     return T - time_;
   }
-  const CandidateSolution at =
-      global ? SolveCandidate(structure_, p, time_, options_)
-             : RefineCandidate(structure_, p, time_, last_fractions_, options_);
-  if (remember) last_fractions_ = at.fractions;
+  // A structure solved exactly needs no trajectory and no continuation:
+  // its fractions alone, for the Jets.
+  std::optional<std::vector<double>> fractions =
+      FractionsWithoutSearch(structure_, p, time_, options_);
+  if (!fractions) {
+    fractions = (global ? SolveCandidate(structure_, p, time_, options_)
+                        : RefineCandidate(structure_, p, time_, last_fractions_, options_))
+                    .fractions;
+  }
+  if (remember) last_fractions_ = *fractions;
   using Jet1 = ceres::Jet<double, 1>;
-  const Jet1 D = OptimalDistance(at, a_, Jet1(b_), Jet1(E0, 0), Jet1(time_));
+  const std::vector<Jet1> s(fractions->begin(), fractions->end());
+  const Jet1 D = EvaluateStructure(structure_, s.data(), a_, Jet1(b_), Jet1(E0, 0), Jet1(time_));
   const double scale = kind_ == ResidualKind::kRelative ? 1.0 / distance_ : 1.0;
   if (derivative) *derivative = D.v[0] * scale;
   return (D.a - distance_) * scale;

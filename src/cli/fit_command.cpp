@@ -50,7 +50,7 @@ struct FitOptions {
   TurnsOptions turns;                   // --turn-gain, --start-time, --start-speed
   bool fit_start = false;               // --fit-start: the start time from the splits
   bool strict = false;                  // --strict: a warning is an error (exit 5)
-  bool search_every_structure = false;  // --search-every-structure: no placed optima
+  bool search_every_structure = false;  // --search-every-structure: no proven optima
 };
 
 // --strict: a warning as an error, before anything is written: the first
@@ -311,10 +311,10 @@ Command AddFitCommand(CLI::App& app) {
                 "treat any warning (a record the model cannot fit as it stands) as an error: "
                 "exit 5, nothing written");
   cmd->add_flag("--search-every-structure", o->search_every_structure,
-                "wang2006: search every candidate's switch times (grid + BFGS), also those "
-                "that hold the proven optimum of {1,uc,0}, which are otherwise solved by "
-                "placing it in them: the independent check, slower (the Monte Carlo "
-                "and the drag sweep keep the placed optima)");
+                "wang2006: search every candidate's switch times (grid + BFGS) instead of "
+                "solving each at its proven optimum (the optimum of {1,uc,0} placed, a "
+                "bang-bang family's Lagrange point): the independent check, slower (the "
+                "Monte Carlo and the drag sweep keep the proven optima)");
   cmd->add_flag("--fit-start", o->fit_start,
                 "aerobic-turns: fit the start time to the records' splits (the speed held at "
                 "--start-speed, default 0.9 x the shortest record's mean speed)");

@@ -809,13 +809,14 @@ double InverseLogCosh(double y) { return y + std::log1p(std::sqrt(-std::expm1(-2
 // Its rapidity is kept, not the speed: the paper's races thrust to within
 // rounding of Ve, where the speed no longer tells one arc from another.
 struct BangBangPoint {
+  bool above_edge = false;            // tf above the band's edge: the point exists
+  bool found = false;                 // and its root converged
   double phi_lo = 0.0, phi_hi = 0.0;  // rapidities of u and w
   double u = 0.0, w = 0.0;            // the cycle's speeds (m/s)
   double distance = 0.0;              // E0/b + ((j - 1)*ln(w/u) + ln(w/V(tf)))/a (m)
 };
 
-std::optional<BangBangPoint> BangBangLagrangePoint(const ModelParameters& p, double tf,
-                                                   std::size_t j) {
+BangBangPoint BangBangLagrangePoint(const ModelParameters& p, double tf, std::size_t j) {
   const double Ve = p.Ve();
   const double k = std::sqrt(p.a * p.b);
   const double store = p.a * p.E0 / p.b;  // ln cosh of full thrust's rapidity at Tc
@@ -831,29 +832,33 @@ std::optional<BangBangPoint> BangBangLagrangePoint(const ModelParameters& p, dou
   };
   // At the rapidity of V(Tc) the cycles vanish and T is the band's edge.
   const double phi_Tc = InverseLogCosh(store);
-  if (!(phi_Tc > 0.0) || !std::isfinite(phi_Tc)) return std::nullopt;
+  if (!(phi_Tc > 0.0) || !std::isfinite(phi_Tc)) return {};
   double hi = phi_Tc;
   const double excess_hi = race_time(hi);
-  if (!(excess_hi < 0.0)) return std::nullopt;  // tf at or below the band's edge
+  if (!(excess_hi < 0.0)) return {};  // tf at or below the band's edge
+  BangBangPoint failed;
+  failed.above_edge = true;
   double lo = 0.5 * hi;
   double excess_lo = race_time(lo);
   for (int i = 0; i < 1100 && !(excess_lo > 0.0); ++i) {
-    if (!std::isfinite(excess_lo)) return std::nullopt;
+    if (!std::isfinite(excess_lo)) return failed;
     hi = lo;
     lo *= 0.5;
     excess_lo = race_time(lo);
   }
-  if (!(excess_lo > 0.0) || !std::isfinite(excess_lo)) return std::nullopt;
+  if (!(excess_lo > 0.0) || !std::isfinite(excess_lo)) return failed;
   std::uintmax_t max_iter = 200;
   const auto [a_end, b_end] =
       boost::math::tools::toms748_solve(race_time, lo, hi, excess_lo, race_time(hi),
                                         boost::math::tools::eps_tolerance<double>(52), max_iter);
-  if (max_iter >= 200) return std::nullopt;
+  if (max_iter >= 200) return failed;
   race_time(0.5 * (a_end + b_end));
   // V(tf) = g(w) = w*u*(w + u)/(w^2 + w*u + u^2): ln(w/V(tf)) of the closing glide.
   const double closing =
       std::log((at.w * at.w + at.w * at.u + at.u * at.u) / (at.u * (at.w + at.u)));
   at.distance = p.E0 / p.b + ((jd - 1.0) * std::log(at.w / at.u) + closing) / p.a;
+  at.above_edge = true;
+  at.found = std::isfinite(at.distance);
   return at;
 }
 
@@ -917,15 +922,23 @@ std::optional<std::vector<double>> BangBangOptimumFractions(const Structure& str
   }
   const double k = std::sqrt(p.a * p.b);
   for (std::size_t j = 2; j <= thrusts && tf > Tc; ++j) {
-    const std::optional<BangBangPoint> at = BangBangLagrangePoint(p, tf, j);
-    if (!at || !(at->distance > best_distance)) continue;
-    best_distance = at->distance;
-    best.assign(1, at->phi_hi / k);
-    for (std::size_t c = 1; c < j; ++c) {
-      best.push_back((at->w - at->u) / (p.a * at->w * at->u));
-      best.push_back((at->phi_hi - at->phi_lo) / k);
+    const BangBangPoint at = BangBangLagrangePoint(p, tf, j);
+    if (!at.above_edge) break;  // no family has a Lagrange point: {1,0}
+    if (!at.found) return std::nullopt;
+    // Just above the band's edge a point swims farther than the smaller
+    // family's optimum by less than rounding (the gain grows as the square
+    // of tf - edge), but its derivatives differ at first order: it is kept
+    // unless it swims shorter by more than rounding.
+    if (!(at.distance >= best_distance * (1.0 - 4.0 * std::numeric_limits<double>::epsilon()))) {
+      continue;
     }
-    best.push_back(at->w / (p.a * at->u * (at->w + at->u)));
+    best_distance = std::max(best_distance, at.distance);
+    best.assign(1, at.phi_hi / k);
+    for (std::size_t c = 1; c < j; ++c) {
+      best.push_back((at.w - at.u) / (p.a * at.w * at.u));
+      best.push_back((at.phi_hi - at.phi_lo) / k);
+    }
+    best.push_back(at.w / (p.a * at.u * (at.w + at.u)));
   }
   std::vector<double> s = FractionsForDurations(structure, p, tf, best);
   // The check of the walk: these fractions swim the point's distance.
@@ -941,20 +954,34 @@ namespace {
 // optimum by placing it, and a bang-bang one, while the optimum cruises, at
 // its family's Lagrange point (the last two unless
 // options.search_every_structure).
-std::optional<CandidateSolution> SolveWithoutSearch(const Structure& structure,
-                                                    const ModelParameters& p, double tf,
-                                                    const SolverOptions& options) {
-  if (structure == CruiseGlide()) return SolveCruiseGlide(p, tf);
-  if (structure.free_arcs() == 0) return Finish(structure, {}, p, tf, "closed form", options);
+struct ExactFractions {
+  std::vector<double> fractions;
+  const char* method = "";
+};
+std::optional<ExactFractions> FractionsAndMethodWithoutSearch(const Structure& structure,
+                                                              const ModelParameters& p, double tf,
+                                                              const SolverOptions& options) {
+  if (structure == CruiseGlide()) return ExactFractions{{CruiseGlideFraction(p, tf)}, "pontryagin"};
+  if (structure.free_arcs() == 0) return ExactFractions{{}, "closed form"};
   if (!options.search_every_structure) {
     if (auto s = GlobalOptimumFractions(structure, p, tf)) {
-      return Finish(structure, std::move(*s), p, tf, "pontryagin", options);
+      return ExactFractions{std::move(*s), "pontryagin"};
     }
     if (auto s = BangBangOptimumFractions(structure, p, tf)) {
-      return Finish(structure, std::move(*s), p, tf, kBangBangMethod, options);
+      return ExactFractions{std::move(*s), kBangBangMethod};
     }
   }
   return std::nullopt;
+}
+
+std::optional<CandidateSolution> SolveWithoutSearch(const Structure& structure,
+                                                    const ModelParameters& p, double tf,
+                                                    const SolverOptions& options) {
+  // {1,uc,0} as SolveCruiseGlide() finishes it (its own collapse tolerance).
+  if (structure == CruiseGlide()) return SolveCruiseGlide(p, tf);
+  std::optional<ExactFractions> exact = FractionsAndMethodWithoutSearch(structure, p, tf, options);
+  if (!exact) return std::nullopt;
+  return Finish(structure, std::move(exact->fractions), p, tf, exact->method, options);
 }
 
 // {1,uc,0}'s Pontryagin distance at tf; NaN if its root fails.
@@ -975,6 +1002,17 @@ bool SwimsOptimum(const CandidateSolution& solution, double optimum) {
 }
 
 }  // namespace
+
+std::optional<std::vector<double>> FractionsWithoutSearch(const Structure& structure,
+                                                          const ModelParameters& p, double tf,
+                                                          const SolverOptions& options) {
+  if (!(tf > 0.0) || !std::isfinite(tf)) {
+    throw std::invalid_argument("FractionsWithoutSearch: tf must be positive and finite");
+  }
+  std::optional<ExactFractions> exact = FractionsAndMethodWithoutSearch(structure, p, tf, options);
+  if (!exact) return std::nullopt;
+  return std::move(exact->fractions);
+}
 
 CandidateSolution SolveCandidate(const Structure& structure, const ModelParameters& p, double tf,
                                  const SolverOptions& options) {

@@ -543,8 +543,8 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
       fmt::format("  solver: {} after {} iterations\n", w.status.termination, w.status.iterations);
   if (r.plans_options.search_every_structure) {
     out +=
-        "  every structure's switch times searched (grid + BFGS), also where the proven optimum "
-        "of {1,uc,0} could be placed\n";
+        "  every structure's switch times searched (grid + BFGS), none solved at its proven "
+        "optimum\n";
   }
   for (const std::string& note : Stage2Notes(r)) out += "  " + note + "\n";
   if (r.grid) {
@@ -659,6 +659,7 @@ std::string FormatJson(const FitResult& r, const Comparisons& c) {
                           {"effective_at_records", eff},
                           {"solver", StatusJson(f.status)}});
     if (f.search) candidates.back()["global_search"] = SearchJson(*f.search);
+    if (f.shares_fit_of) candidates.back()["shares_fit_of"] = f.shares_fit_of->ToString();
   }
   j["candidates"] = candidates;
   j["stage2_notes"] = Stage2Notes(r);

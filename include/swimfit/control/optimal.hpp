@@ -71,12 +71,13 @@ struct SolverOptions {
   int polish_starts = 4;
   // Arcs shorter than this (s) count as collapsed.
   double collapse_tolerance = 1e-5;
-  // Search every structure's free fractions (grid + BFGS), even one that
-  // holds the global optimum. By default a structure that can swim the
+  // Search every structure's free fractions (grid + BFGS). By default none
+  // is searched (docs/optimality.md): a structure that can swim the
   // Pontryagin solution of {1,uc,0}, which no control of any structure
-  // beats (docs/optimality.md), is solved by placing it there: the six
-  // singular candidates always, the bang-bang ones while the optimum is
-  // {1} or {1,0}. The search is the independent check.
+  // beats, is solved by placing it there (the six singular candidates
+  // always, the bang-bang ones while the optimum is {1} or {1,0}), and a
+  // bang-bang one, while the optimum cruises, at its family's Lagrange
+  // point. The search is the independent check.
   bool search_every_structure = false;
   friend bool operator==(const SolverOptions& x, const SolverOptions& y) {
     return x.grid_points == y.grid_points && x.polish_starts == y.polish_starts &&
@@ -114,6 +115,14 @@ struct CandidateSolution {
 // grid points (method "grid + BFGS").
 CandidateSolution SolveCandidate(const Structure& structure, const ModelParameters& p, double tf,
                                  const SolverOptions& options = {});
+
+// SolveCandidate(structure, p, tf, options).fractions, to the bit, where it
+// takes no search, without the trajectory (what a residual needs, with
+// OptimalDistance's Jets at them); std::nullopt where SolveCandidate would
+// search.
+std::optional<std::vector<double>> FractionsWithoutSearch(const Structure& structure,
+                                                          const ModelParameters& p, double tf,
+                                                          const SolverOptions& options = {});
 
 // A local solve: BFGS from `start` (the fractions of a nearby solution),
 // for continuation along E0 or tf. Not a global search: callers confirm the
