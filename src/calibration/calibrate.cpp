@@ -7,6 +7,7 @@
 #include <boost/math/tools/roots.hpp>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <memory>
 #include <optional>
 
@@ -16,6 +17,7 @@
 #include "swimfit/calibration/residuals.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/limits.hpp"
+#include "swimfit/core/parallel.hpp"
 #include "swimfit/core/text.hpp"
 #include "swimfit/model/arcs.hpp"
 
@@ -223,20 +225,41 @@ void FitCandidates(const std::vector<Structure>& candidates, const std::vector<R
   // The first candidate with a cruise, whose fit the others with one share:
   // placed, they all swim {1,uc,0}'s optimum, the same D*(tf; E0).
   std::optional<std::size_t> holds_optimum;
-  for (const auto& structure : candidates) {
-    if (holds_optimum && SwimsTheGlobalOptimum(structure) && !options.search_every_structure) {
-      CandidateFit shared = out.candidates[*holds_optimum];
+  std::vector<std::size_t> fitted;  // the candidates fitted on their own
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const bool cruises = SwimsTheGlobalOptimum(candidates[i]);
+    if (cruises && holds_optimum && !options.search_every_structure) continue;
+    if (cruises && !holds_optimum) holds_optimum = i;
+    fitted.push_back(i);
+  }
+  // The fits are independent: they run as tasks of the caller's threads
+  // (one inside a Monte Carlo's parallel loop), each to the same result as
+  // alone. An exception is rethrown for the earliest candidate in the list,
+  // as a loop in order would.
+  std::vector<std::optional<CandidateFit>> fits(candidates.size());
+  std::vector<std::exception_ptr> failures(candidates.size());
+  ParallelForWithin(fitted.size(), [&](std::size_t k) {
+    const std::size_t i = fitted[k];
+    try {
+      fits[i] = FitEnergy(candidates[i], out.model, longer, kind, out.E0_interval, options,
+                          standard_errors);
+    } catch (...) {
+      failures[i] = std::current_exception();
+    }
+  });
+  const std::size_t first = out.candidates.size();
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const Structure& structure = candidates[i];
+    if (failures[i]) std::rethrow_exception(failures[i]);
+    if (!fits[i]) {
+      CandidateFit shared = out.candidates[first + *holds_optimum];
       shared.shares_fit_of = shared.structure;
       shared.structure = structure;
       out.candidates.push_back(std::move(shared));
       continue;
     }
-    out.candidates.push_back(
-        FitEnergy(structure, out.model, longer, kind, out.E0_interval, options, standard_errors));
+    out.candidates.push_back(std::move(*fits[i]));
     const CandidateFit& fit = out.candidates.back();
-    if (SwimsTheGlobalOptimum(structure) && !holds_optimum) {
-      holds_optimum = out.candidates.size() - 1;
-    }
     if (!fit.status.usable) {
       // The time residual has no value where a record's distance is out of
       // the structure's reach (T* is infinite), which is where Ceres stops.
