@@ -143,8 +143,8 @@ TEST(CliFit, SearchingEveryStructureGivesThePlacedOptimaReport) {
   ASSERT_EQ(placed.exit_code, kExitOk) << Describe(placed);
   ASSERT_EQ(searched.exit_code, kExitOk) << Describe(searched);
   const std::string line =
-      "  every structure's switch times searched (grid + BFGS), none solved at its proven "
-      "optimum\n";
+      "  the switch times of every candidate with a free arc but {1,uc,0} searched (grid + "
+      "BFGS), not solved at their proven optimum\n";
   const std::size_t at = searched.out.find(line);
   ASSERT_NE(at, std::string::npos) << searched.out;
   EXPECT_FALSE(Contains(placed.out, "switch times searched"));
@@ -172,6 +172,18 @@ TEST(CliFit, SearchingEveryStructureGivesThePlacedOptimaReport) {
       EXPECT_NEAR(cost, y["cost"].get<double>(), 1e-10 * cost);
     }
     EXPECT_EQ(x["effective_at_records"], y["effective_at_records"]);
+  }
+  // The singular families share {1,uc,0}'s fit, and say so; searched, each
+  // is its own.
+  for (std::size_t i = 0; i < p["candidates"].size(); ++i) {
+    const json& x = p["candidates"][i];
+    const std::string structure = x["structure"].get<std::string>();
+    const bool shares = SwimsTheGlobalOptimum(Structure::Parse(structure)) && structure != "1,uc,0";
+    EXPECT_EQ(x.contains("shares_fit_of"), shares) << structure;
+    if (shares) {
+      EXPECT_EQ(x["shares_fit_of"], "1,uc,0");
+    }
+    EXPECT_FALSE(q["candidates"][i].contains("shares_fit_of")) << structure;
   }
   EXPECT_EQ(p["model"], q["model"]);
   EXPECT_EQ(p["regression"], q["regression"]);

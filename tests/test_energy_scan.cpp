@@ -251,8 +251,9 @@ TEST(GlobalEnergyFit, ThePapersFitIsProvedGlobalAndUnchanged) {
   EXPECT_FALSE(GridDisagreement(r).has_value());
   // Every structure is solved exactly (placed, or at its bang-bang family's
   // Lagrange point), so every one has the global scan. The singular
-  // families hold {1,uc,0}'s optimum at every E0: they share its fit, the
-  // same to the bit.
+  // families hold {1,uc,0}'s optimum at every E0: they share its fit, and
+  // each fitted alone (the only candidate) lands on the same E0 and cost, at
+  // the stop of its own Ceres run, with the same structures at the records.
   const CandidateFit* cruise_glide = nullptr;
   for (const CandidateFit& c : r.candidates) {
     EXPECT_TRUE(c.search.has_value()) << c.structure.ToString();
@@ -269,9 +270,16 @@ TEST(GlobalEnergyFit, ThePapersFitIsProvedGlobalAndUnchanged) {
     ++shared;
     ASSERT_TRUE(c.shares_fit_of.has_value()) << c.structure.ToString();
     EXPECT_EQ(*c.shares_fit_of, CruiseGlide());
-    EXPECT_EQ(c.E0.value, cruise_glide->E0.value);
-    EXPECT_EQ(c.cost, cruise_glide->cost);
-    EXPECT_EQ(c.effective, cruise_glide->effective);
+    FitSpec alone_spec = spec;
+    alone_spec.candidates = {c.structure};
+    alone_spec.grid_step.reset();
+    const FitResult alone = Calibrate(alone_spec, ReadRecords(spec.records_path));
+    ASSERT_EQ(alone.candidates.size(), 1u);
+    const CandidateFit& own = alone.candidates[0];
+    EXPECT_FALSE(own.shares_fit_of.has_value());
+    EXPECT_NEAR(own.E0.value, c.E0.value, 1e-6);
+    EXPECT_NEAR(own.cost, c.cost, 1e-12 * c.cost);
+    EXPECT_EQ(own.effective, c.effective) << c.structure.ToString();
   }
   EXPECT_EQ(shared, 5);
   // The same fit with every structure searched (each candidate then fitted

@@ -984,6 +984,50 @@ TEST(OptimalBangBang, TheLagrangePointHasItsFirstOrderConditions) {
   EXPECT_GT(saturated, 10);  // the paper's races thrust to Ve to rounding
 }
 
+// What a residual takes of a solve: SolveCandidate's fractions to the bit
+// wherever it takes no search, for every structure the parser takes up to
+// six arcs, over {1}, the band, the singular solution and long races; with
+// every structure searched, only {1,uc,0} and the structures without a free
+// arc.
+TEST(OptimalBangBang, FractionsWithoutSearchAreSolveCandidates) {
+  std::vector<Structure> structures;
+  for (int n = 1; n <= 6; ++n) {
+    int total = 1;
+    for (int i = 0; i < n; ++i) total *= 3;
+    for (int code = 0; code < total; ++code) {
+      std::string text;
+      for (int i = 0, c = code; i < n; ++i, c /= 3) {
+        text += std::string(i ? "," : "") + (c % 3 == 0 ? "1" : c % 3 == 1 ? "uc" : "0");
+      }
+      try {
+        structures.push_back(S(text.c_str()));
+      } catch (const std::invalid_argument&) {
+      }
+    }
+  }
+  SolverOptions search;
+  search.search_every_structure = true;
+  int compared = 0;
+  for (const ModelParameters& p : {kPaper, kSecond, kSmallStore}) {
+    const double Tc = CriticalTime(p);
+    const double band = 1.0 / (2.0 * p.a * FullThrust(p.a, p.b, 0.0, Tc).V);
+    for (double tf : {0.5 * Tc, Tc + 0.5 * band, Tc + band + 1e-3, 48.30, 600.0}) {
+      for (const Structure& structure : structures) {
+        SCOPED_TRACE(structure.ToPaperString() + " at tf = " + std::to_string(tf));
+        const std::optional<std::vector<double>> fractions =
+            FractionsWithoutSearch(structure, p, tf);
+        ASSERT_TRUE(fractions.has_value());
+        EXPECT_EQ(*fractions, SolveCandidate(structure, p, tf).fractions);
+        const bool exact = structure == CruiseGlide() || structure.free_arcs() == 0;
+        EXPECT_EQ(FractionsWithoutSearch(structure, p, tf, search).has_value(), exact);
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 900);
+  EXPECT_THROW(FractionsWithoutSearch(CruiseGlide(), kPaper, -1.0), std::invalid_argument);
+}
+
 // Distances and derivatives of the families' optima computed at high
 // precision (mpmath) by tests/data/bang_bang_reference.py, which shares
 // nothing with the solver: the paper's records, long races, a store so

@@ -708,6 +708,30 @@ TEST(BatchSafety, EveryEntryIsAccountedFor) {
   EXPECT_NE(r.err.find("sub: a directory"), std::string::npos) << r.err;
 }
 
+// A bad line in the middle of a batch cancels the pipeline while sets are
+// being fitted, each with the stage-2 fits of all ten candidates running as
+// tasks of its thread: they finish, and the run ends with the line's error,
+// no crash, no output and no temporary left.
+TEST(BatchSafety, ABadLineMidRunEndsCleanlyWhileCandidatesAreFitted) {
+  TempDir dir;
+  const fs::path in = dir.path() / "in.csv";
+  ASSERT_EQ(RunCli({"synthesize", "3000", "--out", in.string()}).exit_code, 0);
+  std::string text = ReadFile(in);
+  std::size_t at = 0;
+  for (int line = 0; line < 1201; ++line) at = text.find('\n', at) + 1;
+  text.insert(at, std::string(3u << 20, 'x') + "\n");
+  const std::string bad = dir.Write("bad.csv", text);
+  const std::string out = (dir.path() / "res.csv").string();
+  for (int run = 0; run < 3; ++run) {
+    const RunResult r = RunCli({"batch", bad, "--candidates", "all", "--out", out, "--no-progress",
+                                "--chunk", "16", "--threads", "2"});
+    EXPECT_EQ(r.exit_code, kExitBadRecords) << Describe(r);
+    EXPECT_NE(r.err.find("bad.csv:1202: the line is longer than the limit"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(Tree(dir.path()).size(), 2u) << ::testing::PrintToString(Tree(dir.path()));
+  }
+}
+
 TEST(BatchSafety, BatchSpecNeedsNoRecordsFile) {
   TempDir dir;
   const std::string spec = dir.Write("s.toml", "records = \"missing.csv\"\n[model]\na = 0.32\n");

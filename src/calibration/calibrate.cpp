@@ -10,6 +10,7 @@
 #include <exception>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 
 #include "swimfit/calibration/cruise_glide_fit.hpp"
 #include "swimfit/calibration/energy_scan.hpp"
@@ -247,6 +248,9 @@ void FitCandidates(const std::vector<Structure>& candidates, const std::vector<R
       failures[i] = std::current_exception();
     }
   });
+  for (std::size_t i : fitted) {
+    if (!fits[i] && !failures[i]) throw std::logic_error("stage 2: a candidate's fit did not run");
+  }
   const std::size_t first = out.candidates.size();
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     const Structure& structure = candidates[i];
@@ -255,6 +259,14 @@ void FitCandidates(const std::vector<Structure>& candidates, const std::vector<R
       CandidateFit shared = out.candidates[first + *holds_optimum];
       shared.shares_fit_of = shared.structure;
       shared.structure = structure;
+      // What this structure is at each record, solved as its own fit would
+      // (its collapse tolerance is the options', {1,uc,0}'s its own).
+      shared.effective.clear();
+      const ModelParameters fitted_model{out.model.a, out.model.b, shared.E0.value};
+      for (const Record& r : longer) {
+        shared.effective.push_back(
+            SolveCandidate(structure, fitted_model, r.time_s, options).effective);
+      }
       out.candidates.push_back(std::move(shared));
       continue;
     }

@@ -311,10 +311,11 @@ Command AddFitCommand(CLI::App& app) {
                 "treat any warning (a record the model cannot fit as it stands) as an error: "
                 "exit 5, nothing written");
   cmd->add_flag("--search-every-structure", o->search_every_structure,
-                "wang2006: search every candidate's switch times (grid + BFGS) instead of "
-                "solving each at its proven optimum (the optimum of {1,uc,0} placed, a "
-                "bang-bang family's Lagrange point): the independent check, slower (the "
-                "Monte Carlo and the drag sweep keep the proven optima)");
+                "wang2006: search the switch times of every candidate with a free arc but "
+                "{1,uc,0} (grid + BFGS) instead of solving each at its proven optimum (the "
+                "optimum of {1,uc,0} placed, a bang-bang family's Lagrange point): the "
+                "independent check, slower (the Monte Carlo and the drag sweep keep the "
+                "proven optima)");
   cmd->add_flag("--fit-start", o->fit_start,
                 "aerobic-turns: fit the start time to the records' splits (the speed held at "
                 "--start-speed, default 0.9 x the shortest record's mean speed)");

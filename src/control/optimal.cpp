@@ -831,13 +831,15 @@ BangBangPoint BangBangLagrangePoint(const ModelParameters& p, double tf, std::si
     return at.phi_hi / k + (jd - 1.0) * cycle + at.w / (p.a * at.u * (at.w + at.u)) - tf;
   };
   // At the rapidity of V(Tc) the cycles vanish and T is the band's edge.
-  const double phi_Tc = InverseLogCosh(store);
-  if (!(phi_Tc > 0.0) || !std::isfinite(phi_Tc)) return {};
-  double hi = phi_Tc;
-  const double excess_hi = race_time(hi);
-  if (!(excess_hi < 0.0)) return {};  // tf at or below the band's edge
+  // A value that is not a number is a failure, not a race below the edge.
   BangBangPoint failed;
   failed.above_edge = true;
+  const double phi_Tc = InverseLogCosh(store);
+  if (!(phi_Tc > 0.0) || !std::isfinite(phi_Tc)) return failed;
+  double hi = phi_Tc;
+  const double excess_hi = race_time(hi);
+  if (std::isnan(excess_hi)) return failed;
+  if (!(excess_hi < 0.0)) return {};  // tf at or below the band's edge
   double lo = 0.5 * hi;
   double excess_lo = race_time(lo);
   for (int i = 0; i < 1100 && !(excess_lo > 0.0); ++i) {

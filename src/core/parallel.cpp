@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <thread>
@@ -24,12 +25,17 @@ void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_
 }
 
 void ParallelForWithin(std::size_t n, const std::function<void(std::size_t)>& body) {
+  // A context of its own: a loop nested in work that is cancelled (a batch
+  // pipeline whose reader threw) would otherwise inherit the cancellation,
+  // skip the bodies it had not started and return as if it had run them.
+  // Its own exceptions still cancel it and are rethrown here.
+  tbb::task_group_context context(tbb::task_group_context::isolated);
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, n, 1),
       [&](const tbb::blocked_range<std::size_t>& range) {
         for (std::size_t i = range.begin(); i != range.end(); ++i) body(i);
       },
-      tbb::simple_partitioner());
+      tbb::simple_partitioner(), context);
 }
 
 }  // namespace swimfit

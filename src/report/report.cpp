@@ -543,8 +543,8 @@ std::string FormatReport(const FitResult& r, const Comparisons& c) {
       fmt::format("  solver: {} after {} iterations\n", w.status.termination, w.status.iterations);
   if (r.plans_options.search_every_structure) {
     out +=
-        "  every structure's switch times searched (grid + BFGS), none solved at its proven "
-        "optimum\n";
+        "  the switch times of every candidate with a free arc but {1,uc,0} searched (grid + "
+        "BFGS), not solved at their proven optimum\n";
   }
   for (const std::string& note : Stage2Notes(r)) out += "  " + note + "\n";
   if (r.grid) {

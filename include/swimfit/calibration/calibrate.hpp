@@ -92,16 +92,17 @@ struct CandidateFit {
   // What the structure is at each stage-2 record at the fitted E0 ("1,0" when
   // {1,uc,0}'s cruise has zero length there).
   std::vector<Structure> effective;
-  // Absent when the fit was local only (FitEnergy's `global_search` off, or
-  // with SolverOptions::search_every_structure a structure with a free arc).
+  // Absent when the fit was local only: FitEnergy's `global_search` off, or
+  // a structure searched (SolverOptions::search_every_structure: every one
+  // with a free arc but {1,uc,0}).
   std::optional<GlobalEnergySearch> search;
   // Set when this is the fit of an earlier candidate, that structure: every
   // structure with a cruise holds {1,uc,0}'s optimum at every E0 and tf
   // (docs/optimality.md), so their stage 2 is one problem, fitted once.
   std::optional<Structure> shares_fit_of;
-  // A singular family's local fit started again from the global E0 of the
-  // best structure solved exactly, because that start found a lower cost:
-  // the E0 of the first, midpoint start it replaced.
+  // A searched candidate's local fit started again from the global E0 of
+  // the best structure solved exactly, because that start found a lower
+  // cost: the E0 of the first, midpoint start it replaced.
   std::optional<double> restarted_from_local;
 };
 

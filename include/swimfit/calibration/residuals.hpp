@@ -72,9 +72,10 @@ class OptimalRecordResidual final : public ceres::SizedCostFunction<1, 1> {
   double Residual(double E0, double* derivative = nullptr) const;
 
   // Continuation: solve the inner problem locally from the previous call's
-  // optimum instead of globally. A fit moves E0 in small steps, so this is
-  // what makes all ten candidates affordable; callers check the end point
-  // against GlobalResidual().
+  // optimum instead of globally, where it is a search
+  // (SolverOptions::search_every_structure; a structure solved exactly is
+  // solved so either way). A fit moves E0 in small steps; callers check the
+  // end point against GlobalResidual().
   void set_continuation(bool on) { continuation_ = on; }
   // The residual at E0 from a global inner solve, whatever the continuation
   // setting; leaves the continuation state alone.

@@ -19,7 +19,8 @@ void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_
 // threads: inside a ParallelFor on its threads (one, when it runs on one),
 // elsewhere on all cores. For a few independent pieces of work inside a
 // computation that may itself be one of many run in parallel. Exceptions
-// as ParallelFor.
+// as ParallelFor. Every body runs even when the work around it is cancelled:
+// the loop has a cancellation context of its own.
 void ParallelForWithin(std::size_t n, const std::function<void(std::size_t)>& body);
 
 }  // namespace swimfit
