@@ -750,6 +750,27 @@ TEST(OptimalBound, NoControlBeatsTheLagrangiansMaximiser) {
   }
 }
 
+// Every structure the parser takes with up to six arcs (63 of the 1092
+// sequences of 1, uc and 0).
+std::vector<Structure> ParsableStructures() {
+  std::vector<Structure> structures;
+  for (int n = 1; n <= 6; ++n) {
+    int total = 1;
+    for (int i = 0; i < n; ++i) total *= 3;
+    for (int code = 0; code < total; ++code) {
+      std::string text;
+      for (int i = 0, c = code; i < n; ++i, c /= 3) {
+        text += std::string(i ? "," : "") + (c % 3 == 0 ? "1" : c % 3 == 1 ? "uc" : "0");
+      }
+      try {
+        structures.push_back(S(text.c_str()));
+      } catch (const std::invalid_argument&) {
+      }
+    }
+  }
+  return structures;
+}
+
 // Every structure that can swim the Pontryagin solution is solved there
 // (method "pontryagin"), and the search of every structure, the independent
 // check, never swims farther, over {1} (tf < Tc), the {1,0} band and the
@@ -815,21 +836,7 @@ TEST(OptimalCertificate, TheSearchNeverBeatsThePlacedOptimum) {
 // Tc itself and an E0 whose Tc is the record's time, where the energy arc's
 // two limits tie.
 TEST(OptimalCertificate, EveryStructurePlacesTheOptimumWithItsDerivatives) {
-  std::vector<Structure> structures;
-  for (int n = 1; n <= 6; ++n) {
-    int total = 1;
-    for (int i = 0; i < n; ++i) total *= 3;
-    for (int code = 0; code < total; ++code) {
-      std::string text;
-      for (int i = 0, c = code; i < n; ++i, c /= 3) {
-        text += std::string(i ? "," : "") + (c % 3 == 0 ? "1" : c % 3 == 1 ? "uc" : "0");
-      }
-      try {
-        structures.push_back(S(text.c_str()));
-      } catch (const std::invalid_argument&) {
-      }
-    }
-  }
+  const std::vector<Structure> structures = ParsableStructures();
   ASSERT_GT(structures.size(), 50u);
   int placed = 0, ties = 0;
   for (ModelParameters p : {kPaper, kSecond, kThird}) {
@@ -990,21 +997,7 @@ TEST(OptimalBangBang, TheLagrangePointHasItsFirstOrderConditions) {
 // every structure searched, only {1,uc,0} and the structures without a free
 // arc.
 TEST(OptimalBangBang, FractionsWithoutSearchAreSolveCandidates) {
-  std::vector<Structure> structures;
-  for (int n = 1; n <= 6; ++n) {
-    int total = 1;
-    for (int i = 0; i < n; ++i) total *= 3;
-    for (int code = 0; code < total; ++code) {
-      std::string text;
-      for (int i = 0, c = code; i < n; ++i, c /= 3) {
-        text += std::string(i ? "," : "") + (c % 3 == 0 ? "1" : c % 3 == 1 ? "uc" : "0");
-      }
-      try {
-        structures.push_back(S(text.c_str()));
-      } catch (const std::invalid_argument&) {
-      }
-    }
-  }
+  const std::vector<Structure> structures = ParsableStructures();
   SolverOptions search;
   search.search_every_structure = true;
   int compared = 0;

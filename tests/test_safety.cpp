@@ -403,7 +403,7 @@ TEST(OutputSafety, AFailedSetKeepsTheOldFiles) {
 }
 
 TEST(OutputSafety, WriteErrorsOnStdoutAreOutputErrors) {
-  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full here";
+  if (!fs::is_character_file("/dev/full")) GTEST_SKIP() << "no /dev/full device here";
   for (const std::string& args : std::vector<std::string>{
            "fit " + kOneCandidateSpec, "fit " + kOneCandidateSpec + " --json",
            "plan --b 1.8 --E0 100 --distance 100", "plan --b 1.8 --E0 100 --distance 100 --json",

@@ -419,11 +419,6 @@ Switch CruiseGlideSwitch(const ModelParameters& p, const CruiseGlideLimits& limi
   return out;
 }
 
-// t1 and Tc of the Pontryagin solution of {1,uc,0} by Newton in t1, as
-// SolveCruiseGlide has always solved it: fit's Ceres stage 2 stops within its
-// tolerance at a point that the last bits of D move, so its regressions keep
-// this iteration to the digit. CruiseGlideSwitch solves the same condition
-// in Vc, in a third of the time; the two agree to about 1e-14 in D.
 // phi(t1) of CruiseGlideSwitchTime: the glide duration implied by the energy
 // constraint minus the glide duration 1/(2*a*Vc) that Pontryagin's
 // conditions demand. phi is strictly increasing in t1 (the cruise gets
@@ -442,6 +437,11 @@ bool CruiseGlideCruises(const ModelParameters& p, double tf) {
   return tf > Tc && CruiseGlideSwitchCondition(p, tf, Tc) > 0.0;
 }
 
+// t1 and Tc of the Pontryagin solution of {1,uc,0} by Newton in t1, as
+// SolveCruiseGlide has always solved it: fit's Ceres stage 2 stops within its
+// tolerance at a point that the last bits of D move, so its regressions keep
+// this iteration to the digit. CruiseGlideSwitch solves the same condition
+// in Vc, in a third of the time; the two agree to about 1e-14 in D.
 std::pair<double, double> CruiseGlideSwitchTime(const ModelParameters& p, double tf) {
   const double Tc = CriticalTime(p);
   if (tf <= Tc) return {Tc, Tc};  // {1}
