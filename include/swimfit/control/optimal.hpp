@@ -24,7 +24,9 @@
 //    farther in tf than this solution (with {1} for tf <= Tc and {1,0} in
 //    the band above): with beta as the price of a joule, every control's
 //    distance is bounded by a Lagrangian whose maximiser is this solution
-//    (docs/optimality.md). A candidate that can swim it needs no search.
+//    (docs/optimality.md). A candidate that can swim it needs no search,
+//    and nor does a bang-bang one: its family's optimum is the one solution
+//    of its first-order conditions (BangBangOptimumFractions).
 #ifndef SWIMFIT_CONTROL_OPTIMAL_HPP_
 #define SWIMFIT_CONTROL_OPTIMAL_HPP_
 
@@ -71,8 +73,9 @@ struct SolverOptions {
   int polish_starts = 4;
   // Arcs shorter than this (s) count as collapsed.
   double collapse_tolerance = 1e-5;
-  // Search every structure's free fractions (grid + BFGS). By default none
-  // is searched (docs/optimality.md): a structure that can swim the
+  // Search the free fractions (grid + BFGS) of every structure with a free
+  // arc but {1,uc,0}. By default none is searched (docs/optimality.md): a
+  // structure that can swim the
   // Pontryagin solution of {1,uc,0}, which no control of any structure
   // beats, is solved by placing it there (the six singular candidates
   // always, the bang-bang ones while the optimum is {1} or {1,0}), and a
