@@ -781,62 +781,47 @@ std::optional<std::vector<double>> GlobalOptimumFractions(const Structure& struc
 
 namespace {
 
-// ln cosh(x) for x >= 0, exact to rounding: log1p(2*sinh(x/2)^2) while cosh
-// is representable (no cancellation for small x), x + log1p(exp(-2x)) - ln 2
-// beyond, as FullThrust() writes it.
-double LogCosh(double x) {
-  if (x < kFullThrustLargeArgument) {
-    const double sh = std::sinh(0.5 * x);
-    return std::log1p(2.0 * sh * sh);
-  }
-  return x + std::log1p(std::exp(-2.0 * x)) - std::log(2.0);
-}
-
-// Its inverse on [0, inf): acosh(exp(y)) = y + log1p(sqrt(1 - exp(-2y))).
-double InverseLogCosh(double y) { return y + std::log1p(std::sqrt(-std::expm1(-2.0 * y))); }
-
 // The Lagrange point of the bang-bang family with j >= 2 full-thrust arcs
 // (docs/optimality.md, "The bang-bang candidates"): full thrust from rest to
 // w, then j - 1 cycles of a glide down to u and full thrust back to w, then
 // the closing glide, with g(u) = g(w) = V(tf) for g(V) = V - mu*a*V^3. In
-// the rapidity phi = atanh(V/Ve) of full thrust (V = Ve*tanh(phi), t = phi/k
-// from rest, D = ln cosh(phi)/a), the store fixes phi_hi from phi_lo,
-//     j*ln cosh(phi_hi) - (j - 1)*ln cosh(phi_lo) = a*E0/b,
+// the times t_lo, t_hi that full thrust from rest takes to reach u and w
+// (so that a full-thrust arc from u to w lasts t_hi - t_lo and covers
+// D(t_hi) - D(t_lo)), the store fixes t_hi from t_lo,
+//     j*D(t_hi) - (j - 1)*D(t_lo) = E0/b,
 // and the race's time
-//     T = phi_hi/k + (j - 1)*((phi_hi - phi_lo)/k + (w - u)/(a*w*u)) + w/(a*u*(w + u))
+//     T = t_hi + (j - 1)*(t_hi - t_lo + (w - u)/(a*w*u)) + w/(a*u*(w + u))
 // falls strictly with u from +inf (u -> 0) to the band's upper edge
 // Tc + 1/(2*a*V(Tc)) (u -> V(Tc), no cycle): one root for every tf above it.
-// Its rapidity is kept, not the speed: the paper's races thrust to within
+// The time is kept, not the speed: the paper's races thrust to within
 // rounding of Ve, where the speed no longer tells one arc from another.
 struct BangBangPoint {
-  bool above_edge = false;            // tf above the band's edge: the point exists
-  bool found = false;                 // and its root converged
-  double phi_lo = 0.0, phi_hi = 0.0;  // rapidities of u and w
-  double u = 0.0, w = 0.0;            // the cycle's speeds (m/s)
-  double distance = 0.0;              // E0/b + ((j - 1)*ln(w/u) + ln(w/V(tf)))/a (m)
+  bool above_edge = false;        // tf above the band's edge: the point exists
+  bool found = false;             // and its root converged
+  double t_lo = 0.0, t_hi = 0.0;  // full thrust's times from rest to u and w (s)
+  double u = 0.0, w = 0.0;        // the cycle's speeds (m/s)
+  double distance = 0.0;          // E0/b + ((j - 1)*ln(w/u) + ln(w/V(tf)))/a (m)
 };
 
 BangBangPoint BangBangLagrangePoint(const ModelParameters& p, double tf, std::size_t j) {
-  const double Ve = p.Ve();
-  const double k = std::sqrt(p.a * p.b);
-  const double store = p.a * p.E0 / p.b;  // ln cosh of full thrust's rapidity at Tc
   const double jd = static_cast<double>(j);
   BangBangPoint at;
-  const auto race_time = [&](double phi_lo) {
-    at.phi_lo = phi_lo;
-    at.phi_hi = InverseLogCosh((store + (jd - 1.0) * LogCosh(phi_lo)) / jd);
-    at.u = Ve * std::tanh(phi_lo);
-    at.w = Ve * std::tanh(at.phi_hi);
-    const double cycle = (at.phi_hi - phi_lo) / k + (at.w - at.u) / (p.a * at.w * at.u);
-    return at.phi_hi / k + (jd - 1.0) * cycle + at.w / (p.a * at.u * (at.w + at.u)) - tf;
+  const auto race_time = [&](double t_lo) {
+    const ArcEnd<double> low = FullThrust(p.a, p.b, 0.0, t_lo);
+    at.t_lo = t_lo;
+    at.t_hi = FullThrustDurationToDistance(p.a, p.b, 0.0, (p.E0 / p.b + (jd - 1.0) * low.D) / jd);
+    at.u = low.V;
+    at.w = FullThrust(p.a, p.b, 0.0, at.t_hi).V;
+    const double cycle = at.t_hi - t_lo + (at.w - at.u) / (p.a * at.w * at.u);
+    return at.t_hi + (jd - 1.0) * cycle + at.w / (p.a * at.u * (at.w + at.u)) - tf;
   };
-  // At the rapidity of V(Tc) the cycles vanish and T is the band's edge.
-  // A value that is not a number is a failure, not a race below the edge.
+  // At Tc the cycles vanish and T is the band's edge. A value that is not a
+  // number is a failure, not a race below the edge.
   BangBangPoint failed;
   failed.above_edge = true;
-  const double phi_Tc = InverseLogCosh(store);
-  if (!(phi_Tc > 0.0) || !std::isfinite(phi_Tc)) return failed;
-  double hi = phi_Tc;
+  const double Tc = CriticalTime(p);
+  if (!(Tc > 0.0) || !std::isfinite(Tc)) return failed;
+  double hi = Tc;
   const double excess_hi = race_time(hi);
   if (std::isnan(excess_hi)) return failed;
   if (!(excess_hi < 0.0)) return {};  // tf at or below the band's edge
@@ -915,14 +900,8 @@ std::optional<std::vector<double>> BangBangOptimumFractions(const Structure& str
   // The farthest of {1,0} (one full-thrust arc, to Tc: for tf <= Tc it is
   // {1}, full thrust to tf) and each family's Lagrange point.
   std::vector<double> best = {std::min(Tc, tf), std::max(0.0, tf - Tc)};
-  double best_distance = std::numeric_limits<double>::quiet_NaN();
-  if (tf > Tc) {
-    const ArcEnd<double> accel = FullThrust(p.a, p.b, 0.0, Tc);
-    best_distance = accel.D + Glide(p.a, accel.V, tf - Tc).D;
-  } else {
-    best_distance = FullThrust(p.a, p.b, 0.0, tf).D;
-  }
-  const double k = std::sqrt(p.a * p.b);
+  const ArcEnd<double> accel = FullThrust(p.a, p.b, 0.0, std::min(Tc, tf));
+  double best_distance = accel.D + (tf > Tc ? Glide(p.a, accel.V, tf - Tc).D : 0.0);
   for (std::size_t j = 2; j <= thrusts && tf > Tc; ++j) {
     const BangBangPoint at = BangBangLagrangePoint(p, tf, j);
     if (!at.above_edge) break;  // no family has a Lagrange point: {1,0}
@@ -935,10 +914,10 @@ std::optional<std::vector<double>> BangBangOptimumFractions(const Structure& str
       continue;
     }
     best_distance = std::max(best_distance, at.distance);
-    best.assign(1, at.phi_hi / k);
+    best.assign(1, at.t_hi);
     for (std::size_t c = 1; c < j; ++c) {
       best.push_back((at.w - at.u) / (p.a * at.w * at.u));
-      best.push_back((at.phi_hi - at.phi_lo) / k);
+      best.push_back(at.t_hi - at.t_lo);
     }
     best.push_back(at.w / (p.a * at.u * (at.w + at.u)));
   }
