@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -178,6 +179,56 @@ TEST(AerobicFit, EndsAtTheLeastSquaresMinimum) {
   const AerobicFitResult with_gain =
       expect_at_minimum(BothPools({0.32, 1.6, 60.0, 1.2}, 1.2), gain, "both pools, the gain");
   EXPECT_TRUE(with_gain.turn_gain_fitted);
+}
+
+// Noisy records of random swimmers, each at four to six distances from 50
+// to 1500 m with one of 400 m or more. The least squares has local minima
+// far from the swimmer (b 2.39 N/kg and E0 53 J/kg beside b 1.90 and E0
+// 114, each the end of some start): a fit is global only if no local
+// minimum it ends in costs more than the parameters that made the records.
+// (From the energy balance's start alone, 13 of 320 such fits ended above
+// them, and one of these 60.) The draws are the generator's own bits, not a std distribution, so
+// that the swimmers are the same with every standard library.
+TEST(AerobicFit, NoFitEndsAboveTheSwimmerWhoSwamTheRecords) {
+  std::mt19937_64 bits(20261222);
+  const auto uniform = [&](double lo, double hi) {
+    return lo + (hi - lo) * static_cast<double>(bits() >> 11) * 0x1.0p-53;
+  };
+  const double distances[] = {50, 100, 200, 400, 800, 1500};
+  int fits = 0;
+  while (fits < 60) {
+    const AerobicParameters truth{0.32, uniform(1.0, 2.6), uniform(20.0, 180.0), uniform(0.3, 2.5)};
+    const double noise = uniform(0.002, 0.017);  // the largest relative time error
+    RecordSet set;
+    set.path = "synthetic.csv";
+    bool long_race = false;
+    for (double d : distances) {
+      if (uniform(0.0, 1.0) < 0.3) continue;
+      Record r;
+      r.distance_m = d;
+      r.time_s = AerobicMinimumTime(truth, d) * (1.0 + uniform(-noise, noise));
+      r.line = static_cast<int>(set.records.size()) + 2;
+      set.records.push_back(r);
+      long_race = long_race || d >= 400.0;
+    }
+    if (set.records.size() < 4 || !long_race) continue;
+    ++fits;
+    const AerobicFitResult fit = FitAerobic(set, AerobicFitOptions{});
+    double cost_of_truth = 0.0;
+    for (std::size_t i = 0; i < set.records.size(); ++i) {
+      const Record& r = set.records[i];
+      const RaceGeometry& g = fit.geometries[i];
+      const AerobicSolution s = SolveRace(truth, g, r.distance_m, r.time_s);
+      const double D = RaceDistance<double>(g, r.distance_m, s, truth.a, truth.b, truth.E0,
+                                            truth.sigma, r.time_s);
+      const double residual = (D - r.distance_m) / r.distance_m;
+      cost_of_truth += 0.5 * residual * residual;
+    }
+    EXPECT_LE(fit.cost, cost_of_truth * (1.0 + 1e-9) + 1e-24)
+        << "swimmer " << fits << ": b " << truth.b << ", E0 " << truth.E0 << ", sigma "
+        << truth.sigma << ", " << set.records.size() << " records; the fit b " << fit.model.b
+        << ", E0 " << fit.model.E0 << ", sigma " << fit.model.sigma;
+  }
 }
 
 TEST(AerobicFit, SprintRecordsCannotIdentifySigma) {
