@@ -317,6 +317,32 @@ TEST(AerobicOptimal, MinimumTimeInvertsTheDistance) {
   EXPECT_LT(T, AerobicMinimumTime(p, 400.0));
 }
 
+// From the optimum at a nearby time (a fit's race at its record time) the
+// minimum time is the same root: from rest and from a moving start, from
+// below and above it, from far off, from below full thrust's time and with
+// full thrust to the finish (the sprint of a large store, below Tc); and an
+// optimum from another start speed is refused.
+TEST(AerobicOptimal, MinimumTimeFromANearbyOptimumIsTheSameRoot) {
+  const AerobicParameters models[] = {
+      {0.32, kPaperB, 100.0, 1.0}, {0.32, 1.5622, 55.0, 1.3424}, {0.32, 1.9, 400.0, 0.5}};
+  for (const AerobicParameters& p : models) {
+    for (double V0 : {0.0, 2.0}) {
+      for (double d : {25.0, 50.0, 100.0, 400.0, 1500.0}) {
+        const double T = AerobicMinimumTime(p, d, V0);
+        const double full_thrust = FullThrustDurationToDistance(p.a, p.b, V0, d);
+        for (double tf : {T * 0.997, T * 1.003, T * 0.5, T * 2.0, 0.9 * full_thrust}) {
+          const AerobicSolution near = SolveAerobic(p, tf, V0);
+          EXPECT_NEAR(AerobicMinimumTime(p, d, V0, near), T, 4e-15 * T)
+              << "E0 " << p.E0 << ", V0 " << V0 << ", " << d << " m from " << tf << " s";
+        }
+      }
+    }
+  }
+  const AerobicParameters& p = models[0];
+  EXPECT_THROW(AerobicMinimumTime(p, 400.0, 0.0, SolveAerobic(p, 200.0, 2.0)),
+               std::invalid_argument);
+}
+
 // The local solve that the minimum time's Newton steps use: from the optimum
 // at a nearby tf it finds SolveAerobic's optimum, from rest and from a start
 // faster than the cruise (the opening glide). It is local: D over the first

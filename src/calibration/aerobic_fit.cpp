@@ -73,33 +73,42 @@ class AerobicRecordResidual final : public ceres::SizedCostFunction<1, 3, 1, 1> 
       const AerobicSolution s = continuation_ && last_ ? RefineRace(p, g, distance_, time_, *last_)
                                                        : SolveRace(p, g, distance_, time_);
       if (continuation_) last_ = s;
-      const bool more =
-          jacobians != nullptr && (jacobians[1] != nullptr || jacobians[2] != nullptr);
-      if (!more) {
-        // a and the gain held: a stays a double, and the race is evaluated
-        // exactly as in a fit of b, E0 and sigma alone.
-        using J = ceres::Jet<double, 3>;
-        const J D =
-            RaceDistance<J>(g, distance_, s, a, J(x[0], 0), J(x[1], 1), J(x[2], 2), J(time_));
-        residuals[0] = (D.a - distance_) / distance_;
-        if (jacobians != nullptr && jacobians[0] != nullptr) {
-          for (int i = 0; i < 3; ++i) jacobians[0][i] = D.v[i] / distance_;
-        }
-        return std::isfinite(residuals[0]) && D.v.allFinite();
-      }
-      using J = ceres::Jet<double, 4>;
-      const J D =
-          RaceDistance<J>(g, distance_, s, J(a, 3), J(x[0], 0), J(x[1], 1), J(x[2], 2), J(time_));
-      residuals[0] = (D.a - distance_) / distance_;
-      if (jacobians[0] != nullptr) {
-        for (int i = 0; i < 3; ++i) jacobians[0][i] = D.v[i] / distance_;
-      }
-      if (jacobians[1] != nullptr) jacobians[1][0] = D.v[3] / distance_;
-      if (jacobians[2] != nullptr) jacobians[2][0] = static_cast<double>(walls_) / distance_;
-      return std::isfinite(residuals[0]) && D.v.allFinite();
+      return EvaluateAt(s, parameters, residuals, jacobians);
     } catch (const std::exception&) {
       return false;  // Ceres shortens the step
     }
+  }
+
+  // Evaluate with the race's optimum `s` at these parameters given (as
+  // Evaluate solves it), through the geometry of the turn gain among them.
+  bool EvaluateAt(const AerobicSolution& s, double const* const* parameters, double* residuals,
+                  double** jacobians) const {
+    const double* x = parameters[0];
+    const double a = parameters[1][0];
+    const double gain = parameters[2][0];
+    const RaceGeometry g = Geometry(gain);
+    const bool more = jacobians != nullptr && (jacobians[1] != nullptr || jacobians[2] != nullptr);
+    if (!more) {
+      // a and the gain held: a stays a double, and the race is evaluated
+      // exactly as in a fit of b, E0 and sigma alone.
+      using J = ceres::Jet<double, 3>;
+      const J D = RaceDistance<J>(g, distance_, s, a, J(x[0], 0), J(x[1], 1), J(x[2], 2), J(time_));
+      residuals[0] = (D.a - distance_) / distance_;
+      if (jacobians != nullptr && jacobians[0] != nullptr) {
+        for (int i = 0; i < 3; ++i) jacobians[0][i] = D.v[i] / distance_;
+      }
+      return std::isfinite(residuals[0]) && D.v.allFinite();
+    }
+    using J = ceres::Jet<double, 4>;
+    const J D =
+        RaceDistance<J>(g, distance_, s, J(a, 3), J(x[0], 0), J(x[1], 1), J(x[2], 2), J(time_));
+    residuals[0] = (D.a - distance_) / distance_;
+    if (jacobians[0] != nullptr) {
+      for (int i = 0; i < 3; ++i) jacobians[0][i] = D.v[i] / distance_;
+    }
+    if (jacobians[1] != nullptr) jacobians[1][0] = D.v[3] / distance_;
+    if (jacobians[2] != nullptr) jacobians[2][0] = static_cast<double>(walls_) / distance_;
+    return std::isfinite(residuals[0]) && D.v.allFinite();
   }
 
  private:
@@ -404,17 +413,18 @@ Attempt Solve(const std::vector<Record>& records, const std::vector<RaceGeometry
 }
 
 // The Jacobian of the residuals at the fit `at`, one row per record, with
-// the columns b, E0, sigma, a and the turn gain.
+// the columns b, E0, sigma, a and the turn gain; `races` holds each record's
+// optimum there (SolveRace in its geometry at the fit).
 Eigen::MatrixXd Jacobian(const std::vector<Record>& records,
                          const std::vector<RaceGeometry>& geometries, const Attempt& at,
-                         bool turns_model) {
+                         bool turns_model, const std::vector<AerobicSolution>& races) {
   Eigen::MatrixXd J(static_cast<Eigen::Index>(records.size()), 5);
   const double* params[] = {at.x.data(), &at.a, &at.gain};
   for (std::size_t i = 0; i < records.size(); ++i) {
     double residual = 0.0, row[3] = {0, 0, 0}, row_a = 0.0, row_gain = 0.0;
     double* jac[] = {row, &row_a, &row_gain};
     AerobicRecordResidual(geometries[i], records[i].distance_m, records[i].time_s, turns_model)
-        .Evaluate(params, &residual, jac);
+        .EvaluateAt(races[i], params, &residual, jac);
     for (int k = 0; k < 3; ++k) J(static_cast<Eigen::Index>(i), k) = row[k];
     J(static_cast<Eigen::Index>(i), 3) = row_a;
     J(static_cast<Eigen::Index>(i), 4) = row_gain;
@@ -611,25 +621,28 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
   }
   out.turn_gain = turns_model ? std::optional<double>(best.gain) : std::nullopt;
   out.geometries = geometries;
-  double sum_sq = 0.0;
-  for (std::size_t i = 0; i < records.size(); ++i) {
+  // Each record's race at the fit, its residual and the model's time for
+  // it, found from that race; as tasks of the caller's threads.
+  std::vector<AerobicSolution> races(records.size());
+  out.records.resize(records.size());
+  ParallelForWithin(records.size(), [&](std::size_t i) {
     const Record& r = records[i];
     const RaceGeometry& geometry = geometries[i];
-    AerobicRecordFit f;
+    AerobicRecordFit& f = out.records[i];
     f.distance_m = r.distance_m;
     f.time_s = r.time_s;
     f.line = r.line;
     f.label = DistanceLabel(r);
-    const AerobicSolution s = SolveRace(out.model, geometry, r.distance_m, r.time_s);
+    const AerobicSolution& s = races[i] = SolveRace(out.model, geometry, r.distance_m, r.time_s);
     f.structure = s.structure;
     f.distance_at_time = RaceDistance<double>(geometry, r.distance_m, s, out.model.a, out.model.b,
                                               out.model.E0, out.model.sigma, r.time_s);
     f.residual = (f.distance_at_time - r.distance_m) / r.distance_m;
-    f.predicted_time = RaceMinimumTime(out.model, geometry, r.distance_m);
+    f.predicted_time = RaceMinimumTime(out.model, geometry, r.distance_m, s);
     f.time_error = (f.predicted_time - r.time_s) / r.time_s;
-    sum_sq += f.time_error * f.time_error;
-    out.records.push_back(f);
-  }
+  });
+  double sum_sq = 0.0;
+  for (const AerobicRecordFit& f : out.records) sum_sq += f.time_error * f.time_error;
   out.rms_time_error = std::sqrt(sum_sq / static_cast<double>(records.size()));
 
   // Standard errors and correlations from the Jacobian (Gauss-Newton): the
@@ -640,7 +653,7 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
   if (out.drag_fitted) fitted.push_back(3);
   if (out.turn_gain_fitted) fitted.push_back(4);
   const int p = static_cast<int>(fitted.size());
-  const Eigen::MatrixXd J = Jacobian(records, geometries, best, turns_model);
+  const Eigen::MatrixXd J = Jacobian(records, geometries, best, turns_model, races);
   Eigen::MatrixXd Js(J.rows() + (out.drag_fitted ? 1 : 0), p);
   Js.setZero();
   int drag_column = -1, gain_column = -1;

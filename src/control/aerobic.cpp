@@ -490,7 +490,12 @@ AerobicSolution RefineAerobic(const AerobicParameters& p, double tf, double V0,
   return RefineAt(p, tf, V0, Tc, near);
 }
 
-double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0) {
+namespace {
+
+// AerobicMinimumTime, its Newton steps from `start` (the global optimum at
+// start->tf) or, without one, from full thrust's time.
+double MinimumTime(const AerobicParameters& p, double distance, double V0,
+                   const AerobicSolution* start) {
   if (!(distance > 0.0) || !std::isfinite(distance)) {
     throw std::invalid_argument("aerobic minimum time: the distance must be positive");
   }
@@ -504,9 +509,23 @@ double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0
   // the time from below too, and closer; but a first global solve there
   // costs more than the Newton steps it saves.)
   const double full_thrust = FullThrustDurationToDistance(p.a, p.b, V0, distance);
-  const AerobicSolution first = SolveAerobic(p, full_thrust, V0);  // checks p and V0
-  const double Tc = AerobicCriticalTime(p, V0);
-  if (!(first.distance < distance)) return full_thrust;
+  AerobicSolution first;
+  double Tc = 0.0;
+  if (start != nullptr) {
+    RequireValid(p, start->tf, V0);
+    if (!(start->V0 == V0)) {
+      throw std::invalid_argument("aerobic minimum time: the nearby optimum starts elsewhere");
+    }
+    first = *start;
+    Tc = start->Tc;
+    // Full thrust to the distance while the store lasts (to Tc) is the
+    // optimum of its own time, which reaches the distance.
+    if (!(full_thrust > Tc)) return full_thrust;
+  } else {
+    first = SolveAerobic(p, full_thrust, V0);  // checks p and V0
+    Tc = AerobicCriticalTime(p, V0);
+    if (!(first.distance < distance)) return full_thrust;
+  }
   // The steps move tf a little at a time, so each refines the optimum of
   // the step before (continuation); the root is then confirmed by a global
   // solve, and searched again with global solves if that swims farther. The
@@ -516,14 +535,14 @@ double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0
   for (bool continuation : {true, false}) {
     double lo = full_thrust;
     double hi = kInfinity;
-    double tf = full_thrust;
+    double tf = first.tf;
     AerobicSolution s = first;
     bool converged = false;
     double root = 0.0;
     for (int iteration = 0; iteration < 200; ++iteration) {
       const double excess = s.distance - distance;
       if (excess < 0.0)
-        lo = tf;
+        lo = std::max(lo, tf);
       else
         hi = tf;
       const double step = -excess / s.V_end;
@@ -550,6 +569,17 @@ double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0
     if (global.distance <= s.distance * (1.0 + kSameOptimum)) return root;
   }
   return kInfinity;  // not reached: the global pass returns
+}
+
+}  // namespace
+
+double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0) {
+  return MinimumTime(p, distance, V0, nullptr);
+}
+
+double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0,
+                          const AerobicSolution& near) {
+  return MinimumTime(p, distance, V0, &near);
 }
 
 double AerobicTimeAtDistance(const AerobicParameters& p, const AerobicSolution& s, double x) {

@@ -62,6 +62,12 @@ double RaceMinimumTime(const AerobicParameters& p, const RaceGeometry& g, double
   return f.fixed_time + AerobicMinimumTime(p, f.distance, g.start_speed);
 }
 
+double RaceMinimumTime(const AerobicParameters& p, const RaceGeometry& g, double race_distance,
+                       const AerobicSolution& free) {
+  const FreeSwim f = FreeSwimOf(g, race_distance);
+  return f.fixed_time + AerobicMinimumTime(p, f.distance, g.start_speed, free);
+}
+
 double RaceTimeAtDistance(const AerobicParameters& p, const RaceGeometry& g, double race_distance,
                           const AerobicSolution& free, double at) {
   if (!(at > g.start_distance) || !(at <= race_distance * (1.0 + 1e-12))) {

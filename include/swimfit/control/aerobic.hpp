@@ -190,6 +190,12 @@ double AerobicTimeAtDistance(const AerobicParameters& p, const AerobicSolution& 
 // distance (D* rises with tf). Throws std::invalid_argument as SolveAerobic,
 // or for a distance that is not positive and finite.
 double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0 = 0.0);
+// The same root searched from `near`, the global optimum of these
+// parameters from V0 at a time near it (SolveAerobic(p, near.tf, V0)): a
+// fit's race at its record time. Fewer steps, and the same root to its
+// rounding; the root is confirmed by a global solve either way.
+double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0,
+                          const AerobicSolution& near);
 
 }  // namespace swimfit
 

@@ -97,6 +97,10 @@ AerobicSolution SolveRace(const AerobicParameters& p, const RaceGeometry& g, dou
 AerobicSolution RefineRace(const AerobicParameters& p, const RaceGeometry& g, double race_distance,
                            double time, const AerobicSolution& near);
 double RaceMinimumTime(const AerobicParameters& p, const RaceGeometry& g, double race_distance);
+// The same from `free`, SolveRace of these parameters at a time near the
+// minimum (AerobicMinimumTime from a nearby optimum).
+double RaceMinimumTime(const AerobicParameters& p, const RaceGeometry& g, double race_distance,
+                       const AerobicSolution& free);
 
 // The time at which a race of `race_distance` metres, swum as the optimum
 // `free` of its free swimming (SolveRace), passes `at` metres from the
