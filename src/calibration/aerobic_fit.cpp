@@ -58,6 +58,7 @@ class AerobicRecordResidual final : public ceres::SizedCostFunction<1, 3, 1, 1> 
     const AerobicParameters p{a, x[0], x[1], x[2]};
     const AerobicSolution s = SolveRace(p, g, distance_, time_);
     last_ = s;
+    last_at_ = {x[0], x[1], x[2], a, gain};
     return (RaceDistance<double>(g, distance_, s, a, x[0], x[1], x[2], time_) - distance_) /
            distance_;
   }
@@ -68,11 +69,21 @@ class AerobicRecordResidual final : public ceres::SizedCostFunction<1, 3, 1, 1> 
     const double a = parameters[1][0];
     const double gain = parameters[2][0];
     try {
+      // Levenberg-Marquardt evaluates the residuals at a trial point, then
+      // again with the Jacobian once it accepts the point: the race solved
+      // for the first is the race of the second.
+      const std::array<double, 5> at{x[0], x[1], x[2], a, gain};
+      if (continuation_ && last_ && at == last_at_) {
+        return EvaluateAt(*last_, parameters, residuals, jacobians);
+      }
       const RaceGeometry g = Geometry(gain);
       const AerobicParameters p{a, x[0], x[1], x[2]};
       const AerobicSolution s = continuation_ && last_ ? RefineRace(p, g, distance_, time_, *last_)
                                                        : SolveRace(p, g, distance_, time_);
-      if (continuation_) last_ = s;
+      if (continuation_) {
+        last_ = s;
+        last_at_ = at;
+      }
       return EvaluateAt(s, parameters, residuals, jacobians);
     } catch (const std::exception&) {
       return false;  // Ceres shortens the step
@@ -124,6 +135,7 @@ class AerobicRecordResidual final : public ceres::SizedCostFunction<1, 3, 1, 1> 
   int walls_;
   bool continuation_ = false;
   mutable std::optional<AerobicSolution> last_;  // continuation state (single-threaded use)
+  mutable std::array<double, 5> last_at_{};      // its b, E0, sigma, a and gain
 };
 
 // The Gaussian prior on the drag, as one more residual in the records'
@@ -171,6 +183,9 @@ ceres::Solver::Options JointFitOptions() {
 // from evaluation to evaluation (measured on the world records).
 constexpr double kCostRounding = 1e-14;
 constexpr double kCostRoundingFloor = 1e-30;  // an exact fit's cost
+// Two starts' costs this close (relative) are one minimum's: a hundred
+// times the cost's rounding at a minimum (kCostRounding).
+constexpr double kSameMinimum = 1e-12;
 
 // Stops Levenberg-Marquardt at the first step it rejects that could have
 // gained no more than the cost's rounding: from there on it only compares
@@ -545,13 +560,23 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
     start.gain = gain_start;
     attempts[k] = Solve(records, geometries, start, held);
   });
+  // Starts that end in one minimum end with costs a few 1e-14 of it apart
+  // (on the world records, at points 1e-10 of the parameters apart along
+  // the records' valley): the first start in order within kSameMinimum of
+  // the least cost is taken, so that which of them is reported does not
+  // turn on the cost's rounding.
+  double least = std::numeric_limits<double>::infinity();
+  for (const Attempt& attempt : attempts) {
+    if (attempt.summary.IsSolutionUsable()) least = std::min(least, attempt.cost);
+  }
   Attempt best;
   bool have = false;
   for (Attempt& attempt : attempts) {
     if (!attempt.summary.IsSolutionUsable()) continue;
-    if (!have || attempt.cost < best.cost) {
+    if (attempt.cost <= least + kSameMinimum * least + kCostRoundingFloor) {
       best = std::move(attempt);
       have = true;
+      break;
     }
   }
   if (!have) {
