@@ -231,6 +231,38 @@ TEST(AerobicFit, NoFitEndsAboveTheSwimmerWhoSwamTheRecords) {
   }
 }
 
+// Sprint records hold sigma at 0, and from a dive every race opens faster
+// than its cruise: the family of glides first then reaches 1e300 s below
+// s = 0 (a glide without a supply never slows to the steady speed 0). The
+// fit recovers the sprinter who swam them, each race a glide to the cruise.
+TEST(AerobicFit, RecoversASprinterFromADiveWithoutASupply) {
+  const AerobicParameters truth{0.32, 1.5, 60.0, 0.0};
+  const RaceStart dive{15.0, 5.5, 1.9};
+  const RaceGeometry g = TurnsGeometry(50.0, kDefaultTurnGain, dive);
+  RecordSet set;
+  set.path = "sprinter.csv";
+  for (double d : {50.0, 100.0, 200.0}) {
+    Record r;
+    r.distance_m = d;
+    r.time_s = RaceMinimumTime(truth, g, d);
+    r.pool = "LCM";
+    r.line = static_cast<int>(set.records.size()) + 2;
+    set.records.push_back(r);
+  }
+  AerobicFitOptions options;
+  options.turn_gain = kDefaultTurnGain;
+  options.start = dive;
+  const AerobicFitResult fit = FitAerobic(set, options);
+  EXPECT_FALSE(fit.sigma_fitted);
+  EXPECT_NEAR(fit.model.b, truth.b, 1e-6 * truth.b);
+  EXPECT_NEAR(fit.model.E0, truth.E0, 1e-6 * truth.E0);
+  EXPECT_LT(fit.cost, 1e-20);
+  for (const auto& r : fit.records) {
+    EXPECT_NEAR(r.predicted_time, r.time_s, 1e-6) << r.distance_m << " m";
+    EXPECT_EQ(r.structure, r.distance_m == 50.0 ? "1" : "0,uc,0") << r.distance_m << " m";
+  }
+}
+
 TEST(AerobicFit, SprintRecordsCannotIdentifySigma) {
   const AerobicParameters truth{0.32, 1.9, 90.0, 1.4};
   const RecordSet sprint = Synthetic(truth, {50, 100, 200});

@@ -19,6 +19,7 @@
 #include "swimfit/control/optimal.hpp"
 #include "swimfit/control/structure.hpp"
 #include "swimfit/control/transcription.hpp"
+#include "swimfit/core/limits.hpp"
 #include "swimfit/model/arcs.hpp"
 #include "swimfit/ode/cvodes_integrator.hpp"
 
@@ -118,7 +119,12 @@ INSTANTIATE_TEST_SUITE_P(SupplyAndRaceLength, AerobicAgainstTranscription,
                                            // Entering faster than the cruise: a glide first.
                                            Case{{0.32, 1.8, 80.0, 1.5}, 240.0, 2.0, "0,uc,B"},
                                            Case{{0.32, 1.8, 80.0, 1.5}, 60.0, 2.3, "0,uc,B"},
-                                           Case{{0.32, 1.8, 80.0, 1.5}, 60.0, 1.0}));
+                                           Case{{0.32, 1.8, 80.0, 1.5}, 60.0, 1.0},
+                                           // Without a supply from a moving start: the
+                                           // glides' family reaches 1e300 s below s = 0.
+                                           Case{{0.32, 1.36656, 193.61, 0.0}, 95.0, 1.9, "0,uc,0"},
+                                           Case{{0.32, 1.36656, 193.61, 0.0}, 300.0, 1.9, "0,uc,0"},
+                                           Case{{0.32, kPaperB, 40.0, 0.0}, 60.0, 1.2, "1,uc,0"}));
 
 // CVODES integrates the optimal control, knowing no closed form: full thrust
 // to t1, the cruise force to t2, then u = sigma/(b*V) (hold_energy) to tf.
@@ -315,6 +321,31 @@ TEST(AerobicOptimal, MinimumTimeInvertsTheDistance) {
   const double T = AerobicMinimumTime(p, 400.0, 2.0);
   EXPECT_NEAR(SolveAerobic(p, T, 2.0).distance, 400.0, 1e-12 * 400.0);
   EXPECT_LT(T, AerobicMinimumTime(p, 400.0));
+}
+
+// Parameters that swim a distance slower than any swimmer races it say so:
+// without a supply the distance grows like the log of the time once the
+// store is spent (from 1.2 m/s with 0.1 J/kg, 100 m take 1e14 s), and a
+// terminal speed sqrt(b/a) below the slowest race's mean speed never gets
+// there. Each is a clear error, and fast, from rest and from a dive.
+TEST(AerobicOptimal, NoSwimmersRaceIsAnError) {
+  const struct {
+    AerobicParameters p;
+    double V0, distance;
+  } cases[] = {
+      {{0.32, 1.8, 0.1, 0.0}, 1.2, 100.0},    {{0.32, 1.8, 0.1, 0.0}, 0.0, 50.0},
+      {{0.32, 1.9916, 1.0, 0.0}, 2.4, 100.0}, {{0.32, 1.8, 1e-12, 0.0}, 1.2, 1500.0},
+      {{0.32, 1.8, 0.0, 0.0}, 2.0, 100.0},    {{2.0, 0.05, 176.0, 1.5}, 0.0, 50.0},
+  };
+  for (const auto& c : cases) {
+    EXPECT_THROW(AerobicMinimumTime(c.p, c.distance, c.V0), SlowerThanAnySwimmer)
+        << "E0 " << c.p.E0 << ", V0 " << c.V0 << ", " << c.distance << " m";
+  }
+  // A slow swimmer still swims: 1500 m at 0.25 m/s.
+  const AerobicParameters slow{0.32, 0.05, 0.1, 0.005};
+  const double T = AerobicMinimumTime(slow, 1500.0);
+  EXPECT_NEAR(SolveAerobic(slow, T).distance, 1500.0, 1e-9 * 1500.0);
+  EXPECT_LT(T, 1500.0 / kMeanRaceSpeedRange.lo);
 }
 
 // From the optimum at a nearby time (a fit's race at its record time) the

@@ -292,8 +292,12 @@ TEST(HtmlReport, SaysWhatTheFitEstimated) {
   }
 }
 
+// Every corner gives a page, but for those whose swimmer is slower than
+// any (the report says so): the least store with no supply (after it the
+// swimmer glides, and the distance grows like the log of the time), and
+// a terminal speed sqrt(b/a) below the slowest race's mean speed.
 TEST(HtmlReport, EveryCornerOfTheParameterBoxGivesAPage) {
-  int pages = 0;
+  int pages = 0, refused = 0;
   for (const double a : {kDragRange.lo, 0.32, kDragRange.hi}) {
     for (const double b : {kForceRange.lo, 1.8, kForceRange.hi}) {
       for (const double E0 : {kEnergyRange.lo, 176.0, kEnergyRange.hi}) {
@@ -310,6 +314,18 @@ TEST(HtmlReport, EveryCornerOfTheParameterBoxGivesAPage) {
             std::string html;
             try {
               html = HtmlReport(doc.dump(), "corner.json");
+            } catch (const Error& e) {
+              const bool no_swimmer = (E0 == kEnergyRange.lo && sigma == 0.0) ||
+                                      TerminalSpeed(a, b) < kMeanRaceSpeedRange.lo;
+              if (no_swimmer && e.kind() == ErrorKind::kInfeasible &&
+                  Contains(e.what(),
+                           "corner.json: its model's races cannot be drawn: with these "
+                           "parameters the race is slower than any swimmer's")) {
+                ++refused;
+              } else {
+                ADD_FAILURE() << where << ": " << e.what();
+              }
+              continue;
             } catch (const std::exception& e) {
               ADD_FAILURE() << where << ": " << e.what();
               continue;
@@ -325,7 +341,11 @@ TEST(HtmlReport, EveryCornerOfTheParameterBoxGivesAPage) {
       }
     }
   }
-  EXPECT_EQ(pages, 3 * 3 * 3 * 3 * 2);
+  // The least store with no supply: 3 a x 3 b x 2. The terminal speed: a at
+  // its largest and b at its least, 3 E0 x 3 sigma x 2, two of them also
+  // among the first.
+  EXPECT_EQ(refused, 18 + 16);
+  EXPECT_EQ(pages, 3 * 3 * 3 * 3 * 2 - refused);
 }
 
 TEST(ReportCli, WritesThePageAndNamesBadInput) {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -711,6 +712,20 @@ TEST(PredictFromFit, TurnsBadInputIsAClearError) {
           "turn_gain_m": 1.8, "start": {"distance_m": 15, "time": 5.5, "speed": 9.0}}})");
   ExpectUserError(RunCli({"predict", "--fit", bad_start, "--distance", "100"}), kExitBadSpec,
                   bad_start, "model.start.speed");
+  // A fit whose swimmer is slower than any: the least store, no supply, a
+  // dive (after it she glides, and the distance grows like the log of the
+  // time: 1500 m would take 1e200 s). Named, and nothing written.
+  const std::string no_swimmer = dir.Write(
+      "no_swimmer.json",
+      R"({"model": {"name": "aerobic-turns", "a": 0.32, "b": 1.68, "E0": 0.1, "sigma": 0.0,
+          "turn_gain_m": 1.8, "start": {"distance_m": 15, "time": 5.5, "speed": 1.9}}})");
+  const std::string csv = (dir.path() / "no_swimmer.csv").string();
+  ExpectUserError(
+      RunCli({"predict", "--fit", no_swimmer, "--distance", "1500", "--csv", csv}), kExitInfeasible,
+      no_swimmer,
+      "its model cannot swim 1500 m in a 50m pool: with these parameters the race is slower "
+      "than any swimmer's, below 0.2 m/s on average");
+  EXPECT_FALSE(std::filesystem::exists(csv));
 }
 
 }  // namespace

@@ -4,12 +4,14 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "support.hpp"
 #include "swimfit/calibration/calibrate.hpp"
 #include "swimfit/core/error.hpp"
+#include "swimfit/core/text.hpp"
 #include "swimfit/io/records.hpp"
 #include "swimfit/io/spec.hpp"
 
@@ -65,6 +67,19 @@ TEST(ParseTime, MinutesAndHours) {
   EXPECT_DOUBLE_EQ(ParseTime("15:31.02"), 931.02);
   EXPECT_DOUBLE_EQ(ParseTime("1:02:03.50"), 3723.5);
   EXPECT_DOUBLE_EQ(ParseTime("1:02:03.5"), 3723.5);
+}
+
+// FormatRaceTime writes what ParseTime reads, to the hundredth; beyond the
+// hours a long holds it gives seconds (the conversion to minutes would be
+// undefined there), and "never" for a time that is not finite.
+TEST(ParseTime, ReadsWhatFormatRaceTimeWrites) {
+  for (double t : {21.98, 59.994, 105.35, 931.02, 3723.5, 36000.0, 1e9}) {
+    EXPECT_NEAR(ParseTime(FormatRaceTime(t)), t, 0.005 + 1e-12 * t) << FormatRaceTime(t);
+  }
+  EXPECT_EQ(FormatRaceTime(3723.5), "1:02:03.50");
+  EXPECT_EQ(FormatRaceTime(1e300), "1e+300");
+  EXPECT_EQ(FormatRaceTime(std::numeric_limits<double>::max()), "1.79769e+308");
+  EXPECT_EQ(FormatRaceTime(std::numeric_limits<double>::infinity()), "never");
 }
 
 TEST(ParseTime, Rejects) {

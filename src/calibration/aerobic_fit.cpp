@@ -663,7 +663,12 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
     f.distance_at_time = RaceDistance<double>(geometry, r.distance_m, s, out.model.a, out.model.b,
                                               out.model.E0, out.model.sigma, r.time_s);
     f.residual = (f.distance_at_time - r.distance_m) / r.distance_m;
-    f.predicted_time = RaceMinimumTime(out.model, geometry, r.distance_m, s);
+    try {
+      f.predicted_time = RaceMinimumTime(out.model, geometry, r.distance_m, s);
+    } catch (const SlowerThanAnySwimmer& e) {
+      throw Error(ErrorKind::kInfeasible, set.path, r.line,
+                  std::string("the fitted model's race of this record: ") + e.what());
+    }
     f.time_error = (f.predicted_time - r.time_s) / r.time_s;
   });
   double sum_sq = 0.0;

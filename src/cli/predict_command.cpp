@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "figure_options.hpp"
 #include "model_source.hpp"
+#include "swimfit/control/aerobic.hpp"
 #include "swimfit/control/race.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/json.hpp"
@@ -139,6 +140,10 @@ int RunPredictFromFit(const PredictCommandOptions& o) {
   AerobicRacePlan plan;
   try {
     plan = PredictFromFit(fit, *o.distance, *pool);
+  } catch (const SlowerThanAnySwimmer& e) {
+    throw Error(ErrorKind::kInfeasible, o.fit_path, 0,
+                fmt::format("its model cannot swim {} {} in a {} pool: {}",
+                            FormatNumber(*o.distance), pool->unit, pool->name, e.what()));
   } catch (const std::invalid_argument& e) {
     throw Error(ErrorKind::kUsage, "", 0, std::string("--distance: ") + e.what());
   }

@@ -7,9 +7,12 @@
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "swimfit/control/optimal.hpp"
+#include "swimfit/core/limits.hpp"
+#include "swimfit/core/text.hpp"
 
 namespace swimfit {
 namespace {
@@ -261,11 +264,16 @@ Family FamilyEnds(const AerobicParameters& p, double tf, double V0, double Tc) {
 }
 
 double FamilyLowerEnd(const AerobicParameters& p, double tf, double V0, const Family& f) {
+  // The first arc and the cruise take at least |s|, so s_min >= -tf: below
+  // s_Vs only where that lies further out, as it does without a supply from
+  // a moving start (s_Vs is then the glide to 1e-300 of V0, some 1e300 s,
+  // and the time to exhaust the store from there overflows).
+  const double floor = std::max(f.s_Vs, -tf);
   double lo = f.Tc;
-  double gap = f.Tc - f.s_Vs;
+  double gap = f.Tc - floor;
   do {
     gap *= 0.5;
-    lo = f.s_Vs + gap;
+    lo = floor + gap;
   } while (TimeToExhaust(p, lo, V0) <= tf && gap > 1e-300);
   return Root([&](double x) { return TimeToExhaust(p, x, V0) - tf; }, lo, f.Tc);
 }
@@ -429,6 +437,9 @@ double LocalBest(const AerobicParameters& p, double tf, double V0, const LowerEn
     const double next = within(s + direction * step);
     if (next == s) return s;  // at the end it climbs towards
     const double next_slope = slope_at(next);
+    if (!std::isfinite(next_slope)) {
+      throw std::invalid_argument("aerobic optimum: the distance's slope is not finite");
+    }
     if (direction * next_slope <= 0.0) return root(s, next, slope, next_slope);
     s = next;
     slope = next_slope;
@@ -509,6 +520,15 @@ double MinimumTime(const AerobicParameters& p, double distance, double V0,
   // the time from below too, and closer; but a first global solve there
   // costs more than the Newton steps it saves.)
   const double full_thrust = FullThrustDurationToDistance(p.a, p.b, V0, distance);
+  // A root beyond the slowest race anyone swims is no race.
+  const double horizon = distance / kMeanRaceSpeedRange.lo;
+  const auto beyond_horizon = [] {
+    return SlowerThanAnySwimmer(
+        "with these parameters the race is slower than any swimmer's, below " +
+        FormatNumber(kMeanRaceSpeedRange.lo) +
+        " m/s on average: the store and the supply carry the swimmer too little of the way");
+  };
+  if (!(full_thrust <= horizon)) throw beyond_horizon();
   AerobicSolution first;
   double Tc = 0.0;
   if (start != nullptr) {
@@ -545,6 +565,7 @@ double MinimumTime(const AerobicParameters& p, double distance, double V0,
         lo = std::max(lo, tf);
       else
         hi = tf;
+      if (lo > horizon) throw beyond_horizon();
       const double step = -excess / s.V_end;
       double next = tf + step;
       if (!(next > lo && next < hi)) next = std::isfinite(hi) ? 0.5 * (lo + hi) : 2.0 * lo;

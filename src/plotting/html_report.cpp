@@ -12,6 +12,7 @@
 #include "swimfit/calibration/aerobic_fit.hpp"
 #include "swimfit/control/aerobic.hpp"
 #include "swimfit/control/race.hpp"
+#include "swimfit/core/error.hpp"
 #include "swimfit/core/limits.hpp"
 #include "swimfit/core/text.hpp"
 #include "swimfit/io/fit_json.hpp"
@@ -73,7 +74,7 @@ std::vector<double> StandardRaceDistances(const Pool& pool) {
 }  // namespace
 
 std::string HtmlReport(const std::string& fit_json, const std::string& path,
-                       const HtmlReportOptions& options) {
+                       const HtmlReportOptions& options) try {
   const FitModel fit = ParseFitModelWithSupply(fit_json, path);
   const nlohmann::json doc = nlohmann::json::parse(fit_json);
   const Pool pool = [&] {
@@ -554,6 +555,9 @@ std::string HtmlReport(const std::string& fit_json, const std::string& path,
   html += fmt::format("<footer>swimfit {} &middot; {}</footer>\n</section>\n</body>\n</html>\n",
                       SWIMFIT_VERSION, XmlEscape(path));
   return html;
+} catch (const SlowerThanAnySwimmer& e) {
+  throw Error(ErrorKind::kInfeasible, path, 0,
+              std::string("its model's races cannot be drawn: ") + e.what());
 }
 
 }  // namespace swimfit

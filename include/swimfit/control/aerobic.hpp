@@ -36,6 +36,7 @@
 #ifndef SWIMFIT_CONTROL_AEROBIC_HPP_
 #define SWIMFIT_CONTROL_AEROBIC_HPP_
 
+#include <stdexcept>
 #include <string>
 
 #include "swimfit/model/arcs.hpp"
@@ -186,9 +187,20 @@ T AerobicOptimalDistance(const AerobicSolution& s, const A& a, const T& b, const
 // Throws std::invalid_argument for x outside [0, s.distance].
 double AerobicTimeAtDistance(const AerobicParameters& p, const AerobicSolution& s, double x);
 
+// What AerobicMinimumTime throws when the parameters swim the distance
+// slower than any swimmer races it (kMeanRaceSpeedRange.lo on average):
+// their store and supply carry the swimmer too little of the way. Without
+// a supply the distance then grows like the log of the time, and the root
+// can lie 1e200 s out.
+class SlowerThanAnySwimmer : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
 // Minimum time to swim `distance` (m) from the speed V0: the tf with D*(tf) =
 // distance (D* rises with tf). Throws std::invalid_argument as SolveAerobic,
-// or for a distance that is not positive and finite.
+// or for a distance that is not positive and finite, and
+// SlowerThanAnySwimmer.
 double AerobicMinimumTime(const AerobicParameters& p, double distance, double V0 = 0.0);
 // The same root searched from `near`, the global optimum of these
 // parameters from V0 at a time near it (SolveAerobic(p, near.tf, V0)): a
