@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -324,10 +325,11 @@ TEST(AerobicOptimal, MinimumTimeInvertsTheDistance) {
 }
 
 // Parameters that swim a distance slower than any swimmer races it say so:
-// without a supply the distance grows like the log of the time once the
-// store is spent (from 1.2 m/s with 0.1 J/kg, 100 m take 1e14 s), and a
-// terminal speed sqrt(b/a) below the slowest race's mean speed never gets
-// there. Each is a clear error, and fast, from rest and from a dive.
+// without a supply the optimum spreads the store over the race, a*V^2*d =
+// E0, and its time grows like sqrt(a*d^3/E0) (0.1 J/kg: 100 m in 1800 s,
+// against 500 s at 0.2 m/s); a terminal speed sqrt(b/a) below the slowest
+// race's mean speed never gets there. Each is a clear error, and fast,
+// from rest and from a dive.
 TEST(AerobicOptimal, NoSwimmersRaceIsAnError) {
   const struct {
     AerobicParameters p;
@@ -372,6 +374,64 @@ TEST(AerobicOptimal, MinimumTimeFromANearbyOptimumIsTheSameRoot) {
   const AerobicParameters& p = models[0];
   EXPECT_THROW(AerobicMinimumTime(p, 400.0, 0.0, SolveAerobic(p, 200.0, 2.0)),
                std::invalid_argument);
+}
+
+// The minimum time's continuation follows a local optimum, which can lie
+// below D* (the end of the family, {1,B} or {1,0}, while D* is the family's
+// {1,uc,B}; or without a supply from a dive, the full-thrust side while D*
+// opens with a glide) and jump to it further on. Its root must still be
+// D*'s, from rest and from a dive, from full thrust's time or from a
+// nearby optimum of either branch, with a supply and without; and a race a
+// swimmer swims is never refused as slower than any swimmer's.
+TEST(AerobicOptimal, MinimumTimeIsTheRootOfTheGlobalOptimum) {
+  const struct {
+    AerobicParameters p;
+    double V0, distance, near_time;
+  } cases[] = {
+      // A fit of six records: 200 m near its record time, on {1,B}.
+      {{0.32, 1.3521844538624372, 73.412428061382471, 1.9833402505367541},
+       0.0,
+       200.0,
+       96.413511308027736},
+      // Without a supply from a dive (the free swimming of a 200 m).
+      {{0.32, 2.4862463225882396, 213.78314512608242, 0.0}, 2.0532532535584753, 179.6, 90.0},
+      {{0.32, 2.36659, 112.183, 0.0}, 0.0, 49.942, 18.5},
+  };
+  for (const auto& c : cases) {
+    const double cold = AerobicMinimumTime(c.p, c.distance, c.V0);
+    const double warm =
+        AerobicMinimumTime(c.p, c.distance, c.V0, SolveAerobic(c.p, c.near_time, c.V0));
+    for (double T : {cold, warm}) {
+      EXPECT_NEAR(SolveAerobic(c.p, T, c.V0).distance, c.distance, 1e-12 * c.distance)
+          << "E0 " << c.p.E0 << ", " << c.distance << " m in " << T << " s";
+    }
+    EXPECT_NEAR(warm, cold, 4e-15 * cold);
+  }
+  // Random swimmers, half without a supply, from rest and from a dive, each
+  // root from full thrust's time and from optima at 0.9 to 1.1 of it.
+  std::mt19937_64 bits(7);
+  const auto uniform = [&](double lo, double hi) {
+    return lo + (hi - lo) * static_cast<double>(bits() >> 11) * 0x1.0p-53;
+  };
+  for (int k = 0; k < 300; ++k) {
+    const AerobicParameters p{0.32, uniform(1.0, 2.6), uniform(20.0, 250.0),
+                              k % 2 == 0 ? 0.0 : uniform(0.3, 2.5)};
+    const double V0 = k % 4 < 2 ? 0.0 : uniform(0.5, 0.95) * TerminalSpeed(p.a, p.b);
+    const double d = uniform(20.0, 1500.0);
+    double T = 0.0;
+    try {
+      T = AerobicMinimumTime(p, d, V0);
+    } catch (const SlowerThanAnySwimmer&) {
+      // Then so slow that no control swims d in d / 0.2 m/s.
+      EXPECT_LT(SolveAerobic(p, d / kMeanRaceSpeedRange.lo, V0).distance, d) << k;
+      continue;
+    }
+    EXPECT_NEAR(SolveAerobic(p, T, V0).distance, d, 1e-12 * d) << k;
+    for (double f : {0.9, 0.97, 1.03, 1.1}) {
+      EXPECT_NEAR(AerobicMinimumTime(p, d, V0, SolveAerobic(p, f * T, V0)), T, 1e-13 * T)
+          << k << " from " << f;
+    }
+  }
 }
 
 // The local solve that the minimum time's Newton steps use: from the optimum

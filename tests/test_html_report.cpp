@@ -293,8 +293,8 @@ TEST(HtmlReport, SaysWhatTheFitEstimated) {
 }
 
 // Every corner gives a page, but for those whose swimmer is slower than
-// any (the report says so): the least store with no supply (after it the
-// swimmer glides, and the distance grows like the log of the time), and
+// any (the report says so): the least store with no supply (its races
+// take sqrt(a*d^3/E0), 400 m on 0.1 J/kg in 4 hours), and
 // a terminal speed sqrt(b/a) below the slowest race's mean speed.
 TEST(HtmlReport, EveryCornerOfTheParameterBoxGivesAPage) {
   int pages = 0, refused = 0;

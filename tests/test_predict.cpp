@@ -115,6 +115,17 @@ TEST(PredictCli, BadInputIsAClearError) {
       std::string(SWIMFIT_SOURCE_DIR) + "/records/cielo2009_men_100free_lcm.csv";
   ExpectUserError(RunCli({"predict", "--records", one, "--method", "riegel"}), kExitBadRecords, one,
                   "distinct distances");
+  // Sprint records hold sigma at 0, and the model's 25 km is slower than
+  // any swimmer's (its time grows like sqrt(a*d^3/E0)): named, with the
+  // distance to leave out. The 1500 m it still swims.
+  const std::string sprints =
+      std::string(SWIMFIT_SOURCE_DIR) + "/records/london2012_men_freestyle_lcm.csv";
+  ExpectUserError(RunCli({"predict", "--records", sprints, "--distances", "1500,25000"}),
+                  kExitInfeasible, sprints,
+                  "model: 25000 m, fitted to these records: with these parameters the race is "
+                  "slower than any swimmer's");
+  const RunResult swum = RunCli({"predict", "--records", sprints, "--distances", "1500"});
+  EXPECT_EQ(swum.exit_code, kExitOk) << Describe(swum);
 }
 
 }  // namespace
@@ -713,8 +724,8 @@ TEST(PredictFromFit, TurnsBadInputIsAClearError) {
   ExpectUserError(RunCli({"predict", "--fit", bad_start, "--distance", "100"}), kExitBadSpec,
                   bad_start, "model.start.speed");
   // A fit whose swimmer is slower than any: the least store, no supply, a
-  // dive (after it she glides, and the distance grows like the log of the
-  // time: 1500 m would take 1e200 s). Named, and nothing written.
+  // dive (her races take about sqrt(a*d^3/E0): 1500 m in 29 hours). Named,
+  // and nothing written.
   const std::string no_swimmer = dir.Write(
       "no_swimmer.json",
       R"({"model": {"name": "aerobic-turns", "a": 0.32, "b": 1.68, "E0": 0.1, "sigma": 0.0,

@@ -70,7 +70,7 @@ TEST(ParseTime, MinutesAndHours) {
 }
 
 // FormatRaceTime writes what ParseTime reads, to the hundredth; beyond the
-// hours a long holds it gives seconds (the conversion to minutes would be
+// minutes a long long holds it gives seconds (the conversion to minutes would be
 // undefined there), and "never" for a time that is not finite.
 TEST(ParseTime, ReadsWhatFormatRaceTimeWrites) {
   for (double t : {21.98, 59.994, 105.35, 931.02, 3723.5, 36000.0, 1e9}) {

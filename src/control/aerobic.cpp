@@ -503,6 +503,11 @@ AerobicSolution RefineAerobic(const AerobicParameters& p, double tf, double V0,
 
 namespace {
 
+// A bracket of the root a rounding wide closes on one where D there is
+// this close to the distance (relative); a jump of D between two branches
+// of local optima leaves it far from it.
+constexpr double kClosedOnARoot = 1e-12;
+
 // AerobicMinimumTime, its Newton steps from `start` (the global optimum at
 // start->tf) or, without one, from full thrust's time.
 double MinimumTime(const AerobicParameters& p, double distance, double V0,
@@ -551,7 +556,12 @@ double MinimumTime(const AerobicParameters& p, double distance, double V0,
   // solve, and searched again with global solves if that swims farther. The
   // first solve is global: D over the first arc can have two local maxima
   // (one at the end of the family, where the store runs out under full
-  // thrust), and a local search from the wrong one stays there.
+  // thrust), and a local search from the wrong one stays there. So the
+  // continuation's distance can lie below D* at some tf and jump to it at
+  // another: the bracket it builds holds D*'s root only if it closes on a
+  // root of its own (|excess| at rounding), and its lo says nothing of the
+  // horizon. Either doubt hands the search to the global pass, where D* is
+  // continuous and rises with tf.
   for (bool continuation : {true, false}) {
     double lo = full_thrust;
     double hi = kInfinity;
@@ -565,7 +575,10 @@ double MinimumTime(const AerobicParameters& p, double distance, double V0,
         lo = std::max(lo, tf);
       else
         hi = tf;
-      if (lo > horizon) throw beyond_horizon();
+      if (lo > horizon) {
+        if (continuation) break;
+        throw beyond_horizon();
+      }
       const double step = -excess / s.V_end;
       double next = tf + step;
       if (!(next > lo && next < hi)) next = std::isfinite(hi) ? 0.5 * (lo + hi) : 2.0 * lo;
@@ -576,6 +589,7 @@ double MinimumTime(const AerobicParameters& p, double distance, double V0,
         break;
       }
       if (hi - lo <= 4.0 * std::numeric_limits<double>::epsilon() * lo) {
+        if (continuation && !(std::abs(excess) <= kClosedOnARoot * distance)) break;
         root = 0.5 * (lo + hi);
         converged = true;
         break;
@@ -584,6 +598,7 @@ double MinimumTime(const AerobicParameters& p, double distance, double V0,
       tf = next;
       s = continuation ? RefineAt(p, tf, V0, Tc, s) : SolveAt(p, tf, V0, Tc);
     }
+    if (continuation && !converged) continue;
     if (!converged) root = 0.5 * (lo + hi);  // out of iterations: the bracket's middle
     if (!continuation) return root;
     const AerobicSolution global = SolveAt(p, tf, V0, Tc);

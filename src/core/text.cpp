@@ -153,19 +153,19 @@ std::string FormatRaceTime(double t) {
     std::snprintf(buf, sizeof buf, "%.2f", t);
     return buf;
   }
-  // Beyond the hours a long holds (no race's), in seconds, the conversion
-  // below being undefined there.
+  // Beyond the minutes a long long holds (no race's), in seconds, the
+  // conversion below being undefined there.
   if (!(t < 1e15)) {
     std::snprintf(buf, sizeof buf, "%.6g", t);
     return buf;
   }
   const double rounded = std::round(t * 100.0) / 100.0;
-  const long minutes = static_cast<long>(rounded / 60.0);
+  const long long minutes = static_cast<long long>(rounded / 60.0);
   const double seconds = rounded - 60.0 * static_cast<double>(minutes);
   if (minutes < 60) {
-    std::snprintf(buf, sizeof buf, "%ld:%05.2f", minutes, seconds);
+    std::snprintf(buf, sizeof buf, "%lld:%05.2f", minutes, seconds);
   } else {
-    std::snprintf(buf, sizeof buf, "%ld:%02ld:%05.2f", minutes / 60, minutes % 60, seconds);
+    std::snprintf(buf, sizeof buf, "%lld:%02lld:%05.2f", minutes / 60, minutes % 60, seconds);
   }
   return buf;
 }

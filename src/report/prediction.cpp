@@ -305,7 +305,16 @@ RecordsPrediction PredictFromRecords(const RecordSet& records,
     p.parameters = f.parameters;
     p.summary = f.summary;
     p.warnings = f.warnings;
-    for (double d : o.distances) p.times.push_back(f.predict_in(d, o.pool.length_m));
+    for (double d : o.distances) {
+      try {
+        p.times.push_back(f.predict_in(d, o.pool.length_m));
+      } catch (const SlowerThanAnySwimmer& e) {
+        throw Error(ErrorKind::kInfeasible, records.path, 0,
+                    fmt::format("{}: {} m, fitted to these records: {} (leave it out of "
+                                "--distances)",
+                                m, FormatNumber(d), e.what()));
+      }
+    }
     p.records_used = static_cast<int>(fitted.records.size());
     p.leave_one_out_rms = LeaveOneOutRms(m, fitted, o);
     if (o.monte_carlo > 0) {

@@ -190,8 +190,8 @@ double AerobicTimeAtDistance(const AerobicParameters& p, const AerobicSolution& 
 // What AerobicMinimumTime throws when the parameters swim the distance
 // slower than any swimmer races it (kMeanRaceSpeedRange.lo on average):
 // their store and supply carry the swimmer too little of the way. Without
-// a supply the distance then grows like the log of the time, and the root
-// can lie 1e200 s out.
+// a supply the optimum spreads the store over the race, a*V^2*d = E0, so
+// that the time grows like sqrt(a*d^3/E0): 1800 s for 100 m on 0.1 J/kg.
 class SlowerThanAnySwimmer : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
