@@ -80,19 +80,26 @@ RecordSet BothPools(const AerobicParameters& truth, double gain,
   return set;
 }
 
-TEST(AerobicFit, RecoversAKnownSwimmerFromHerExactTimes) {
-  const AerobicParameters truth{0.32, 1.9, 90.0, 1.4};
-  const AerobicFitResult fit =
-      FitAerobic(Synthetic(truth, {50, 100, 200, 400, 800, 1500}), AerobicFitOptions{});
-  EXPECT_TRUE(fit.sigma_fitted);
+// A fit of a swimmer's exact times: her parameters to 1e-6, her times to
+// 1e-6 s, the 50 m at full thrust and each longer race of `structure`.
+void ExpectRecovers(const AerobicFitResult& fit, const AerobicParameters& truth,
+                    const std::string& structure) {
   EXPECT_NEAR(fit.model.b, truth.b, 1e-6 * truth.b);
   EXPECT_NEAR(fit.model.E0, truth.E0, 1e-6 * truth.E0);
   EXPECT_NEAR(fit.model.sigma, truth.sigma, 1e-6 * truth.sigma);
   EXPECT_LT(fit.cost, 1e-20);
   for (const auto& r : fit.records) {
     EXPECT_NEAR(r.predicted_time, r.time_s, 1e-6) << r.distance_m << " m";
-    EXPECT_EQ(r.structure, r.distance_m == 50.0 ? "1" : "1,uc,B") << r.distance_m << " m";
+    EXPECT_EQ(r.structure, r.distance_m == 50.0 ? "1" : structure) << r.distance_m << " m";
   }
+}
+
+TEST(AerobicFit, RecoversAKnownSwimmerFromHerExactTimes) {
+  const AerobicParameters truth{0.32, 1.9, 90.0, 1.4};
+  const AerobicFitResult fit =
+      FitAerobic(Synthetic(truth, {50, 100, 200, 400, 800, 1500}), AerobicFitOptions{});
+  EXPECT_TRUE(fit.sigma_fitted);
+  ExpectRecovers(fit, truth, "1,uc,B");
   EXPECT_FALSE(HasWarning(fit, "sigma-not-identified"));
   EXPECT_FALSE(HasWarning(fit, "record-misfit"));
 }
@@ -254,13 +261,7 @@ TEST(AerobicFit, RecoversASprinterFromADiveWithoutASupply) {
   options.start = dive;
   const AerobicFitResult fit = FitAerobic(set, options);
   EXPECT_FALSE(fit.sigma_fitted);
-  EXPECT_NEAR(fit.model.b, truth.b, 1e-6 * truth.b);
-  EXPECT_NEAR(fit.model.E0, truth.E0, 1e-6 * truth.E0);
-  EXPECT_LT(fit.cost, 1e-20);
-  for (const auto& r : fit.records) {
-    EXPECT_NEAR(r.predicted_time, r.time_s, 1e-6) << r.distance_m << " m";
-    EXPECT_EQ(r.structure, r.distance_m == 50.0 ? "1" : "0,uc,0") << r.distance_m << " m";
-  }
+  ExpectRecovers(fit, truth, "0,uc,0");
 }
 
 TEST(AerobicFit, SprintRecordsCannotIdentifySigma) {
