@@ -125,7 +125,30 @@ INSTANTIATE_TEST_SUITE_P(SupplyAndRaceLength, AerobicAgainstTranscription,
                                            // glides' family reaches 1e300 s below s = 0.
                                            Case{{0.32, 1.36656, 193.61, 0.0}, 95.0, 1.9, "0,uc,0"},
                                            Case{{0.32, 1.36656, 193.61, 0.0}, 300.0, 1.9, "0,uc,0"},
-                                           Case{{0.32, kPaperB, 40.0, 0.0}, 60.0, 1.2, "1,uc,0"}));
+                                           Case{{0.32, kPaperB, 40.0, 0.0}, 60.0, 1.2, "1,uc,0"},
+                                           // A store that lasts minutes at full thrust: the
+                                           // maximum within the first even step of the scan.
+                                           Case{{0.42929372748615285, 1.0475778002237852,
+                                                 178.87460814390894, 1.4558559313072119},
+                                                1016.9010988930581}));
+
+// At the edges of rounding the optimum is still an optimum, not NaN or an
+// error: sigma one rounding step below b*Ve (the store falls by less than
+// its rounding, and never runs out), and tf a few rounding steps above Tc
+// (the family is its end alone).
+TEST(AerobicOptimal, AtTheEdgesOfRoundingTheOptimumIsFullThrust) {
+  const AerobicParameters lasting{0.35635300203555553, 8.0141029702696631, 184.52527653391951,
+                                  38.00512510166655};
+  const double V0 = 2.4701492480471408;
+  const AerobicSolution s = SolveAerobic(lasting, 100.0, V0);
+  EXPECT_EQ(s.structure, "1");
+  EXPECT_NEAR(s.distance, FullThrust(lasting.a, lasting.b, V0, 100.0).D, 1e-12 * s.distance);
+  const AerobicParameters brief{0.026503012596646652, 20.0, 0.1, 4.0951104145344277e-06};
+  const double V1 = 2.0475553453266304e-07, tf = 0.022361173633659755;
+  const AerobicSolution t = SolveAerobic(brief, tf, V1);
+  EXPECT_GT(tf, t.Tc);
+  EXPECT_NEAR(t.distance, FullThrust(brief.a, brief.b, V1, tf).D, 1e-9 * t.distance);
+}
 
 // CVODES integrates the optimal control, knowing no closed form: full thrust
 // to t1, the cruise force to t2, then u = sigma/(b*V) (hold_energy) to tf.

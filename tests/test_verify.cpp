@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -71,6 +72,11 @@ TEST(Verify, TheVerdictReadsTheGap) {
   EXPECT_EQ(short_by_a_cm.verdict, Verdict::kBeaten);
   const Verification too_far = JudgeAgainstTranscription(p.a, s.distance + 0.01, s.Vc, tr);
   EXPECT_EQ(too_far.verdict, Verdict::kInconclusive);
+  // A candidate that is not a number agrees with nothing.
+  const Verification nan = JudgeAgainstTranscription(p.a, std::nan(""), s.Vc, tr);
+  EXPECT_EQ(nan.verdict, Verdict::kInconclusive);
+  EXPECT_EQ(JudgeAgainstTranscription(p.a, s.distance, std::nan(""), tr).verdict,
+            Verdict::kInconclusive);
   EXPECT_STREQ(VerdictName(Verdict::kBeaten), "beaten");
 }
 

@@ -71,10 +71,17 @@ std::pair<double, double> ClosingArc(const AerobicParameters& p, double V0, doub
 }
 
 // The best s of D(s) on [lo, hi]: the best stationary point, or an end. The
-// slope is scanned first so that a second stationary point cannot be missed.
+// slope is scanned first so that a second stationary point cannot be missed:
+// at kScan even steps, and within the first step at steps that halve
+// towards lo, kHalvings times. For a store that lasts a long time at full
+// thrust (Tc of minutes) beside a speed reached in seconds, the maximum lies
+// within the first even step, where the slope falls through 0 and rises
+// back to 0 within rounding (D flat beyond it): the even steps alone see no
+// sign change there, and miss the maximum by up to 1e-4 of D.
 void BestOnInterval(const AerobicParameters& p, double tf, double V0, double lo, double hi,
                     double* best_s, double* best_D) {
   constexpr int kScan = 32;
+  constexpr int kHalvings = 10;
   const auto consider = [&](double s) {
     const double D = Distance(p, tf, s, V0);
     if (D > *best_D) {
@@ -86,8 +93,12 @@ void BestOnInterval(const AerobicParameters& p, double tf, double V0, double lo,
   consider(hi);
   double s_prev = lo;
   double slope_prev = CruiseBoundaryDistanceSlope(p, tf, lo, V0);
-  for (int i = 1; i <= kScan; ++i) {
-    const double s = i == kScan ? hi : lo + (hi - lo) * i / kScan;
+  const double step = (hi - lo) / kScan;
+  for (int i = -kHalvings; i <= kScan; ++i) {
+    const double s = i == kScan ? hi
+                     : i <= 0   ? lo + std::ldexp(step, i - 1)
+                                : lo + (hi - lo) * i / kScan;
+    if (!(s > s_prev)) continue;
     const double slope = CruiseBoundaryDistanceSlope(p, tf, s, V0);
     if (slope_prev > 0.0 && slope <= 0.0) {
       consider(Root([&](double x) { return CruiseBoundaryDistanceSlope(p, tf, x, V0); }, s_prev, s,
@@ -172,8 +183,16 @@ double CriticalTimeAfter(const AerobicParameters& p, double V0, const CriticalBr
   if (c.never) return kInfinity;
   if (c.empty) return c.lo;
   double hi = std::max(2.0 * c.lo, 1.0);
-  while (StoreAfterFullThrust(p, hi, V0) > 0.0) hi *= 2.0;
-  return Root([&](double t) { return StoreAfterFullThrust(p, t, V0); }, c.lo, hi);
+  double store_hi = StoreAfterFullThrust(p, hi, V0);
+  while (store_hi > 0.0) {
+    hi *= 2.0;
+    store_hi = StoreAfterFullThrust(p, hi, V0);
+  }
+  // With sigma within rounding of b*Ve the store falls by less than its own
+  // rounding: it runs on until sigma*t and b*D overflow (NaN), never out.
+  if (!(store_hi <= 0.0)) return kInfinity;
+  return Root([&](double t) { return StoreAfterFullThrust(p, t, V0); }, c.lo, hi,
+              StoreAfterFullThrust(p, c.lo, V0), store_hi);
 }
 
 // The critical time by Newton's method from `start`, the critical time at
@@ -269,6 +288,9 @@ double FamilyLowerEnd(const AerobicParameters& p, double tf, double V0, const Fa
   // a moving start (s_Vs is then the glide to 1e-300 of V0, some 1e300 s,
   // and the time to exhaust the store from there overflows).
   const double floor = std::max(f.s_Vs, -tf);
+  // tf a few rounding steps above Tc: the time to exhaust the store at Tc
+  // itself can round above tf, and the family is its end alone.
+  if (!(TimeToExhaust(p, f.Tc, V0) < tf)) return f.Tc;
   double lo = f.Tc;
   double gap = f.Tc - floor;
   do {

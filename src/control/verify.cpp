@@ -64,7 +64,10 @@ Verification JudgeAgainstTranscription(double a, double candidate_distance, doub
   v.allowance = v.borrowed_energy / (3.0 * a * Vc * Vc) + 1e-9 * v.candidate_distance;
   v.shortfall_limit = 1e-6 * v.candidate_distance;
   v.transcription = std::move(transcription);
-  if (v.gap < -v.allowance) {
+  // A distance that is not a number agrees with nothing.
+  if (!std::isfinite(v.gap) || !std::isfinite(v.allowance)) {
+    v.verdict = Verdict::kInconclusive;
+  } else if (v.gap < -v.allowance) {
     v.verdict = Verdict::kBeaten;
   } else if (v.gap > v.shortfall_limit) {
     v.verdict = Verdict::kInconclusive;
