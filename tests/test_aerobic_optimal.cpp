@@ -143,6 +143,13 @@ TEST(AerobicOptimal, AtTheEdgesOfRoundingTheOptimumIsFullThrust) {
   const AerobicSolution s = SolveAerobic(lasting, 100.0, V0);
   EXPECT_EQ(s.structure, "1");
   EXPECT_NEAR(s.distance, FullThrust(lasting.a, lasting.b, V0, 100.0).D, 1e-12 * s.distance);
+  // The same from a start faster than sigma/b, which rounds to Ve.
+  const AerobicParameters near_Ve{0.060819562293557942, 0.65644630176591079, 0.2024863881709266,
+                                  2.1566375560743891};
+  const double V2 = 2.6308926797466583, long_race = 1227.0365702422248;
+  const AerobicSolution u = SolveAerobic(near_Ve, long_race, V2);
+  EXPECT_EQ(u.structure, "1");
+  EXPECT_NEAR(u.distance, FullThrust(near_Ve.a, near_Ve.b, V2, long_race).D, 1e-12 * u.distance);
   const AerobicParameters brief{0.026503012596646652, 20.0, 0.1, 4.0951104145344277e-06};
   const double V1 = 2.0475553453266304e-07, tf = 0.022361173633659755;
   const AerobicSolution t = SolveAerobic(brief, tf, V1);

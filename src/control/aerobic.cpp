@@ -175,6 +175,12 @@ CriticalBracket CriticalTimeBracket(const AerobicParameters& p, double V0) {
     return c;
   }
   c.lo = p.sigma > p.b * V0 ? FullThrustDurationToSpeed(p.a, p.b, V0, p.sigma / p.b) : 0.0;
+  // sigma/b within rounding of Ve: full thrust reaches the speed at which
+  // the store starts to fall only in the limit (NaN or infinity here).
+  if (!std::isfinite(c.lo)) {
+    c.never = true;
+    return c;
+  }
   c.empty = !(StoreAfterFullThrust(p, c.lo, V0) > 0.0);
   return c;
 }
@@ -189,8 +195,9 @@ double CriticalTimeAfter(const AerobicParameters& p, double V0, const CriticalBr
     store_hi = StoreAfterFullThrust(p, hi, V0);
   }
   // With sigma within rounding of b*Ve the store falls by less than its own
-  // rounding: it runs on until sigma*t and b*D overflow (NaN), never out.
-  if (!(store_hi <= 0.0)) return kInfinity;
+  // rounding: it runs on until sigma*t or b*D overflows (NaN, -infinity),
+  // never out.
+  if (!(store_hi <= 0.0) || !std::isfinite(store_hi)) return kInfinity;
   return Root([&](double t) { return StoreAfterFullThrust(p, t, V0); }, c.lo, hi,
               StoreAfterFullThrust(p, c.lo, V0), store_hi);
 }
