@@ -737,6 +737,19 @@ TEST(PredictFromFit, TurnsBadInputIsAClearError) {
       "its model cannot swim 1500 m in a 50m pool: with these parameters the race is slower "
       "than any swimmer's, below 0.2 m/s on average");
   EXPECT_FALSE(std::filesystem::exists(csv));
+  // So do its split sheet and a comparison with a race of hers.
+  ExpectUserError(RunCli({"splits", "--fit", no_swimmer, "--strategy", "optimal", "--distance",
+                          "400", "--target", "4:00.00"}),
+                  kExitInfeasible, no_swimmer,
+                  "its model cannot swim 400 m in a 50m pool: with these parameters the race is "
+                  "slower than any swimmer's");
+  const std::string races =
+      dir.Write("races.csv",
+                "distance_m,time,pool,splits\n400,4:00.00,LCM,1:00.00;2:00.00;3:00.00;4:00.00\n");
+  ExpectUserError(RunCli({"predict", "--fit", no_swimmer, "--compare-splits", races}),
+                  kExitInfeasible, races + ":2",
+                  "the fit's model for the 400 m race in a 50m pool: with these parameters the "
+                  "race is slower than any swimmer's");
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "model_source.hpp"
+#include "swimfit/control/aerobic.hpp"
 #include "swimfit/core/error.hpp"
 #include "swimfit/core/json.hpp"
 #include "swimfit/core/limits.hpp"
@@ -79,6 +80,10 @@ int RunSplits(const SplitsCommandOptions& o) {
       sheet = PaceProfileSplitSheet(*o.distance, *pool, target, *strategy,
                                     o.percent.value_or(kDefaultPercent));
     }
+  } catch (const SlowerThanAnySwimmer& e) {
+    throw Error(ErrorKind::kInfeasible, o.fit_path, 0,
+                fmt::format("its model cannot swim {} {} in a {} pool: {}",
+                            FormatNumber(*o.distance), pool->unit, pool->name, e.what()));
   } catch (const std::invalid_argument& e) {
     throw Error(ErrorKind::kUsage, "", 0, e.what());
   }

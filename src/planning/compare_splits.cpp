@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "swimfit/control/aerobic.hpp"
 #include "swimfit/core/error.hpp"
 
 namespace swimfit {
@@ -156,6 +157,10 @@ AerobicSplitComparison CompareAerobicSplits(const AerobicParameters& p, const Re
   const double D = record.distance_m;
   try {
     out.plan = PlanAerobicRace(p, D / placed.pool.unit_m, placed.pool, turn_gain, start);
+  } catch (const SlowerThanAnySwimmer& e) {
+    throw Error(ErrorKind::kInfeasible, file, record.line,
+                fmt::format("the fit's model for the {:g} m race in a {} pool: {}", D,
+                            placed.pool.name, e.what()));
   } catch (const std::invalid_argument& e) {
     throw Error(ErrorKind::kRecords, file, record.line,
                 fmt::format("the {:g} m race in a {} pool: {}", D, placed.pool.name, e.what()));
