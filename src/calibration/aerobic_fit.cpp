@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -650,36 +649,28 @@ AerobicFitResult FitRecords(const RecordSet& set, const AerobicFitOptions& optio
   // it, found from that race; as tasks of the caller's threads, an error
   // reported for the first record in the file that has one.
   std::vector<AerobicSolution> races(records.size());
-  std::vector<std::exception_ptr> failures(records.size());
   out.records.resize(records.size());
-  ParallelForWithin(records.size(), [&](std::size_t i) {
+  ParallelForWithinInOrder(records.size(), [&](std::size_t i) {
+    const Record& r = records[i];
+    const RaceGeometry& geometry = geometries[i];
+    AerobicRecordFit& f = out.records[i];
+    f.distance_m = r.distance_m;
+    f.time_s = r.time_s;
+    f.line = r.line;
+    f.label = DistanceLabel(r);
+    const AerobicSolution& s = races[i] = SolveRace(out.model, geometry, r.distance_m, r.time_s);
+    f.structure = s.structure;
+    f.distance_at_time = RaceDistance<double>(geometry, r.distance_m, s, out.model.a, out.model.b,
+                                              out.model.E0, out.model.sigma, r.time_s);
+    f.residual = (f.distance_at_time - r.distance_m) / r.distance_m;
     try {
-      const Record& r = records[i];
-      const RaceGeometry& geometry = geometries[i];
-      AerobicRecordFit& f = out.records[i];
-      f.distance_m = r.distance_m;
-      f.time_s = r.time_s;
-      f.line = r.line;
-      f.label = DistanceLabel(r);
-      const AerobicSolution& s = races[i] = SolveRace(out.model, geometry, r.distance_m, r.time_s);
-      f.structure = s.structure;
-      f.distance_at_time = RaceDistance<double>(geometry, r.distance_m, s, out.model.a, out.model.b,
-                                                out.model.E0, out.model.sigma, r.time_s);
-      f.residual = (f.distance_at_time - r.distance_m) / r.distance_m;
-      try {
-        f.predicted_time = RaceMinimumTime(out.model, geometry, r.distance_m, s);
-      } catch (const SlowerThanAnySwimmer& e) {
-        throw Error(ErrorKind::kInfeasible, set.path, r.line,
-                    std::string("the fitted model's race of this record: ") + e.what());
-      }
-      f.time_error = (f.predicted_time - r.time_s) / r.time_s;
-    } catch (...) {
-      failures[i] = std::current_exception();
+      f.predicted_time = RaceMinimumTime(out.model, geometry, r.distance_m, s);
+    } catch (const SlowerThanAnySwimmer& e) {
+      throw Error(ErrorKind::kInfeasible, set.path, r.line,
+                  std::string("the fitted model's race of this record: ") + e.what());
     }
+    f.time_error = (f.predicted_time - r.time_s) / r.time_s;
   });
-  for (const std::exception_ptr& failure : failures) {
-    if (failure) std::rethrow_exception(failure);
-  }
   double sum_sq = 0.0;
   for (const AerobicRecordFit& f : out.records) sum_sq += f.time_error * f.time_error;
   out.rms_time_error = std::sqrt(sum_sq / static_cast<double>(records.size()));

@@ -7,7 +7,6 @@
 #include <boost/math/tools/roots.hpp>
 #include <cmath>
 #include <cstdint>
-#include <exception>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -238,23 +237,17 @@ void FitCandidates(const std::vector<Structure>& candidates, const std::vector<R
   // alone. An exception is rethrown for the earliest candidate in the list,
   // as a loop in order would.
   std::vector<std::optional<CandidateFit>> fits(candidates.size());
-  std::vector<std::exception_ptr> failures(candidates.size());
-  ParallelForWithin(fitted.size(), [&](std::size_t k) {
+  ParallelForWithinInOrder(fitted.size(), [&](std::size_t k) {
     const std::size_t i = fitted[k];
-    try {
-      fits[i] = FitEnergy(candidates[i], out.model, longer, kind, out.E0_interval, options,
-                          standard_errors);
-    } catch (...) {
-      failures[i] = std::current_exception();
-    }
+    fits[i] = FitEnergy(candidates[i], out.model, longer, kind, out.E0_interval, options,
+                        standard_errors);
   });
   for (std::size_t i : fitted) {
-    if (!fits[i] && !failures[i]) throw std::logic_error("stage 2: a candidate's fit did not run");
+    if (!fits[i]) throw std::logic_error("stage 2: a candidate's fit did not run");
   }
   const std::size_t first = out.candidates.size();
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     const Structure& structure = candidates[i];
-    if (failures[i]) std::rethrow_exception(failures[i]);
     if (!fits[i]) {
       CandidateFit shared = out.candidates[first + *holds_optimum];
       shared.shares_fit_of = shared.structure;

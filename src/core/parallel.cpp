@@ -6,7 +6,9 @@
 #include <tbb/task_group.h>
 
 #include <algorithm>
+#include <exception>
 #include <thread>
+#include <vector>
 
 namespace swimfit {
 
@@ -36,6 +38,20 @@ void ParallelForWithin(std::size_t n, const std::function<void(std::size_t)>& bo
         for (std::size_t i = range.begin(); i != range.end(); ++i) body(i);
       },
       tbb::simple_partitioner(), context);
+}
+
+void ParallelForWithinInOrder(std::size_t n, const std::function<void(std::size_t)>& body) {
+  std::vector<std::exception_ptr> failures(n);
+  ParallelForWithin(n, [&](std::size_t i) {
+    try {
+      body(i);
+    } catch (...) {
+      failures[i] = std::current_exception();
+    }
+  });
+  for (const std::exception_ptr& failure : failures) {
+    if (failure) std::rethrow_exception(failure);
+  }
 }
 
 }  // namespace swimfit

@@ -23,6 +23,11 @@ void ParallelFor(std::size_t n, int threads, const std::function<void(std::size_
 // the loop has a cancellation context of its own.
 void ParallelForWithin(std::size_t n, const std::function<void(std::size_t)>& body);
 
+// ParallelForWithin, but every body runs whatever another throws, and the
+// exception of the lowest index is rethrown: the error a loop in order would
+// give, the same however the tasks ran.
+void ParallelForWithinInOrder(std::size_t n, const std::function<void(std::size_t)>& body);
+
 }  // namespace swimfit
 
 #endif  // SWIMFIT_CORE_PARALLEL_HPP_
