@@ -458,7 +458,7 @@ TEST(AerobicOptimal, MinimumTimeIsTheRootOfTheGlobalOptimum) {
     }
     EXPECT_NEAR(SolveAerobic(p, T, V0).distance, d, 1e-12 * d) << k;
     for (double f : {0.9, 0.97, 1.03, 1.1}) {
-      EXPECT_NEAR(AerobicMinimumTime(p, d, V0, SolveAerobic(p, f * T, V0)), T, 1e-13 * T)
+      EXPECT_NEAR(AerobicMinimumTime(p, d, V0, SolveAerobic(p, f * T, V0)), T, 4e-15 * T)
           << k << " from " << f;
     }
   }
